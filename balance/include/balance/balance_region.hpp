@@ -1,0 +1,23 @@
+#pragma once
+// Entry points: compute the balance region of a problem with one of the three methods.
+// The workspace is created once at configure time (the only allocation); compute_region()
+// neither allocates nor throws.
+#include <memory>
+
+#include "balance/problem.hpp"
+#include "balance/region.hpp"
+
+namespace balance {
+
+struct BalanceData;  // workspace: LPs, hulls, polygons; sized from the compiled capacities
+
+// Configure time: allocates the workspace (about 20 MB at full capacity).
+[[nodiscard]] std::unique_ptr<BalanceData> make_balance_data();
+
+// kStaticPolygon ignores the accelerations (CoM acceleration zero), needs gravity along -z,
+// and clips the polygon by the x, y extent of the CoM bounds.
+[[nodiscard]] RegionStatus compute_region(const BalanceProblem& problem, RegionMethod method,
+                                          const RegionSettings& settings, BalanceData& data,
+                                          Region& out);
+
+}  // namespace balance

@@ -1,0 +1,30 @@
+# Tests. Unit and property tests link GoogleTest; oracle tests also link test-only libraries
+# (GLPK, qhull) that the product never depends on.
+if(BALANCE_GTEST_FROM_SOURCE)
+  set(INSTALL_GTEST OFF CACHE BOOL "" FORCE)
+  set(BUILD_GMOCK OFF CACHE BOOL "" FORCE)
+  add_subdirectory(${BALANCE_GTEST_FROM_SOURCE} ${CMAKE_BINARY_DIR}/googletest EXCLUDE_FROM_ALL)
+  add_library(GTest::gtest_main ALIAS gtest_main)
+else()
+  find_package(GTest REQUIRED)
+endif()
+include(GoogleTest)
+
+# Where the shared reference data lives (absent in a user's clone: those tests skip).
+get_filename_component(BALANCE_SHARED_DIR ${CMAKE_SOURCE_DIR}/../shared ABSOLUTE)
+
+function(balance_add_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE balance GTest::gtest_main ${T_LIBS})
+  tool_target_options(${name})
+  target_compile_definitions(${name} PRIVATE
+    BALANCE_SHARED_DIR="${BALANCE_SHARED_DIR}"
+    BALANCE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS "${T_LABELS}")
+endfunction()
+
+add_subdirectory(unit)
+if(BALANCE_BUILD_BENCH AND NOT CMAKE_CROSSCOMPILING)
+  add_subdirectory(bench)
+endif()
