@@ -22,6 +22,7 @@ namespace balance {
 inline constexpr double kLpInfinity = std::numeric_limits<double>::infinity();
 
 enum class LpStatus : std::uint8_t {
+  kOk,                // a set-up call succeeded
   kOptimal,
   kInfeasible,        // phase 1 ended with a positive sum of infeasibilities
   kUnbounded,         // an improving ray exists
@@ -77,16 +78,18 @@ struct LpWorkspace {
   VarState* state = nullptr;     // max_cols + max_rows
   double* x = nullptr;           // max_cols + max_rows: current values
   double* binv = nullptr;        // max_rows * max_rows, column-major dense basis inverse
-  double* work_row = nullptr;    // scratch, max_rows (several)
-  double* work_col = nullptr;
-  double* work_dual = nullptr;
-  double* work_reduced = nullptr;  // max_cols + max_rows
-  double* work_lu = nullptr;       // max_rows * max_rows, refactorisation scratch
-  int* work_perm = nullptr;        // max_rows
+  double* alpha = nullptr;       // max_rows: B^-1 a_q of the entering column
+  double* rho = nullptr;         // max_rows: row r of B^-1
+  double* dual = nullptr;        // max_rows: y = B^-T c_B
+  double* basic_cost = nullptr;  // max_rows
+  double* scratch = nullptr;     // max_rows
+  double* reduced = nullptr;     // max_cols + max_rows: reduced costs d = c - y^T [A -I]
+  double* work_lu = nullptr;     // max_rows * max_rows, refactorisation scratch
+  int cols_added = 0;            // columns added since lp_begin
   bool has_basis = false;        // a basis exists that matches the current dimensions
   bool structure_final = false;  // lp_end() was called after the last lp_begin()
+  bool needs_refactor = false;   // coefficients changed under a kept basis
   int pivots_since_refactor = 0;
-  int bland_mode = 0;
   LpInfo last;
 };
 

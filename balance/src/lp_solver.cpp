@@ -1,0 +1,684 @@
+// Bounded-variable primal simplex with a dense basis inverse and sparse columns.
+// See lp_solver.hpp for the formulation; the notes here say why the code is as it is.
+#include "balance/lp_solver.hpp"
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+
+namespace balance {
+namespace {
+
+constexpr std::size_t kAlign = 64;
+
+std::size_t align_up(std::size_t n) { return (n + kAlign - 1) & ~(kAlign - 1); }
+
+// Carves aligned arrays out of caller memory.
+struct Carver {
+  std::uintptr_t cursor;
+  std::uintptr_t end;
+  bool ok = true;
+  template <typename T>
+  T* take(std::size_t count) {
+    std::uintptr_t p = (cursor + kAlign - 1) & ~static_cast<std::uintptr_t>(kAlign - 1);
+    std::uintptr_t next = p + count * sizeof(T);
+    if (next > end) {
+      ok = false;
+      return nullptr;
+    }
+    cursor = next;
+    return reinterpret_cast<T*>(p);
+  }
+};
+
+template <typename T>
+std::size_t bytes_for(std::size_t count) {
+  return align_up(count * sizeof(T));
+}
+
+int total_vars(const LpWorkspace& ws) { return ws.cols + ws.rows; }
+
+// Column j of [A, -I]: calls f(row, value) for each non-zero.
+template <typename F>
+inline void for_column(const LpWorkspace& ws, int j, F&& f) {
+  if (j < ws.cols) {
+    for (int k = ws.col_start[j]; k < ws.col_start[j + 1]; ++k) f(ws.row_index[k], ws.value[k]);
+  } else {
+    f(j - ws.cols, -1.0);
+  }
+}
+
+inline double column_dot(const LpWorkspace& ws, int j, const double* v) {
+  if (j >= ws.cols) return -v[j - ws.cols];
+  double s = 0.0;
+  for (int k = ws.col_start[j]; k < ws.col_start[j + 1]; ++k) s += ws.value[k] * v[ws.row_index[k]];
+  return s;
+}
+
+inline double* binv_col(LpWorkspace& ws, int k) {
+  return ws.binv + static_cast<std::size_t>(k) * static_cast<std::size_t>(ws.rows);
+}
+
+// alpha = B^-1 a_j.
+void ftran(LpWorkspace& ws, int j, double* out) {
+  const int m = ws.rows;
+  for (int i = 0; i < m; ++i) out[i] = 0.0;
+  for_column(ws, j, [&](int r, double a) {
+    const double* col = binv_col(ws, r);
+    for (int i = 0; i < m; ++i) out[i] += a * col[i];
+  });
+}
+
+// y = B^-T c_B.
+void compute_duals(LpWorkspace& ws) {
+  const int m = ws.rows;
+  for (int k = 0; k < m; ++k) {
+    const double* col = binv_col(ws, k);
+    double s = 0.0;
+    for (int i = 0; i < m; ++i) s += ws.basic_cost[i] * col[i];
+    ws.dual[k] = s;
+  }
+}
+
+// x_B = -B^-1 (N x_N): every row satisfies A x - s = 0.
+void compute_basic_values(LpWorkspace& ws) {
+  const int m = ws.rows;
+  const int n = total_vars(ws);
+  for (int i = 0; i < m; ++i) ws.scratch[i] = 0.0;
+  for (int j = 0; j < n; ++j) {
+    if (ws.state[j] == VarState::kBasic) continue;
+    const double xj = ws.x[j];
+    if (xj == 0.0) continue;
+    for_column(ws, j, [&](int r, double a) { ws.scratch[r] += a * xj; });
+  }
+  for (int i = 0; i < m; ++i) ws.alpha[i] = 0.0;
+  for (int k = 0; k < m; ++k) {
+    const double sk = ws.scratch[k];
+    if (sk == 0.0) continue;
+    const double* col = binv_col(ws, k);
+    for (int i = 0; i < m; ++i) ws.alpha[i] -= sk * col[i];
+  }
+  for (int i = 0; i < m; ++i) ws.x[ws.basis[i]] = ws.alpha[i];
+}
+
+void place_nonbasic(LpWorkspace& ws, int j) {
+  const double lo = ws.lower[j], hi = ws.upper[j];
+  if (lo == hi) {
+    ws.state[j] = VarState::kFixed;
+    ws.x[j] = lo;
+  } else if (std::isfinite(lo)) {
+    if (ws.state[j] == VarState::kAtUpper && std::isfinite(hi)) {
+      ws.x[j] = hi;
+    } else {
+      ws.state[j] = VarState::kAtLower;
+      ws.x[j] = lo;
+    }
+  } else if (std::isfinite(hi)) {
+    ws.state[j] = VarState::kAtUpper;
+    ws.x[j] = hi;
+  } else {
+    ws.state[j] = VarState::kFree;
+    ws.x[j] = 0.0;
+  }
+}
+
+void set_logical_basis(LpWorkspace& ws) {
+  const int m = ws.rows;
+  const int n = total_vars(ws);
+  for (int j = 0; j < n; ++j) {
+    ws.basis_position[j] = -1;
+    if (j < ws.cols) {
+      ws.state[j] = VarState::kAtLower;
+      place_nonbasic(ws, j);
+    }
+  }
+  for (int i = 0; i < m; ++i) {
+    const int j = ws.cols + i;
+    ws.basis[i] = j;
+    ws.basis_position[j] = i;
+    ws.state[j] = VarState::kBasic;
+  }
+  // B = -I, so B^-1 = -I.
+  const std::size_t mm = static_cast<std::size_t>(m) * static_cast<std::size_t>(m);
+  for (std::size_t k = 0; k < mm; ++k) ws.binv[k] = 0.0;
+  for (int i = 0; i < m; ++i) binv_col(ws, i)[i] = -1.0;
+  ws.pivots_since_refactor = 0;
+  ws.has_basis = true;
+  ws.needs_refactor = false;
+}
+
+// Gauss-Jordan inversion of the basis matrix with partial pivoting. Returns false if singular.
+bool refactor(LpWorkspace& ws) {
+  const int m = ws.rows;
+  const std::size_t ms = static_cast<std::size_t>(m);
+  double* lu = ws.work_lu;  // column-major B
+  for (std::size_t k = 0; k < ms * ms; ++k) lu[k] = 0.0;
+  for (int i = 0; i < m; ++i) {
+    for_column(ws, ws.basis[i], [&](int r, double a) {
+      lu[static_cast<std::size_t>(r) + ms * static_cast<std::size_t>(i)] += a;
+    });
+  }
+  double* inv = ws.binv;
+  for (std::size_t k = 0; k < ms * ms; ++k) inv[k] = 0.0;
+  for (int i = 0; i < m; ++i) inv[static_cast<std::size_t>(i) * (ms + 1)] = 1.0;
+  // Row operations on [lu | inv] (both column-major), column by column.
+  double scale = 0.0;
+  for (std::size_t k = 0; k < ms * ms; ++k) scale = std::fmax(scale, std::fabs(lu[k]));
+  if (scale == 0.0) return m == 0;
+  for (int c = 0; c < m; ++c) {
+    const std::size_t cs = static_cast<std::size_t>(c);
+    int piv = -1;
+    double best = 0.0;
+    for (int r = c; r < m; ++r) {
+      const double v = std::fabs(lu[static_cast<std::size_t>(r) + ms * cs]);
+      if (v > best) {
+        best = v;
+        piv = r;
+      }
+    }
+    if (piv < 0 || best <= 1e-13 * scale) return false;
+    if (piv != c) {
+      for (int k = 0; k < m; ++k) {
+        const std::size_t ks = ms * static_cast<std::size_t>(k);
+        double t = lu[cs + ks];
+        lu[cs + ks] = lu[static_cast<std::size_t>(piv) + ks];
+        lu[static_cast<std::size_t>(piv) + ks] = t;
+        t = inv[cs + ks];
+        inv[cs + ks] = inv[static_cast<std::size_t>(piv) + ks];
+        inv[static_cast<std::size_t>(piv) + ks] = t;
+      }
+    }
+    const double p = lu[cs + ms * cs];
+    // Normalise row c, then eliminate column c from every other row.
+    for (int k = 0; k < m; ++k) {
+      const std::size_t ks = ms * static_cast<std::size_t>(k);
+      lu[cs + ks] /= p;
+      inv[cs + ks] /= p;
+    }
+    for (int r = 0; r < m; ++r)
+      ws.scratch[r] = (r == c) ? 0.0 : lu[static_cast<std::size_t>(r) + ms * cs];
+    for (int k = 0; k < m; ++k) {
+      const std::size_t ks = ms * static_cast<std::size_t>(k);
+      const double lck = lu[cs + ks];
+      const double ick = inv[cs + ks];
+      if (lck == 0.0 && ick == 0.0) continue;
+      for (int r = 0; r < m; ++r) {
+        const double f = ws.scratch[r];
+        if (f == 0.0) continue;
+        lu[static_cast<std::size_t>(r) + ks] -= f * lck;
+        inv[static_cast<std::size_t>(r) + ks] -= f * ick;
+      }
+    }
+  }
+  ws.pivots_since_refactor = 0;
+  ws.needs_refactor = false;
+  return true;
+}
+
+// Replaces basic variable at row r by entering variable q, alpha = B^-1 a_q.
+void update_inverse(LpWorkspace& ws, int r, const double* alpha) {
+  const int m = ws.rows;
+  const double ar = alpha[r];
+  for (int k = 0; k < m; ++k) {
+    double* col = binv_col(ws, k);
+    const double v = col[r];
+    if (v == 0.0) continue;
+    const double f = v / ar;
+    for (int i = 0; i < m; ++i) col[i] -= f * alpha[i];
+    col[r] = f;
+  }
+  ws.pivots_since_refactor++;
+}
+
+// Residual of B alpha = a_q, relative: a cheap accuracy check of the inverse.
+double ftran_residual(const LpWorkspace& ws, int q, const double* alpha, double* tmp) {
+  const int m = ws.rows;
+  for (int i = 0; i < m; ++i) tmp[i] = 0.0;
+  double norm = 0.0;
+  for (int i = 0; i < m; ++i) {
+    const double ai = alpha[i];
+    norm = std::fmax(norm, std::fabs(ai));
+    if (ai == 0.0) continue;
+    for_column(ws, ws.basis[i], [&](int r, double a) { tmp[r] += a * ai; });
+  }
+  for_column(ws, q, [&](int r, double a) { tmp[r] -= a; });
+  double err = 0.0;
+  for (int i = 0; i < m; ++i) err = std::fmax(err, std::fabs(tmp[i]));
+  return err / (1.0 + norm);
+}
+
+inline double feas_tol(double tol, double bound) { return tol * (1.0 + std::fabs(bound)); }
+
+// Sets basic costs for phase 1 (sum of infeasibilities) or phase 2. Returns the
+// infeasibility sum in phase 1.
+double set_basic_costs(LpWorkspace& ws, bool phase1, double tol) {
+  const int m = ws.rows;
+  double infeas = 0.0;
+  for (int i = 0; i < m; ++i) {
+    const int j = ws.basis[i];
+    if (!phase1) {
+      ws.basic_cost[i] = j < ws.cols ? ws.cost[j] : 0.0;
+      continue;
+    }
+    const double xj = ws.x[j];
+    double c = 0.0;
+    if (xj < ws.lower[j] - feas_tol(tol, ws.lower[j])) {
+      c = -1.0;
+      infeas += ws.lower[j] - xj;
+    } else if (xj > ws.upper[j] + feas_tol(tol, ws.upper[j])) {
+      c = 1.0;
+      infeas += xj - ws.upper[j];
+    }
+    ws.basic_cost[i] = c;
+  }
+  return infeas;
+}
+
+enum class StepResult { kContinue, kOptimal, kUnbounded, kNumerical };
+
+// The bound that limits basic variable i moving at rate delta. Phase 1: an infeasible variable
+// stops at the bound it violates (it becomes feasible there), so the sum of infeasibilities
+// decreases monotonically; moving further away from feasibility is not limited.
+inline bool ratio_bound(const LpWorkspace& ws, int i, double delta, bool phase1, double tol,
+                        double* bound, bool* to_upper) {
+  const int j = ws.basis[i];
+  const double xj = ws.x[j], lo = ws.lower[j], hi = ws.upper[j];
+  if (phase1 && xj < lo - feas_tol(tol, lo)) {
+    if (delta < 0.0) return false;
+    *bound = lo;
+    *to_upper = false;
+    return true;
+  }
+  if (phase1 && xj > hi + feas_tol(tol, hi)) {
+    if (delta > 0.0) return false;
+    *bound = hi;
+    *to_upper = true;
+    return true;
+  }
+  *to_upper = delta > 0.0;
+  *bound = *to_upper ? hi : lo;
+  return std::isfinite(*bound);
+}
+
+// One simplex iteration. Phase 1 uses zero costs for nonbasics and +-1 for infeasible basics.
+StepResult iterate(LpWorkspace& ws, const LpSettings& st, bool phase1, bool bland,
+                   int* degenerate_run) {
+  const int m = ws.rows;
+  const int n = total_vars(ws);
+  compute_duals(ws);
+  // Pricing (Dantzig; Bland's smallest index when cycling is suspected).
+  int q = -1;
+  double best = 0.0;
+  int dir = 0;
+  for (int j = 0; j < n; ++j) {
+    const VarState s = ws.state[j];
+    if (s == VarState::kBasic || s == VarState::kFixed) continue;
+    const double cj = phase1 ? 0.0 : (j < ws.cols ? ws.cost[j] : 0.0);
+    const double d = cj - column_dot(ws, j, ws.dual);
+    ws.reduced[j] = d;
+    int dj = 0;
+    if ((s == VarState::kAtLower || s == VarState::kFree) && d < -st.dual_tolerance)
+      dj = +1;
+    else if ((s == VarState::kAtUpper || s == VarState::kFree) && d > st.dual_tolerance)
+      dj = -1;
+    if (dj == 0) continue;
+    const double score = std::fabs(d);
+    if (bland) {
+      q = j;
+      dir = dj;
+      break;
+    }
+    if (score > best) {
+      best = score;
+      q = j;
+      dir = dj;
+    }
+  }
+  if (q < 0) return StepResult::kOptimal;
+
+  ftran(ws, q, ws.alpha);
+  if (ws.pivots_since_refactor > 8 && ftran_residual(ws, q, ws.alpha, ws.rho) > 1e-9) {
+    if (!refactor(ws)) return StepResult::kNumerical;
+    compute_basic_values(ws);
+    return StepResult::kContinue;
+  }
+
+  // Ratio test (Harris two-pass). Basic i moves by delta_i = -dir * alpha_i per unit step.
+  // Phase 1 lets an infeasible basic variable pass through its violated bound (it is limited
+  // only by its other bound), so the sum of infeasibilities never increases.
+  const double tol = st.primal_tolerance;
+  const double range_q = ws.upper[q] - ws.lower[q];  // inf for free / one-sided
+  double t_relaxed = range_q;
+  for (int i = 0; i < m; ++i) {
+    const double delta = -dir * ws.alpha[i];
+    if (std::fabs(delta) <= st.pivot_tolerance) continue;
+    double bound;
+    bool to_upper;
+    if (!ratio_bound(ws, i, delta, phase1, tol, &bound, &to_upper)) continue;
+    const double xj = ws.x[ws.basis[i]];
+    const double relax = delta > 0.0 ? feas_tol(tol, bound) : -feas_tol(tol, bound);
+    const double t = (bound + relax - xj) / delta;
+    if (t < t_relaxed) t_relaxed = t;
+  }
+  if (!std::isfinite(t_relaxed)) return phase1 ? StepResult::kNumerical : StepResult::kUnbounded;
+
+  int leave = -1;
+  double t_step = 0.0;
+  bool leave_to_upper = false;
+  if (range_q <= t_relaxed) {
+    t_step = range_q;  // bound flip: q goes to its other bound, the basis is unchanged
+  } else {
+    double best_pivot = 0.0;
+    int best_index = 0x7fffffff;
+    for (int i = 0; i < m; ++i) {
+      const double delta = -dir * ws.alpha[i];
+      if (std::fabs(delta) <= st.pivot_tolerance) continue;
+      double bound;
+      bool to_upper;
+      if (!ratio_bound(ws, i, delta, phase1, tol, &bound, &to_upper)) continue;
+      const int j = ws.basis[i];
+      const double xj = ws.x[j];
+      const double t = (bound - xj) / delta;
+      if (t > t_relaxed) continue;
+      const double piv = std::fabs(delta);
+      const bool better = bland ? (j < best_index) : (piv > best_pivot);
+      if (better) {
+        best_pivot = piv;
+        best_index = j;
+        leave = i;
+        t_step = t < 0.0 ? 0.0 : t;
+        leave_to_upper = to_upper;
+      }
+    }
+    if (leave < 0) return StepResult::kNumerical;
+  }
+
+  // Move.
+  if (t_step <= 1e-12)
+    (*degenerate_run)++;
+  else
+    *degenerate_run = 0;
+  if (t_step != 0.0) {
+    for (int i = 0; i < m; ++i) ws.x[ws.basis[i]] -= dir * t_step * ws.alpha[i];
+    ws.x[q] += dir * t_step;
+  }
+  if (leave < 0) {
+    ws.state[q] = (dir > 0) ? VarState::kAtUpper : VarState::kAtLower;
+    ws.x[q] = (dir > 0) ? ws.upper[q] : ws.lower[q];
+    return StepResult::kContinue;
+  }
+  const int jl = ws.basis[leave];
+  ws.x[jl] = leave_to_upper ? ws.upper[jl] : ws.lower[jl];
+  ws.state[jl] = (ws.lower[jl] == ws.upper[jl]) ? VarState::kFixed
+                 : leave_to_upper               ? VarState::kAtUpper
+                                                : VarState::kAtLower;
+  ws.basis_position[jl] = -1;
+  ws.basis[leave] = q;
+  ws.basis_position[q] = leave;
+  ws.state[q] = VarState::kBasic;
+  update_inverse(ws, leave, ws.alpha);
+  return StepResult::kContinue;
+}
+
+bool bounds_ok(double lo, double hi) {
+  return !std::isnan(lo) && !std::isnan(hi) && lo <= hi && lo != kLpInfinity && hi != -kLpInfinity;
+}
+
+}  // namespace
+
+const char* to_string(LpStatus status) {
+  switch (status) {
+    case LpStatus::kOk:
+      return "ok";
+    case LpStatus::kOptimal:
+      return "optimal";
+    case LpStatus::kInfeasible:
+      return "infeasible";
+    case LpStatus::kUnbounded:
+      return "unbounded";
+    case LpStatus::kIterationLimit:
+      return "iteration limit";
+    case LpStatus::kNumericalFailure:
+      return "numerical failure";
+    case LpStatus::kInvalidInput:
+      return "invalid input";
+    case LpStatus::kCapacityExceeded:
+      return "capacity exceeded";
+    case LpStatus::kNotSolved:
+      return "not solved";
+  }
+  return "unknown";
+}
+
+std::size_t lp_memsize(const LpCapacity& c) {
+  const std::size_t r = static_cast<std::size_t>(c.max_rows > 0 ? c.max_rows : 0);
+  const std::size_t n = static_cast<std::size_t>(c.max_cols > 0 ? c.max_cols : 0);
+  const std::size_t z = static_cast<std::size_t>(c.max_nonzeros > 0 ? c.max_nonzeros : 0);
+  const std::size_t v = n + r;
+  return kAlign + bytes_for<int>(n + 1) + bytes_for<int>(z) + bytes_for<double>(z) +
+         3 * bytes_for<double>(v) + bytes_for<int>(r) + bytes_for<int>(v) + bytes_for<VarState>(v) +
+         bytes_for<double>(v) + 2 * bytes_for<double>(r * r) + 5 * bytes_for<double>(r) +
+         bytes_for<double>(v) + 16 * kAlign;
+}
+
+LpStatus lp_create(const LpCapacity& c, void* memory, std::size_t bytes, LpWorkspace* ws) {
+  if (ws == nullptr || memory == nullptr || c.max_rows < 0 || c.max_cols < 0 || c.max_nonzeros < 0)
+    return LpStatus::kInvalidInput;
+  if (bytes < lp_memsize(c)) return LpStatus::kCapacityExceeded;
+  *ws = LpWorkspace{};
+  const std::size_t r = static_cast<std::size_t>(c.max_rows);
+  const std::size_t n = static_cast<std::size_t>(c.max_cols);
+  const std::size_t z = static_cast<std::size_t>(c.max_nonzeros);
+  const std::size_t v = n + r;
+  Carver k{reinterpret_cast<std::uintptr_t>(memory),
+           reinterpret_cast<std::uintptr_t>(memory) + bytes};
+  ws->max_rows = c.max_rows;
+  ws->max_cols = c.max_cols;
+  ws->max_nonzeros = c.max_nonzeros;
+  ws->col_start = k.take<int>(n + 1);
+  ws->row_index = k.take<int>(z);
+  ws->value = k.take<double>(z);
+  ws->cost = k.take<double>(v);
+  ws->lower = k.take<double>(v);
+  ws->upper = k.take<double>(v);
+  ws->basis = k.take<int>(r);
+  ws->basis_position = k.take<int>(v);
+  ws->state = k.take<VarState>(v);
+  ws->x = k.take<double>(v);
+  ws->binv = k.take<double>(r * r);
+  ws->work_lu = k.take<double>(r * r);
+  ws->alpha = k.take<double>(r);
+  ws->rho = k.take<double>(r);
+  ws->dual = k.take<double>(r);
+  ws->basic_cost = k.take<double>(r);
+  ws->scratch = k.take<double>(r);
+  ws->reduced = k.take<double>(v);
+  if (!k.ok) return LpStatus::kCapacityExceeded;
+  ws->col_start[0] = 0;
+  return LpStatus::kOk;
+}
+
+LpStatus lp_begin(LpWorkspace& ws, int rows, int cols, bool keep_basis) {
+  if (rows < 0 || cols < 0) return LpStatus::kInvalidInput;
+  if (rows > ws.max_rows || cols > ws.max_cols) return LpStatus::kCapacityExceeded;
+  const bool keep = keep_basis && ws.has_basis && rows == ws.rows && cols == ws.cols;
+  ws.rows = rows;
+  ws.cols = cols;
+  ws.nonzeros = 0;
+  ws.cols_added = 0;
+  ws.col_start[0] = 0;
+  ws.structure_final = false;
+  ws.has_basis = keep;
+  ws.needs_refactor = keep;
+  for (int i = 0; i < rows; ++i) {
+    ws.lower[cols + i] = -kLpInfinity;
+    ws.upper[cols + i] = kLpInfinity;
+    ws.cost[cols + i] = 0.0;
+  }
+  ws.last = LpInfo{};
+  return LpStatus::kOk;
+}
+
+LpStatus lp_add_column(LpWorkspace& ws, double lower, double upper, double cost, int count,
+                       const int* row_index, const double* value) {
+  if (ws.structure_final || ws.cols_added >= ws.cols || count < 0) return LpStatus::kInvalidInput;
+  if (ws.nonzeros + count > ws.max_nonzeros) return LpStatus::kCapacityExceeded;
+  if (!bounds_ok(lower, upper) || !std::isfinite(cost)) return LpStatus::kInvalidInput;
+  for (int k = 0; k < count; ++k) {
+    if (row_index[k] < 0 || row_index[k] >= ws.rows || !std::isfinite(value[k]))
+      return LpStatus::kInvalidInput;
+  }
+  const int j = ws.cols_added;
+  for (int k = 0; k < count; ++k) {
+    ws.row_index[ws.nonzeros] = row_index[k];
+    ws.value[ws.nonzeros] = value[k];
+    ws.nonzeros++;
+  }
+  ws.col_start[j + 1] = ws.nonzeros;
+  ws.lower[j] = lower;
+  ws.upper[j] = upper;
+  ws.cost[j] = cost;
+  ws.cols_added++;
+  return LpStatus::kOk;
+}
+
+LpStatus lp_set_row_bounds(LpWorkspace& ws, int row, double lower, double upper) {
+  if (row < 0 || row >= ws.rows || !bounds_ok(lower, upper)) return LpStatus::kInvalidInput;
+  ws.lower[ws.cols + row] = lower;
+  ws.upper[ws.cols + row] = upper;
+  return LpStatus::kOk;
+}
+
+LpStatus lp_end(LpWorkspace& ws) {
+  if (ws.cols_added != ws.cols) return LpStatus::kInvalidInput;
+  ws.structure_final = true;
+  return LpStatus::kOk;
+}
+
+LpStatus lp_set_cost(LpWorkspace& ws, int col, double cost) {
+  if (col < 0 || col >= ws.cols || !std::isfinite(cost)) return LpStatus::kInvalidInput;
+  ws.cost[col] = cost;
+  return LpStatus::kOk;
+}
+
+LpStatus lp_set_column_bounds(LpWorkspace& ws, int col, double lower, double upper) {
+  if (col < 0 || col >= ws.cols || !bounds_ok(lower, upper)) return LpStatus::kInvalidInput;
+  ws.lower[col] = lower;
+  ws.upper[col] = upper;
+  return LpStatus::kOk;
+}
+
+void lp_discard_basis(LpWorkspace& ws) { ws.has_basis = false; }
+
+namespace {
+
+// True if every basic variable is within its bounds (tolerance scaled by the bound).
+bool basics_feasible(const LpWorkspace& ws, double tol) {
+  for (int i = 0; i < ws.rows; ++i) {
+    const int j = ws.basis[i];
+    if (ws.x[j] < ws.lower[j] - feas_tol(tol, ws.lower[j]) ||
+        ws.x[j] > ws.upper[j] + feas_tol(tol, ws.upper[j]))
+      return false;
+  }
+  return true;
+}
+
+LpInfo finish(LpWorkspace& ws, LpInfo info) {
+  double obj = 0.0;
+  for (int j = 0; j < ws.cols; ++j) obj += ws.cost[j] * ws.x[j];
+  info.objective = obj;
+  ws.last = info;
+  return info;
+}
+
+}  // namespace
+
+LpInfo lp_solve(LpWorkspace& ws, const LpSettings& st) {
+  LpInfo info;
+  if (!ws.structure_final) {
+    info.status = LpStatus::kInvalidInput;
+    ws.last = info;
+    return info;
+  }
+  const int n = total_vars(ws);
+  info.warm_start = ws.has_basis;
+  if (ws.has_basis) {
+    for (int j = 0; j < n; ++j)
+      if (ws.state[j] != VarState::kBasic) place_nonbasic(ws, j);
+    if (ws.needs_refactor || ws.pivots_since_refactor >= st.refactor_interval) {
+      if (!refactor(ws)) {
+        set_logical_basis(ws);
+        info.warm_start = false;
+      }
+    }
+  } else {
+    set_logical_basis(ws);
+  }
+  compute_basic_values(ws);
+
+  int degenerate_run = 0;
+  int numerical_retries = 0;
+  bool verified = false;
+  for (;;) {
+    const double infeas = set_basic_costs(ws, true, st.primal_tolerance);
+    const bool phase1 = infeas > 0.0 || !basics_feasible(ws, st.primal_tolerance);
+    if (!phase1) set_basic_costs(ws, false, st.primal_tolerance);
+    if (info.iterations >= st.max_iterations) {
+      info.status = LpStatus::kIterationLimit;
+      return finish(ws, info);
+    }
+    const bool bland = degenerate_run > st.degenerate_pivots_before_bland;
+    const StepResult r = iterate(ws, st, phase1, bland, &degenerate_run);
+    if (r == StepResult::kContinue) {
+      info.iterations++;
+      if (phase1) info.phase1_iterations++;
+      if (ws.pivots_since_refactor >= st.refactor_interval) {
+        if (!refactor(ws)) {
+          info.status = LpStatus::kNumericalFailure;
+          return finish(ws, info);
+        }
+        compute_basic_values(ws);
+      }
+      continue;
+    }
+    if (r == StepResult::kNumerical) {
+      if (++numerical_retries > 3 || !refactor(ws)) {
+        info.status = LpStatus::kNumericalFailure;
+        return finish(ws, info);
+      }
+      compute_basic_values(ws);
+      continue;
+    }
+    // Optimal for the current phase or unbounded: confirm on fresh values once, since the
+    // updated inverse may have drifted.
+    if (!verified && ws.pivots_since_refactor > 0) {
+      verified = true;
+      if (!refactor(ws)) {
+        info.status = LpStatus::kNumericalFailure;
+        return finish(ws, info);
+      }
+      compute_basic_values(ws);
+      continue;
+    }
+    if (r == StepResult::kUnbounded) {
+      info.status = LpStatus::kUnbounded;
+      return finish(ws, info);
+    }
+    if (phase1) {
+      info.status = LpStatus::kInfeasible;
+      return finish(ws, info);
+    }
+    for (int j = 0; j < n; ++j)
+      if (ws.state[j] == VarState::kBasic) ws.reduced[j] = 0.0;
+    info.status = LpStatus::kOptimal;
+    return finish(ws, info);
+  }
+}
+
+double lp_column_value(const LpWorkspace& ws, int col) { return ws.x[col]; }
+double lp_row_activity(const LpWorkspace& ws, int row) { return ws.x[ws.cols + row]; }
+double lp_row_dual(const LpWorkspace& ws, int row) { return ws.dual[row]; }
+double lp_reduced_cost(const LpWorkspace& ws, int col) { return ws.reduced[col]; }
+double lp_objective(const LpWorkspace& ws) { return ws.last.objective; }
+
+}  // namespace balance
