@@ -6,7 +6,10 @@
 #include <cstdint>
 #include <cstring>
 
+#include "lp_internal.hpp"
+
 namespace balance {
+namespace lp_detail {
 namespace {
 
 constexpr std::size_t kAlign = 64;
@@ -36,24 +39,7 @@ std::size_t bytes_for(std::size_t count) {
   return align_up(count * sizeof(T));
 }
 
-int total_vars(const LpWorkspace& ws) { return ws.cols + ws.rows; }
-
-// Column j of [A, -I]: calls f(row, value) for each non-zero.
-template <typename F>
-inline void for_column(const LpWorkspace& ws, int j, F&& f) {
-  if (j < ws.cols) {
-    for (int k = ws.col_start[j]; k < ws.col_start[j + 1]; ++k) f(ws.row_index[k], ws.value[k]);
-  } else {
-    f(j - ws.cols, -1.0);
-  }
-}
-
-inline double column_dot(const LpWorkspace& ws, int j, const double* v) {
-  if (j >= ws.cols) return -v[j - ws.cols];
-  double s = 0.0;
-  for (int k = ws.col_start[j]; k < ws.col_start[j + 1]; ++k) s += ws.value[k] * v[ws.row_index[k]];
-  return s;
-}
+}  // namespace
 
 inline double* binv_col(LpWorkspace& ws, int k) {
   return ws.binv + static_cast<std::size_t>(k) * static_cast<std::size_t>(ws.rows);
@@ -247,8 +233,6 @@ double ftran_residual(const LpWorkspace& ws, int q, const double* alpha, double*
   return err / (1.0 + norm);
 }
 
-inline double feas_tol(double tol, double bound) { return tol * (1.0 + std::fabs(bound)); }
-
 // Sets basic costs for phase 1 (sum of infeasibilities) or phase 2. Returns the
 // infeasibility sum in phase 1.
 double set_basic_costs(LpWorkspace& ws, bool phase1, double tol) {
@@ -273,8 +257,6 @@ double set_basic_costs(LpWorkspace& ws, bool phase1, double tol) {
   }
   return infeas;
 }
-
-enum class StepResult { kContinue, kOptimal, kUnbounded, kNumerical };
 
 // The bound that limits basic variable i moving at rate delta. Phase 1: an infeasible variable
 // stops at the bound it violates (it becomes feasible there), so the sum of infeasibilities
@@ -303,7 +285,6 @@ inline bool ratio_bound(const LpWorkspace& ws, int i, double delta, bool phase1,
 // One simplex iteration. Phase 1 uses zero costs for nonbasics and +-1 for infeasible basics.
 StepResult iterate(LpWorkspace& ws, const LpSettings& st, bool phase1, bool bland,
                    int* degenerate_run) {
-  const int m = ws.rows;
   const int n = total_vars(ws);
   compute_duals(ws);
   // Pricing (Dantzig; Bland's smallest index when cycling is suspected).
@@ -335,7 +316,13 @@ StepResult iterate(LpWorkspace& ws, const LpSettings& st, bool phase1, bool blan
     }
   }
   if (q < 0) return StepResult::kOptimal;
+  return pivot_entering(ws, st, q, dir, phase1, bland, degenerate_run, nullptr);
+}
 
+StepResult pivot_entering(LpWorkspace& ws, const LpSettings& st, int q, int dir, bool phase1,
+                          bool bland, int* degenerate_run, int* leave_row) {
+  const int m = ws.rows;
+  if (leave_row != nullptr) *leave_row = -1;
   ftran(ws, q, ws.alpha);
   if (ws.pivots_since_refactor > 8 && ftran_residual(ws, q, ws.alpha, ws.rho) > 1e-9) {
     if (!refactor(ws)) return StepResult::kNumerical;
@@ -407,6 +394,7 @@ StepResult iterate(LpWorkspace& ws, const LpSettings& st, bool phase1, bool blan
     ws.x[q] = (dir > 0) ? ws.upper[q] : ws.lower[q];
     return StepResult::kContinue;
   }
+  if (leave_row != nullptr) *leave_row = leave;
   const int jl = ws.basis[leave];
   ws.x[jl] = leave_to_upper ? ws.upper[jl] : ws.lower[jl];
   ws.state[jl] = (ws.lower[jl] == ws.upper[jl]) ? VarState::kFixed
@@ -420,6 +408,11 @@ StepResult iterate(LpWorkspace& ws, const LpSettings& st, bool phase1, bool blan
   return StepResult::kContinue;
 }
 
+}  // namespace lp_detail
+
+using namespace lp_detail;
+
+namespace {
 bool bounds_ok(double lo, double hi) {
   return !std::isnan(lo) && !std::isnan(hi) && lo <= hi && lo != kLpInfinity && hi != -kLpInfinity;
 }

@@ -1,0 +1,45 @@
+#pragma once
+// Internals of the simplex shared by lp_solver.cpp and the parametric (shadow-vertex) sweep.
+// Not a public header.
+#include <cmath>
+#include <cstddef>
+
+#include "balance/lp_solver.hpp"
+
+namespace balance::lp_detail {
+
+enum class StepResult { kContinue, kOptimal, kUnbounded, kNumerical };
+
+inline int total_vars(const LpWorkspace& ws) { return ws.cols + ws.rows; }
+
+inline double feas_tol(double tol, double bound) { return tol * (1.0 + std::fabs(bound)); }
+
+// Column j of [A, -I]: calls f(row, value) for each non-zero.
+template <typename F>
+inline void for_column(const LpWorkspace& ws, int j, F&& f) {
+  if (j < ws.cols) {
+    for (int k = ws.col_start[j]; k < ws.col_start[j + 1]; ++k) f(ws.row_index[k], ws.value[k]);
+  } else {
+    f(j - ws.cols, -1.0);
+  }
+}
+
+inline double column_dot(const LpWorkspace& ws, int j, const double* v) {
+  if (j >= ws.cols) return -v[j - ws.cols];
+  double s = 0.0;
+  for (int k = ws.col_start[j]; k < ws.col_start[j + 1]; ++k) s += ws.value[k] * v[ws.row_index[k]];
+  return s;
+}
+
+void ftran(LpWorkspace& ws, int j, double* out);  // out = B^-1 a_j
+void compute_duals(LpWorkspace& ws);              // dual = B^-T basic_cost
+void compute_basic_values(LpWorkspace& ws);       // x_B from the nonbasic values
+bool refactor(LpWorkspace& ws);                   // recompute B^-1; false if singular
+void update_inverse(LpWorkspace& ws, int r, const double* alpha);
+
+// Moves entering variable q in direction dir (+1 up, -1 down) with the ratio test and pivots
+// (or flips its bound). leave_row (optional) receives the pivot row, -1 for a bound flip.
+StepResult pivot_entering(LpWorkspace& ws, const LpSettings& st, int q, int dir, bool phase1,
+                          bool bland, int* degenerate_run, int* leave_row);
+
+}  // namespace balance::lp_detail
