@@ -8,7 +8,8 @@
 
 namespace balance::lp_detail {
 
-enum class StepResult { kContinue, kOptimal, kUnbounded, kNumerical };
+// kRefactored: the inverse was found inaccurate and recomputed; nothing moved, retry.
+enum class StepResult { kContinue, kOptimal, kUnbounded, kNumerical, kRefactored };
 
 inline int total_vars(const LpWorkspace& ws) { return ws.cols + ws.rows; }
 

@@ -327,7 +327,7 @@ StepResult pivot_entering(LpWorkspace& ws, const LpSettings& st, int q, int dir,
   if (ws.pivots_since_refactor > 8 && ftran_residual(ws, q, ws.alpha, ws.rho) > 1e-9) {
     if (!refactor(ws)) return StepResult::kNumerical;
     compute_basic_values(ws);
-    return StepResult::kContinue;
+    return StepResult::kRefactored;
   }
 
   // Ratio test (Harris two-pass). Basic i moves by delta_i = -dir * alpha_i per unit step.
@@ -451,7 +451,7 @@ std::size_t lp_memsize(const LpCapacity& c) {
   return kAlign + bytes_for<int>(n + 1) + bytes_for<int>(z) + bytes_for<double>(z) +
          3 * bytes_for<double>(v) + bytes_for<int>(r) + bytes_for<int>(v) + bytes_for<VarState>(v) +
          bytes_for<double>(v) + 2 * bytes_for<double>(r * r) + 5 * bytes_for<double>(r) +
-         bytes_for<double>(v) + 16 * kAlign;
+         3 * bytes_for<double>(v) + 16 * kAlign;
 }
 
 LpStatus lp_create(const LpCapacity& c, void* memory, std::size_t bytes, LpWorkspace* ws) {
@@ -486,6 +486,8 @@ LpStatus lp_create(const LpCapacity& c, void* memory, std::size_t bytes, LpWorks
   ws->basic_cost = k.take<double>(r);
   ws->scratch = k.take<double>(r);
   ws->reduced = k.take<double>(v);
+  ws->sweep_d1 = k.take<double>(v);
+  ws->sweep_d2 = k.take<double>(v);
   if (!k.ok) return LpStatus::kCapacityExceeded;
   ws->col_start[0] = 0;
   return LpStatus::kOk;
@@ -622,6 +624,7 @@ LpInfo lp_solve(LpWorkspace& ws, const LpSettings& st) {
     }
     const bool bland = degenerate_run > st.degenerate_pivots_before_bland;
     const StepResult r = iterate(ws, st, phase1, bland, &degenerate_run);
+    if (r == StepResult::kRefactored) continue;
     if (r == StepResult::kContinue) {
       info.iterations++;
       if (phase1) info.phase1_iterations++;

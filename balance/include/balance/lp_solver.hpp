@@ -85,6 +85,8 @@ struct LpWorkspace {
   double* scratch = nullptr;     // max_rows
   double* reduced = nullptr;     // max_cols + max_rows: reduced costs d = c - y^T [A -I]
   double* work_lu = nullptr;     // max_rows * max_rows, refactorisation scratch
+  double* sweep_d1 = nullptr;    // max_cols + max_rows: reduced costs of the two sweep objectives
+  double* sweep_d2 = nullptr;
   int cols_added = 0;            // columns added since lp_begin
   bool has_basis = false;        // a basis exists that matches the current dimensions
   bool structure_final = false;  // lp_end() was called after the last lp_begin()

@@ -1,0 +1,183 @@
+#include "balance/lp_projection_sweep.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include "lp_internal.hpp"
+
+namespace balance {
+namespace {
+
+using lp_detail::column_dot;
+using lp_detail::StepResult;
+
+// Reduced costs of the two objectives min -x_a and min -x_b for the current basis.
+void compute_sweep_costs(LpWorkspace& ws, int col_a, int col_b) {
+  const int n = lp_detail::total_vars(ws);
+  double* targets[2] = {ws.sweep_d1, ws.sweep_d2};
+  const int cols[2] = {col_a, col_b};
+  for (int o = 0; o < 2; ++o) {
+    for (int i = 0; i < ws.rows; ++i) ws.basic_cost[i] = ws.basis[i] == cols[o] ? -1.0 : 0.0;
+    lp_detail::compute_duals(ws);
+    double* d = targets[o];
+    for (int j = 0; j < n; ++j) {
+      if (ws.state[j] == VarState::kBasic) {
+        d[j] = 0.0;
+        continue;
+      }
+      d[j] = (j == cols[o] ? -1.0 : 0.0) - column_dot(ws, j, ws.dual);
+    }
+  }
+}
+
+// After a pivot on row r (inverse already updated): d_j -= d_q * (row r of B^-1) . a_j.
+void update_sweep_costs(LpWorkspace& ws, int q, int r) {
+  const int m = ws.rows;
+  const int n = lp_detail::total_vars(ws);
+  for (int k = 0; k < m; ++k)
+    ws.rho[k] = ws.binv[r + static_cast<std::size_t>(k) * static_cast<std::size_t>(m)];
+  const double d1q = ws.sweep_d1[q], d2q = ws.sweep_d2[q];
+  for (int j = 0; j < n; ++j) {
+    if (ws.state[j] == VarState::kBasic || ws.state[j] == VarState::kFixed) continue;
+    const double t = column_dot(ws, j, ws.rho);
+    if (t == 0.0) continue;
+    ws.sweep_d1[j] -= d1q * t;
+    ws.sweep_d2[j] -= d2q * t;
+  }
+  ws.sweep_d1[q] = 0.0;
+  ws.sweep_d2[q] = 0.0;
+}
+
+}  // namespace
+
+ProjectionSweepInfo lp_sweep_projection(LpWorkspace& ws, int col_a, int col_b,
+                                        Eigen::Vector2d* vertices, int max_vertices,
+                                        const LpSettings& st) {
+  ProjectionSweepInfo out;
+  if (!ws.structure_final || col_a < 0 || col_b < 0 || col_a >= ws.cols || col_b >= ws.cols ||
+      col_a == col_b || max_vertices < 1) {
+    out.status = LpStatus::kInvalidInput;
+    return out;
+  }
+  for (int j = 0; j < ws.cols; ++j) ws.cost[j] = 0.0;
+  ws.cost[col_a] = -1.0;
+  const LpInfo first = lp_solve(ws, st);
+  out.pivots = first.iterations;
+  if (first.status != LpStatus::kOptimal) {
+    out.status = first.status;
+    return out;
+  }
+  compute_sweep_costs(ws, col_a, col_b);
+
+  auto record = [&](double xa, double xb) -> bool {
+    if (out.vertex_count > 0) {
+      const Eigen::Vector2d& last = vertices[out.vertex_count - 1];
+      const double scale = 1.0 + std::fabs(xa) + std::fabs(xb);
+      if (std::fabs(last.x() - xa) + std::fabs(last.y() - xb) <= 1e-12 * scale) return true;
+    }
+    if (out.vertex_count >= max_vertices) {
+      out.overflow = true;
+      return false;
+    }
+    vertices[out.vertex_count++] = Eigen::Vector2d(xa, xb);
+    return true;
+  };
+  (void)record(ws.x[col_a], ws.x[col_b]);
+
+  const double two_pi = 2.0 * std::numbers::pi;
+  const double dual_tol = st.dual_tolerance;
+  double theta = 0.0;
+  int degenerate_run = 0;
+  int steps = 0;
+  const int n = lp_detail::total_vars(ws);
+  while (steps < st.max_iterations) {
+    const double ct = std::cos(theta), sn = std::sin(theta);
+    // Pick the nonbasic variable whose reduced cost leaves its optimal sign first as theta grows.
+    int q = -1, dir = 0;
+    double best_key = 3.0, best_a = 0.0, best_b = 0.0;
+    for (int j = 0; j < n; ++j) {
+      const VarState s = ws.state[j];
+      if (s == VarState::kBasic || s == VarState::kFixed) continue;
+      const double d1 = ws.sweep_d1[j], d2 = ws.sweep_d2[j];
+      const double alpha = ct * d1 + sn * d2;  // reduced cost at theta
+      const double beta = -sn * d1 + ct * d2;  // its derivative with respect to theta
+      double a, b;
+      int jdir;
+      if (s == VarState::kFree) {
+        if (std::fabs(alpha) <= dual_tol && std::fabs(beta) <= dual_tol) continue;
+        jdir = (std::fabs(alpha) > dual_tol) ? (alpha < 0.0 ? 1 : -1) : (beta > 0.0 ? -1 : 1);
+        a = 0.0;
+        b = -1.0;
+      } else {
+        const double sigma = (s == VarState::kAtLower) ? 1.0 : -1.0;
+        a = sigma * alpha;  // >= 0 while the basis is optimal
+        b = sigma * beta;
+        jdir = (s == VarState::kAtLower) ? 1 : -1;
+      }
+      const double r = std::hypot(a, b);
+      if (r <= dual_tol) continue;
+      // The reduced cost a cos(D) + b sin(D) reaches zero at D in [0, pi]: key = 1 - cos(D).
+      const double key = (a < -dual_tol) ? 0.0 : 1.0 + b / r;
+      if (key < best_key - 1e-15) {
+        best_key = key;
+        q = j;
+        dir = jdir;
+        best_a = a > 0.0 ? a : 0.0;
+        best_b = b;
+      }
+    }
+    if (q < 0) break;  // no basis change for the rest of the turn: a single-point projection
+    const double delta = std::atan2(best_a, -best_b);
+    if (theta + delta >= two_pi) break;
+    theta += delta;
+    int leave = -1;
+    const bool bland = degenerate_run > st.degenerate_pivots_before_bland;
+    const StepResult res =
+        lp_detail::pivot_entering(ws, st, q, dir, false, bland, &degenerate_run, &leave);
+    ++steps;
+    if (res == StepResult::kRefactored) {
+      compute_sweep_costs(ws, col_a, col_b);
+      continue;
+    }
+    if (res == StepResult::kUnbounded) {
+      out.status = LpStatus::kUnbounded;
+      return out;
+    }
+    if (res == StepResult::kNumerical) {
+      out.status = LpStatus::kNumericalFailure;
+      return out;
+    }
+    out.pivots++;
+    if (leave >= 0) update_sweep_costs(ws, q, leave);
+    if (ws.pivots_since_refactor >= st.refactor_interval) {
+      if (!lp_detail::refactor(ws)) {
+        out.status = LpStatus::kNumericalFailure;
+        return out;
+      }
+      lp_detail::compute_basic_values(ws);
+      compute_sweep_costs(ws, col_a, col_b);
+    }
+    if (!record(ws.x[col_a], ws.x[col_b])) {
+      out.status = LpStatus::kCapacityExceeded;
+      return out;
+    }
+  }
+  if (steps >= st.max_iterations) {
+    out.status = LpStatus::kIterationLimit;
+    return out;
+  }
+  // Drop a closing duplicate of the first vertex.
+  while (out.vertex_count > 1) {
+    const Eigen::Vector2d& f = vertices[0];
+    const Eigen::Vector2d& l = vertices[out.vertex_count - 1];
+    if ((f - l).lpNorm<1>() <= 1e-12 * (1.0 + f.lpNorm<1>())) {
+      out.vertex_count--;
+    } else {
+      break;
+    }
+  }
+  out.status = LpStatus::kOptimal;
+  return out;
+}
+
+}  // namespace balance
