@@ -3,6 +3,14 @@
 add_library(balance
   src/problem.cpp
   src/lp_solver.cpp
+  src/lp_projection_sweep.cpp
+  src/equilibrium_lp.cpp
+  src/polygon2.cpp
+  src/cross_section.cpp
+  src/region_assembly.cpp
+  src/exact_region.cpp
+  src/projection_region.cpp
+  src/balance_region.cpp
 )
 target_include_directories(balance PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(balance PUBLIC Eigen3::Eigen)

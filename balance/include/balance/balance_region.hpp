@@ -14,6 +14,9 @@ struct BalanceData;  // workspace: LPs, hulls, polygons; sized from the compiled
 // Configure time: allocates the workspace (about 20 MB at full capacity).
 [[nodiscard]] std::unique_ptr<BalanceData> make_balance_data();
 
+// check_problem() plus what the method needs (the static polygon needs gravity along -z).
+[[nodiscard]] ProblemCheck check_region_inputs(const BalanceProblem& problem, RegionMethod method);
+
 // kStaticPolygon ignores the accelerations (CoM acceleration zero), needs gravity along -z,
 // and clips the polygon by the x, y extent of the CoM bounds.
 [[nodiscard]] RegionStatus compute_region(const BalanceProblem& problem, RegionMethod method,

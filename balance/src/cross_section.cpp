@@ -1,0 +1,134 @@
+#include "cross_section.hpp"
+
+#include <Eigen/Geometry>
+#include <cmath>
+
+#include "balance/lp_projection_sweep.hpp"
+#include "polygon2.hpp"
+
+namespace balance::detail {
+
+void plane_basis(const Eigen::Vector3d& w, Eigen::Vector3d* e1, Eigen::Vector3d* e2) {
+  const Eigen::Vector3d u = w.normalized();
+  *e1 = default_tangent(u);
+  *e2 = u.cross(*e1);
+}
+
+int com_bound_vertices(BalanceData& data) {
+  const ScaledProblem& sp = data.scaled;
+  // Bounded iff max and min of every coordinate are finite: an unbounded polytope has a
+  // recession direction d != 0, and the coordinate where d is non-zero is then unbounded.
+  LpWorkspace& ws = data.small_lp.ws;
+  const int m = sp.bounds.size();
+  if (lp_begin(ws, m, 3) != LpStatus::kOk) return -1;
+  for (int a = 0; a < 3; ++a) {
+    int rows[kMaxComBoundRows];
+    double vals[kMaxComBoundRows];
+    int c = 0;
+    for (int k = 0; k < m; ++k) {
+      if (sp.bounds[k].normal[a] == 0.0) continue;
+      rows[c] = k;
+      vals[c++] = sp.bounds[k].normal[a];
+    }
+    if (lp_add_column(ws, -kLpInfinity, kLpInfinity, 0.0, c, rows, vals) != LpStatus::kOk)
+      return -1;
+  }
+  for (int k = 0; k < m; ++k)
+    if (lp_set_row_bounds(ws, k, -kLpInfinity, sp.bounds[k].offset) != LpStatus::kOk) return -1;
+  if (lp_end(ws) != LpStatus::kOk) return -1;
+  for (int a = 0; a < 6; ++a) {
+    for (int b = 0; b < 3; ++b) (void)lp_set_cost(ws, b, 0.0);
+    (void)lp_set_cost(ws, a / 2, (a % 2 == 0) ? 1.0 : -1.0);
+    const LpInfo info = lp_solve(ws);
+    if (info.status == LpStatus::kInfeasible) return 0;
+    if (info.status != LpStatus::kOptimal) return -1;
+  }
+  return bounds_polytope_vertices(sp.bounds.data(), m, data.bound_vertices.get(), kMaxBoundVertices,
+                                  1e-9);
+}
+
+namespace {
+
+// Half-planes of the projection of the bounds polytope on (e1, e2).
+bool build_clip(BalanceData& data, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2,
+                int bound_count) {
+  Eigen::Vector2d* pts = data.polygon_tmp.get();
+  Eigen::Vector2d* hull = data.polygon.get();
+  for (int k = 0; k < bound_count; ++k)
+    pts[k] = Eigen::Vector2d(e1.dot(data.bound_vertices[k]), e2.dot(data.bound_vertices[k]));
+  const int h = convex_hull_2d(pts, bound_count, hull, 1e-12);
+  if (h < 3 || h > kMaxClipEdges) return false;
+  data.clip_count = 0;
+  for (int k = 0; k < h; ++k) {
+    const Eigen::Vector2d d = hull[(k + 1) % h] - hull[k];
+    const Eigen::Vector2d n = Eigen::Vector2d(d.y(), -d.x()).normalized();
+    data.clip[data.clip_count++] = HalfPlane{n, n.dot(hull[k])};
+  }
+  return true;
+}
+
+}  // namespace
+
+SectionResult compute_cross_section(BalanceData& data, int j, const Eigen::Vector3d& e1,
+                                    const Eigen::Vector3d& e2, int bound_count,
+                                    double tolerance_m) {
+  SectionResult out;
+  out.e1 = e1;
+  out.e2 = e2;
+  const ScaledProblem& sp = data.scaled;
+  if (!build_clip(data, e1, e2, bound_count)) {
+    out.status = RegionStatus::kNoInterior;  // the CoM bounds are flat along this projection
+    return out;
+  }
+  LpWorkspace& ws = data.section_lp.ws;
+  int p_col = 0;
+  const LpStatus built = build_section_lp(sp, j, e1, e2, data.clip, data.clip_count, ws, &p_col);
+  if (built != LpStatus::kOk) {
+    out.status = built == LpStatus::kCapacityExceeded ? RegionStatus::kCapacityExceeded
+                                                      : RegionStatus::kSolverFailure;
+    return out;
+  }
+  if (sp.w[j].norm() < 1e-12) {
+    // Free fall: the moment equation does not involve c; only feasibility matters.
+    const LpInfo info = lp_solve(ws);
+    out.pivots = info.iterations;
+    if (info.status == LpStatus::kOptimal)
+      out.unconstrained = true;
+    else
+      out.status = info.status == LpStatus::kInfeasible ? RegionStatus::kEmpty
+                                                        : RegionStatus::kSolverFailure;
+    return out;
+  }
+  const ProjectionSweepInfo sweep =
+      lp_sweep_projection(ws, p_col, p_col + 1, data.polygon.get(), kMaxPolygonVertices);
+  out.pivots = sweep.pivots;
+  if (sweep.status != LpStatus::kOptimal) {
+    switch (sweep.status) {
+      case LpStatus::kInfeasible:
+        out.status = RegionStatus::kEmpty;
+        break;
+      case LpStatus::kCapacityExceeded:
+        out.status = RegionStatus::kCapacityExceeded;
+        break;
+      case LpStatus::kIterationLimit:
+        out.status = RegionStatus::kIterationLimit;
+        break;
+      default:
+        out.status = RegionStatus::kSolverFailure;
+        break;
+    }
+    return out;
+  }
+  Eigen::Vector2d* poly = data.polygon.get();
+  int n = remove_collinear(poly, sweep.vertex_count, 1e-10);
+  out.exact_vertex_count = n;
+  if (n < 3 || polygon_area(poly, n) <= 1e-12) {
+    out.status = RegionStatus::kNoInterior;
+    return out;
+  }
+  n = simplify_convex_polygon(poly, n, tolerance_m, data.stack.get(), data.keep.get());
+  out.vertex_count = n;
+  return out;
+}
+
+}  // namespace balance::detail

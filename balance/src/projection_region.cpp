@@ -1,0 +1,194 @@
+// Method 3: the paper's iterative projection (Algorithm 1 with the four improvements of
+// section III): LPs over linearised friction cones; the next direction is the normal of the
+// inner face with the largest support function s_i (distance from the face to the farthest
+// outer vertex); the stopping measure is sum_i s_i A_i / 3 (or max s_i); the inner polytope
+// (hull of support points) grows by an incremental hull insertion started from the search
+// face; the outer polytope (intersection of support half-spaces) is cut by plane insertion in
+// the dual hull, started from the support point's dual face.
+#include <Eigen/Geometry>
+#include <cmath>
+
+#include "cross_section.hpp"
+#include "region_assembly.hpp"
+#include "region_methods.hpp"
+
+namespace balance::detail {
+namespace {
+
+struct SupportSolver {
+  LpWorkspace& ws;
+  int com_col;
+  RegionStats& stats;
+  // Maximises d . c over the equilibrium set; returns the support point (relative coordinates).
+  RegionStatus solve(const Eigen::Vector3d& d, Eigen::Vector3d* c) {
+    for (int a = 0; a < 3; ++a) (void)lp_set_cost(ws, com_col + a, -d[a]);
+    const LpInfo info = lp_solve(ws);
+    stats.lp_solves++;
+    stats.pivots += info.iterations;
+    if (info.status == LpStatus::kInfeasible) return RegionStatus::kEmpty;
+    if (info.status != LpStatus::kOptimal) return RegionStatus::kSolverFailure;
+    *c = Eigen::Vector3d(lp_column_value(ws, com_col), lp_column_value(ws, com_col + 1),
+                         lp_column_value(ws, com_col + 2));
+    return RegionStatus::kOk;
+  }
+};
+
+// Outer polytope vertex of a dual face: x_in + N / o.
+inline Eigen::Vector3d outer_vertex(const ConvexHull3& outer, int f, const Eigen::Vector3d& x_in) {
+  return x_in + outer.faces[f].normal / outer.faces[f].offset;
+}
+
+// Support function of inner face f over the outer vertices, by a scan of the dual faces.
+void scan_support(const ConvexHull3& inner, const ConvexHull3& outer, int f,
+                  const Eigen::Vector3d& x_in, BalanceData& data) {
+  const HullFace& face = inner.faces[f];
+  double best = -kInfinity;
+  int best_face = -1;
+  for (int g = 0; g < outer.face_slots_used; ++g) {
+    if (!outer.faces[g].alive) continue;
+    const double s = face.normal.dot(outer_vertex(outer, g, x_in)) - face.offset;
+    if (s > best) {
+      best = s;
+      best_face = g;
+    }
+  }
+  data.support_value[f] = best;
+  data.support_face[f] = best_face;
+  data.support_gen[f] = best_face >= 0 ? outer.faces[best_face].generation : 0;
+  data.support_inner_gen[f] = face.generation;
+}
+
+bool cache_valid(const ConvexHull3& inner, const ConvexHull3& outer, int f,
+                 const BalanceData& data) {
+  if (data.support_inner_gen[f] != inner.faces[f].generation) return false;
+  const int g = data.support_face[f];
+  return g >= 0 && outer.faces[g].alive && outer.faces[g].generation == data.support_gen[f];
+}
+
+}  // namespace
+
+RegionStatus compute_projection_region(const RegionSettings& settings, BalanceData& data,
+                                       Region& out) {
+  const ScaledProblem& sp = data.scaled;
+  const int bound_count = com_bound_vertices(data);
+  if (bound_count == 0) return RegionStatus::kEmpty;
+  if (bound_count < 0) return RegionStatus::kInvalidProblem;
+  LpWorkspace& ws = data.joint_lp.ws;
+  int com_col = 0;
+  const LpStatus built = build_joint_lp(sp, ws, &com_col);
+  if (built != LpStatus::kOk)
+    return built == LpStatus::kCapacityExceeded ? RegionStatus::kCapacityExceeded
+                                                : RegionStatus::kSolverFailure;
+  SupportSolver lp{ws, com_col, out.stats};
+
+  // Initial directions: the 6 axis directions, then the 8 cube diagonals if still flat.
+  Eigen::Vector3d* pts = data.vec_scratch.get();
+  Halfspace3* planes = data.planes.get();
+  int n0 = 0;
+  ConvexHull3& inner = data.inner.hull;
+  ConvexHull3& outer = data.outer.hull;
+  hull_reset(inner);
+  hull_reset(outer);
+  HullStatus hs = HullStatus::kDegenerate;
+  for (int round = 0; round < 2 && hs == HullStatus::kDegenerate; ++round) {
+    const int count = round == 0 ? 6 : 8;
+    for (int k = 0; k < count; ++k) {
+      Eigen::Vector3d d;
+      if (round == 0) {
+        d = Eigen::Vector3d::Zero();
+        d[k / 2] = (k % 2 == 0) ? 1.0 : -1.0;
+      } else {
+        d = Eigen::Vector3d((k & 1) ? -1.0 : 1.0, (k & 2) ? -1.0 : 1.0, (k & 4) ? -1.0 : 1.0)
+                .normalized();
+      }
+      const RegionStatus st = lp.solve(d, &pts[n0]);
+      if (st != RegionStatus::kOk) return st;
+      planes[n0].normal = d;
+      planes[n0].offset = d.dot(pts[n0]);
+      ++n0;
+    }
+    hull_reset(inner);
+    hs = hull_init(inner, pts, n0, 1e-10);
+  }
+  if (hs == HullStatus::kDegenerate) return RegionStatus::kNoInterior;
+  if (hs != HullStatus::kOk) return RegionStatus::kSolverFailure;
+
+  // Interior point: centroid of the inner hull's vertices.
+  Eigen::Vector3d x_in = Eigen::Vector3d::Zero();
+  int nv = 0;
+  for (int p = 0; p < inner.point_count; ++p) {
+    if (inner.vertex_face[p] < 0) continue;
+    x_in += inner.points[p];
+    ++nv;
+  }
+  x_in /= nv;
+
+  // Outer polytope: CoM bounds and the initial support planes, as dual points.
+  Eigen::Vector3d* dual = data.dual_points.get();
+  int nd = 0;
+  auto dual_point = [&](const Eigen::Vector3d& n, double h) -> Eigen::Vector3d {
+    return n / (h - n.dot(x_in));
+  };
+  for (const Halfspace3& b : sp.bounds) dual[nd++] = dual_point(b.normal, b.offset);
+  for (int k = 0; k < n0; ++k) dual[nd++] = dual_point(planes[k].normal, planes[k].offset);
+  hs = hull_init(outer, dual, nd, 1e-12);
+  if (hs != HullStatus::kOk) return RegionStatus::kSolverFailure;
+
+  for (int f = 0; f < inner.face_slots_used; ++f)
+    if (inner.faces[f].alive) scan_support(inner, outer, f, x_in, data);
+
+  const double tol = settings.tolerance_m;
+  int iterations = 0;
+  RegionStatus result = RegionStatus::kOk;
+  for (;;) {
+    // Pick the face with the largest support function; accumulate the paper's measure.
+    int best = -1;
+    double best_s = 0.0, measure = 0.0;
+    for (int f = 0; f < inner.face_slots_used; ++f) {
+      if (!inner.faces[f].alive) continue;
+      if (!cache_valid(inner, outer, f, data)) scan_support(inner, outer, f, x_in, data);
+      double s = data.support_value[f];
+      if (s < -1e-7) return RegionStatus::kSolverFailure;  // inner outside outer: a bug
+      if (s < 0.0) s = 0.0;
+      measure += s * face_area(inner, f) / 3.0;
+      if (s > best_s) {
+        best_s = s;
+        best = f;
+      }
+    }
+    out.stats.measure = measure;
+    out.stats.max_support_gap_m = best_s;
+    const bool done =
+        settings.stop_on_measure ? measure <= settings.measure_tolerance_m3 : best_s <= tol;
+    if (done || best < 0) break;
+    if (iterations >= settings.max_iterations) {
+      result = RegionStatus::kIterationLimit;
+      break;
+    }
+    ++iterations;
+    const Eigen::Vector3d d = inner.faces[best].normal;
+    Eigen::Vector3d c;
+    const RegionStatus st = lp.solve(d, &c);
+    if (st != RegionStatus::kOk) return st;
+    const int outer_hint = data.support_face[best];
+    const HullStatus hi = hull_add_point(inner, c, best);
+    if (hi != HullStatus::kOk && hi != HullStatus::kInside)
+      return hi == HullStatus::kCapacityExceeded ? RegionStatus::kCapacityExceeded
+                                                 : RegionStatus::kSolverFailure;
+    const double h = d.dot(c);
+    HullStatus ho = HullStatus::kInside;
+    if (h - d.dot(x_in) > 0.0) ho = hull_add_point(outer, dual_point(d, h), outer_hint);
+    if (ho != HullStatus::kOk && ho != HullStatus::kInside)
+      return ho == HullStatus::kCapacityExceeded ? RegionStatus::kCapacityExceeded
+                                                 : RegionStatus::kSolverFailure;
+    if (hi == HullStatus::kInside && ho == HullStatus::kInside) {
+      // Neither polytope moved: this face is a face of the region within the hulls' eps.
+      data.support_value[best] = 0.0;
+    }
+  }
+  out.stats.iterations = iterations;
+  const RegionStatus assembled = region_from_primal_hull(inner, sp.origin_m, data, out);
+  return assembled != RegionStatus::kOk ? assembled : result;
+}
+
+}  // namespace balance::detail

@@ -1,0 +1,123 @@
+#include "region_assembly.hpp"
+
+#include <cmath>
+
+namespace balance::detail {
+
+RegionStatus chebyshev_ball(const Halfspace3* planes, int count, LpWorkspace& ws,
+                            Eigen::Vector3d* center, double* radius) {
+  if (lp_begin(ws, 4, count) != LpStatus::kOk) return RegionStatus::kCapacityExceeded;
+  for (int k = 0; k < count; ++k) {
+    const int rows[4] = {0, 1, 2, 3};
+    const double norm = planes[k].normal.norm();
+    const double vals[4] = {planes[k].normal.x(), planes[k].normal.y(), planes[k].normal.z(), norm};
+    if (lp_add_column(ws, 0.0, kLpInfinity, planes[k].offset, 4, rows, vals) != LpStatus::kOk)
+      return RegionStatus::kCapacityExceeded;
+  }
+  for (int r = 0; r < 3; ++r) (void)lp_set_row_bounds(ws, r, 0.0, 0.0);
+  (void)lp_set_row_bounds(ws, 3, 1.0, 1.0);
+  if (lp_end(ws) != LpStatus::kOk) return RegionStatus::kSolverFailure;
+  const LpInfo info = lp_solve(ws);
+  // The dual is infeasible only if the normals do not positively span R^3 (unbounded region).
+  if (info.status != LpStatus::kOptimal) return RegionStatus::kSolverFailure;
+  *center = Eigen::Vector3d(lp_row_dual(ws, 0), lp_row_dual(ws, 1), lp_row_dual(ws, 2));
+  *radius = lp_row_dual(ws, 3);
+  return *radius < 0.0 ? RegionStatus::kEmpty : RegionStatus::kOk;
+}
+
+RegionStatus region_from_primal_hull(ConvexHull3& hull, const Eigen::Vector3d& shift,
+                                     BalanceData& data, Region& out) {
+  if (hull_facets(hull) != HullStatus::kOk) return RegionStatus::kSolverFailure;
+  int* region_index = data.int_scratch.get();  // point -> region vertex
+  for (int p = 0; p < hull.point_count; ++p) region_index[p] = -1;
+  out.face_start.clear();
+  out.face_indices.clear();
+  (void)out.face_start.push_back(0);
+  for (int f = 0; f < hull.facet_count; ++f) {
+    const int a = hull.facet_loop_start[f], b = hull.facet_loop_start[f + 1];
+    if (b - a < 3) continue;
+    for (int k = a; k < b; ++k) {
+      const int p = hull.facet_loop[k];
+      if (region_index[p] < 0) {
+        region_index[p] = out.vertices.size();
+        if (!out.vertices.push_back(hull.points[p] + shift)) return RegionStatus::kCapacityExceeded;
+      }
+      if (!out.face_indices.push_back(region_index[p])) return RegionStatus::kCapacityExceeded;
+    }
+    Halfspace3 h;
+    h.normal = hull.facet_normal[f];
+    h.offset = hull.facet_offset[f] + h.normal.dot(shift);
+    if (!out.halfspaces.push_back(h) || !out.face_start.push_back(out.face_indices.size()))
+      return RegionStatus::kCapacityExceeded;
+  }
+  return RegionStatus::kOk;
+}
+
+RegionStatus intersect_halfspaces(const Halfspace3* planes, int count, const Eigen::Vector3d& shift,
+                                  BalanceData& data, Region& out) {
+  Eigen::Vector3d x0;
+  double radius = 0.0;
+  const RegionStatus cs = chebyshev_ball(planes, count, data.small_lp.ws, &x0, &radius);
+  if (cs != RegionStatus::kOk) return cs;
+  if (radius <= 1e-7) return RegionStatus::kNoInterior;
+  if (count > kMaxHullPoints) return RegionStatus::kCapacityExceeded;
+  Eigen::Vector3d* dual = data.dual_points.get();
+  for (int k = 0; k < count; ++k) {
+    const double n = planes[k].normal.norm();
+    const Eigen::Vector3d u = planes[k].normal / n;
+    dual[k] = u / (planes[k].offset / n - u.dot(x0));
+  }
+  ConvexHull3& hull = data.cut.hull;
+  hull_reset(hull);
+  const HullStatus hs = hull_init(hull, dual, count, 1e-11);
+  if (hs == HullStatus::kDegenerate) return RegionStatus::kNoInterior;
+  if (hs == HullStatus::kCapacityExceeded) return RegionStatus::kCapacityExceeded;
+  if (hs != HullStatus::kOk) return RegionStatus::kSolverFailure;
+  if (hull_facets(hull) != HullStatus::kOk) return RegionStatus::kSolverFailure;
+  // Region vertices: one per dual facet.
+  for (int f = 0; f < hull.facet_count; ++f) {
+    const double o = hull.facet_offset[f];
+    if (!(o > 0.0)) return RegionStatus::kSolverFailure;
+    if (!out.vertices.push_back(x0 + hull.facet_normal[f] / o + shift))
+      return RegionStatus::kCapacityExceeded;
+  }
+  // Region faces: one per dual hull vertex, its loop = the facets around it.
+  out.face_start.clear();
+  out.face_indices.clear();
+  (void)out.face_start.push_back(0);
+  for (int p = 0; p < hull.point_count; ++p) {
+    const int f0 = hull.vertex_face[p];
+    if (f0 < 0) continue;
+    const int loop_begin = out.face_indices.size();
+    int f = f0;
+    int guard = 0;
+    do {
+      const HullFace& face = hull.faces[f];
+      const int c = face.v[0] == p ? 0 : (face.v[1] == p ? 1 : 2);
+      const int facet = hull.facet_of_face[f];
+      const int size = out.face_indices.size();
+      if (size == loop_begin || out.face_indices[size - 1] != facet) {
+        if (!out.face_indices.push_back(facet)) return RegionStatus::kCapacityExceeded;
+      }
+      f = face.neighbor[(c + 2) % 3];
+    } while (f != f0 && ++guard < hull.max_faces);
+    int size = out.face_indices.size();
+    if (size - loop_begin > 1 && out.face_indices[size - 1] == out.face_indices[loop_begin]) {
+      out.face_indices.pop_back();
+      --size;
+    }
+    if (size - loop_begin < 3) {  // the plane only touches the region (degenerate vertex)
+      (void)out.face_indices.resize(loop_begin);
+      continue;
+    }
+    Halfspace3 h;
+    const double n = planes[p].normal.norm();
+    h.normal = planes[p].normal / n;
+    h.offset = planes[p].offset / n + h.normal.dot(shift);
+    if (!out.halfspaces.push_back(h) || !out.face_start.push_back(out.face_indices.size()))
+      return RegionStatus::kCapacityExceeded;
+  }
+  return RegionStatus::kOk;
+}
+
+}  // namespace balance::detail
