@@ -3,6 +3,7 @@
 add_library(balance
   src/problem.cpp
   src/lp_solver.cpp
+  src/convex_hull3.cpp
   src/lp_projection_sweep.cpp
   src/equilibrium_lp.cpp
   src/polygon2.cpp
@@ -11,9 +12,13 @@ add_library(balance
   src/exact_region.cpp
   src/projection_region.cpp
   src/balance_region.cpp
+  src/region_queries.cpp
+  src/contact_transition.cpp
+  src/region_worker.cpp
 )
 target_include_directories(balance PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(balance PUBLIC Eigen3::Eigen)
+find_package(Threads REQUIRED)
+target_link_libraries(balance PUBLIC Eigen3::Eigen Threads::Threads)
 rt_target_options(balance)
 
 if(BALANCE_BUILD_TOOLS)

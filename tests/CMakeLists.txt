@@ -21,10 +21,15 @@ function(balance_add_test name)
   target_compile_definitions(${name} PRIVATE
     BALANCE_SHARED_DIR="${BALANCE_SHARED_DIR}"
     BALANCE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS "${T_LABELS}")
+  string(REPLACE ";" "\\;" _labels "${T_LABELS}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS "${_labels}")
 endfunction()
 
+add_subdirectory(support)
 add_subdirectory(unit)
+if(BALANCE_BUILD_TOOLS)
+  add_subdirectory(cli)
+endif()
 if(BALANCE_BUILD_BENCH AND NOT CMAKE_CROSSCOMPILING)
   add_subdirectory(bench)
 endif()

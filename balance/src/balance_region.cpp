@@ -63,8 +63,10 @@ bool make_array(std::unique_ptr<T[]>& p, int n) {
 }
 }  // namespace
 
-std::unique_ptr<BalanceData> make_balance_data() {
-  std::unique_ptr<BalanceData> d(new (std::nothrow) BalanceData);
+void BalanceDataDeleter::operator()(BalanceData* data) const { delete data; }
+
+BalanceDataPtr make_balance_data() {
+  BalanceDataPtr d(new (std::nothrow) BalanceData);
   if (!d) return nullptr;
   LpCapacity small;
   small.max_rows = 4 + kMaxComBoundRows;

@@ -132,7 +132,7 @@ Eigen::Vector3d cross_column(const Eigen::Vector3d& w, int a) {
 
 }  // namespace
 
-LpStatus build_joint_lp(const ScaledProblem& sp, LpWorkspace& ws, int* com_col) {
+LpStatus build_joint_lp(const ScaledProblem& sp, LpWorkspace& ws, int* com_col, bool keep_basis) {
   const int k = sp.accelerations;
   const int per_acc_normal = normal_rows(sp);
   const int eq_rows = 6 * k;
@@ -140,7 +140,7 @@ LpStatus build_joint_lp(const ScaledProblem& sp, LpWorkspace& ws, int* com_col) 
   const int bound_row0 = eq_rows + k * per_acc_normal;
   const int rows = bound_row0 + sp.general_bounds.size();
   const int cols = k * sp.contacts * sp.sides + 3;
-  if (LpStatus st = lp_begin(ws, rows, cols); st != LpStatus::kOk) return st;
+  if (LpStatus st = lp_begin(ws, rows, cols, keep_basis); st != LpStatus::kOk) return st;
   int normal_row = normal_row0;
   for (int j = 0; j < k; ++j) {
     if (LpStatus st = add_multipliers(sp, ws, 6 * j, &normal_row); st != LpStatus::kOk) return st;

@@ -27,16 +27,16 @@ struct ScaledProblem {
   int contacts = 0;
   int sides = 0;
   int accelerations = 0;
-  double weight_N = 1.0;             // m |g|
-  Eigen::Vector3d origin_m;          // contacts' centroid: all positions below are relative
+  double weight_N = 1.0;     // m |g|
+  Eigen::Vector3d origin_m;  // contacts' centroid: all positions below are relative
   FixedVector<Eigen::Vector3d, kMaxGenerators> generator;  // g_ik, index i * sides + k
   FixedVector<Eigen::Vector3d, kMaxGenerators> moment;     // (r_i - origin) x g_ik
   FixedVector<double, kMaxContactPoints> fmin;             // scaled by 1 / weight
   FixedVector<double, kMaxContactPoints> fmax;
-  FixedVector<Eigen::Vector3d, kMaxAccelerations> w;       // (a_j - g) / |g|
-  FixedVector<Halfspace3, kMaxComBoundRows> bounds;        // relative to origin, unit normals
+  FixedVector<Eigen::Vector3d, kMaxAccelerations> w;  // (a_j - g) / |g|
+  FixedVector<Halfspace3, kMaxComBoundRows> bounds;   // relative to origin, unit normals
   Eigen::Vector3d box_lo, box_hi;  // axis-aligned part of the bounds (column bounds)
-  FixedVector<int, kMaxComBoundRows> general_bounds;      // indices of non-axis bounds
+  FixedVector<int, kMaxComBoundRows> general_bounds;  // indices of non-axis bounds
   bool use_static = false;
 };
 
@@ -48,8 +48,10 @@ void scale_problem(const BalanceProblem& problem, bool static_only, ScaledProble
 }
 
 // Joint LP of the projection method: all accelerations' multipliers, then the 3 CoM columns.
-// Returns kOk; com_col receives the index of c_x (c_y, c_z follow).
-[[nodiscard]] LpStatus build_joint_lp(const ScaledProblem& sp, LpWorkspace& ws, int* com_col);
+// Returns kOk; com_col receives the index of c_x (c_y, c_z follow). keep_basis: warm start
+// from the workspace's previous basis when the shape is unchanged.
+[[nodiscard]] LpStatus build_joint_lp(const ScaledProblem& sp, LpWorkspace& ws, int* com_col,
+                                      bool keep_basis = false);
 
 // LP of one acceleration's cross-section: its multipliers, then p1, p2 with c = p1 e1 + p2 e2
 // (+ anything along w). clip: half-planes n . p <= h on (p1, p2).

@@ -37,6 +37,8 @@ void compute_duals(LpWorkspace& ws);              // dual = B^-T basic_cost
 void compute_basic_values(LpWorkspace& ws);       // x_B from the nonbasic values
 bool refactor(LpWorkspace& ws);                   // recompute B^-1; false if singular
 void update_inverse(LpWorkspace& ws, int r, const double* alpha);
+// out = rho^T [A -I] (structural then logical entries), using the row-wise copy of A.
+void row_product(LpWorkspace& ws, const double* rho, double* out);
 
 // Moves entering variable q in direction dir (+1 up, -1 down) with the ratio test and pivots
 // (or flips its bound). leave_row (optional) receives the pivot row, -1 for a bound flip.

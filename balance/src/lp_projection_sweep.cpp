@@ -37,10 +37,10 @@ void update_sweep_costs(LpWorkspace& ws, int q, int r) {
   for (int k = 0; k < m; ++k)
     ws.rho[k] = ws.binv[r + static_cast<std::size_t>(k) * static_cast<std::size_t>(m)];
   const double d1q = ws.sweep_d1[q], d2q = ws.sweep_d2[q];
+  lp_detail::row_product(ws, ws.rho, ws.pivot_row);
   for (int j = 0; j < n; ++j) {
     if (ws.state[j] == VarState::kBasic || ws.state[j] == VarState::kFixed) continue;
-    const double t = column_dot(ws, j, ws.rho);
-    if (t == 0.0) continue;
+    const double t = ws.pivot_row[j];
     ws.sweep_d1[j] -= d1q * t;
     ws.sweep_d2[j] -= d2q * t;
   }
@@ -63,11 +63,13 @@ ProjectionSweepInfo lp_sweep_projection(LpWorkspace& ws, int col_a, int col_b,
   ws.cost[col_a] = -1.0;
   const LpInfo first = lp_solve(ws, st);
   out.pivots = first.iterations;
+  out.initial_pivots = first.iterations;
   if (first.status != LpStatus::kOptimal) {
     out.status = first.status;
     return out;
   }
   compute_sweep_costs(ws, col_a, col_b);
+  ws.reduced_valid = false;  // the sweep keeps its own reduced costs
 
   auto record = [&](double xa, double xb) -> bool {
     if (out.vertex_count > 0) {
@@ -93,8 +95,12 @@ ProjectionSweepInfo lp_sweep_projection(LpWorkspace& ws, int col_a, int col_b,
   while (steps < st.max_iterations) {
     const double ct = std::cos(theta), sn = std::sin(theta);
     // Pick the nonbasic variable whose reduced cost leaves its optimal sign first as theta grows.
-    int q = -1, dir = 0;
-    double best_key = 3.0, best_a = 0.0, best_b = 0.0;
+    // Candidates in three classes: 0 = reduced cost already of the wrong sign (enter now,
+    // Dantzig on the violation), 1 = exits at D = 0 (the optimum slides along a polygon edge:
+    // Dantzig on the derivative), 2 = exits at D in (0, pi], the smallest D wins. D is compared
+    // without trigonometry: D is the angle of (-b, a) in the upper half-plane.
+    int q = -1, dir = 0, best_class = 3;
+    double best_score = 0.0, best_a = 0.0, best_b = 0.0;
     for (int j = 0; j < n; ++j) {
       const VarState s = ws.state[j];
       if (s == VarState::kBasic || s == VarState::kFixed) continue;
@@ -106,29 +112,47 @@ ProjectionSweepInfo lp_sweep_projection(LpWorkspace& ws, int col_a, int col_b,
       if (s == VarState::kFree) {
         if (std::fabs(alpha) <= dual_tol && std::fabs(beta) <= dual_tol) continue;
         jdir = (std::fabs(alpha) > dual_tol) ? (alpha < 0.0 ? 1 : -1) : (beta > 0.0 ? -1 : 1);
-        a = 0.0;
-        b = -1.0;
+        a = -std::fabs(alpha);
+        b = -std::fabs(beta);
+        if (a >= -dual_tol) a = 0.0;
       } else {
         const double sigma = (s == VarState::kAtLower) ? 1.0 : -1.0;
         a = sigma * alpha;  // >= 0 while the basis is optimal
         b = sigma * beta;
         jdir = (s == VarState::kAtLower) ? 1 : -1;
       }
-      const double r = std::hypot(a, b);
-      if (r <= dual_tol) continue;
-      // The reduced cost a cos(D) + b sin(D) reaches zero at D in [0, pi]: key = 1 - cos(D).
-      const double key = (a < -dual_tol) ? 0.0 : 1.0 + b / r;
-      if (key < best_key - 1e-15) {
-        best_key = key;
-        q = j;
-        dir = jdir;
-        best_a = a > 0.0 ? a : 0.0;
-        best_b = b;
+      int cls;
+      double score = 0.0;
+      if (a < -dual_tol) {
+        cls = 0;
+        score = -a;
+      } else if (a <= dual_tol && b < -dual_tol) {
+        cls = 1;
+        score = -b;
+      } else {
+        if (a <= dual_tol || a * a + b * b <= dual_tol * dual_tol) continue;
+        cls = 2;
       }
+      if (cls > best_class) continue;
+      bool better;
+      if (cls < best_class)
+        better = true;
+      else if (cls < 2)
+        better = score > best_score;
+      else
+        better = a * best_b - best_a * b > 0.0;  // angle(-b, a) < angle(-best_b, best_a)
+      if (!better) continue;
+      best_class = cls;
+      best_score = score;
+      best_a = a;
+      best_b = b;
+      q = j;
+      dir = jdir;
     }
     if (q < 0) break;  // no basis change for the rest of the turn: a single-point projection
-    const double delta = std::atan2(best_a, -best_b);
-    if (theta + delta >= two_pi) break;
+    const double delta = best_class == 2 ? std::atan2(best_a, -best_b) : 0.0;
+    // Pivots at a full turn only revisit the first edge.
+    if (theta + delta >= two_pi - 1e-12) break;
     theta += delta;
     int leave = -1;
     const bool bland = degenerate_run > st.degenerate_pivots_before_bland;

@@ -57,12 +57,16 @@ void ftran(LpWorkspace& ws, int j, double* out) {
 
 // y = B^-T c_B.
 void compute_duals(LpWorkspace& ws) {
+  // y_k = sum_i c_B[i] B^-1[i][k]: only the rows with a non-zero basic cost contribute, and in
+  // the balance LPs only a handful of basic variables have a cost.
   const int m = ws.rows;
-  for (int k = 0; k < m; ++k) {
-    const double* col = binv_col(ws, k);
-    double s = 0.0;
-    for (int i = 0; i < m; ++i) s += ws.basic_cost[i] * col[i];
-    ws.dual[k] = s;
+  const std::size_t ms = static_cast<std::size_t>(m);
+  for (int k = 0; k < m; ++k) ws.dual[k] = 0.0;
+  for (int i = 0; i < m; ++i) {
+    const double ci = ws.basic_cost[i];
+    if (ci == 0.0) continue;
+    const double* row = ws.binv + i;
+    for (int k = 0; k < m; ++k) ws.dual[k] += ci * row[static_cast<std::size_t>(k) * ms];
   }
 }
 
@@ -198,6 +202,7 @@ bool refactor(LpWorkspace& ws) {
   }
   ws.pivots_since_refactor = 0;
   ws.needs_refactor = false;
+  ws.reduced_valid = false;
   return true;
 }
 
@@ -205,15 +210,31 @@ bool refactor(LpWorkspace& ws) {
 void update_inverse(LpWorkspace& ws, int r, const double* alpha) {
   const int m = ws.rows;
   const double ar = alpha[r];
+  // Only the non-zeros of alpha change a column, and only columns with B^-1[r][k] != 0:
+  // block-structured bases keep both sparse.
+  int nnz = 0;
+  for (int i = 0; i < m; ++i)
+    if (alpha[i] != 0.0 && i != r) ws.nonzero[nnz++] = i;
   for (int k = 0; k < m; ++k) {
     double* col = binv_col(ws, k);
     const double v = col[r];
     if (v == 0.0) continue;
     const double f = v / ar;
-    for (int i = 0; i < m; ++i) col[i] -= f * alpha[i];
+    for (int t = 0; t < nnz; ++t) col[ws.nonzero[t]] -= f * alpha[ws.nonzero[t]];
     col[r] = f;
   }
   ws.pivots_since_refactor++;
+}
+
+void row_product(LpWorkspace& ws, const double* rho, double* out) {
+  for (int j = 0; j < ws.cols; ++j) out[j] = 0.0;
+  for (int i = 0; i < ws.rows; ++i) {
+    const double ri = rho[i];
+    out[ws.cols + i] = -ri;
+    if (ri == 0.0) continue;
+    for (int k = ws.row_start[i]; k < ws.row_start[i + 1]; ++k)
+      out[ws.row_col[k]] += ri * ws.row_val[k];
+  }
 }
 
 // Residual of B alpha = a_q, relative: a cheap accuracy check of the inverse.
@@ -286,17 +307,23 @@ inline bool ratio_bound(const LpWorkspace& ws, int i, double delta, bool phase1,
 StepResult iterate(LpWorkspace& ws, const LpSettings& st, bool phase1, bool bland,
                    int* degenerate_run) {
   const int n = total_vars(ws);
-  compute_duals(ws);
+  // Phase 2 keeps the reduced costs up to date pivot by pivot (see pivot_entering); they are
+  // recomputed from the duals after a refactorisation, in phase 1 and before accepting.
+  const bool fresh = phase1 || !ws.reduced_valid;
+  if (fresh) compute_duals(ws);
   // Pricing (Dantzig; Bland's smallest index when cycling is suspected).
   int q = -1;
   double best = 0.0;
   int dir = 0;
   for (int j = 0; j < n; ++j) {
     const VarState s = ws.state[j];
-    if (s == VarState::kBasic || s == VarState::kFixed) continue;
-    const double cj = phase1 ? 0.0 : (j < ws.cols ? ws.cost[j] : 0.0);
-    const double d = cj - column_dot(ws, j, ws.dual);
-    ws.reduced[j] = d;
+    if (s == VarState::kBasic) continue;
+    if (fresh) {
+      const double cj = phase1 ? 0.0 : (j < ws.cols ? ws.cost[j] : 0.0);
+      ws.reduced[j] = cj - column_dot(ws, j, ws.dual);  // fixed columns too: part of the answer
+    }
+    const double d = ws.reduced[j];
+    if (s == VarState::kFixed) continue;
     int dj = 0;
     if ((s == VarState::kAtLower || s == VarState::kFree) && d < -st.dual_tolerance)
       dj = +1;
@@ -315,6 +342,7 @@ StepResult iterate(LpWorkspace& ws, const LpSettings& st, bool phase1, bool blan
       dir = dj;
     }
   }
+  if (!phase1) ws.reduced_valid = true;
   if (q < 0) return StepResult::kOptimal;
   return pivot_entering(ws, st, q, dir, phase1, bland, degenerate_run, nullptr);
 }
@@ -324,7 +352,8 @@ StepResult pivot_entering(LpWorkspace& ws, const LpSettings& st, int q, int dir,
   const int m = ws.rows;
   if (leave_row != nullptr) *leave_row = -1;
   ftran(ws, q, ws.alpha);
-  if (ws.pivots_since_refactor > 8 && ftran_residual(ws, q, ws.alpha, ws.rho) > 1e-9) {
+  if (ws.pivots_since_refactor > 8 && (ws.pivots_since_refactor & 7) == 0 &&
+      ftran_residual(ws, q, ws.alpha, ws.rho) > 1e-9) {
     if (!refactor(ws)) return StepResult::kNumerical;
     compute_basic_values(ws);
     return StepResult::kRefactored;
@@ -404,7 +433,23 @@ StepResult pivot_entering(LpWorkspace& ws, const LpSettings& st, int q, int dir,
   ws.basis[leave] = q;
   ws.basis_position[q] = leave;
   ws.state[q] = VarState::kBasic;
+  const bool maintain = !phase1 && ws.reduced_valid;
+  if (maintain) {
+    const std::size_t ms = static_cast<std::size_t>(m);
+    for (int k = 0; k < m; ++k) ws.rho_old[k] = ws.binv[leave + static_cast<std::size_t>(k) * ms];
+  }
   update_inverse(ws, leave, ws.alpha);
+  if (maintain) {
+    // d_j -= d_q alpha_rj / alpha_rq with alpha_r = rho_old^T [A -I].
+    row_product(ws, ws.rho_old, ws.pivot_row);
+    const double f = ws.reduced[q] / ws.alpha[leave];
+    const int n = total_vars(ws);
+    for (int j = 0; j < n; ++j) {
+      if (ws.state[j] == VarState::kBasic) continue;
+      ws.reduced[j] -= f * ws.pivot_row[j];
+    }
+    ws.reduced[q] = 0.0;
+  }
   return StepResult::kContinue;
 }
 
@@ -451,7 +496,9 @@ std::size_t lp_memsize(const LpCapacity& c) {
   return kAlign + bytes_for<int>(n + 1) + bytes_for<int>(z) + bytes_for<double>(z) +
          3 * bytes_for<double>(v) + bytes_for<int>(r) + bytes_for<int>(v) + bytes_for<VarState>(v) +
          bytes_for<double>(v) + 2 * bytes_for<double>(r * r) + 5 * bytes_for<double>(r) +
-         3 * bytes_for<double>(v) + 16 * kAlign;
+         3 * bytes_for<double>(v) + bytes_for<int>(r + 1) + bytes_for<int>(z) +
+         bytes_for<double>(z) + bytes_for<double>(v) + bytes_for<double>(r) + bytes_for<int>(r) +
+         24 * kAlign;
 }
 
 LpStatus lp_create(const LpCapacity& c, void* memory, std::size_t bytes, LpWorkspace* ws) {
@@ -488,6 +535,12 @@ LpStatus lp_create(const LpCapacity& c, void* memory, std::size_t bytes, LpWorks
   ws->reduced = k.take<double>(v);
   ws->sweep_d1 = k.take<double>(v);
   ws->sweep_d2 = k.take<double>(v);
+  ws->row_start = k.take<int>(r + 1);
+  ws->row_col = k.take<int>(z);
+  ws->row_val = k.take<double>(z);
+  ws->pivot_row = k.take<double>(v);
+  ws->rho_old = k.take<double>(r);
+  ws->nonzero = k.take<int>(r);
   if (!k.ok) return LpStatus::kCapacityExceeded;
   ws->col_start[0] = 0;
   return LpStatus::kOk;
@@ -546,6 +599,19 @@ LpStatus lp_set_row_bounds(LpWorkspace& ws, int row, double lower, double upper)
 
 LpStatus lp_end(LpWorkspace& ws) {
   if (ws.cols_added != ws.cols) return LpStatus::kInvalidInput;
+  // Row-wise copy of A (counting sort by row).
+  for (int i = 0; i <= ws.rows; ++i) ws.row_start[i] = 0;
+  for (int k = 0; k < ws.nonzeros; ++k) ws.row_start[ws.row_index[k] + 1]++;
+  for (int i = 0; i < ws.rows; ++i) ws.row_start[i + 1] += ws.row_start[i];
+  for (int i = 0; i < ws.rows; ++i) ws.nonzero[i] = ws.row_start[i];
+  for (int j = 0; j < ws.cols; ++j) {
+    for (int k = ws.col_start[j]; k < ws.col_start[j + 1]; ++k) {
+      const int slot = ws.nonzero[ws.row_index[k]]++;
+      ws.row_col[slot] = j;
+      ws.row_val[slot] = ws.value[k];
+    }
+  }
+  ws.reduced_valid = false;
   ws.structure_final = true;
   return LpStatus::kOk;
 }
@@ -576,6 +642,29 @@ bool basics_feasible(const LpWorkspace& ws, double tol) {
       return false;
   }
   return true;
+}
+
+// max_i |a_i . x - s_i| relative to the row's scale: how well x satisfies A x = s.
+double row_residual(LpWorkspace& ws) {
+  const int m = ws.rows;
+  double* r = ws.scratch;
+  double* scale = ws.rho;
+  for (int i = 0; i < m; ++i) {
+    r[i] = -ws.x[ws.cols + i];
+    scale[i] = 1.0 + std::fabs(ws.x[ws.cols + i]);
+  }
+  for (int j = 0; j < ws.cols; ++j) {
+    const double xj = ws.x[j];
+    if (xj == 0.0) continue;
+    for (int k = ws.col_start[j]; k < ws.col_start[j + 1]; ++k) {
+      const double t = ws.value[k] * xj;
+      r[ws.row_index[k]] += t;
+      scale[ws.row_index[k]] += std::fabs(t);
+    }
+  }
+  double worst = 0.0;
+  for (int i = 0; i < m; ++i) worst = std::fmax(worst, std::fabs(r[i]) / scale[i]);
+  return worst;
 }
 
 LpInfo finish(LpWorkspace& ws, LpInfo info) {
@@ -610,6 +699,7 @@ LpInfo lp_solve(LpWorkspace& ws, const LpSettings& st) {
     set_logical_basis(ws);
   }
   compute_basic_values(ws);
+  ws.reduced_valid = false;
 
   int degenerate_run = 0;
   int numerical_retries = 0;
@@ -645,15 +735,20 @@ LpInfo lp_solve(LpWorkspace& ws, const LpSettings& st) {
       compute_basic_values(ws);
       continue;
     }
-    // Optimal for the current phase or unbounded: confirm on fresh values once, since the
-    // updated inverse may have drifted.
+    // Optimal for the current phase or unbounded: confirm once on recomputed basic values
+    // and the rows' residual, since the updated inverse may have drifted; refactorise only
+    // if it did.
     if (!verified && ws.pivots_since_refactor > 0) {
       verified = true;
-      if (!refactor(ws)) {
-        info.status = LpStatus::kNumericalFailure;
-        return finish(ws, info);
-      }
+      ws.reduced_valid = false;  // re-price from fresh duals
       compute_basic_values(ws);
+      if (row_residual(ws) > 1e-9) {
+        if (!refactor(ws)) {
+          info.status = LpStatus::kNumericalFailure;
+          return finish(ws, info);
+        }
+        compute_basic_values(ws);
+      }
       continue;
     }
     if (r == StepResult::kUnbounded) {

@@ -75,7 +75,7 @@ RegionStatus compute_projection_region(const RegionSettings& settings, BalanceDa
   if (bound_count < 0) return RegionStatus::kInvalidProblem;
   LpWorkspace& ws = data.joint_lp.ws;
   int com_col = 0;
-  const LpStatus built = build_joint_lp(sp, ws, &com_col);
+  const LpStatus built = build_joint_lp(sp, ws, &com_col, settings.warm_start);
   if (built != LpStatus::kOk)
     return built == LpStatus::kCapacityExceeded ? RegionStatus::kCapacityExceeded
                                                 : RegionStatus::kSolverFailure;
@@ -139,6 +139,7 @@ RegionStatus compute_projection_region(const RegionSettings& settings, BalanceDa
 
   const double tol = settings.tolerance_m;
   int iterations = 0;
+  int local_count = 0;  // faces created by the last insertion (in data.int_scratch)
   RegionStatus result = RegionStatus::kOk;
   for (;;) {
     // Pick the face with the largest support function; accumulate the paper's measure.
@@ -161,6 +162,21 @@ RegionStatus compute_projection_region(const RegionSettings& settings, BalanceDa
     const bool done =
         settings.stop_on_measure ? measure <= settings.measure_tolerance_m3 : best_s <= tol;
     if (done || best < 0) break;
+    if (settings.direction_rule == DirectionRule::kNewestFacesFirst && local_count > 0) {
+      // Prefer the faces around the newest support point: the LP then starts next to its
+      // optimum. The stopping rule is unchanged (the largest gap over all faces).
+      int local = -1;
+      double local_s = tol;
+      for (int k = 0; k < local_count; ++k) {
+        const int f = data.int_scratch[k];
+        if (!inner.faces[f].alive || !cache_valid(inner, outer, f, data)) continue;
+        if (data.support_value[f] > local_s) {
+          local_s = data.support_value[f];
+          local = f;
+        }
+      }
+      if (local >= 0) best = local;
+    }
     if (iterations >= settings.max_iterations) {
       result = RegionStatus::kIterationLimit;
       break;
@@ -172,6 +188,11 @@ RegionStatus compute_projection_region(const RegionSettings& settings, BalanceDa
     if (st != RegionStatus::kOk) return st;
     const int outer_hint = data.support_face[best];
     const HullStatus hi = hull_add_point(inner, c, best);
+    local_count = 0;
+    if (hi == HullStatus::kOk) {
+      for (int k = 0; k < inner.new_count; ++k)
+        data.int_scratch[local_count++] = inner.new_faces[k];
+    }
     if (hi != HullStatus::kOk && hi != HullStatus::kInside)
       return hi == HullStatus::kCapacityExceeded ? RegionStatus::kCapacityExceeded
                                                  : RegionStatus::kSolverFailure;

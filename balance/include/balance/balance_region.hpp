@@ -10,9 +10,14 @@
 namespace balance {
 
 struct BalanceData;  // workspace: LPs, hulls, polygons; sized from the compiled capacities
+struct BalanceDataDeleter {
+  void operator()(BalanceData* data) const;
+};
+using BalanceDataPtr = std::unique_ptr<BalanceData, BalanceDataDeleter>;
 
-// Configure time: allocates the workspace (about 20 MB at full capacity).
-[[nodiscard]] std::unique_ptr<BalanceData> make_balance_data();
+// Configure time: allocates the workspace (about 20 MB at full capacity); nullptr if out of
+// memory.
+[[nodiscard]] BalanceDataPtr make_balance_data();
 
 // check_problem() plus what the method needs (the static polygon needs gravity along -z).
 [[nodiscard]] ProblemCheck check_region_inputs(const BalanceProblem& problem, RegionMethod method);

@@ -26,6 +26,7 @@
 #include <cstdint>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 namespace balance {
 
@@ -117,6 +118,11 @@ struct ConvexHull3 {
   int* point_link = nullptr;   // max_points: horizon / boundary edge starting at a point
   int* point_degree = nullptr; // max_points: boundary edges at a point (facets), face counts
   double* face_key = nullptr;  // max_faces: sort key (facet seeds by area)
+  // hull_init conflict lists: each pending point is linked to one face it sees exactly.
+  int* conflict_face = nullptr;    // max_points: that face, -1 if inside the current hull
+  int* conflict_next = nullptr;    // max_points: next pending point of the same face
+  int* conflict_head = nullptr;    // max_faces: first pending point of each face, -1 if none
+  int* conflict_gather = nullptr;  // max_points: pending points of the removed faces
 };
 
 // Bytes of caller memory needed for a hull of this capacity (alignment included).
@@ -129,7 +135,9 @@ void hull_reset(ConvexHull3& hull);
 
 // Stores points[0..count) (indices kept), builds the initial tetrahedron from 4 well-spread
 // points (min along the widest bounding-box axis, farthest from it, farthest from that line,
-// farthest from that plane; ties to the lowest index) and inserts the other points in order.
+// farthest from that plane; ties to the lowest index) and inserts the other points in order,
+// with the same acceptance rule as hull_add_point (conflict lists find the visible faces, so the
+// cost is about O(n log n) instead of a scan of all faces per point).
 // eps = relative_eps * bounding-box diagonal. kDegenerate if count < 4 or all points lie within
 // eps of a line or plane. On any error the hull is left empty.
 [[nodiscard]] HullStatus hull_init(ConvexHull3& hull, const Eigen::Vector3d* points, int count,

@@ -22,7 +22,7 @@ namespace balance {
 inline constexpr double kLpInfinity = std::numeric_limits<double>::infinity();
 
 enum class LpStatus : std::uint8_t {
-  kOk,                // a set-up call succeeded
+  kOk,  // a set-up call succeeded
   kOptimal,
   kInfeasible,        // phase 1 ended with a positive sum of infeasibilities
   kUnbounded,         // an improving ray exists
@@ -51,10 +51,10 @@ struct LpSettings {
 
 struct LpInfo {
   LpStatus status = LpStatus::kNotSolved;
-  int iterations = 0;         // pivots + bound flips, both phases
+  int iterations = 0;  // pivots + bound flips, both phases
   int phase1_iterations = 0;
   double objective = 0.0;
-  bool warm_start = false;    // started from the previous basis
+  bool warm_start = false;  // started from the previous basis
 };
 
 // Variable states of the nonbasic variables / whole basis, exposed read-only for callers
@@ -66,27 +66,35 @@ struct LpWorkspace {
   int max_rows = 0, max_cols = 0, max_nonzeros = 0;
   // Problem (CSC columns).
   int rows = 0, cols = 0, nonzeros = 0;
-  int* col_start = nullptr;   // max_cols + 1
-  int* row_index = nullptr;   // max_nonzeros
-  double* value = nullptr;    // max_nonzeros
-  double* cost = nullptr;     // max_cols + max_rows (logicals have cost 0)
-  double* lower = nullptr;    // max_cols + max_rows: structural then logical bounds
+  int* col_start = nullptr;  // max_cols + 1
+  int* row_index = nullptr;  // max_nonzeros
+  double* value = nullptr;   // max_nonzeros
+  double* cost = nullptr;    // max_cols + max_rows (logicals have cost 0)
+  double* lower = nullptr;   // max_cols + max_rows: structural then logical bounds
   double* upper = nullptr;
   // Simplex state. Variable j < cols is structural, j >= cols the logical of row j - cols.
-  int* basis = nullptr;          // max_rows: variable index basic in each row
-  int* basis_position = nullptr; // max_cols + max_rows: row of a basic variable, -1 if nonbasic
-  VarState* state = nullptr;     // max_cols + max_rows
-  double* x = nullptr;           // max_cols + max_rows: current values
-  double* binv = nullptr;        // max_rows * max_rows, column-major dense basis inverse
-  double* alpha = nullptr;       // max_rows: B^-1 a_q of the entering column
-  double* rho = nullptr;         // max_rows: row r of B^-1
-  double* dual = nullptr;        // max_rows: y = B^-T c_B
-  double* basic_cost = nullptr;  // max_rows
-  double* scratch = nullptr;     // max_rows
-  double* reduced = nullptr;     // max_cols + max_rows: reduced costs d = c - y^T [A -I]
-  double* work_lu = nullptr;     // max_rows * max_rows, refactorisation scratch
-  double* sweep_d1 = nullptr;    // max_cols + max_rows: reduced costs of the two sweep objectives
+  int* basis = nullptr;           // max_rows: variable index basic in each row
+  int* basis_position = nullptr;  // max_cols + max_rows: row of a basic variable, -1 if nonbasic
+  VarState* state = nullptr;      // max_cols + max_rows
+  double* x = nullptr;            // max_cols + max_rows: current values
+  double* binv = nullptr;         // max_rows * max_rows, column-major dense basis inverse
+  double* alpha = nullptr;        // max_rows: B^-1 a_q of the entering column
+  double* rho = nullptr;          // max_rows: row r of B^-1
+  double* dual = nullptr;         // max_rows: y = B^-T c_B
+  double* basic_cost = nullptr;   // max_rows
+  double* scratch = nullptr;      // max_rows
+  double* reduced = nullptr;      // max_cols + max_rows: reduced costs d = c - y^T [A -I]
+  double* work_lu = nullptr;      // max_rows * max_rows, refactorisation scratch
+  double* sweep_d1 = nullptr;     // max_cols + max_rows: reduced costs of the two sweep objectives
   double* sweep_d2 = nullptr;
+  // Row-wise copy of A (built by lp_end) for the pivot row rho^T A, which is sparse when rho is.
+  int* row_start = nullptr;      // max_rows + 1
+  int* row_col = nullptr;        // max_nonzeros
+  double* row_val = nullptr;     // max_nonzeros
+  double* pivot_row = nullptr;   // max_cols + max_rows: rho^T [A -I]
+  double* rho_old = nullptr;     // max_rows
+  int* nonzero = nullptr;        // max_rows: indices of the non-zeros of alpha
+  bool reduced_valid = false;    // `reduced` holds the phase-2 reduced costs of this basis
   int cols_added = 0;            // columns added since lp_begin
   bool has_basis = false;        // a basis exists that matches the current dimensions
   bool structure_final = false;  // lp_end() was called after the last lp_begin()

@@ -2,6 +2,7 @@
 // Input of every balance-region computation: unilateral point contacts, the robot's mass,
 // gravity, the CoM acceleration set and linear CoM bounds. All SI units.
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <limits>
 

@@ -26,6 +26,13 @@ enum class RegionStatus : std::uint8_t {
 };
 [[nodiscard]] const char* to_string(RegionStatus status);
 
+// How the projection method picks the next search direction.
+enum class DirectionRule : std::uint8_t {
+  kLargestGap,        // the paper: the inner face with the largest support function
+  kNewestFacesFirst,  // the largest gap among the faces the last support point created, if
+                      // above tolerance, else the paper's rule (keeps LP warm starts local)
+};
+
 struct RegionSettings {
   // Exact method: Hausdorff tolerance of each cross-section (m). Projection: the largest
   // support gap s_i left between inner and outer polytopes (m), unless stop_on_measure.
@@ -33,6 +40,10 @@ struct RegionSettings {
   int max_iterations = 2000;    // projection: LP directions after the initial ones
   bool stop_on_measure = false; // projection: stop when sum s_i A_i / 3 <= measure_tolerance_m3
   double measure_tolerance_m3 = 1e-9;
+  // Projection: start the support LPs from the previous call's basis when the LP has the same
+  // shape (contacts moved a little). Off by default so one call's output depends on its inputs only.
+  bool warm_start = false;
+  DirectionRule direction_rule = DirectionRule::kNewestFacesFirst;
 };
 
 struct RegionStats {
