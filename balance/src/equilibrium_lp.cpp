@@ -72,9 +72,21 @@ void scale_problem(const BalanceProblem& problem, bool static_only, ScaledProble
 
 namespace {
 
+// Lower bound of multiplier `column`: 0, or with perturbation a tiny distinct positive floor
+// (1e-9..2e-9 of the weight). The joint LP is massively degenerate (many multipliers basic at
+// zero); distinct floors break the ties and halve the pivots of warm re-solves. Any solution
+// is still a valid equilibrium (forces slightly inside their cones), so the region found is
+// conservative by a few nanometres.
+double multiplier_floor(bool perturb, int column) {
+  if (!perturb) return 0.0;
+  const unsigned h = static_cast<unsigned>(column) * 2654435761u;  // Knuth's multiplicative hash
+  return 1e-9 * (1.0 + static_cast<double>(h >> 22) / 1024.0);
+}
+
 // Adds the multiplier columns of acceleration j: eq rows at row0, the normal-force rows
 // numbered from *normal_row (advanced).
-LpStatus add_multipliers(const ScaledProblem& sp, LpWorkspace& ws, int row0, int* normal_row) {
+LpStatus add_multipliers(const ScaledProblem& sp, LpWorkspace& ws, int row0, int* normal_row,
+                         bool perturb) {
   int rows[7];
   double vals[7];
   for (int i = 0; i < sp.contacts; ++i) {
@@ -95,7 +107,8 @@ LpStatus add_multipliers(const ScaledProblem& sp, LpWorkspace& ws, int row0, int
         rows[c] = *normal_row;
         vals[c++] = 1.0;
       }
-      const LpStatus st = lp_add_column(ws, 0.0, kLpInfinity, 0.0, c, rows, vals);
+      const LpStatus st = lp_add_column(ws, multiplier_floor(perturb, ws.cols_added), kLpInfinity,
+                                        0.0, c, rows, vals);
       if (st != LpStatus::kOk) return st;
     }
     if (ranged) ++*normal_row;
@@ -143,7 +156,8 @@ LpStatus build_joint_lp(const ScaledProblem& sp, LpWorkspace& ws, int* com_col, 
   if (LpStatus st = lp_begin(ws, rows, cols, keep_basis); st != LpStatus::kOk) return st;
   int normal_row = normal_row0;
   for (int j = 0; j < k; ++j) {
-    if (LpStatus st = add_multipliers(sp, ws, 6 * j, &normal_row); st != LpStatus::kOk) return st;
+    if (LpStatus st = add_multipliers(sp, ws, 6 * j, &normal_row, true); st != LpStatus::kOk)
+      return st;
   }
   *com_col = cols - 3;
   int r[2 * kMaxAccelerations + kMaxComBoundRows];
@@ -191,7 +205,8 @@ LpStatus build_section_lp(const ScaledProblem& sp, int j, const Eigen::Vector3d&
   const int cols = sp.contacts * sp.sides + 2;
   if (LpStatus st = lp_begin(ws, rows, cols); st != LpStatus::kOk) return st;
   int normal_row = 6;
-  if (LpStatus st = add_multipliers(sp, ws, 0, &normal_row); st != LpStatus::kOk) return st;
+  if (LpStatus st = add_multipliers(sp, ws, 0, &normal_row, false); st != LpStatus::kOk)
+    return st;
   *p_col = cols - 2;
   const Eigen::Vector3d* axes[2] = {&e1, &e2};
   int r[3 + 64];

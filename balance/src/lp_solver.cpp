@@ -151,25 +151,31 @@ bool refactor(LpWorkspace& ws) {
   double* inv = ws.binv;
   for (std::size_t k = 0; k < ms * ms; ++k) inv[k] = 0.0;
   for (int i = 0; i < m; ++i) inv[static_cast<std::size_t>(i) * (ms + 1)] = 1.0;
-  // Row operations on [lu | inv] (both column-major), column by column.
+  // Row operations on [lu | inv] (both column-major), column by column. Bases are sparse
+  // (many logical columns), so each elimination touches only the rows with a non-zero in the
+  // pivot column and the columns with a non-zero in the pivot row.
   double scale = 0.0;
   for (std::size_t k = 0; k < ms * ms; ++k) scale = std::fmax(scale, std::fabs(lu[k]));
   if (scale == 0.0) return m == 0;
+  int* rows_nz = ws.nonzero;
+  int* cols_nz = ws.work_perm_cols;
   for (int c = 0; c < m; ++c) {
     const std::size_t cs = static_cast<std::size_t>(c);
+    const double* lcol = lu + ms * cs;
     int piv = -1;
     double best = 0.0;
     for (int r = c; r < m; ++r) {
-      const double v = std::fabs(lu[static_cast<std::size_t>(r) + ms * cs]);
+      const double v = std::fabs(lcol[r]);
       if (v > best) {
         best = v;
         piv = r;
       }
     }
     if (piv < 0 || best <= 1e-13 * scale) return false;
-    if (piv != c) {
-      for (int k = 0; k < m; ++k) {
-        const std::size_t ks = ms * static_cast<std::size_t>(k);
+    int ncols = 0;
+    for (int k = 0; k < m; ++k) {
+      const std::size_t ks = ms * static_cast<std::size_t>(k);
+      if (piv != c) {
         double t = lu[cs + ks];
         lu[cs + ks] = lu[static_cast<std::size_t>(piv) + ks];
         lu[static_cast<std::size_t>(piv) + ks] = t;
@@ -177,26 +183,28 @@ bool refactor(LpWorkspace& ws) {
         inv[cs + ks] = inv[static_cast<std::size_t>(piv) + ks];
         inv[static_cast<std::size_t>(piv) + ks] = t;
       }
+      if (lu[cs + ks] != 0.0 || inv[cs + ks] != 0.0) cols_nz[ncols++] = k;
     }
-    const double p = lu[cs + ms * cs];
-    // Normalise row c, then eliminate column c from every other row.
-    for (int k = 0; k < m; ++k) {
-      const std::size_t ks = ms * static_cast<std::size_t>(k);
+    const double p = lcol[c];
+    for (int t = 0; t < ncols; ++t) {
+      const std::size_t ks = ms * static_cast<std::size_t>(cols_nz[t]);
       lu[cs + ks] /= p;
       inv[cs + ks] /= p;
     }
-    for (int r = 0; r < m; ++r)
-      ws.scratch[r] = (r == c) ? 0.0 : lu[static_cast<std::size_t>(r) + ms * cs];
-    for (int k = 0; k < m; ++k) {
-      const std::size_t ks = ms * static_cast<std::size_t>(k);
+    int nrows = 0;
+    for (int r = 0; r < m; ++r) {
+      if (r == c || lcol[r] == 0.0) continue;
+      ws.scratch[nrows] = lcol[r];
+      rows_nz[nrows++] = r;
+    }
+    for (int t = 0; t < ncols; ++t) {
+      const std::size_t ks = ms * static_cast<std::size_t>(cols_nz[t]);
       const double lck = lu[cs + ks];
       const double ick = inv[cs + ks];
-      if (lck == 0.0 && ick == 0.0) continue;
-      for (int r = 0; r < m; ++r) {
-        const double f = ws.scratch[r];
-        if (f == 0.0) continue;
-        lu[static_cast<std::size_t>(r) + ks] -= f * lck;
-        inv[static_cast<std::size_t>(r) + ks] -= f * ick;
+      for (int u = 0; u < nrows; ++u) {
+        const std::size_t ri = static_cast<std::size_t>(rows_nz[u]) + ks;
+        lu[ri] -= ws.scratch[u] * lck;
+        inv[ri] -= ws.scratch[u] * ick;
       }
     }
   }
@@ -435,6 +443,7 @@ StepResult pivot_entering(LpWorkspace& ws, const LpSettings& st, int q, int dir,
   ws.state[q] = VarState::kBasic;
   const bool maintain = !phase1 && ws.reduced_valid;
   if (maintain) {
+    ws.reduced[jl] = 0.0;  // it was basic; the update below gives it -d_q / alpha_rq
     const std::size_t ms = static_cast<std::size_t>(m);
     for (int k = 0; k < m; ++k) ws.rho_old[k] = ws.binv[leave + static_cast<std::size_t>(k) * ms];
   }
@@ -497,8 +506,8 @@ std::size_t lp_memsize(const LpCapacity& c) {
          3 * bytes_for<double>(v) + bytes_for<int>(r) + bytes_for<int>(v) + bytes_for<VarState>(v) +
          bytes_for<double>(v) + 2 * bytes_for<double>(r * r) + 5 * bytes_for<double>(r) +
          3 * bytes_for<double>(v) + bytes_for<int>(r + 1) + bytes_for<int>(z) +
-         bytes_for<double>(z) + bytes_for<double>(v) + bytes_for<double>(r) + bytes_for<int>(r) +
-         24 * kAlign;
+         bytes_for<double>(z) + bytes_for<double>(v) + bytes_for<double>(r) +
+         2 * bytes_for<int>(r) + 24 * kAlign;
 }
 
 LpStatus lp_create(const LpCapacity& c, void* memory, std::size_t bytes, LpWorkspace* ws) {
@@ -541,6 +550,7 @@ LpStatus lp_create(const LpCapacity& c, void* memory, std::size_t bytes, LpWorks
   ws->pivot_row = k.take<double>(v);
   ws->rho_old = k.take<double>(r);
   ws->nonzero = k.take<int>(r);
+  ws->work_perm_cols = k.take<int>(r);
   if (!k.ok) return LpStatus::kCapacityExceeded;
   ws->col_start[0] = 0;
   return LpStatus::kOk;
@@ -713,6 +723,7 @@ LpInfo lp_solve(LpWorkspace& ws, const LpSettings& st) {
       return finish(ws, info);
     }
     const bool bland = degenerate_run > st.degenerate_pivots_before_bland;
+    const bool fresh_pricing = phase1 || !ws.reduced_valid;
     const StepResult r = iterate(ws, st, phase1, bland, &degenerate_run);
     if (r == StepResult::kRefactored) continue;
     if (r == StepResult::kContinue) {
@@ -758,6 +769,11 @@ LpInfo lp_solve(LpWorkspace& ws, const LpSettings& st) {
     if (phase1) {
       info.status = LpStatus::kInfeasible;
       return finish(ws, info);
+    }
+    if (!fresh_pricing) {
+      // Accept only on reduced costs and duals computed afresh for this basis.
+      ws.reduced_valid = false;
+      continue;
     }
     for (int j = 0; j < n; ++j)
       if (ws.state[j] == VarState::kBasic) ws.reduced[j] = 0.0;

@@ -131,8 +131,8 @@ Eigen::Vector3d default_tangent(const Eigen::Vector3d& unit_normal) {
   return t;
 }
 
-bool make_contact(const Eigen::Vector3d& position_m, const Eigen::Vector3d& normal,
-                  double friction, double fmin_N, double fmax_N, ContactPoint* out) {
+bool make_contact(const Eigen::Vector3d& position_m, const Eigen::Vector3d& normal, double friction,
+                  double fmin_N, double fmax_N, ContactPoint* out) {
   if (out == nullptr) return false;
   Eigen::Vector3d n;
   if (!safe_normalize(normal, &n)) return false;
@@ -162,7 +162,8 @@ bool add_surface_contact(BalanceProblem& problem, const Eigen::Vector3d* vertice
 }
 
 // The box is not validated (lo > hi gives an empty set, which the methods report).
-void set_com_box(BalanceProblem& problem, const Eigen::Vector3d& lo_m, const Eigen::Vector3d& hi_m) {
+void set_com_box(BalanceProblem& problem, const Eigen::Vector3d& lo_m,
+                 const Eigen::Vector3d& hi_m) {
   problem.com_bounds.clear();
   for (int axis = 0; axis < 3; ++axis) {
     Halfspace3 upper;

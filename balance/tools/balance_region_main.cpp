@@ -4,8 +4,8 @@
 // Exit codes: 0 ok (also an iteration limit: status "iteration_limit" and a warning),
 // 2 bad input or bad command line, 3 no equilibrium (empty or flat region), 4 solver failure
 // or capacity exceeded. On any error stdout stays empty: the whole output is built first.
-#include <chrono>
 #include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -178,7 +178,8 @@ std::string parse_args(int argc, char** argv, Options* o) {
       if (!(err = take_value(&v)).empty()) return err;
       double t = 0;
       if (!parse_double_arg(v, &t)) return "--tolerance: '" + v + "' is not a number";
-      if (!std::isfinite(t) || !(t > 0.0)) return "--tolerance: must be a finite number > 0 (got " + v + ")";
+      if (!std::isfinite(t) || !(t > 0.0))
+        return "--tolerance: must be a finite number > 0 (got " + v + ")";
       o->tolerance = t;
     } else if (arg == "--max-iterations") {
       std::string v;
@@ -193,8 +194,9 @@ std::string parse_args(int argc, char** argv, Options* o) {
       long long n = 0;
       if (!parse_int_arg(v, &n)) return "--friction-sides: '" + v + "' is not an integer";
       if (n < balance::kMinFrictionSides || n > balance::kMaxFrictionSides) {
-        return "--friction-sides: " + v + " outside [" + std::to_string(balance::kMinFrictionSides) +
-               ", " + std::to_string(balance::kMaxFrictionSides) + "]";
+        return "--friction-sides: " + v + " outside [" +
+               std::to_string(balance::kMinFrictionSides) + ", " +
+               std::to_string(balance::kMaxFrictionSides) + "]";
       }
       o->friction_sides = static_cast<int>(n);
     } else if (arg == "--output" || arg == "-o") {
@@ -345,15 +347,15 @@ int run(int argc, char** argv) {
   if (opt.is_static) {
     const Eigen::Vector3d& g = problem.gravity_mps2;
     if (!(g.z() < 0.0) || g.x() != 0.0 || g.y() != 0.0) {
-      return fail(kExitBadInput, source + ": gravity: [" + num(g.x()) + ", " + num(g.y()) + ", " +
-                                     num(g.z()) +
-                                     "] is not along -z, which --static (the static polygon) needs");
+      return fail(kExitBadInput,
+                  source + ": gravity: [" + num(g.x()) + ", " + num(g.y()) + ", " + num(g.z()) +
+                      "] is not along -z, which --static (the static polygon) needs");
     }
   }
 
   balance::RegionSettings settings;
-  settings.tolerance_m = opt.tolerance.value_or(
-      method == balance::RegionMethod::kProjection ? 1e-3 : 1e-5);
+  settings.tolerance_m =
+      opt.tolerance.value_or(method == balance::RegionMethod::kProjection ? 1e-3 : 1e-5);
   if (opt.max_iterations) settings.max_iterations = *opt.max_iterations;
 
   auto data = balance::make_balance_data();
@@ -361,7 +363,8 @@ int run(int argc, char** argv) {
   auto region = std::make_unique<balance::Region>();  // large: not on the stack
 
   const auto t0 = std::chrono::steady_clock::now();
-  const balance::RegionStatus st = balance::compute_region(problem, method, settings, *data, *region);
+  const balance::RegionStatus st =
+      balance::compute_region(problem, method, settings, *data, *region);
   const auto t1 = std::chrono::steady_clock::now();
   region->stats.time_us = std::chrono::duration<double, std::micro>(t1 - t0).count();
 
@@ -381,12 +384,14 @@ int run(int argc, char** argv) {
     }
     case balance::RegionStatus::kEmpty:
       return fail(kExitNoEquilibrium,
-                  source + ": no CoM position is in equilibrium for every acceleration (the "
-                           "balance region is empty)");
+                  source +
+                      ": no CoM position is in equilibrium for every acceleration (the "
+                      "balance region is empty)");
     case balance::RegionStatus::kNoInterior:
       return fail(kExitNoEquilibrium,
-                  source + ": no CoM position is robustly in equilibrium: the balance region is "
-                           "flat (no interior), unusable as a constraint");
+                  source +
+                      ": no CoM position is robustly in equilibrium: the balance region is "
+                      "flat (no interior), unusable as a constraint");
     case balance::RegionStatus::kSolverFailure:
       return fail(kExitSolver, source +
                                    ": solver failure: an LP ended numerically failed or unbounded "
@@ -396,8 +401,8 @@ int run(int argc, char** argv) {
                                    ": capacity exceeded: the region needs more vertices or faces "
                                    "than the compiled capacity (try a larger --tolerance)");
     default:
-      return fail(kExitSolver, source + ": unexpected region status " +
-                                   std::to_string(static_cast<int>(st)));
+      return fail(kExitSolver,
+                  source + ": unexpected region status " + std::to_string(static_cast<int>(st)));
   }
 
   const std::string out = region_json(*region, status, method_name);

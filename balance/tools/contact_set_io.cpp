@@ -32,7 +32,7 @@ constexpr double kDefaultGravityZ = -9.81;
 const Vector3d kDefaultComMin(-1.0, -1.0, 0.0);
 const Vector3d kDefaultComMax(1.0, 1.0, 2.0);
 
-std::string quoted(std::string_view s) { return "'" + std::string(s) + "'"; }
+std::string squote(std::string_view s) { return "'" + std::string(s) + "'"; }
 
 std::string vec_text(const Vector3d& v) {
   return "[" + format_number(v.x()) + ", " + format_number(v.y()) + ", " + format_number(v.z()) +
@@ -66,7 +66,8 @@ struct JsonErrorSax : nlohmann::json_sax<json> {
   bool end_object() override { return true; }
   bool start_array(std::size_t) override { return true; }
   bool end_array() override { return true; }
-  bool parse_error(std::size_t pos, const std::string&, const nlohmann::detail::exception& ex) override {
+  bool parse_error(std::size_t pos, const std::string&,
+                   const nlohmann::detail::exception& ex) override {
     position = pos;
     what = ex.what();
     // "[json.exception.parse_error.101] parse error at line 1, ..." -> "parse error at line 1, ..."
@@ -161,12 +162,12 @@ class JsonReader {
   bool only_keys(const json& object, const std::string& prefix,
                  std::initializer_list<const char*> allowed) {
     for (auto it = object.begin(); it != object.end(); ++it) {
-      const bool known = std::any_of(allowed.begin(), allowed.end(),
-                                     [&](const char* a) { return it.key() == a; });
+      const bool known =
+          std::any_of(allowed.begin(), allowed.end(), [&](const char* a) { return it.key() == a; });
       if (!known) {
         std::string list;
         for (const char* a : allowed) list += std::string(list.empty() ? "" : ", ") + a;
-        return fail((prefix.empty() ? "" : prefix + ": ") + "unknown field " + quoted(it.key()) +
+        return fail((prefix.empty() ? "" : prefix + ": ") + "unknown field " + squote(it.key()) +
                     " (expected one of: " + list + ")");
       }
     }
@@ -174,11 +175,12 @@ class JsonReader {
   }
 
   bool missing(const std::string& prefix, const char* key) {
-    return fail((prefix.empty() ? "" : prefix + ": ") + "missing field " + quoted(key));
+    return fail((prefix.empty() ? "" : prefix + ": ") + "missing field " + squote(key));
   }
 
   bool parse(const json& root, ContactSet& set) {
-    if (!root.is_object()) return fail("expected a JSON object at the top level, got " + type_of(root));
+    if (!root.is_object())
+      return fail("expected a JSON object at the top level, got " + type_of(root));
     if (!only_keys(root, "",
                    {"mass", "gravity", "friction_sides", "com_bounds", "accelerations", "contacts",
                     "name", "comment", "description"})) {
@@ -263,8 +265,8 @@ class JsonReader {
     for (int k = 0; k < 3; ++k) {
       if (!((*lo)[k] < (*hi)[k])) {
         const std::string ks = "[" + std::to_string(k) + "]";
-        return fail(field + ": min" + ks + " (" + format_number((*lo)[k]) + ") must be < max" +
-                    ks + " (" + format_number((*hi)[k]) + ")");
+        return fail(field + ": min" + ks + " (" + format_number((*lo)[k]) + ") must be < max" + ks +
+                    " (" + format_number((*hi)[k]) + ")");
       }
     }
     return true;
@@ -284,7 +286,8 @@ class JsonReader {
     for (std::size_t k = 0; k < j.size(); ++k) {
       Vector3d a;
       if (!vec3(j[k], field + "[" + std::to_string(k) + "]", &a)) return false;
-      if (!p.com_accelerations_mps2.push_back(a)) return fail("internal error: acceleration capacity");
+      if (!p.com_accelerations_mps2.push_back(a))
+        return fail("internal error: acceleration capacity");
     }
     return true;
   }
@@ -321,8 +324,9 @@ class JsonReader {
   bool contact(const json& c, std::size_t i, ContactSet& set) {
     const std::string field = "contacts[" + std::to_string(i) + "]";
     if (!c.is_object()) return fail(field + ": expected an object, got " + type_of(c));
-    if (!only_keys(c, field,
-                   {"name", "position", "surface", "normal", "friction", "fmin", "fmax", "comment"})) {
+    if (!only_keys(
+            c, field,
+            {"name", "position", "surface", "normal", "friction", "fmin", "fmax", "comment"})) {
       return false;
     }
     std::string name;
@@ -355,18 +359,16 @@ class JsonReader {
     double fmin = 0.0;
     if (const json* f = find(c, "fmin")) {
       if (!number(*f, field + ".fmin", &fmin)) return false;
-      if (fmin < 0.0) return fail(field + ".fmin: negative (" + format_number(fmin) + "); must be >= 0");
+      if (fmin < 0.0)
+        return fail(field + ".fmin: negative (" + format_number(fmin) + "); must be >= 0");
     }
     double fmax = kInfinity;
     if (const json* f = find(c, "fmax")) {
-      if (f->is_number() && std::isinf(f->get<double>()) && f->get<double>() > 0.0) {
-        fmax = kInfinity;  // e.g. 1e999
-      } else if (!f->is_null()) {
-        if (!number(*f, field + ".fmax", &fmax)) return false;
-      }
+      if (!f->is_null() && !number(*f, field + ".fmax", &fmax)) return false;
     }
     if (fmin > fmax) {
-      return fail(field + ".fmin (" + format_number(fmin) + ") > fmax (" + format_number(fmax) + ")");
+      return fail(field + ".fmin (" + format_number(fmin) + ") > fmax (" + format_number(fmax) +
+                  ")");
     }
 
     BalanceProblem& p = set.problem;
@@ -453,15 +455,16 @@ class XmlReader {
   [[nodiscard]] const std::string& message() const { return message_; }
 
   bool fail(const tinyxml2::XMLElement* at, const std::string& what) {
-    message_ = source_ + (at != nullptr ? ":" + std::to_string(at->GetLineNum()) : "") + ": " + what;
+    message_ =
+        source_ + (at != nullptr ? ":" + std::to_string(at->GetLineNum()) : "") + ": " + what;
     return false;
   }
 
   bool parse(std::string_view text, ContactSet& set) {
     tinyxml2::XMLDocument doc;
     if (doc.Parse(text.data(), text.size()) != tinyxml2::XML_SUCCESS) {
-      message_ = source_ + ":" + std::to_string(doc.ErrorLineNum()) + ": malformed XML: " +
-                 (doc.ErrorStr() != nullptr ? doc.ErrorStr() : "parse error");
+      message_ = source_ + ":" + std::to_string(doc.ErrorLineNum()) +
+                 ": malformed XML: " + (doc.ErrorStr() != nullptr ? doc.ErrorStr() : "parse error");
       return false;
     }
     const tinyxml2::XMLElement* root = doc.RootElement();
@@ -510,7 +513,7 @@ class XmlReader {
     const char* text = e->Attribute(attr);
     if (present != nullptr) *present = text != nullptr;
     if (text == nullptr) {
-      if (required) return fail(e, where + ": missing attribute " + quoted(attr));
+      if (required) return fail(e, where + ": missing attribute " + squote(attr));
       return true;
     }
     return number_text(e, text, where + " " + attr, out);
@@ -522,11 +525,11 @@ class XmlReader {
       case NumberParse::kOk:
         return true;
       case NumberParse::kNotANumber:
-        return fail(e, where + ": " + quoted(text != nullptr ? text : "") + " is not a number");
+        return fail(e, where + ": " + squote(text != nullptr ? text : "") + " is not a number");
       case NumberParse::kOutOfRange:
-        return fail(e, where + ": " + quoted(text) + " is out of range");
+        return fail(e, where + ": " + squote(text) + " is out of range");
       case NumberParse::kNotFinite:
-        return fail(e, where + ": " + quoted(text) + " is not a finite number");
+        return fail(e, where + ": " + squote(text) + " is not a finite number");
     }
     return fail(e, where + ": bad number");
   }
@@ -538,10 +541,10 @@ class XmlReader {
     const char* c = m->Attribute("column");
     long long n = 0;
     if (r != nullptr && (!parse_int(r, &n) || n != rows)) {
-      return fail(m, where + ": row=" + quoted(r) + ", expected " + std::to_string(rows));
+      return fail(m, where + ": row=" + squote(r) + ", expected " + std::to_string(rows));
     }
     if (c != nullptr && (!parse_int(c, &n) || n != cols)) {
-      return fail(m, where + ": column=" + quoted(c) + ", expected " + std::to_string(cols));
+      return fail(m, where + ": column=" + squote(c) + ", expected " + std::to_string(cols));
     }
     int row = 0;
     for (const tinyxml2::XMLElement* line = m->FirstChildElement(); line != nullptr;
@@ -572,8 +575,8 @@ class XmlReader {
       ++row;
     }
     if (row != rows) {
-      return fail(m, where + ": expected " + std::to_string(rows) + " <line>, got " +
-                         std::to_string(row));
+      return fail(
+          m, where + ": expected " + std::to_string(rows) + " <line>, got " + std::to_string(row));
     }
     return true;
   }
@@ -610,7 +613,8 @@ class XmlReader {
         num_feet = e;
         const char* t = e->Attribute("n_feet");
         if (t == nullptr) return fail(e, "NumFeet: missing attribute 'n_feet'");
-        if (!parse_int(t, &n_feet)) return fail(e, "NumFeet n_feet: " + quoted(t) + " is not an integer");
+        if (!parse_int(t, &n_feet))
+          return fail(e, "NumFeet n_feet: " + squote(t) + " is not an integer");
       } else if (n == "ContactPoint") {
         if (!parse_contact(e, index, set)) return false;
         ++index;
@@ -628,9 +632,8 @@ class XmlReader {
 
   bool parse_contact(const tinyxml2::XMLElement* cp, int index, ContactSet& set) {
     const char* name_attr = cp->Attribute("name");
-    const std::string name =
-        name_attr != nullptr ? name_attr : "contact_" + std::to_string(index);
-    const std::string where = "ContactPoint[" + std::to_string(index) + "] " + quoted(name);
+    const std::string name = name_attr != nullptr ? name_attr : "contact_" + std::to_string(index);
+    const std::string where = "ContactPoint[" + std::to_string(index) + "] " + squote(name);
 
     const tinyxml2::XMLElement* friction_e = nullptr;
     const tinyxml2::XMLElement* flim_e = nullptr;
@@ -655,7 +658,8 @@ class XmlReader {
         friction_e = e;
         if (!attr_number(e, "mu", where + ": friction", true, &mu)) return false;
         if (mu < 0.0) {
-          return fail(e, where + ": friction mu: negative (" + format_number(mu) + "); must be >= 0");
+          return fail(e,
+                      where + ": friction mu: negative (" + format_number(mu) + "); must be >= 0");
         }
       } else if (n == "flim") {
         if (flim_e != nullptr) return duplicate(e, flim_e);
@@ -680,8 +684,8 @@ class XmlReader {
             for (int j = 0; j < 3; ++j) R(i, j) = r[i * 3 + j];
           }
         } else {
-          return fail(e, where + ": matrix name=" + quoted(m) +
-                             " (expected 'position' or 'rotation')");
+          return fail(
+              e, where + ": matrix name=" + squote(m) + " (expected 'position' or 'rotation')");
         }
       } else if (n == "rotation") {
         if (euler_e != nullptr) return duplicate(e, euler_e);
@@ -693,7 +697,8 @@ class XmlReader {
           return false;
         }
         // Proper Euler angles X-Z-X: R = Rx(phi) Rz(theta) Rx(psi).
-        R = (Eigen::AngleAxisd(phi, Vector3d::UnitX()) * Eigen::AngleAxisd(theta, Vector3d::UnitZ()) *
+        R = (Eigen::AngleAxisd(phi, Vector3d::UnitX()) *
+             Eigen::AngleAxisd(theta, Vector3d::UnitZ()) *
              Eigen::AngleAxisd(psi, Vector3d::UnitX()))
                 .toRotationMatrix();
       } else if (n == "contactType") {
@@ -705,7 +710,7 @@ class XmlReader {
           return fail(e, where + ": contactType 'constrained' is not supported (only 'support')");
         }
         if (type != "support") {
-          return fail(e, where + ": contactType type=" + quoted(type) + " (expected 'support')");
+          return fail(e, where + ": contactType type=" + squote(type) + " (expected 'support')");
         }
       } else {
         return fail(e, where + ": unknown element <" + n +
@@ -713,16 +718,19 @@ class XmlReader {
       }
     }
     if (friction_e == nullptr) return fail(cp, where + ": missing element <friction mu=..>");
-    if (position_e == nullptr) return fail(cp, where + ": missing element <matrix name='position'>");
+    if (position_e == nullptr)
+      return fail(cp, where + ": missing element <matrix name='position'>");
     if (euler_e == nullptr && rotmat_e == nullptr) {
-      return fail(cp, where + ": missing orientation (<rotation phi theta psi> or "
-                              "<matrix name='rotation'>)");
+      return fail(cp, where +
+                          ": missing orientation (<rotation phi theta psi> or "
+                          "<matrix name='rotation'>)");
     }
     if (euler_e != nullptr && rotmat_e != nullptr) {
       return fail(rotmat_e, where + ": both <rotation> and <matrix name='rotation'> (give one)");
     }
     if (fmin < 0.0) {
-      return fail(flim_e, where + ": flim fmin: negative (" + format_number(fmin) + "); must be >= 0");
+      return fail(flim_e,
+                  where + ": flim fmin: negative (" + format_number(fmin) + "); must be >= 0");
     }
     if (fmin > fmax) {
       return fail(flim_e, where + ": flim fmin (" + format_number(fmin) + ") > fmax (" +
@@ -735,7 +743,8 @@ class XmlReader {
                                   format_number(err) + ")");
       }
       if (R.determinant() < 0.0) {
-        return fail(rotmat_e, where + ": matrix 'rotation' has a negative determinant (a reflection)");
+        return fail(rotmat_e,
+                    where + ": matrix 'rotation' has a negative determinant (a reflection)");
       }
     }
     // normal = R[:,2], tangent1 = R[:,0], re-orthonormalised (file values are rounded).
@@ -766,14 +775,15 @@ class XmlReader {
     if (count == 0) return fail(acc, "accelerations: empty (need at least one <matrix>)");
     const std::size_t total = static_cast<std::size_t>(p.com_accelerations_mps2.size() + count);
     if (total > static_cast<std::size_t>(kMaxAccelerations)) {
-      return fail(acc, "accelerations: too many accelerations " +
-                           capacity_text(total, kMaxAccelerations));
+      return fail(
+          acc, "accelerations: too many accelerations " + capacity_text(total, kMaxAccelerations));
     }
     int k = 0;
     for (const tinyxml2::XMLElement* e = acc->FirstChildElement(); e != nullptr;
          e = e->NextSiblingElement(), ++k) {
-      const std::string where = "accelerations: matrix[" + std::to_string(k) + "]" +
-                                (e->Attribute("name") != nullptr ? " " + quoted(e->Attribute("name")) : "");
+      const std::string where =
+          "accelerations: matrix[" + std::to_string(k) + "]" +
+          (e->Attribute("name") != nullptr ? " " + squote(e->Attribute("name")) : "");
       if (element_name(e) != "matrix") {
         return fail(e, "accelerations: unexpected <" + element_name(e) + "> (expected <matrix>)");
       }
@@ -831,9 +841,12 @@ IoResult parse_json_contact_set(std::string_view text, std::string_view source, 
   if (root.is_discarded()) {
     JsonErrorSax sax;
     (void)json::sax_parse(text.begin(), text.end(), &sax);
-    const std::string key = last_key_before(text, sax.position);
+    // Name the field near the error, unless the text just ended (then "near" means nothing).
+    const std::size_t content_end = text.find_last_not_of(" \t\r\n") + 1;
+    const std::string key =
+        sax.position < content_end ? last_key_before(text, sax.position) : std::string();
     return failure(std::string(source) + ": malformed JSON" +
-                   (key.empty() ? "" : " (near field " + quoted(key) + ")") + ": " +
+                   (key.empty() ? "" : " (near field " + squote(key) + ")") + ": " +
                    (sax.what.empty() ? "syntax error" : sax.what));
   }
   JsonReader reader(source);
@@ -878,12 +891,13 @@ IoResult load_contact_set(const std::string& path, ContactSet& out) {
     return failure(path + ": cannot open file: " +
                    (ec ? ec.message() : std::string("No such file or directory")));
   }
-  if (std::filesystem::is_directory(st)) return failure(path + ": cannot open file: is a directory");
+  if (std::filesystem::is_directory(st))
+    return failure(path + ": cannot open file: is a directory");
   errno = 0;
   std::ifstream file(path, std::ios::binary);
   if (!file) {
-    return failure(path + ": cannot open file: " +
-                   (errno != 0 ? std::strerror(errno) : "unknown error"));
+    return failure(path +
+                   ": cannot open file: " + (errno != 0 ? std::strerror(errno) : "unknown error"));
   }
   text.assign(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>());
   if (file.bad()) return failure(path + ": read error");
@@ -898,7 +912,7 @@ std::string describe_problem_error(const ProblemCheck& check, const ContactSet& 
   auto contact_field = [&](int k) {
     std::string s = "contacts[" + std::to_string(k) + "]";
     if (k >= 0 && static_cast<std::size_t>(k) < set.contact_names.size()) {
-      s += " " + quoted(set.contact_names[static_cast<std::size_t>(k)]);
+      s += " " + squote(set.contact_names[static_cast<std::size_t>(k)]);
     }
     return s;
   };

@@ -19,8 +19,8 @@ constexpr const char* kRegionFill = "#4a90d9";
 constexpr const char* kRegionStroke = "#1f5fa8";
 constexpr const char* kContactColor = "#d0021b";
 constexpr const char* kNormalColor = "#e08a00";
-constexpr double kPanelPx = 420.0;   // largest side of a 3D view
-constexpr double kPlotPx = 720.0;    // largest side of the 2D plot
+constexpr double kPanelPx = 420.0;  // largest side of a 3D view
+constexpr double kPlotPx = 720.0;   // largest side of the 2D plot
 constexpr double kMargin = 70.0;
 
 std::string escape(std::string_view s) {
@@ -168,10 +168,11 @@ class Svg {
            px(height) + "\" viewBox=\"0 0 " + px(width) + " " + px(height) +
            "\" font-family=\"Helvetica, Arial, sans-serif\">\n";
     out += "<title>" + escape(title) + "</title>\n";
-    out += "<defs><marker id=\"arrow\" viewBox=\"0 0 10 10\" refX=\"9\" refY=\"5\" "
-           "markerWidth=\"6\" markerHeight=\"6\" orient=\"auto-start-reverse\">"
-           "<path d=\"M 0 0 L 10 5 L 0 10 z\" fill=\"" +
-           std::string(kNormalColor) + "\"/></marker></defs>\n";
+    out +=
+        "<defs><marker id=\"arrow\" viewBox=\"0 0 10 10\" refX=\"9\" refY=\"5\" "
+        "markerWidth=\"6\" markerHeight=\"6\" orient=\"auto-start-reverse\">"
+        "<path d=\"M 0 0 L 10 5 L 0 10 z\" fill=\"" +
+        std::string(kNormalColor) + "\"/></marker></defs>\n";
     out += "<rect x=\"0\" y=\"0\" width=\"" + px(width) + "\" height=\"" + px(height) +
            "\" fill=\"white\"/>\n";
     out += body_;
@@ -186,12 +187,14 @@ class Svg {
 void draw_axes(Svg& svg, const Panel& p, double step) {
   svg.add("<g class=\"axes\">");
   svg.add("<rect x=\"" + px(p.x0) + "\" y=\"" + px(p.y0) + "\" width=\"" + px(p.width()) +
-          "\" height=\"" + px(p.height()) + "\" fill=\"none\" stroke=\"#888\" stroke-width=\"1\"/>");
+          "\" height=\"" + px(p.height()) +
+          "\" fill=\"none\" stroke=\"#888\" stroke-width=\"1\"/>");
   const std::string grid = "stroke=\"#e4e4e4\" stroke-width=\"1\"";
   const std::string label = "font-size=\"11\" fill=\"#444\"";
   for (double u = std::ceil(p.umin / step) * step; u <= p.umax + 1e-9 * step; u += step) {
     svg.line(p.X(u), p.y0, p.X(u), p.y0 + p.height(), grid);
-    svg.text(p.X(u), p.y0 + p.height() + 15, tick_label(u, step), label + " text-anchor=\"middle\"");
+    svg.text(p.X(u), p.y0 + p.height() + 15, tick_label(u, step),
+             label + " text-anchor=\"middle\"");
   }
   for (double v = std::ceil(p.vmin / step) * step; v <= p.vmax + 1e-9 * step; v += step) {
     svg.line(p.x0, p.Y(v), p.x0 + p.width(), p.Y(v), grid);
@@ -228,8 +231,9 @@ void draw_region_view(Svg& svg, const Panel& p, const Region& r) {
     std::vector<std::pair<double, double>> poly;
     for (const Vector2d& q : hull2d(pts)) poly.emplace_back(p.X(q.x()), p.Y(q.y()));
     if (poly.size() >= 3) {
-      svg.polygon(poly, "fill=\"" + std::string(kRegionFill) + "\" fill-opacity=\"0.25\" stroke=\"" +
-                            kRegionStroke + "\" stroke-width=\"2\" stroke-linejoin=\"round\"");
+      svg.polygon(poly, "fill=\"" + std::string(kRegionFill) +
+                            "\" fill-opacity=\"0.25\" stroke=\"" + kRegionStroke +
+                            "\" stroke-width=\"2\" stroke-linejoin=\"round\"");
     }
     std::set<std::pair<int, int>> edges;
     const int nf = r.face_start.size() - 1;
@@ -248,7 +252,7 @@ void draw_region_view(Svg& svg, const Panel& p, const Region& r) {
               px(p.X(r.vertices[j])) + " " + px(p.Y(r.vertices[j]));
     }
     svg.add(path + "\" fill=\"none\" stroke=\"" + kRegionStroke +
-            "\" stroke-width=\"0.8\" stroke-opacity=\"0.8\"/>");
+            "\" stroke-width=\"0.6\" stroke-opacity=\"0.6\"/>");
     if (edges.empty()) {
       for (const Vector3d& v : r.vertices) {
         svg.circle(p.X(v), p.Y(v), 1.5, "fill=\"" + std::string(kRegionStroke) + "\"");
@@ -274,23 +278,45 @@ void draw_contacts(Svg& svg, const Panel& p, const BalanceProblem& problem,
     }
     svg.circle(p.X(c.position_m), p.Y(c.position_m), 3.5,
                "fill=\"" + std::string(kContactColor) + "\" stroke=\"white\" stroke-width=\"0.8\"");
-    if (static_cast<std::size_t>(i) < names.size()) {
-      svg.text(p.X(c.position_m) + 5, p.Y(c.position_m) - 5, names[static_cast<std::size_t>(i)],
-               "font-size=\"9\" fill=\"#7a0010\"");
-    }
+  }
+  // Labels last, skipping those that would overlap one already placed (dense contact
+  // clusters, e.g. the corners of a sole seen from the side, stay readable).
+  std::vector<std::array<double, 4>> placed;  // x0, y0, x1, y1 (px)
+  for (int i = 0; i < problem.contacts.size() && static_cast<std::size_t>(i) < names.size(); ++i) {
+    const std::string& name = names[static_cast<std::size_t>(i)];
+    const double x = p.X(problem.contacts[i].position_m) + 5;
+    const double y = p.Y(problem.contacts[i].position_m) - 5;
+    const std::array<double, 4> box = {x, y - 9, x + 5.2 * static_cast<double>(name.size()), y + 1};
+    const bool overlaps = std::any_of(placed.begin(), placed.end(), [&](const auto& b) {
+      return box[0] < b[2] && b[0] < box[2] && box[1] < b[3] && b[1] < box[3];
+    });
+    if (overlaps) continue;
+    placed.push_back(box);
+    svg.text(x, y, name, "font-size=\"9\" fill=\"#7a0010\"");
   }
   svg.add("</g>");
 }
 
-// Legend and scale bar, starting at (x, y).
-void draw_legend(Svg& svg, double x, double y, double step, double scale, bool normals,
-                 bool has_region) {
+// A scale bar of `step` meters with its left end at (x, y).
+void draw_scale_bar(Svg& svg, double x, double y, double step, double scale) {
+  const double bar = step * scale;
+  svg.add("<g class=\"scale\">");
+  svg.line(x, y, x + bar, y, "stroke=\"black\" stroke-width=\"2\"");
+  svg.line(x, y - 4, x, y + 4, "stroke=\"black\" stroke-width=\"1\"");
+  svg.line(x + bar, y - 4, x + bar, y + 4, "stroke=\"black\" stroke-width=\"1\"");
+  svg.text(x + bar + 6, y + 4, tick_label(step, step) + " m", "font-size=\"12\"");
+  svg.add("</g>");
+}
+
+// Legend starting at (x, y); returns the y below it.
+double draw_legend(Svg& svg, double x, double y, bool normals, bool has_region,
+                   std::string_view note) {
   svg.add("<g class=\"legend\">");
   double yy = y;
   if (has_region) {
     svg.add("<rect x=\"" + px(x) + "\" y=\"" + px(yy - 9) +
-            "\" width=\"16\" height=\"10\" fill=\"" + kRegionFill + "\" fill-opacity=\"0.35\" stroke=\"" +
-            kRegionStroke + "\"/>");
+            "\" width=\"16\" height=\"10\" fill=\"" + kRegionFill +
+            "\" fill-opacity=\"0.35\" stroke=\"" + kRegionStroke + "\"/>");
     svg.text(x + 22, yy, "CoM balance region", "font-size=\"12\"");
     yy += 18;
   }
@@ -299,16 +325,15 @@ void draw_legend(Svg& svg, double x, double y, double step, double scale, bool n
   yy += 18;
   if (normals) {
     svg.line(x, yy - 4, x + 16, yy - 4,
-             "stroke=\"" + std::string(kNormalColor) + "\" stroke-width=\"1.5\" marker-end=\"url(#arrow)\"");
-    svg.text(x + 22, yy, "contact normal", "font-size=\"12\"");
+             "stroke=\"" + std::string(kNormalColor) +
+                 "\" stroke-width=\"1.5\" marker-end=\"url(#arrow)\"");
+    svg.text(x + 22, yy, "contact normal (into the robot)", "font-size=\"12\"");
     yy += 18;
   }
-  const double bar = step * scale;
-  svg.line(x, yy, x + bar, yy, "stroke=\"black\" stroke-width=\"2\"");
-  svg.line(x, yy - 4, x, yy + 4, "stroke=\"black\" stroke-width=\"1\"");
-  svg.line(x + bar, yy - 4, x + bar, yy + 4, "stroke=\"black\" stroke-width=\"1\"");
-  svg.text(x + bar + 6, yy + 4, tick_label(step, step) + " m", "font-size=\"12\"");
+  svg.text(x, yy, note, "font-size=\"11\" fill=\"#444\"");
+  yy += 18;
   svg.add("</g>");
+  return yy;
 }
 
 struct Box3 {
@@ -337,25 +362,23 @@ std::string region_to_svg(const Region& region, const BalanceProblem& problem,
   if (!is2d) {
     for (const ContactPoint& c : problem.contacts) box.add(c.position_m + normal_length * c.normal);
   }
-  // Pad by 8% of the largest span, and give flat directions some extent.
-  const double pad = 0.08 * std::max(0.05, (box.hi - box.lo).maxCoeff());
-  Vector3d lo = box.lo - Vector3d::Constant(pad), hi = box.hi + Vector3d::Constant(pad);
+  // Pad each axis by 8% of its span; give flat axes (e.g. z of ground contacts in 2D) an
+  // extent of 10% of the largest span.
+  const double largest = std::max(0.05, (box.hi - box.lo).maxCoeff());
+  Vector3d lo = box.lo, hi = box.hi;
   for (int k = 0; k < 3; ++k) {
-    if (hi[k] - lo[k] < 4 * pad) {
-      const double mid = 0.5 * (lo[k] + hi[k]);
-      lo[k] = mid - 2 * pad;
-      hi[k] = mid + 2 * pad;
-    }
+    const double span = std::max(hi[k] - lo[k], 0.1 * largest);
+    const double mid = 0.5 * (lo[k] + hi[k]);
+    lo[k] = mid - 0.58 * span;
+    hi[k] = mid + 0.58 * span;
   }
-
   Svg svg;
-  std::string subtitle = std::string(is2d ? "static CoM polygon (x-y)" : "3D CoM region") +
-                         " | method: " + method_text(region.stats.method) +
-                         " | status: " + status_text(region.status) + " | " +
-                         std::to_string(region.vertices.size()) + " vertices, " +
-                         std::to_string(region.halfspaces.size()) + " half-spaces, " +
-                         std::to_string(problem.contacts.size()) + " contacts, mass " +
-                         px(problem.mass_kg) + " kg";
+  std::string subtitle =
+      std::string(is2d ? "static CoM polygon (x-y)" : "3D CoM region") +
+      " | method: " + method_text(region.stats.method) +
+      " | status: " + status_text(region.status) + " | " + std::to_string(region.vertices.size()) +
+      " vertices, " + std::to_string(region.halfspaces.size()) + " half-spaces, " +
+      std::to_string(problem.contacts.size()) + " contacts, mass " + px(problem.mass_kg) + " kg";
   const bool has_region = region.vertices.size() > 0;
 
   double width = 0, height = 0;
@@ -378,17 +401,20 @@ std::string region_to_svg(const Region& region, const BalanceProblem& problem,
     draw_region_view(svg, p, region);
     draw_contacts(svg, p, problem, contact_names, 0.0, false);
     if (!has_region) {
-      svg.text(p.x0 + p.width() / 2, p.y0 + 24, "no region (" + std::string(status_text(region.status)) + ")",
+      svg.text(p.x0 + p.width() / 2, p.y0 + 24,
+               "no region (" + std::string(status_text(region.status)) + ")",
                "font-size=\"16\" fill=\"#b00\" text-anchor=\"middle\"");
     }
-    draw_legend(svg, p.x0 + p.width() + 30, p.y0 + 20, step, p.scale, false, has_region);
-    width = std::max(p.x0 + p.width() + 220, 760.0);
+    const double below = draw_legend(svg, p.x0 + p.width() + 30, p.y0 + 20, false, has_region,
+                                     "axes in meters (equal scales)");
+    draw_scale_bar(svg, p.x0 + p.width() + 30, below + 6, step, p.scale);
+    width = std::max(p.x0 + p.width() + 240, 760.0);
     height = p.y0 + p.height() + 60;
   } else {
-    const double scale = kPanelPx / (hi - lo).maxCoeff();
-    const double step = nice_step((hi - lo).maxCoeff(), 6.0);
+    // Each view is isotropic and fits kPanelPx; ticks and a scale bar per view.
     const std::array<std::array<int, 2>, 3> axes = {{{0, 1}, {0, 2}, {1, 2}}};
-    const std::array<const char*, 3> names = {"top view (x-y)", "front view (x-z)", "side view (y-z)"};
+    const std::array<const char*, 3> names = {"top view (x-y)", "front view (x-z)",
+                                              "side view (y-z)"};
     const std::array<const char*, 3> labels = {"x (m)", "y (m)", "z (m)"};
     double x = kMargin;
     double panel_h = 0;
@@ -403,22 +429,27 @@ std::string region_to_svg(const Region& region, const BalanceProblem& problem,
       p.umax = hi[p.iu];
       p.vmin = lo[p.iv];
       p.vmax = hi[p.iv];
-      p.scale = scale;
+      const double span = std::max(p.umax - p.umin, p.vmax - p.vmin);
+      p.scale = kPanelPx / span;
       p.x0 = x;
       p.y0 = kMargin + 10;
+      const double step = nice_step(span, 6.0);
       draw_axes(svg, p, step);
       draw_region_view(svg, p, region);
       draw_contacts(svg, p, problem, contact_names, normal_length, true);
       if (!has_region) {
-        svg.text(p.x0 + p.width() / 2, p.y0 + 24, "no region (" + std::string(status_text(region.status)) + ")",
+        svg.text(p.x0 + p.width() / 2, p.y0 + 24,
+                 "no region (" + std::string(status_text(region.status)) + ")",
                  "font-size=\"16\" fill=\"#b00\" text-anchor=\"middle\"");
       }
-      x += p.width() + kMargin + 20;
+      draw_scale_bar(svg, p.x0, p.y0 + p.height() + 56, step, p.scale);
+      x += std::max(p.width(), 140.0) + kMargin + 20;
       panel_h = std::max(panel_h, p.height());
     }
-    draw_legend(svg, kMargin, kMargin + 10 + panel_h + 60, step, scale, true, has_region);
+    const double below = draw_legend(svg, kMargin, kMargin + 10 + panel_h + 90, true, has_region,
+                                     "axes in meters, equal scales within each view");
     width = std::max(x, 760.0);
-    height = kMargin + 10 + panel_h + 60 + 90;
+    height = below + 10;
   }
   svg.text(kMargin, 26, title, "font-size=\"18\" font-weight=\"bold\"");
   svg.text(kMargin, 46, subtitle, "font-size=\"12\" fill=\"#444\"");

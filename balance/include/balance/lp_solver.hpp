@@ -94,6 +94,7 @@ struct LpWorkspace {
   double* pivot_row = nullptr;   // max_cols + max_rows: rho^T [A -I]
   double* rho_old = nullptr;     // max_rows
   int* nonzero = nullptr;        // max_rows: indices of the non-zeros of alpha
+  int* work_perm_cols = nullptr; // max_rows: refactorisation scratch
   bool reduced_valid = false;    // `reduced` holds the phase-2 reduced costs of this basis
   int cols_added = 0;            // columns added since lp_begin
   bool has_basis = false;        // a basis exists that matches the current dimensions

@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# Builds (Release, embedded defaults) and runs the main job: the balance region of the bundled
+# box-pushing stance (two feet, right hand on a table, left hand on a box; 8 CoM accelerations),
+# printed as JSON, with a plot (SVG, three orthographic views).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DBALANCE_BUILD_TESTS=OFF >/dev/null
+cmake --build build --target balance-region
+mkdir -p out
+./build/balance/tools/balance-region tests/data/hrp4_box_pushing.json \
+  --output out/hrp4_box_pushing_region.json --svg out/hrp4_box_pushing_region.svg
+./build/balance/tools/balance-region tests/data/hrp4_box_pushing.json --static \
+  --svg out/hrp4_box_pushing_static.svg > out/hrp4_box_pushing_static.json
+python3 - <<'PY'
+import json
+r = json.load(open("out/hrp4_box_pushing_region.json"))
+s = json.load(open("out/hrp4_box_pushing_static.json"))
+st = r["stats"]
+print(f"robust 3D region ({st['method']}): {len(r['vertices'])} vertices, {len(r['halfspaces'])} faces, "
+      f"{st['lp_solves']} LPs, {st['pivots']} pivots, {st['time_us']:.0f} us")
+print(f"static polygon: {len(s['vertices'])} vertices, {s['stats']['time_us']:.0f} us")
+print("wrote out/hrp4_box_pushing_region.{json,svg} and out/hrp4_box_pushing_static.svg")
+PY

@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# Installs what building and testing need, from Debian 12 packages (run as root).
+set -euo pipefail
+export DEBIAN_FRONTEND=noninteractive
+apt-get update -qq
+apt-get install -y -qq --no-install-recommends \
+  build-essential cmake ninja-build pkg-config \
+  libeigen3-dev googletest libgtest-dev libbenchmark-dev \
+  nlohmann-json3-dev libtinyxml2-dev \
+  libglpk-dev libqhull-dev \
+  g++-aarch64-linux-gnu qemu-user-static \
+  clang libclang-rt-14-dev valgrind >/dev/null
+echo "dependencies installed"
