@@ -22,21 +22,22 @@
 //    groups coplanar triangles (within eps) into planar facets.
 //  * Face planes are computed from the two shortest edges, and in exact (expansion) arithmetic
 //    for thin triangles, so even slivers carry an accurate supporting plane.
-#include <cstddef>
-#include <cstdint>
-
+//  * The result does not depend on the hints. Exactness assumes coordinate products do not
+//    underflow (coordinates 0 or larger than ~1e-90 in magnitude, i.e. never subnormal-tiny).
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cstddef>
+#include <cstdint>
 
 namespace balance {
 
 enum class HullStatus : std::uint8_t {
   kOk,
-  kInside,             // point not outside by more than eps (or within eps of a vertex): unchanged
-  kDegenerate,         // input has no 3D extent (fewer than 4 points, or coplanar within eps)
-  kCapacityExceeded,   // more points or faces than the workspace was created for: unchanged
-  kInvalidInput,       // NaN / infinite coordinates, bad memory, bad arguments, hull not built
-  kNumericalFailure,   // an invariant broke (should not happen; reported by hull_check too)
+  kInside,            // point not outside by more than eps (or within eps of a vertex): unchanged
+  kDegenerate,        // input has no 3D extent (fewer than 4 points, or coplanar within eps)
+  kCapacityExceeded,  // more points or faces than the workspace was created for: unchanged
+  kInvalidInput,      // NaN / infinite coordinates, bad memory, bad arguments, hull not built
+  kNumericalFailure,  // an invariant broke (should not happen; reported by hull_check too)
 };
 [[nodiscard]] const char* to_string(HullStatus status);
 
@@ -65,7 +66,7 @@ struct ConvexHull3 {
   double relative_eps = 1e-10;
   double extent = 0.0;  // bounding-box diagonal of the hull_init points
   double eps = 0.0;
-  bool built = false;   // a 3D hull exists (hull_init succeeded)
+  bool built = false;  // a 3D hull exists (hull_init succeeded)
 
   // Points: indices 0..count-1 are the hull_init input (same order, vertices or not), then
   // each point accepted by hull_add_point.
@@ -85,7 +86,7 @@ struct ConvexHull3 {
   // hull_init). removed_face_data[i] is a copy of face removed_faces[i] as it was before the
   // insertion: new faces reuse the removed slots (their generation is incremented).
   int last_point = -1;
-  int* removed_faces = nullptr;  // max_faces
+  int* removed_faces = nullptr;           // max_faces
   HullFace* removed_face_data = nullptr;  // max_faces
   int removed_count = 0;
   int* new_faces = nullptr;  // max_faces, in horizon order (new_faces[k] is next to k +- 1)
@@ -97,12 +98,12 @@ struct ConvexHull3 {
   // counter-clockwise seen from outside. Its plane facet_normal[k].x = facet_offset[k] is the
   // area-weighted mean normal with the largest offset over the facet's vertices (a supporting
   // plane of the hull).
-  int* facet_of_face = nullptr;     // max_faces: facet of each slot, -1 for dead slots
+  int* facet_of_face = nullptr;  // max_faces: facet of each slot, -1 for dead slots
   int facet_count = 0;
-  int* facet_face_start = nullptr;  // max_faces + 1
-  int* facet_faces = nullptr;       // max_faces
-  int* facet_loop_start = nullptr;  // max_faces + 1
-  int* facet_loop = nullptr;        // 3 * max_faces
+  int* facet_face_start = nullptr;          // max_faces + 1
+  int* facet_faces = nullptr;               // max_faces
+  int* facet_loop_start = nullptr;          // max_faces + 1
+  int* facet_loop = nullptr;                // 3 * max_faces
   Eigen::Vector3d* facet_normal = nullptr;  // max_faces
   double* facet_offset = nullptr;           // max_faces
 
@@ -110,14 +111,14 @@ struct ConvexHull3 {
   std::uint32_t* face_mark = nullptr;   // max_faces
   std::uint32_t* point_mark = nullptr;  // max_points
   std::uint32_t stamp = 0;
-  int* queue = nullptr;        // 3 * max_faces + 3 (BFS, facet growth)
-  int* horizon_face = nullptr; // max_faces: visible face owning horizon edge k
-  int* horizon_edge = nullptr; // max_faces: edge index in that face
-  int* horizon_order = nullptr;// max_faces: horizon edges in loop order
+  int* queue = nullptr;          // 3 * max_faces + 3 (BFS, facet growth)
+  int* horizon_face = nullptr;   // max_faces: visible face owning horizon edge k
+  int* horizon_edge = nullptr;   // max_faces: edge index in that face
+  int* horizon_order = nullptr;  // max_faces: horizon edges in loop order
   int horizon_count = 0;
-  int* point_link = nullptr;   // max_points: horizon / boundary edge starting at a point
-  int* point_degree = nullptr; // max_points: boundary edges at a point (facets), face counts
-  double* face_key = nullptr;  // max_faces: sort key (facet seeds by area)
+  int* point_link = nullptr;    // max_points: horizon / boundary edge starting at a point
+  int* point_degree = nullptr;  // max_points: boundary edges at a point (facets), face counts
+  double* face_key = nullptr;   // max_faces: sort key (facet seeds by area)
   // hull_init conflict lists: each pending point is linked to one face it sees exactly.
   int* conflict_face = nullptr;    // max_points: that face, -1 if inside the current hull
   int* conflict_next = nullptr;    // max_points: next pending point of the same face
@@ -145,9 +146,12 @@ void hull_reset(ConvexHull3& hull);
 
 // Adds one point. hint_face: a face slot likely visible from p, or -1; when it is not visible
 // (signed distance <= eps) the face of largest signed distance is found by a scan of all faces.
-// kInside (nothing changes) if no face plane has p farther than eps outside, or p is within eps
-// of a vertex of the region it sees. kOk: p is stored at index point_count - 1 (also written to
-// *index if given), removed_faces / new_faces describe the change.
+// Cost: O(visible faces + horizon) with a visible hint, plus O(faces) for the scan (so a point
+// that turns out kInside always costs a scan). kInside (nothing changes) if no face plane has p
+// farther than eps outside, or p is within eps of a vertex of the region it sees.
+// kCapacityExceeded (nothing changes) if p would be inserted but points or faces are full.
+// kOk: p is stored at index point_count - 1 (also written to *index if given), removed_faces /
+// new_faces describe the change.
 [[nodiscard]] HullStatus hull_add_point(ConvexHull3& hull, const Eigen::Vector3d& p, int hint_face,
                                         int* index = nullptr);
 
@@ -155,7 +159,8 @@ void hull_reset(ConvexHull3& hull);
 void hull_set_eps(ConvexHull3& hull, double eps);
 
 // Signed distance of p to a face plane (positive outside).
-[[nodiscard]] double hull_face_distance(const ConvexHull3& hull, int face, const Eigen::Vector3d& p);
+[[nodiscard]] double hull_face_distance(const ConvexHull3& hull, int face,
+                                        const Eigen::Vector3d& p);
 [[nodiscard]] bool hull_is_vertex(const ConvexHull3& hull, int point);
 
 // Groups adjacent triangles into planar facets (results in the hull's facet_* arrays, see
@@ -174,7 +179,8 @@ void hull_set_eps(ConvexHull3& hull, double eps);
 // Debug validation (tests): face/neighbor links reciprocal, every vertex star a single cycle,
 // connected, Euler V - E + F = 2, vertex_face consistent, unit normals, exact local convexity
 // at every edge (hence convex), and if check_points every stored point inside or on every face
-// within 2 eps (accepted points within rounding). kOk or kNumericalFailure.
+// within 2 eps (accepted points within rounding). kOk or kNumericalFailure. O(faces) without
+// check_points, O(points * faces) with. Uses the hull's scratch arrays (restored on return).
 [[nodiscard]] HullStatus hull_check(const ConvexHull3& hull, bool check_points = true);
 
 }  // namespace balance
