@@ -69,7 +69,6 @@ ProjectionSweepInfo lp_sweep_projection(LpWorkspace& ws, int col_a, int col_b,
     return out;
   }
   compute_sweep_costs(ws, col_a, col_b);
-  ws.reduced_valid = false;  // the sweep keeps its own reduced costs
 
   auto record = [&](double xa, double xb) -> bool {
     if (out.vertex_count > 0) {

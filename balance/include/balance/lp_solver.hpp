@@ -45,7 +45,7 @@ struct LpSettings {
   double primal_tolerance = 1e-9;  // bound violation accepted as feasible (scaled by 1+|bound|)
   double dual_tolerance = 1e-9;    // reduced cost accepted as optimal
   double pivot_tolerance = 1e-9;   // smallest |pivot| accepted in the ratio test
-  int refactor_interval = 64;      // pivots between two refactorisations of the basis inverse
+  int refactor_interval = 128;     // pivots between two refactorisations of the basis inverse
   int degenerate_pivots_before_bland = 50;
 };
 
@@ -88,18 +88,16 @@ struct LpWorkspace {
   double* sweep_d1 = nullptr;     // max_cols + max_rows: reduced costs of the two sweep objectives
   double* sweep_d2 = nullptr;
   // Row-wise copy of A (built by lp_end) for the pivot row rho^T A, which is sparse when rho is.
-  int* row_start = nullptr;      // max_rows + 1
-  int* row_col = nullptr;        // max_nonzeros
-  double* row_val = nullptr;     // max_nonzeros
-  double* pivot_row = nullptr;   // max_cols + max_rows: rho^T [A -I]
-  double* rho_old = nullptr;     // max_rows
-  int* nonzero = nullptr;        // max_rows: indices of the non-zeros of alpha
-  int* work_perm_cols = nullptr; // max_rows: refactorisation scratch
-  bool reduced_valid = false;    // `reduced` holds the phase-2 reduced costs of this basis
-  int cols_added = 0;            // columns added since lp_begin
-  bool has_basis = false;        // a basis exists that matches the current dimensions
-  bool structure_final = false;  // lp_end() was called after the last lp_begin()
-  bool needs_refactor = false;   // coefficients changed under a kept basis
+  int* row_start = nullptr;       // max_rows + 1
+  int* row_col = nullptr;         // max_nonzeros
+  double* row_val = nullptr;      // max_nonzeros
+  double* pivot_row = nullptr;    // max_cols + max_rows: rho^T [A -I]
+  int* nonzero = nullptr;         // max_rows: indices of the non-zeros of alpha
+  int* work_perm_cols = nullptr;  // max_rows: refactorisation scratch
+  int cols_added = 0;             // columns added since lp_begin
+  bool has_basis = false;         // a basis exists that matches the current dimensions
+  bool structure_final = false;   // lp_end() was called after the last lp_begin()
+  bool needs_refactor = false;    // coefficients changed under a kept basis
   int pivots_since_refactor = 0;
   LpInfo last;
 };
