@@ -108,7 +108,7 @@ RegionStatus compute_projection_region(const RegionSettings& settings, BalanceDa
       ++n0;
     }
     hull_reset(inner);
-    hs = hull_init(inner, pts, n0, 1e-10);
+    hs = hull_init(inner, pts, n0, 1e-8);
   }
   if (hs == HullStatus::kDegenerate) return RegionStatus::kNoInterior;
   if (hs != HullStatus::kOk) return RegionStatus::kSolverFailure;

@@ -27,7 +27,11 @@ RegionStatus chebyshev_ball(const Halfspace3* planes, int count, LpWorkspace& ws
 
 RegionStatus region_from_primal_hull(ConvexHull3& hull, const Eigen::Vector3d& shift,
                                      BalanceData& data, Region& out) {
-  if (hull_facets(hull) != HullStatus::kOk) return RegionStatus::kSolverFailure;
+  // Support points carry the LPs' rounding and the multiplier floors (up to ~1e-7 m): group
+  // triangles within 100 nm of a common plane into one face, so that a flat face of the region
+  // is one half-space. Each facet keeps a supporting plane (largest offset over its vertices).
+  hull_set_eps(hull, std::fmax(hull.eps, 1e-7));
+  if (hull_facets(hull, 1e-4) != HullStatus::kOk) return RegionStatus::kSolverFailure;
   int* region_index = data.int_scratch.get();  // point -> region vertex
   for (int p = 0; p < hull.point_count; ++p) region_index[p] = -1;
   out.face_start.clear();
