@@ -4,7 +4,7 @@
 # printed as JSON, with a plot (SVG, three orthographic views).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DBALANCE_BUILD_TESTS=OFF >/dev/null
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build --target balance-region
 mkdir -p out
 ./build/balance/tools/balance-region tests/data/hrp4_box_pushing.json \
