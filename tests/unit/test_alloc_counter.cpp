@@ -263,7 +263,9 @@ TEST(AllocCounter, ReportDoesNotAllocate) {
 using AllocCounterDeathTest = ::testing::Test;
 
 TEST_F(AllocCounterDeathTest, AbortPolicyStopsAtTheFirstAllocation) {
-  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  // "fast" (fork, no re-exec): under qemu-user without binfmt_misc the re-exec that the
+  // "threadsafe" style needs fails with ENOEXEC. The test body is single-threaded.
+  GTEST_FLAG_SET(death_test_style, "fast");
   EXPECT_DEATH(
       {
         AllocationGuard strict(AllocationPolicy::kAbort);

@@ -172,7 +172,7 @@ Oracle run_qhull(const Points& pts) {
 #endif
 
 // Our "corner" vertices: points on the loops of at least 3 facets (collinear points kept).
-std::set<int> corner_vertices(ConvexHull3& h) {
+[[maybe_unused]] std::set<int> corner_vertices(ConvexHull3& h) {
   std::set<int> corners;
   if (hull_facets(h, 1e-6, false) != HullStatus::kOk) return corners;
   std::vector<int> count(static_cast<std::size_t>(h.point_count), 0);
@@ -187,7 +187,7 @@ std::set<int> corner_vertices(ConvexHull3& h) {
   return corners;
 }
 
-double distance_to_set(const Points& pts, const std::set<int>& set, const Vec3& q) {
+[[maybe_unused]] double distance_to_set(const Points& pts, const std::set<int>& set, const Vec3& q) {
   double d = std::numeric_limits<double>::infinity();
   for (int i : set) d = std::min(d, (pts[static_cast<std::size_t>(i)] - q).norm());
   return d;
