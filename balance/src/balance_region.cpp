@@ -58,7 +58,7 @@ bool OwnedHull::create(const HullCapacity& capacity) {
 namespace {
 template <typename T>
 bool make_array(std::unique_ptr<T[]>& p, int n) {
-  p.reset(new (std::nothrow) T[static_cast<std::size_t>(n)]);
+  p.reset(new (std::nothrow) T[static_cast<std::size_t>(n)]());  // value-initialised
   return p != nullptr;
 }
 }  // namespace

@@ -119,8 +119,14 @@ SectionResult compute_cross_section(BalanceData& data, int j, const Eigen::Vecto
     }
     return out;
   }
+  // Every swept point is an optimum for some direction, so it lies on the polygon's boundary:
+  // their convex hull is the polygon. Taking it makes the result immune to the sweep revisiting
+  // part of the first edge near the end of the turn (its normal is within rounding of t = 0).
   Eigen::Vector2d* poly = data.polygon.get();
-  int n = remove_collinear(poly, sweep.vertex_count, 1e-10);
+  Eigen::Vector2d* tmp = data.polygon_tmp.get();
+  for (int k = 0; k < sweep.vertex_count; ++k) tmp[k] = poly[k];
+  int n = convex_hull_2d(tmp, sweep.vertex_count, poly, 0.0);
+  n = remove_collinear(poly, n, 1e-10);
   out.exact_vertex_count = n;
   if (n < 3 || polygon_area(poly, n) <= 1e-12) {
     out.status = RegionStatus::kNoInterior;

@@ -73,14 +73,14 @@ void scale_problem(const BalanceProblem& problem, bool static_only, ScaledProble
 namespace {
 
 // Lower bound of multiplier `column`: 0, or with perturbation a tiny distinct positive floor
-// (1e-9..2e-9 of the weight). The joint LP is massively degenerate (many multipliers basic at
+// (3e-10..6e-10 of the weight). The joint LP is massively degenerate (many multipliers basic at
 // zero); distinct floors break the ties and halve the pivots of warm re-solves. Any solution
 // is still a valid equilibrium (forces slightly inside their cones), so the region found is
-// conservative by a few nanometres.
+// conservative by about 1e-8 m.
 double multiplier_floor(bool perturb, int column) {
   if (!perturb) return 0.0;
   const unsigned h = static_cast<unsigned>(column) * 2654435761u;  // Knuth's multiplicative hash
-  return 1e-9 * (1.0 + static_cast<double>(h >> 22) / 1024.0);
+  return 3e-10 * (1.0 + static_cast<double>(h >> 22) / 1024.0);
 }
 
 // Adds the multiplier columns of acceleration j: eq rows at row0, the normal-force rows

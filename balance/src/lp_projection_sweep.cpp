@@ -151,7 +151,7 @@ ProjectionSweepInfo lp_sweep_projection(LpWorkspace& ws, int col_a, int col_b,
     if (q < 0) break;  // no basis change for the rest of the turn: a single-point projection
     const double delta = best_class == 2 ? std::atan2(best_a, -best_b) : 0.0;
     // Pivots at a full turn only revisit the first edge.
-    if (theta + delta >= two_pi - 1e-12) break;
+    if (theta + delta >= two_pi - 1e-9) break;
     theta += delta;
     int leave = -1;
     const bool bland = degenerate_run > st.degenerate_pivots_before_bland;

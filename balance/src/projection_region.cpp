@@ -19,10 +19,11 @@ struct SupportSolver {
   LpWorkspace& ws;
   int com_col;
   RegionStats& stats;
+  LpSettings settings;
   // Maximises d . c over the equilibrium set; returns the support point (relative coordinates).
   RegionStatus solve(const Eigen::Vector3d& d, Eigen::Vector3d* c) {
     for (int a = 0; a < 3; ++a) (void)lp_set_cost(ws, com_col + a, -d[a]);
-    const LpInfo info = lp_solve(ws);
+    const LpInfo info = lp_solve(ws, settings);
     stats.lp_solves++;
     stats.pivots += info.iterations;
     if (info.status == LpStatus::kInfeasible) return RegionStatus::kEmpty;
@@ -79,7 +80,11 @@ RegionStatus compute_projection_region(const RegionSettings& settings, BalanceDa
   if (built != LpStatus::kOk)
     return built == LpStatus::kCapacityExceeded ? RegionStatus::kCapacityExceeded
                                                 : RegionStatus::kSolverFailure;
-  SupportSolver lp{ws, com_col, out.stats};
+  // The scaled joint LP is O(1) everywhere, so a primal tolerance of 1e-10 is safe, and it must
+  // stay below the multiplier floors (3e-10..6e-10) for those to break the degeneracy.
+  LpSettings lp_settings;
+  lp_settings.primal_tolerance = 1e-10;
+  SupportSolver lp{ws, com_col, out.stats, lp_settings};
 
   // Initial directions: the 6 axis directions, then the 8 cube diagonals if still flat.
   Eigen::Vector3d* pts = data.vec_scratch.get();
@@ -134,6 +139,9 @@ RegionStatus compute_projection_region(const RegionSettings& settings, BalanceDa
   hs = hull_init(outer, dual, nd, 1e-12);
   if (hs != HullStatus::kOk) return RegionStatus::kSolverFailure;
 
+  // The cache is keyed by face slot and generation, which restart with every hull: forget
+  // whatever an earlier call left in it.
+  for (int f = 0; f < inner.max_faces; ++f) data.support_face[f] = -1;
   for (int f = 0; f < inner.face_slots_used; ++f)
     if (inner.faces[f].alive) scan_support(inner, outer, f, x_in, data);
 
@@ -209,7 +217,18 @@ RegionStatus compute_projection_region(const RegionSettings& settings, BalanceDa
   }
   out.stats.iterations = iterations;
   const RegionStatus assembled = region_from_primal_hull(inner, sp.origin_m, data, out);
-  return assembled != RegionStatus::kOk ? assembled : result;
+  if (assembled != RegionStatus::kOk) return assembled;
+  // The returned faces merge coplanar triangles (their plane is a facet's mean), so report the
+  // gap of the returned faces themselves against the outer polytope: a bound for every face.
+  for (const Halfspace3& h : out.halfspaces) {
+    double worst = -kInfinity;
+    for (int g = 0; g < outer.face_slots_used; ++g) {
+      if (!outer.faces[g].alive) continue;
+      worst = std::fmax(worst, h.normal.dot(outer_vertex(outer, g, x_in) + sp.origin_m) - h.offset);
+    }
+    out.stats.max_support_gap_m = std::fmax(out.stats.max_support_gap_m, worst);
+  }
+  return result;
 }
 
 }  // namespace balance::detail

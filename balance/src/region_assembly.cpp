@@ -1,5 +1,6 @@
 #include "region_assembly.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace balance::detail {
@@ -27,21 +28,86 @@ RegionStatus chebyshev_ball(const Halfspace3* planes, int count, LpWorkspace& ws
 
 RegionStatus region_from_primal_hull(ConvexHull3& hull, const Eigen::Vector3d& shift,
                                      BalanceData& data, Region& out) {
-  // Support points carry the LPs' rounding and the multiplier floors (up to ~1e-7 m): group
-  // triangles within 100 nm of a common plane into one face, so that a flat face of the region
-  // is one half-space. Each facet keeps a supporting plane (largest offset over its vertices).
-  hull_set_eps(hull, std::fmax(hull.eps, 1e-7));
-  if (hull_facets(hull, 1e-4) != HullStatus::kOk) return RegionStatus::kSolverFailure;
-  int* region_index = data.int_scratch.get();  // point -> region vertex
+  // Faces are the hull's planar facets at the hull's own tolerance (its eps, 1e-8 of the
+  // points' extent, is above the support points' noise from the multiplier floors); a larger
+  // merging tolerance was tried and makes non-convex facets.
+  const double eps = hull.eps;
+  hull_set_eps(hull, eps);
+  if (hull_facets(hull, 1e-6, false) != HullStatus::kOk) return RegionStatus::kSolverFailure;
+  // A boundary point that lies on the segment of its neighbours in EVERY face loop it belongs
+  // to is not a vertex (it sits on an edge): drop it from all loops at once, so that adjacent
+  // faces keep matching edges.
+  int* region_index = data.int_scratch.get();                  // point -> region vertex
+  int* occurrences = data.int_scratch.get() + kMaxHullPoints;  // loops containing the point
+  int* collinear = data.int_scratch.get() + 2 * kMaxHullPoints;
+  for (int p = 0; p < hull.point_count; ++p) region_index[p] = occurrences[p] = collinear[p] = 0;
+  for (int f = 0; f < hull.facet_count; ++f) {
+    const int a = hull.facet_loop_start[f], n = hull.facet_loop_start[f + 1] - a;
+    for (int k = 0; k < n; ++k) {
+      const int p = hull.facet_loop[a + k];
+      const Eigen::Vector3d& prev = hull.points[hull.facet_loop[a + (k + n - 1) % n]];
+      const Eigen::Vector3d& next = hull.points[hull.facet_loop[a + (k + 1) % n]];
+      const Eigen::Vector3d d = next - prev;
+      const double len2 = d.squaredNorm();
+      const double t =
+          len2 > 0.0 ? std::clamp((hull.points[p] - prev).dot(d) / len2, 0.0, 1.0) : 0.0;
+      occurrences[p]++;
+      if ((prev + t * d - hull.points[p]).norm() <= eps) collinear[p]++;
+    }
+  }
+  // A run of dropped points between two kept corners must stay within eps of their chord
+  // (locally collinear points can still trace a curve): otherwise keep the whole run, and
+  // repeat until no loop changes (the kept set only grows).
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (int f = 0; f < hull.facet_count; ++f) {
+      const int a = hull.facet_loop_start[f], n = hull.facet_loop_start[f + 1] - a;
+      auto dropped = [&](int k) {
+        const int p = hull.facet_loop[a + (k % n)];
+        return collinear[p] == occurrences[p];
+      };
+      int first_kept = -1;
+      for (int k = 0; k < n && first_kept < 0; ++k)
+        if (!dropped(k)) first_kept = k;
+      if (first_kept < 0) continue;
+      for (int k = first_kept; k < first_kept + n;) {
+        int next = k + 1;
+        while (next < first_kept + n && dropped(next)) ++next;
+        if (next > k + 1) {
+          const Eigen::Vector3d& pa = hull.points[hull.facet_loop[a + (k % n)]];
+          const Eigen::Vector3d& pb = hull.points[hull.facet_loop[a + (next % n)]];
+          const Eigen::Vector3d d = pb - pa;
+          bool straight = true;
+          for (int t = k + 1; t < next && straight; ++t) {
+            const Eigen::Vector3d& pt = hull.points[hull.facet_loop[a + (t % n)]];
+            const double len2 = d.squaredNorm();
+            const double u = len2 > 0.0 ? std::clamp((pt - pa).dot(d) / len2, 0.0, 1.0) : 0.0;
+            straight = (pa + u * d - pt).norm() <= eps;
+          }
+          if (!straight) {
+            for (int t = k + 1; t < next; ++t) collinear[hull.facet_loop[a + (t % n)]] = -1;
+            changed = true;
+          }
+        }
+        k = next;
+      }
+    }
+  }
   for (int p = 0; p < hull.point_count; ++p) region_index[p] = -1;
   out.face_start.clear();
   out.face_indices.clear();
   (void)out.face_start.push_back(0);
   for (int f = 0; f < hull.facet_count; ++f) {
     const int a = hull.facet_loop_start[f], b = hull.facet_loop_start[f + 1];
-    if (b - a < 3) continue;
+    int corners = 0;
     for (int k = a; k < b; ++k) {
       const int p = hull.facet_loop[k];
+      corners += (collinear[p] < occurrences[p]) ? 1 : 0;
+    }
+    if (corners < 3) continue;  // a sliver within the tolerance: not a face
+    for (int k = a; k < b; ++k) {
+      const int p = hull.facet_loop[k];
+      if (collinear[p] == occurrences[p]) continue;
       if (region_index[p] < 0) {
         region_index[p] = out.vertices.size();
         if (!out.vertices.push_back(hull.points[p] + shift)) return RegionStatus::kCapacityExceeded;

@@ -1,1 +1,55 @@
 balance_add_test(test_fixed_vector SOURCES test_fixed_vector.cpp LABELS unit)
+
+# LP solver: analytic / constructed / KKT checks (no oracle), GLPK-oracle comparison.
+balance_add_test(test_lp_solver SOURCES test_lp_solver.cpp LIBS alloc_counter LABELS unit)
+if(BALANCE_ORACLE_TESTS)
+  find_library(GLPK_LIB glpk REQUIRED)
+  balance_add_test(test_lp_solver_glpk SOURCES test_lp_solver_glpk.cpp LIBS ${GLPK_LIB}
+                   LABELS unit oracle)
+endif()
+# The allocation hook of the no-heap-allocation tests.
+balance_add_test(test_alloc_counter SOURCES test_alloc_counter.cpp LIBS alloc_counter LABELS unit)
+
+# Problem validation and construction helpers (balance/src/problem.cpp).
+balance_add_test(test_problem SOURCES test_problem.cpp LABELS unit)
+# Contact-set I/O (JSON, stabiliplus XML) and the SVG writer (balance/tools).
+if(BALANCE_BUILD_TOOLS)
+  balance_add_test(test_contact_set_io SOURCES test_contact_set_io.cpp
+                   LIBS balance_io tinyxml2::tinyxml2 LABELS unit)
+endif()
+
+# Balance regions against an independent GLPK oracle, and oracle-free region properties
+# (tests/unit/region_test_stances.hpp: random stances with fixed seeds).
+if(BALANCE_ORACLE_TESTS)
+  if(NOT GLPK_LIB)
+    find_library(GLPK_LIB glpk REQUIRED)
+  endif()
+  balance_add_test(test_region_oracle SOURCES test_region_oracle.cpp LIBS ${GLPK_LIB}
+                   LABELS unit oracle)
+  if(TARGET balance_io)  # test 8 parses the stabiliplus contact sets with it
+    target_link_libraries(test_region_oracle PRIVATE balance_io)
+    target_compile_definitions(test_region_oracle PRIVATE BALANCE_HAVE_IO)
+  endif()
+  balance_add_test(test_region_properties SOURCES test_region_properties.cpp
+                   LIBS ${GLPK_LIB} LABELS unit oracle)
+endif()
+# compute_region() never allocates after make_balance_data() (alloc_counter hook and
+# EIGEN_RUNTIME_NO_MALLOC).
+if(BALANCE_NO_MALLOC_CHECK AND TARGET alloc_counter)
+  balance_add_test(test_region_no_alloc SOURCES test_region_no_alloc.cpp LIBS alloc_counter
+                   LABELS unit noalloc)
+  target_compile_definitions(test_region_no_alloc PRIVATE EIGEN_RUNTIME_NO_MALLOC)
+endif()
+
+# Incremental 3D convex hull (balance/src/convex_hull3.cpp): invariants after every insertion,
+# duality, facets; qhull (test-only) as the independent oracle of vertex sets and volumes.
+if(BALANCE_ORACLE_TESTS)
+  find_library(QHULL_R_LIB qhull_r REQUIRED)
+  find_path(QHULL_R_INCLUDE_DIR libqhull_r/qhull_ra.h HINTS /usr/include REQUIRED)
+  balance_add_test(test_convex_hull3 SOURCES test_convex_hull3.cpp LIBS ${QHULL_R_LIB}
+                   LABELS unit oracle)
+  target_include_directories(test_convex_hull3 PRIVATE ${QHULL_R_INCLUDE_DIR})
+  target_compile_definitions(test_convex_hull3 PRIVATE BALANCE_HAVE_QHULL)
+else()
+  balance_add_test(test_convex_hull3 SOURCES test_convex_hull3.cpp LABELS unit)
+endif()

@@ -1,0 +1,117 @@
+// compute_region() performs no heap allocation once the workspace exists (make_balance_data()):
+// all three methods on the 17-point stance, a warm-up call then a measured call, counted by the
+// process-wide allocation hook (tests/support/alloc_counter) and, for the Eigen code compiled in
+// this translation unit, by EIGEN_RUNTIME_NO_MALLOC.
+//
+// Note: EIGEN_RUNTIME_NO_MALLOC only instruments Eigen code compiled with it. The balance
+// library is built without it, so set_is_malloc_allowed(false) checks the Eigen code inlined
+// here; the allocation hook sees every allocation of the thread, including the library's.
+
+// EIGEN_RUNTIME_NO_MALLOC must come before any Eigen header (the target also defines it).
+#ifndef EIGEN_RUNTIME_NO_MALLOC
+#define EIGEN_RUNTIME_NO_MALLOC
+#endif
+namespace {
+int g_eigen_assert_failures = 0;
+void eigen_assert_failed() { ++g_eigen_assert_failures; }
+}  // namespace
+// In a Release build eigen_assert is empty: record the failure instead (never abort).
+#define eigen_assert(x)                \
+  do {                                 \
+    if (!(x)) ::eigen_assert_failed(); \
+  } while (false)
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
+#include <memory>
+
+#include "alloc_counter.hpp"
+#include "balance/balance_region.hpp"
+#include "region_test_stances.hpp"
+
+namespace balance::test {
+namespace {
+
+constexpr RegionMethod kMethods[3] = {RegionMethod::kStaticPolygon, RegionMethod::kExact,
+                                      RegionMethod::kProjection};
+
+struct Measured {
+  std::size_t allocations = 0;
+  std::string report;
+  RegionStatus status = RegionStatus::kOk;
+  int eigen_failures = 0;
+};
+
+Measured measure(const BalanceProblem& p, RegionMethod m, const RegionSettings& s,
+                 BalanceData& data, Region& out) {
+  Measured r;
+  const int eigen_before = g_eigen_assert_failures;
+  Eigen::internal::set_is_malloc_allowed(false);
+  AllocationGuard guard;
+  r.status = compute_region(p, m, s, data, out);
+  const std::size_t n = guard.count();
+  guard.release();
+  Eigen::internal::set_is_malloc_allowed(true);
+  r.allocations = n;
+  r.report = guard.report();
+  r.eigen_failures = g_eigen_assert_failures - eigen_before;
+  return r;
+}
+
+TEST(RegionNoAlloc, ComputeRegionDoesNotAllocateAfterWarmUp) {
+  const BalanceProblem p = seventeen_point_stance();
+  ASSERT_EQ(p.contacts.size(), 17);
+  BalanceDataPtr data = make_balance_data();
+  ASSERT_TRUE(data);
+  auto out = std::make_unique<Region>();
+  for (RegionMethod m : kMethods) {
+    RegionSettings s;
+    s.tolerance_m = m == RegionMethod::kProjection ? 1e-3 : 1e-5;
+    const RegionStatus warm = compute_region(p, m, s, *data, *out);
+    ASSERT_EQ(warm, RegionStatus::kOk) << to_string(m);
+    const Measured r = measure(p, m, s, *data, *out);
+    EXPECT_EQ(r.status, RegionStatus::kOk) << to_string(m);
+    EXPECT_EQ(r.allocations, 0u) << to_string(m) << ": " << r.report;
+    EXPECT_EQ(r.eigen_failures, 0) << to_string(m) << ": Eigen wanted to allocate";
+  }
+}
+
+// Also the first call after make_balance_data() (no warm-up), a different problem in the same
+// workspace, and the error paths.
+TEST(RegionNoAlloc, NoAllocationWithoutWarmUpNorOnErrors) {
+  BalanceDataPtr data = make_balance_data();
+  ASSERT_TRUE(data);
+  auto out = std::make_unique<Region>();
+  const BalanceProblem p = seventeen_point_stance();
+  BalanceProblem bad = p;
+  bad.friction_sides = 2;
+  BalanceProblem empty = p;
+  for (ContactPoint& c : empty.contacts) c.fmax_N = 1.0;
+  std::mt19937 rng(5);
+  const BalanceProblem other = make_stance(rng, StanceKind::kHandOnWall);
+  for (RegionMethod m : kMethods) {
+    RegionSettings s;
+    s.tolerance_m = m == RegionMethod::kProjection ? 1e-3 : 1e-5;
+    const BalanceProblem* problems[4] = {&p, &other, &bad, &empty};
+    for (const BalanceProblem* q : problems) {
+      const Measured r = measure(*q, m, s, *data, *out);
+      EXPECT_EQ(r.allocations, 0u) << to_string(m) << " status " << to_string(r.status) << ": "
+                                   << r.report;
+      EXPECT_EQ(r.eigen_failures, 0) << to_string(m);
+    }
+  }
+}
+
+TEST(RegionNoAlloc, TheHookSeesAnAllocation) {
+  // The measurement can fail: an allocation inside the guard is counted.
+  AllocationGuard guard;
+  auto v = std::make_unique<std::vector<int>>(100, 1);
+  const std::size_t n = guard.count();
+  guard.release();
+  EXPECT_GE(n, 2u);
+  EXPECT_EQ((*v)[99], 1);
+}
+
+}  // namespace
+}  // namespace balance::test
