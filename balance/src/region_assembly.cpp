@@ -32,7 +32,6 @@ RegionStatus region_from_primal_hull(ConvexHull3& hull, const Eigen::Vector3d& s
   // points' extent, is above the support points' noise from the multiplier floors); a larger
   // merging tolerance was tried and makes non-convex facets.
   const double eps = hull.eps;
-  hull_set_eps(hull, eps);
   if (hull_facets(hull, 1e-6, false) != HullStatus::kOk) return RegionStatus::kSolverFailure;
   // A boundary point that lies on the segment of its neighbours in EVERY face loop it belongs
   // to is not a vertex (it sits on an edge): drop it from all loops at once, so that adjacent

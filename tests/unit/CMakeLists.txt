@@ -53,3 +53,9 @@ if(BALANCE_ORACLE_TESTS)
 else()
   balance_add_test(test_convex_hull3 SOURCES test_convex_hull3.cpp LABELS unit)
 endif()
+
+# Queries, contact ramps, the worker thread and its triple buffers.
+if(TARGET alloc_counter)
+  balance_add_test(test_region_runtime SOURCES test_region_runtime.cpp LIBS alloc_counter
+                   LABELS unit)
+endif()
