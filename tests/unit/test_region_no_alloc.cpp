@@ -1,25 +1,14 @@
 // compute_region() performs no heap allocation once the workspace exists (make_balance_data()):
 // all three methods on the 17-point stance, a warm-up call then a measured call, counted by the
-// process-wide allocation hook (tests/support/alloc_counter) and, for the Eigen code compiled in
-// this translation unit, by EIGEN_RUNTIME_NO_MALLOC.
+// process-wide allocation hook (tests/support/alloc_counter) and by EIGEN_RUNTIME_NO_MALLOC.
 //
-// Note: EIGEN_RUNTIME_NO_MALLOC only instruments Eigen code compiled with it. The balance
-// library is built without it, so set_is_malloc_allowed(false) checks the Eigen code inlined
-// here; the allocation hook sees every allocation of the thread, including the library's.
-
-// EIGEN_RUNTIME_NO_MALLOC must come before any Eigen header (the target also defines it).
-#ifndef EIGEN_RUNTIME_NO_MALLOC
-#define EIGEN_RUNTIME_NO_MALLOC
-#endif
+// This test is built from the library's sources with tests/support/eigen_no_malloc.hpp
+// force-included in every translation unit: EIGEN_RUNTIME_NO_MALLOC then instruments the
+// library's Eigen code too, and the allocation hook sees every allocation of the thread.
 namespace {
 int g_eigen_assert_failures = 0;
-void eigen_assert_failed() { ++g_eigen_assert_failures; }
 }  // namespace
-// In a Release build eigen_assert is empty: record the failure instead (never abort).
-#define eigen_assert(x)                \
-  do {                                 \
-    if (!(x)) ::eigen_assert_failed(); \
-  } while (false)
+void balance_test_eigen_assert_failed() { ++g_eigen_assert_failures; }
 
 #include <gtest/gtest.h>
 
@@ -111,6 +100,23 @@ TEST(RegionNoAlloc, TheHookSeesAnAllocation) {
   guard.release();
   EXPECT_GE(n, 2u);
   EXPECT_EQ((*v)[99], 1);
+}
+
+}  // namespace
+}  // namespace balance::test
+
+namespace balance::test {
+namespace {
+
+TEST(RegionNoAlloc, EigenRuntimeCheckSeesADynamicAllocation) {
+  // The Eigen check can fail too: a dynamic-size matrix while malloc is disallowed is recorded.
+  const int before = g_eigen_assert_failures;
+  Eigen::internal::set_is_malloc_allowed(false);
+  Eigen::MatrixXd m(7, 7);
+  Eigen::internal::set_is_malloc_allowed(true);
+  m.setZero();
+  EXPECT_GT(g_eigen_assert_failures, before);
+  EXPECT_EQ(m.sum(), 0.0);
 }
 
 }  // namespace
