@@ -31,6 +31,8 @@ else()
   find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 endif()
 
+find_package(Threads REQUIRED)
+
 add_subdirectory(balance)
 
 if(BALANCE_BUILD_TESTS)

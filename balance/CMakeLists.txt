@@ -17,7 +17,6 @@ add_library(balance
   src/region_worker.cpp
 )
 target_include_directories(balance PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-find_package(Threads REQUIRED)
 target_link_libraries(balance PUBLIC Eigen3::Eigen Threads::Threads)
 rt_target_options(balance)
 

@@ -653,6 +653,14 @@ double row_residual(LpWorkspace& ws) {
   return worst;
 }
 
+// Recomputes the basis inverse and the basic values from scratch; false if the basis is
+// singular.
+bool refresh(LpWorkspace& ws) {
+  if (!refactor(ws)) return false;
+  compute_basic_values(ws);
+  return true;
+}
+
 LpInfo finish(LpWorkspace& ws, LpInfo info) {
   double obj = 0.0;
   for (int j = 0; j < ws.cols; ++j) obj += ws.cost[j] * ws.x[j];
@@ -703,21 +711,17 @@ LpInfo lp_solve(LpWorkspace& ws, const LpSettings& st) {
     if (r == StepResult::kContinue) {
       info.iterations++;
       if (phase1) info.phase1_iterations++;
-      if (ws.pivots_since_refactor >= st.refactor_interval) {
-        if (!refactor(ws)) {
-          info.status = LpStatus::kNumericalFailure;
-          return finish(ws, info);
-        }
-        compute_basic_values(ws);
+      if (ws.pivots_since_refactor >= st.refactor_interval && !refresh(ws)) {
+        info.status = LpStatus::kNumericalFailure;
+        return finish(ws, info);
       }
       continue;
     }
     if (r == StepResult::kNumerical) {
-      if (++numerical_retries > 3 || !refactor(ws)) {
+      if (++numerical_retries > 3 || !refresh(ws)) {
         info.status = LpStatus::kNumericalFailure;
         return finish(ws, info);
       }
-      compute_basic_values(ws);
       continue;
     }
     // Optimal for the current phase or unbounded: confirm once on recomputed basic values
@@ -726,12 +730,9 @@ LpInfo lp_solve(LpWorkspace& ws, const LpSettings& st) {
     if (!verified && ws.pivots_since_refactor > 0) {
       verified = true;
       compute_basic_values(ws);
-      if (row_residual(ws) > 1e-9) {
-        if (!refactor(ws)) {
-          info.status = LpStatus::kNumericalFailure;
-          return finish(ws, info);
-        }
-        compute_basic_values(ws);
+      if (row_residual(ws) > 1e-9 && !refresh(ws)) {
+        info.status = LpStatus::kNumericalFailure;
+        return finish(ws, info);
       }
       continue;
     }

@@ -56,38 +56,6 @@ std::string px(double v) {
   return buf;
 }
 
-const char* status_text(RegionStatus s) {
-  switch (s) {
-    case RegionStatus::kOk:
-      return "ok";
-    case RegionStatus::kInvalidProblem:
-      return "invalid problem";
-    case RegionStatus::kEmpty:
-      return "empty";
-    case RegionStatus::kNoInterior:
-      return "no interior";
-    case RegionStatus::kIterationLimit:
-      return "iteration limit";
-    case RegionStatus::kSolverFailure:
-      return "solver failure";
-    case RegionStatus::kCapacityExceeded:
-      return "capacity exceeded";
-  }
-  return "unknown";
-}
-
-const char* method_text(RegionMethod m) {
-  switch (m) {
-    case RegionMethod::kStaticPolygon:
-      return "static";
-    case RegionMethod::kProjection:
-      return "projection";
-    case RegionMethod::kExact:
-      return "exact";
-  }
-  return "unknown";
-}
-
 // 1, 2 or 5 times a power of ten, giving about `target` intervals over span.
 double nice_step(double span, double target) {
   const double raw = span / target;
@@ -375,9 +343,9 @@ std::string region_to_svg(const Region& region, const BalanceProblem& problem,
   Svg svg;
   std::string subtitle =
       std::string(is2d ? "static CoM polygon (x-y)" : "3D CoM region") +
-      " | method: " + method_text(region.stats.method) +
-      " | status: " + status_text(region.status) + " | " + std::to_string(region.vertices.size()) +
-      " vertices, " + std::to_string(region.halfspaces.size()) + " half-spaces, " +
+      " | method: " + to_string(region.stats.method) + " | status: " + to_string(region.status) +
+      " | " + std::to_string(region.vertices.size()) + " vertices, " +
+      std::to_string(region.halfspaces.size()) + " half-spaces, " +
       std::to_string(problem.contacts.size()) + " contacts, mass " + px(problem.mass_kg) + " kg";
   const bool has_region = region.vertices.size() > 0;
 
@@ -402,7 +370,7 @@ std::string region_to_svg(const Region& region, const BalanceProblem& problem,
     draw_contacts(svg, p, problem, contact_names, 0.0, false);
     if (!has_region) {
       svg.text(p.x0 + p.width() / 2, p.y0 + 24,
-               "no region (" + std::string(status_text(region.status)) + ")",
+               "no region (" + std::string(to_string(region.status)) + ")",
                "font-size=\"16\" fill=\"#b00\" text-anchor=\"middle\"");
     }
     const double below = draw_legend(svg, p.x0 + p.width() + 30, p.y0 + 20, false, has_region,
@@ -439,7 +407,7 @@ std::string region_to_svg(const Region& region, const BalanceProblem& problem,
       draw_contacts(svg, p, problem, contact_names, normal_length, true);
       if (!has_region) {
         svg.text(p.x0 + p.width() / 2, p.y0 + 24,
-                 "no region (" + std::string(status_text(region.status)) + ")",
+                 "no region (" + std::string(to_string(region.status)) + ")",
                  "font-size=\"16\" fill=\"#b00\" text-anchor=\"middle\"");
       }
       draw_scale_bar(svg, p.x0, p.y0 + p.height() + 56, step, p.scale);

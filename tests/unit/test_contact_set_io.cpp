@@ -934,7 +934,8 @@ TEST(SvgWriter, EmptyRegionStillDrawsTheContacts) {
   parse_svg(balance::io::region_to_svg(*region, p, names, "empty"), &d);
   if (HasFatalFailure()) return;
   const std::vector<std::string> t = texts(d.root);
-  EXPECT_NE(std::find(t.begin(), t.end(), "no region (empty)"), t.end());
+  const std::string label = std::string("no region (") + to_string(region->status) + ")";
+  EXPECT_NE(std::find(t.begin(), t.end(), label), t.end());
 }
 
 }  // namespace
