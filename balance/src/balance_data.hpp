@@ -43,12 +43,10 @@ struct BalanceData {
   std::unique_ptr<Eigen::Vector3d[]> bound_vertices;   // kMaxBoundVertices
   std::unique_ptr<Halfspace3[]> planes;                // kMaxRegionHalfspaces
   std::unique_ptr<Eigen::Vector3d[]> dual_points;      // kMaxRegionHalfspaces
-  std::unique_ptr<int[]> point_plane;                  // kMaxHullPoints: plane of each dual point
   std::unique_ptr<double[]> support_value;             // per inner face slot
   std::unique_ptr<int[]> support_face;                 // per inner face slot: outer face slot
   std::unique_ptr<std::uint32_t[]> support_gen;        // generation of that outer face
   std::unique_ptr<std::uint32_t[]> support_inner_gen;  // generation of the inner face cached
-  std::unique_ptr<int[]> facet_of_face;                // per face slot
   std::unique_ptr<int[]> int_scratch;                  // 4 * kMaxHullPoints
   std::unique_ptr<Eigen::Vector3d[]> vec_scratch;      // kMaxHullPoints
   detail::HalfPlane clip[kMaxClipEdges];

@@ -81,12 +81,10 @@ BalanceDataPtr make_balance_data() {
        make_array(d->stack, 4 * kMaxPolygonVertices) && make_array(d->keep, kMaxPolygonVertices) &&
        make_array(d->bound_vertices, kMaxBoundVertices) &&
        make_array(d->planes, kMaxRegionHalfspaces) && make_array(d->dual_points, kMaxHullPoints) &&
-       make_array(d->point_plane, kMaxHullPoints) &&
        make_array(d->support_value, 2 * kMaxHullPoints) &&
        make_array(d->support_face, 2 * kMaxHullPoints) &&
        make_array(d->support_gen, 2 * kMaxHullPoints) &&
        make_array(d->support_inner_gen, 2 * kMaxHullPoints) &&
-       make_array(d->facet_of_face, 2 * kMaxHullPoints) &&
        make_array(d->int_scratch, 8 * kMaxHullPoints) &&
        make_array(d->vec_scratch, 2 * kMaxHullPoints);
   if (!ok) return nullptr;

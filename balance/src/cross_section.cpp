@@ -73,8 +73,6 @@ SectionResult compute_cross_section(BalanceData& data, int j, const Eigen::Vecto
                                     const Eigen::Vector3d& e2, int bound_count,
                                     double tolerance_m) {
   SectionResult out;
-  out.e1 = e1;
-  out.e2 = e2;
   const ScaledProblem& sp = data.scaled;
   if (!build_clip(data, e1, e2, bound_count)) {
     out.status = RegionStatus::kNoInterior;  // the CoM bounds are flat along this projection

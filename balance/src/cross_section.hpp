@@ -16,7 +16,6 @@ struct SectionResult {
   int vertex_count = 0;        // simplified polygon in data.polygon (CCW, p coordinates)
   int exact_vertex_count = 0;
   int pivots = 0;
-  Eigen::Vector3d e1, e2;
 };
 
 // Plane basis orthogonal to w (the contract's tangent convention applied to w / |w|).

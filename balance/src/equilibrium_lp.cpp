@@ -205,8 +205,7 @@ LpStatus build_section_lp(const ScaledProblem& sp, int j, const Eigen::Vector3d&
   const int cols = sp.contacts * sp.sides + 2;
   if (LpStatus st = lp_begin(ws, rows, cols); st != LpStatus::kOk) return st;
   int normal_row = 6;
-  if (LpStatus st = add_multipliers(sp, ws, 0, &normal_row, false); st != LpStatus::kOk)
-    return st;
+  if (LpStatus st = add_multipliers(sp, ws, 0, &normal_row, false); st != LpStatus::kOk) return st;
   *p_col = cols - 2;
   const Eigen::Vector3d* axes[2] = {&e1, &e2};
   int r[3 + 64];

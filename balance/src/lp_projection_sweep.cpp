@@ -63,7 +63,6 @@ ProjectionSweepInfo lp_sweep_projection(LpWorkspace& ws, int col_a, int col_b,
   ws.cost[col_a] = -1.0;
   const LpInfo first = lp_solve(ws, st);
   out.pivots = first.iterations;
-  out.initial_pivots = first.iterations;
   if (first.status != LpStatus::kOptimal) {
     out.status = first.status;
     return out;

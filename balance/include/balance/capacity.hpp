@@ -15,11 +15,12 @@ inline constexpr int kMaxComBoundRows = 16;
 // and acceleration, plus the CoM bounds; one column per cone generator and 3 for the CoM.
 inline constexpr int kMaxJointLpRows =
     6 * kMaxAccelerations + kMaxContactPoints * kMaxAccelerations + kMaxComBoundRows;
-inline constexpr int kMaxJointLpCols = kMaxContactPoints * kMaxAccelerations * kMaxFrictionSides + 3;
+inline constexpr int kMaxJointLpCols =
+    kMaxContactPoints * kMaxAccelerations * kMaxFrictionSides + 3;
 
 // Vertices / faces of the polytopes the algorithms build (inner, outer, exact region).
-inline constexpr int kMaxPolygonVertices = 1024;   // one cross-section, before simplification
+inline constexpr int kMaxPolygonVertices = 1024;  // one cross-section, before simplification
 inline constexpr int kMaxRegionHalfspaces = kMaxAccelerations * 512 + kMaxComBoundRows;
-inline constexpr int kMaxHullPoints = 4608;        // points of one incremental 3D hull
+inline constexpr int kMaxHullPoints = 4608;  // points of one incremental 3D hull
 
 }  // namespace balance

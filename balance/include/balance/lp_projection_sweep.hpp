@@ -15,7 +15,6 @@ namespace balance {
 struct ProjectionSweepInfo {
   LpStatus status = LpStatus::kNotSolved;  // kOptimal: the polygon is complete
   int pivots = 0;                          // all pivots, including the initial solve
-  int initial_pivots = 0;                  // pivots of the initial solve
   int vertex_count = 0;
   bool overflow = false;  // more vertices than max_vertices (status kCapacityExceeded)
 };

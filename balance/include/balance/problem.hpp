@@ -40,17 +40,17 @@ struct BalanceProblem {
 
 enum class ProblemError : std::uint8_t {
   kNone,
-  kNonFiniteValue,     // NaN or infinity where a finite number is needed
+  kNonFiniteValue,  // NaN or infinity where a finite number is needed
   kNonPositiveMass,
   kZeroGravity,
   kNoContacts,
   kTooManyContacts,
   kZeroNormal,
-  kBadTangent,         // tangent not unit or not orthogonal to the normal
+  kBadTangent,  // tangent not unit or not orthogonal to the normal
   kNegativeFriction,
   kNegativeFmin,
   kFminAboveFmax,
-  kBadFrictionSides,   // outside [kMinFrictionSides, kMaxFrictionSides]
+  kBadFrictionSides,  // outside [kMinFrictionSides, kMaxFrictionSides]
   kNoAccelerations,
   kTooManyAccelerations,
   kNoComBounds,
@@ -80,8 +80,8 @@ struct ProblemCheck {
 // Appends the vertices of a planar contact surface as point contacts, each with the given
 // per-point normal-force bounds. Returns false if the capacity would be exceeded.
 [[nodiscard]] bool add_surface_contact(BalanceProblem& problem, const Eigen::Vector3d* vertices_m,
-                                       int vertex_count, const Eigen::Vector3d& normal, double friction,
-                                       double fmin_N, double fmax_N);
+                                       int vertex_count, const Eigen::Vector3d& normal,
+                                       double friction, double fmin_N, double fmax_N);
 
 // Replaces the CoM bounds by the axis-aligned box [lo, hi].
 void set_com_box(BalanceProblem& problem, const Eigen::Vector3d& lo_m, const Eigen::Vector3d& hi_m);
