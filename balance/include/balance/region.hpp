@@ -57,7 +57,8 @@ struct RegionStats {
   double time_us = 0.0;            // filled by callers that time it (not used for any decision)
 };
 
-// V- and H-representation. dimension 2: x, y in the plane orthogonal to (vertical) gravity,
+// V- and H-representation. At the compiled capacities a Region is about 440 KB: allocate it
+// once at configure time (e.g. std::make_unique), not on a stack. dimension 2: x, y in the plane orthogonal to (vertical) gravity,
 // vertices' z = 0 and halfspace normals' z = 0, vertices counter-clockwise.
 // dimension 3: faces are vertex-index loops, counter-clockwise seen from outside.
 struct Region {
