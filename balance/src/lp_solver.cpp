@@ -14,8 +14,6 @@ namespace {
 
 constexpr std::size_t kAlign = 64;
 
-std::size_t align_up(std::size_t n) { return (n + kAlign - 1) & ~(kAlign - 1); }
-
 // Carves aligned arrays out of caller memory.
 struct Carver {
   std::uintptr_t cursor;
@@ -33,11 +31,6 @@ struct Carver {
     return reinterpret_cast<T*>(p);
   }
 };
-
-template <typename T>
-std::size_t bytes_for(std::size_t count) {
-  return align_up(count * sizeof(T));
-}
 
 }  // namespace
 
@@ -476,32 +469,15 @@ const char* to_string(LpStatus status) {
   return "unknown";
 }
 
-std::size_t lp_memsize(const LpCapacity& c) {
-  const std::size_t r = static_cast<std::size_t>(c.max_rows > 0 ? c.max_rows : 0);
-  const std::size_t n = static_cast<std::size_t>(c.max_cols > 0 ? c.max_cols : 0);
-  const std::size_t z = static_cast<std::size_t>(c.max_nonzeros > 0 ? c.max_nonzeros : 0);
-  const std::size_t v = n + r;
-  return kAlign + bytes_for<int>(n + 1) + bytes_for<int>(z) + bytes_for<double>(z) +
-         3 * bytes_for<double>(v) + bytes_for<int>(r) + bytes_for<int>(v) + bytes_for<VarState>(v) +
-         bytes_for<double>(v) + 2 * bytes_for<double>(r * r) + 5 * bytes_for<double>(r) +
-         3 * bytes_for<double>(v) + bytes_for<int>(r + 1) + bytes_for<int>(z) +
-         bytes_for<double>(z) + bytes_for<double>(v) + 2 * bytes_for<int>(r) + 24 * kAlign;
-}
+namespace {
 
-LpStatus lp_create(const LpCapacity& c, void* memory, std::size_t bytes, LpWorkspace* ws) {
-  if (ws == nullptr || memory == nullptr || c.max_rows < 0 || c.max_cols < 0 || c.max_nonzeros < 0)
-    return LpStatus::kInvalidInput;
-  if (bytes < lp_memsize(c)) return LpStatus::kCapacityExceeded;
-  *ws = LpWorkspace{};
+// The one description of the workspace's memory: lp_memsize() runs it on a counting carver,
+// lp_create() on the caller's memory.
+void lay_out(const LpCapacity& c, Carver& k, LpWorkspace* ws) {
   const std::size_t r = static_cast<std::size_t>(c.max_rows);
   const std::size_t n = static_cast<std::size_t>(c.max_cols);
   const std::size_t z = static_cast<std::size_t>(c.max_nonzeros);
   const std::size_t v = n + r;
-  Carver k{reinterpret_cast<std::uintptr_t>(memory),
-           reinterpret_cast<std::uintptr_t>(memory) + bytes};
-  ws->max_rows = c.max_rows;
-  ws->max_cols = c.max_cols;
-  ws->max_nonzeros = c.max_nonzeros;
   ws->col_start = k.take<int>(n + 1);
   ws->row_index = k.take<int>(z);
   ws->value = k.take<double>(z);
@@ -528,6 +504,32 @@ LpStatus lp_create(const LpCapacity& c, void* memory, std::size_t bytes, LpWorks
   ws->pivot_row = k.take<double>(v);
   ws->nonzero = k.take<int>(r);
   ws->work_perm_cols = k.take<int>(r);
+}
+
+bool capacity_ok(const LpCapacity& c) {
+  return c.max_rows >= 0 && c.max_cols >= 0 && c.max_nonzeros >= 0;
+}
+
+}  // namespace
+
+std::size_t lp_memsize(const LpCapacity& c) {
+  if (!capacity_ok(c)) return 0;
+  Carver k{0, ~static_cast<std::uintptr_t>(0)};
+  LpWorkspace scratch;
+  lay_out(c, k, &scratch);
+  return static_cast<std::size_t>(k.cursor) + kAlign;  // room to align any base address
+}
+
+LpStatus lp_create(const LpCapacity& c, void* memory, std::size_t bytes, LpWorkspace* ws) {
+  if (ws == nullptr || memory == nullptr || !capacity_ok(c)) return LpStatus::kInvalidInput;
+  if (bytes < lp_memsize(c)) return LpStatus::kCapacityExceeded;
+  *ws = LpWorkspace{};
+  Carver k{reinterpret_cast<std::uintptr_t>(memory),
+           reinterpret_cast<std::uintptr_t>(memory) + bytes};
+  ws->max_rows = c.max_rows;
+  ws->max_cols = c.max_cols;
+  ws->max_nonzeros = c.max_nonzeros;
+  lay_out(c, k, ws);
   if (!k.ok) return LpStatus::kCapacityExceeded;
   ws->col_start[0] = 0;
   return LpStatus::kOk;

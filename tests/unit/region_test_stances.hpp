@@ -52,6 +52,28 @@ inline Eigen::Vector3d random_unit(std::mt19937& rng) {
   }
 }
 
+inline constexpr RegionMethod kMethods[3] = {RegionMethod::kStaticPolygon, RegionMethod::kExact,
+                                             RegionMethod::kProjection};
+
+inline bool usable(RegionStatus s) {
+  return s == RegionStatus::kOk || s == RegionStatus::kIterationLimit;
+}
+
+// Random unit directions (in the x-y plane for the static polygon).
+inline std::vector<Eigen::Vector3d> directions(unsigned seed, int count, bool planar) {
+  std::mt19937 rng(seed);
+  std::vector<Eigen::Vector3d> out;
+  for (int k = 0; k < count; ++k) {
+    if (planar) {
+      const double th = uniform(rng, 0.0, 2.0 * std::numbers::pi);
+      out.emplace_back(std::cos(th), std::sin(th), 0.0);
+    } else {
+      out.push_back(random_unit(rng));
+    }
+  }
+  return out;
+}
+
 // Parameters shared by the points of one contact surface.
 struct SurfaceParams {
   double friction = 0.7;
@@ -73,7 +95,7 @@ inline SurfaceParams random_surface_params(std::mt19937& rng) {
 inline void add_rectangle(BalanceProblem& p, const Eigen::Vector3d& center,
                           const Eigen::Matrix3d& R, double hx, double hy, int count,
                           const SurfaceParams& s) {
-  const double local[8][2] = {{hx, hy}, {-hx, hy}, {-hx, -hy}, {hx, -hy},
+  const double local[8][2] = {{hx, hy},  {-hx, hy},  {-hx, -hy}, {hx, -hy},
                               {0.0, hy}, {-hx, 0.0}, {0.0, -hy}, {hx, 0.0}};
   for (int k = 0; k < count && k < 8; ++k) {
     ContactPoint c;
@@ -151,29 +173,28 @@ inline void add_flat_feet(std::mt19937& rng, BalanceProblem& p, int left_points,
   const SurfaceParams s = random_surface_params(rng);
   add_rectangle(p, Eigen::Vector3d(dx, kFootY, 0.0), Eigen::Matrix3d::Identity(), kFootHalfLength,
                 kFootHalfWidth, left_points, s);
-  add_rectangle(p, Eigen::Vector3d(-dx, -kFootY, 0.0), Eigen::Matrix3d::Identity(),
-                kFootHalfLength, kFootHalfWidth, right_points, s);
+  add_rectangle(p, Eigen::Vector3d(-dx, -kFootY, 0.0), Eigen::Matrix3d::Identity(), kFootHalfLength,
+                kFootHalfWidth, right_points, s);
 }
 
 // Left foot flat, right foot raised by 0..0.3 m, moved by up to 0.2 m and tilted up to 20 deg.
 inline void add_non_coplanar_feet(std::mt19937& rng, BalanceProblem& p, int left_points,
                                   int right_points) {
   const SurfaceParams s = random_surface_params(rng);
-  add_rectangle(p, Eigen::Vector3d(0.0, kFootY, 0.0), Eigen::Matrix3d::Identity(),
-                kFootHalfLength, kFootHalfWidth, left_points, s);
+  add_rectangle(p, Eigen::Vector3d(0.0, kFootY, 0.0), Eigen::Matrix3d::Identity(), kFootHalfLength,
+                kFootHalfWidth, left_points, s);
   const Eigen::Vector3d c(uniform(rng, -0.2, 0.2), -kFootY - uniform(rng, 0.0, 0.1),
                           uniform(rng, 0.0, 0.3));
   const Eigen::Matrix3d R =
       random_tilt(rng, 20.0 * std::numbers::pi / 180.0) *
       Eigen::AngleAxisd(uniform(rng, -0.3, 0.3), Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  add_rectangle(p, c, R, kFootHalfLength, kFootHalfWidth, right_points,
-                random_surface_params(rng));
+  add_rectangle(p, c, R, kFootHalfLength, kFootHalfWidth, right_points, random_surface_params(rng));
 }
 
 // Hand on a table top 0.7 m high, normal +z, a square of 8 cm.
 inline void add_hand_on_table(std::mt19937& rng, BalanceProblem& p, int points) {
-  const Eigen::Vector3d c(uniform(rng, 0.3, 0.55), (coin(rng, 0.5) ? 1.0 : -1.0) * uniform(rng, 0.1, 0.4),
-                          0.7);
+  const Eigen::Vector3d c(uniform(rng, 0.3, 0.55),
+                          (coin(rng, 0.5) ? 1.0 : -1.0) * uniform(rng, 0.1, 0.4), 0.7);
   const Eigen::Matrix3d R =
       Eigen::AngleAxisd(uniform(rng, -0.5, 0.5), Eigen::Vector3d::UnitZ()).toRotationMatrix();
   add_rectangle(p, c, R, 0.04, 0.04, points, random_surface_params(rng));
@@ -276,8 +297,8 @@ inline BalanceProblem seventeen_point_stance() {
   BalanceProblem p;
   p.mass_kg = 39.0;
   SurfaceParams feet{0.7, 0.0, kInfinity};
-  add_rectangle(p, Eigen::Vector3d(0.0, kFootY, 0.0), Eigen::Matrix3d::Identity(),
-                kFootHalfLength, kFootHalfWidth, 4, feet);
+  add_rectangle(p, Eigen::Vector3d(0.0, kFootY, 0.0), Eigen::Matrix3d::Identity(), kFootHalfLength,
+                kFootHalfWidth, 4, feet);
   add_rectangle(p, Eigen::Vector3d(0.05, -kFootY, 0.0), Eigen::Matrix3d::Identity(),
                 kFootHalfLength, kFootHalfWidth, 4, feet);
   add_rectangle(p, Eigen::Vector3d(0.45, 0.3, 0.7), Eigen::Matrix3d::Identity(), 0.04, 0.04, 4,
@@ -287,10 +308,11 @@ inline BalanceProblem seventeen_point_stance() {
     const double th = 2.0 * std::numbers::pi * k / 5.0;
     pentagon[k] = Eigen::Vector3d(0.5, -0.3 + 0.05 * std::cos(th), 1.2 + 0.05 * std::sin(th));
   }
-  if (!add_surface_contact(p, pentagon, 5, -Eigen::Vector3d::UnitX(), 0.8, 0.0, 200.0)) p.contacts.clear();
+  if (!add_surface_contact(p, pentagon, 5, -Eigen::Vector3d::UnitX(), 0.8, 0.0, 200.0))
+    p.contacts.clear();
   for (int v = 0; v < 8; ++v)
-    (void)p.com_accelerations_mps2.push_back(Eigen::Vector3d(
-        (v & 1) ? 0.4 : -0.4, (v & 2) ? 0.3 : -0.3, (v & 4) ? 0.3 : -0.3));
+    (void)p.com_accelerations_mps2.push_back(
+        Eigen::Vector3d((v & 1) ? 0.4 : -0.4, (v & 2) ? 0.3 : -0.3, (v & 4) ? 0.3 : -0.3));
   default_com_box(p);
   return p;
 }
@@ -469,8 +491,8 @@ inline std::string check_region_structure(const Region& r, double eps = 1e-7,
     }
     if (!(newell.dot(h.normal) > 0.0)) {
       std::ostringstream s;
-      s << "face " << f << " loop is clockwise seen from outside (Newell . a = "
-        << newell.dot(h.normal) << ")";
+      s << "face " << f
+        << " loop is clockwise seen from outside (Newell . a = " << newell.dot(h.normal) << ")";
       fail(s.str());
     }
   }

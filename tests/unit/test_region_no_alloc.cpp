@@ -22,9 +22,6 @@ void balance_test_eigen_assert_failed() { ++g_eigen_assert_failures; }
 namespace balance::test {
 namespace {
 
-constexpr RegionMethod kMethods[3] = {RegionMethod::kStaticPolygon, RegionMethod::kExact,
-                                      RegionMethod::kProjection};
-
 struct Measured {
   std::size_t allocations = 0;
   std::string report;
@@ -85,8 +82,8 @@ TEST(RegionNoAlloc, NoAllocationWithoutWarmUpNorOnErrors) {
     const BalanceProblem* problems[4] = {&p, &other, &bad, &empty};
     for (const BalanceProblem* q : problems) {
       const Measured r = measure(*q, m, s, *data, *out);
-      EXPECT_EQ(r.allocations, 0u) << to_string(m) << " status " << to_string(r.status) << ": "
-                                   << r.report;
+      EXPECT_EQ(r.allocations, 0u)
+          << to_string(m) << " status " << to_string(r.status) << ": " << r.report;
       EXPECT_EQ(r.eigen_failures, 0) << to_string(m);
     }
   }

@@ -120,7 +120,8 @@ class Oracle {
     const double weight = p.mass_kg * p.gravity_mps2.norm();
     const double gnorm = p.gravity_mps2.norm();
     // Generators and their moments about the world origin.
-    std::vector<Vector3d> gen(static_cast<std::size_t>(n * S)), mom(static_cast<std::size_t>(n * S));
+    std::vector<Vector3d> gen(static_cast<std::size_t>(n * S)),
+        mom(static_cast<std::size_t>(n * S));
     for (int i = 0; i < n; ++i) {
       const ContactPoint& c = p.contacts[i];
       const Vector3d t2 = c.normal.cross(c.tangent1);
@@ -251,7 +252,8 @@ class Oracle {
     e.msg_lev = GLP_MSG_OFF;
     e.tm_lim = 60000;
     const int ret_exact = glp_exact(lp, &e);
-    exact_ms_ += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count();
+    exact_ms_ +=
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count();
     ++exact_solves_;
     if (ret_exact != 0) return -1;
     return glp_get_status(lp);
@@ -275,26 +277,6 @@ class Oracle {
 };
 
 // ---- Helpers -----------------------------------------------------------------------------------
-
-constexpr RegionMethod kMethods[3] = {RegionMethod::kStaticPolygon, RegionMethod::kExact,
-                                      RegionMethod::kProjection};
-
-bool usable(RegionStatus s) { return s == RegionStatus::kOk || s == RegionStatus::kIterationLimit; }
-
-// Random unit directions (in the x-y plane for the static polygon).
-std::vector<Vector3d> directions(unsigned seed, int count, bool planar) {
-  std::mt19937 rng(seed);
-  std::vector<Vector3d> out;
-  for (int k = 0; k < count; ++k) {
-    if (planar) {
-      const double th = uniform(rng, 0.0, 2.0 * std::numbers::pi);
-      out.emplace_back(std::cos(th), std::sin(th), 0.0);
-    } else {
-      out.push_back(random_unit(rng));
-    }
-  }
-  return out;
-}
 
 // Single cross-section: one acceleration with m(a - g) vertical (the prism's axis is then
 // orthogonal to the z bounds, so the region's cross-sections are the section polygon itself).
@@ -344,8 +326,8 @@ std::unique_ptr<Case> make_case(const std::string& name, const BalanceProblem& p
 
 std::string case_text(const Case& c, int m) {
   return c.name + " method " + to_string(kMethods[m]) + " tolerance " +
-         std::to_string(c.settings[m].tolerance_m) + " status " +
-         to_string(c.region[m]->status) + "\n" + describe(c.problem);
+         std::to_string(c.settings[m].tolerance_m) + " status " + to_string(c.region[m]->status) +
+         "\n" + describe(c.problem);
 }
 
 // Test 1: distance of every vertex to Y. Returns the worst distance.
@@ -391,15 +373,16 @@ double face_gap_bound(const Region& r, RegionMethod m, double tolerance) {
 // [-1e-9, bound + kSlack - 1e-9].
 double face_gap(Oracle& o, const Halfspace3& hs, double bound) {
   double gap = o.support(hs.normal) - hs.offset;
-  if (!(gap >= -1e-9) || !(gap <= bound + kSlack - 1e-9)) gap = o.support(hs.normal, true) - hs.offset;
+  if (!(gap >= -1e-9) || !(gap <= bound + kSlack - 1e-9))
+    gap = o.support(hs.normal, true) - hs.offset;
   return gap;
 }
 
 // Test 3. Returns the max random-direction gap.
 struct GapResult {
-  double max_direction_gap = 0.0;   // max over random d of h_Y(d) - max_v d.v
-  double min_direction_gap = 0.0;   // should be >= -kSlack
-  double max_face_gap = 0.0;        // max over faces of h_Y(a) - b
+  double max_direction_gap = 0.0;  // max over random d of h_Y(d) - max_v d.v
+  double min_direction_gap = 0.0;  // should be >= -kSlack
+  double max_face_gap = 0.0;       // max over faces of h_Y(a) - b
   double face_bound = 0.0;
 };
 
@@ -424,9 +407,9 @@ GapResult check_support_gaps(Case& c, int m, int direction_count, int face_count
     EXPECT_GE(gap, -kSlack) << "region sticks out of Y in direction (" << d.transpose() << ")\n"
                             << case_text(c, m);
     if (assert_direction_bound) {
-      EXPECT_LE(gap, tol + kSlack) << "support gap above the tolerance in direction ("
-                                   << d.transpose() << ")\n"
-                                   << case_text(c, m);
+      EXPECT_LE(gap, tol + kSlack)
+          << "support gap above the tolerance in direction (" << d.transpose() << ")\n"
+          << case_text(c, m);
     }
     g.max_direction_gap = std::max(g.max_direction_gap, gap);
     g.min_direction_gap = std::min(g.min_direction_gap, gap);
@@ -436,7 +419,8 @@ GapResult check_support_gaps(Case& c, int m, int direction_count, int face_count
   for (int f = 0; f < r.halfspaces.size(); ++f) faces[static_cast<std::size_t>(f)] = f;
   std::mt19937 rng(seed + 7);
   std::shuffle(faces.begin(), faces.end(), rng);
-  if (static_cast<int>(faces.size()) > face_count) faces.resize(static_cast<std::size_t>(face_count));
+  if (static_cast<int>(faces.size()) > face_count)
+    faces.resize(static_cast<std::size_t>(face_count));
   for (int f : faces) {
     const Halfspace3& hs = r.halfspaces[f];
     const double gap = face_gap(o, hs, g.face_bound);
@@ -466,8 +450,8 @@ class RegionOracle : public ::testing::Test {
     for (int i = 0; i < 5 * kStancesPerKind; ++i) {
       const StanceKind kind = kind_of_index(i);
       const BalanceProblem p = make_stance(rng, kind);
-      const std::string name = std::string(to_string(kind)) + " #" + std::to_string(i) +
-                               " (seed " + std::to_string(kStanceSeed) + ")";
+      const std::string name = std::string(to_string(kind)) + " #" + std::to_string(i) + " (seed " +
+                               std::to_string(kStanceSeed) + ")";
       cases_->push_back(make_case(name, p, **data_, 1e-5, 1e-4, 1e-3));
     }
     // The 17-point stance, and a static-only one (single zero acceleration).
@@ -539,10 +523,11 @@ TEST(OracleSelfCheck, FloatingPointSimplexMatchesExactArithmetic) {
       worst = std::max(worst, std::abs(a - e));
       ++compared;
     }
-    std::printf("[measure] oracle stance %d (%d points, %d accelerations): float %.1f ms, exact "
-                "%.1f ms for %ld solves\n",
-                i, p.contacts.size(), p.com_accelerations_mps2.size(), o.float_ms(), o.exact_ms(),
-                o.solves());
+    std::printf(
+        "[measure] oracle stance %d (%d points, %d accelerations): float %.1f ms, exact "
+        "%.1f ms for %ld solves\n",
+        i, p.contacts.size(), p.com_accelerations_mps2.size(), o.float_ms(), o.exact_ms(),
+        o.solves());
   }
   EXPECT_GT(compared, 20);
   std::printf("[measure] oracle |float simplex - exact| max %.3g m\n", worst);
@@ -623,12 +608,12 @@ TEST_F(RegionOracle, SupportGaps) {
       // polygon, kExact with one vertical m(a - g)); for kExact with several prisms the
       // intersection of inner-simplified prisms could lose more than the tolerance at sharp
       // wedges, but it has not here (the measured ratio is printed): asserted too.
-      const bool guaranteed = kMethods[m] == RegionMethod::kStaticPolygon ||
-                              (kMethods[m] == RegionMethod::kExact &&
-                               single_vertical_section(c.problem));
+      const bool guaranteed =
+          kMethods[m] == RegionMethod::kStaticPolygon ||
+          (kMethods[m] == RegionMethod::kExact && single_vertical_section(c.problem));
       const bool assert_bound = guaranteed || kMethods[m] == RegionMethod::kExact;
-      const GapResult g = check_support_gaps(c, m, 50, 24, static_cast<unsigned>(1000 + i),
-                                             assert_bound);
+      const GapResult g =
+          check_support_gaps(c, m, 50, 24, static_cast<unsigned>(1000 + i), assert_bound);
       if (!usable(c.region[m]->status)) continue;
       dir_gap[m].update(g.max_direction_gap, c.name);
       face_gap[m].update(g.max_face_gap - g.face_bound, c.name);
@@ -706,9 +691,10 @@ TEST(RegionOracleTolerance, SupportGapShrinksWithTolerance) {
       }
     }
     for (int t = 0; t < n_tol; ++t)
-      std::printf("[measure] test3 %s tol %.0e: max direction gap %.3g m (%.3g x tol), max face "
-                  "gap %.3g m\n",
-                  to_string(methods[m]), tols[t], max_gap[t], max_ratio[t], max_face[t]);
+      std::printf(
+          "[measure] test3 %s tol %.0e: max direction gap %.3g m (%.3g x tol), max face "
+          "gap %.3g m\n",
+          to_string(methods[m]), tols[t], max_gap[t], max_ratio[t], max_face[t]);
   }
 }
 
@@ -769,7 +755,7 @@ TEST(MethodAgreement, ExactAndProjectionOnRandomStances) {
     ++ok;
     EXPECT_EQ(check_region_structure(*exact, kSlack, 1e-4, &dent), "") << "exact\n" << text;
     EXPECT_EQ(check_region_structure(*projection, kSlack, 1e-4, &dent), "") << "projection\n"
-                                                                          << text;
+                                                                            << text;
     // Projection vertices are in Y; every exact face is within the exact tolerance of Y.
     double a = -kInfinity;
     for (const Vector3d& v : projection->vertices) a = std::max(a, halfspace_violation(*exact, v));
@@ -781,15 +767,18 @@ TEST(MethodAgreement, ExactAndProjectionOnRandomStances) {
     worst_proj_in_exact = std::max(worst_proj_in_exact, a);
     worst_exact_in_proj = std::max(worst_exact_in_proj, b - projection->stats.max_support_gap_m);
   }
-  std::printf("[measure] test7: %d stances (%d points, %d accelerations in total): %d ok, %d "
-              "empty (oracle: %d), %d no interior\n",
-              kStances, points, accs, ok, empty, oracle_empty, no_interior);
-  std::printf("[measure] test7: max over projection vertices of exact violation %.3g m; max over "
-              "exact vertices of projection violation - gap %.3g m\n",
-              worst_proj_in_exact, worst_exact_in_proj);
-  std::printf("[measure] test7: exact %.1f ms, projection %.1f ms in total; largest face-loop "
-              "dent %.3g m\n",
-              time_exact, time_projection, dent);
+  std::printf(
+      "[measure] test7: %d stances (%d points, %d accelerations in total): %d ok, %d "
+      "empty (oracle: %d), %d no interior\n",
+      kStances, points, accs, ok, empty, oracle_empty, no_interior);
+  std::printf(
+      "[measure] test7: max over projection vertices of exact violation %.3g m; max over "
+      "exact vertices of projection violation - gap %.3g m\n",
+      worst_proj_in_exact, worst_exact_in_proj);
+  std::printf(
+      "[measure] test7: exact %.1f ms, projection %.1f ms in total; largest face-loop "
+      "dent %.3g m\n",
+      time_exact, time_projection, dent);
   EXPECT_GT(ok, kStances / 2);
   EXPECT_GT(oracle_empty, 0);
 }
@@ -829,9 +818,10 @@ TEST(RegionContracts, ProjectionMaxSupportGapBoundsEveryReturnedFace) {
       }
     }
   }
-  std::printf("[measure] projection: max over returned faces of (h_Y(a) - b) - max_support_gap_m "
-              "= %.3g m (%s)\n",
-              worst, where.c_str());
+  std::printf(
+      "[measure] projection: max over returned faces of (h_Y(a) - b) - max_support_gap_m "
+      "= %.3g m (%s)\n",
+      worst, where.c_str());
 }
 
 // A contact with every field given (bit-exact reproducers).
@@ -863,11 +853,16 @@ TEST(RegionBugs, ExactSectionEmptyAlthoughYHasInterior) {
   add_point(p, {0.083954307231808092, 0.16500000000000001, 0.0}, z, y, mu1, 0.0, f1);
   add_point(p, {-0.13604569276819189, 0.10000000000000001, 0.0}, z, y, mu1, 0.0, f1);
   add_point(p, {0.083954307231808092, 0.10000000000000001, 0.0}, z, y, mu1, 0.0, f1);
-  add_point(p, {0.27898462241314481, 0.50400248533864522, 1.2269880179895039}, wall, z, mu2, 0.0, f2);
-  add_point(p, {0.19898462241314482, 0.50400248533864522, 1.2269880179895039}, wall, z, mu2, 0.0, f2);
-  add_point(p, {0.19898462241314482, 0.50400248533864522, 1.1469880179895038}, wall, z, mu2, 0.0, f2);
-  add_point(p, {0.19898462241314482, 0.50400248533864522, 1.1869880179895038}, wall, z, mu2, 0.0, f2);
-  add_point(p, {0.23898462241314483, 0.50400248533864522, 1.1469880179895038}, wall, z, mu2, 0.0, f2);
+  add_point(p, {0.27898462241314481, 0.50400248533864522, 1.2269880179895039}, wall, z, mu2, 0.0,
+            f2);
+  add_point(p, {0.19898462241314482, 0.50400248533864522, 1.2269880179895039}, wall, z, mu2, 0.0,
+            f2);
+  add_point(p, {0.19898462241314482, 0.50400248533864522, 1.1469880179895038}, wall, z, mu2, 0.0,
+            f2);
+  add_point(p, {0.19898462241314482, 0.50400248533864522, 1.1869880179895038}, wall, z, mu2, 0.0,
+            f2);
+  add_point(p, {0.23898462241314483, 0.50400248533864522, 1.1469880179895038}, wall, z, mu2, 0.0,
+            f2);
   add_point(p, {0.47157138524888503, -0.26430347740867188, 0.69999999999999996}, z, y,
             0.58311413978942728, 2.8691784642960112, 961.01187792658448);
   (void)p.com_accelerations_mps2.push_back(Vector3d::Zero());
@@ -909,10 +904,14 @@ TEST(RegionBugs, ExactSectionFlatAlthoughYHasInterior) {
             tilted_t1, mu2, fmin2, fmax2);
   add_point(p, {-0.2030503208593778, -0.018207100740238777, 0.053277682329198141}, tilted,
             tilted_t1, mu2, fmin2, fmax2);
-  add_point(p, {-0.1909784163911383, 0.53841719626219398, 1.3511972980506783}, wall, z, mu3, fmin3, fmax3);
-  add_point(p, {-0.27097841639113829, 0.53841719626219398, 1.3511972980506783}, wall, z, mu3, fmin3, fmax3);
-  add_point(p, {-0.1909784163911383, 0.53841719626219398, 1.2711972980506783}, wall, z, mu3, fmin3, fmax3);
-  add_point(p, {-0.23097841639113831, 0.53841719626219398, 1.3511972980506783}, wall, z, mu3, fmin3, fmax3);
+  add_point(p, {-0.1909784163911383, 0.53841719626219398, 1.3511972980506783}, wall, z, mu3, fmin3,
+            fmax3);
+  add_point(p, {-0.27097841639113829, 0.53841719626219398, 1.3511972980506783}, wall, z, mu3, fmin3,
+            fmax3);
+  add_point(p, {-0.1909784163911383, 0.53841719626219398, 1.2711972980506783}, wall, z, mu3, fmin3,
+            fmax3);
+  add_point(p, {-0.23097841639113831, 0.53841719626219398, 1.3511972980506783}, wall, z, mu3, fmin3,
+            fmax3);
   (void)p.com_accelerations_mps2.push_back(
       Vector3d(-0.2116637655306953, -0.22815115677319861, 0.27619562507791368));
   default_com_box(p);
@@ -991,12 +990,12 @@ TEST(Stabiliplus, ExampleContactSetsAgainstTheOracle) {
       check_vertices_in_y(*c, m, nullptr);
       EXPECT_EQ(check_region_structure(r), "") << case_text(*c, m);
       const GapResult g = check_support_gaps(*c, m, 50, 40, 5, false);
-      std::printf("[measure] test8 %s %s: direction gap max %.3g m, face gap max %.3g (bound %.3g); "
-                  "oracle %ld solves (%ld restarts), %.0f ms float, %ld exact %.0f ms\n",
-                  f.filename().string().c_str(), to_string(kMethods[m]), g.max_direction_gap,
-                  g.max_face_gap, g.face_bound, c->oracle->solves(), c->oracle->restarts(),
-                  c->oracle->float_ms(),
-                  c->oracle->exact_solves(), c->oracle->exact_ms());
+      std::printf(
+          "[measure] test8 %s %s: direction gap max %.3g m, face gap max %.3g (bound %.3g); "
+          "oracle %ld solves (%ld restarts), %.0f ms float, %ld exact %.0f ms\n",
+          f.filename().string().c_str(), to_string(kMethods[m]), g.max_direction_gap,
+          g.max_face_gap, g.face_bound, c->oracle->solves(), c->oracle->restarts(),
+          c->oracle->float_ms(), c->oracle->exact_solves(), c->oracle->exact_ms());
     }
   }
   EXPECT_GT(checked, 0);

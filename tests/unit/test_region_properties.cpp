@@ -34,25 +34,6 @@ using Eigen::Vector3d;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kSlack = 1e-7;
 
-constexpr RegionMethod kMethods[3] = {RegionMethod::kStaticPolygon, RegionMethod::kExact,
-                                      RegionMethod::kProjection};
-
-bool usable(RegionStatus s) { return s == RegionStatus::kOk || s == RegionStatus::kIterationLimit; }
-
-std::vector<Vector3d> directions(unsigned seed, int count, bool planar) {
-  std::mt19937 rng(seed);
-  std::vector<Vector3d> out;
-  for (int k = 0; k < count; ++k) {
-    if (planar) {
-      const double th = uniform(rng, 0.0, 2.0 * std::numbers::pi);
-      out.emplace_back(std::cos(th), std::sin(th), 0.0);
-    } else {
-      out.push_back(random_unit(rng));
-    }
-  }
-  return out;
-}
-
 // 2D convex hull (Andrew's monotone chain), counter-clockwise, no collinear points.
 std::vector<Vector2d> convex_hull(std::vector<Vector2d> p) {
   std::sort(p.begin(), p.end(), [](const Vector2d& a, const Vector2d& b) {
@@ -293,28 +274,34 @@ TEST_F(RegionProperties, InvariantUnderRotationAboutGravityAndHorizontalTranslat
       // Support functions: h_b(R d) = h_a(d) + (R d) . t.
       double diff = 0.0;
       for (const Vector3d& d : directions(static_cast<unsigned>(100 + i), 64, planar))
-        diff = std::max(diff,
-                        std::abs(vertex_support(*b, R * d) - vertex_support(*a, d) - (R * d).dot(t)));
+        diff = std::max(
+            diff, std::abs(vertex_support(*b, R * d) - vertex_support(*a, d) - (R * d).dot(t)));
       // Mutual containment within the guaranteed face gaps (tolerance, or the reported gap).
-      const double gap_a = kMethods[m] == RegionMethod::kProjection ? a->stats.max_support_gap_m : tol;
-      const double gap_b = kMethods[m] == RegionMethod::kProjection ? b->stats.max_support_gap_m : tol;
+      const double gap_a =
+          kMethods[m] == RegionMethod::kProjection ? a->stats.max_support_gap_m : tol;
+      const double gap_b =
+          kMethods[m] == RegionMethod::kProjection ? b->stats.max_support_gap_m : tol;
       double in_a = -kInfinity, in_b = -kInfinity;
-      for (const Vector3d& v : b->vertices) in_a = std::max(in_a, halfspace_violation(*a, R.transpose() * (v - t)));
-      for (const Vector3d& v : a->vertices) in_b = std::max(in_b, halfspace_violation(*b, R * v + t));
+      for (const Vector3d& v : b->vertices)
+        in_a = std::max(in_a, halfspace_violation(*a, R.transpose() * (v - t)));
+      for (const Vector3d& v : a->vertices)
+        in_b = std::max(in_b, halfspace_violation(*b, R * v + t));
       EXPECT_LE(in_a, gap_a + 1e-6) << text(p, kMethods[m], "stance " + std::to_string(i));
       EXPECT_LE(in_b, gap_b + 1e-6) << text(p, kMethods[m], "stance " + std::to_string(i));
       if (kMethods[m] != RegionMethod::kProjection) {
-        EXPECT_LE(diff, 1e-6 + tol) << "rotation " << angle << " translation " << t.transpose()
-                                    << "\n" << text(p, kMethods[m], "stance " + std::to_string(i));
+        EXPECT_LE(diff, 1e-6 + tol)
+            << "rotation " << angle << " translation " << t.transpose() << "\n"
+            << text(p, kMethods[m], "stance " + std::to_string(i));
       }
       worst_support[m] = std::max(worst_support[m], diff);
       worst_containment[m] = std::max(worst_containment[m], std::max(in_a - gap_a, in_b - gap_b));
     }
   }
   for (int m = 0; m < 3; ++m)
-    std::printf("[measure] test5 %s: %d pairs, max support difference %.3g m, max containment "
-                "excess %.3g m\n",
-                to_string(kMethods[m]), compared[m], worst_support[m], worst_containment[m]);
+    std::printf(
+        "[measure] test5 %s: %d pairs, max support difference %.3g m, max containment "
+        "excess %.3g m\n",
+        to_string(kMethods[m]), compared[m], worst_support[m], worst_containment[m]);
   EXPECT_GT(compared[1], 8);
 }
 
@@ -327,7 +314,8 @@ TEST_F(RegionProperties, AddingAnAccelerationNeverEnlargesTheRegion) {
   double worst[2] = {-kInfinity, -kInfinity};
   for (int i = 0; i < 30; ++i) {
     BalanceProblem p = make_stance(rng, kind_of_index(i));
-    while (p.com_accelerations_mps2.size() >= kMaxAccelerations) p.com_accelerations_mps2.pop_back();
+    while (p.com_accelerations_mps2.size() >= kMaxAccelerations)
+      p.com_accelerations_mps2.pop_back();
     BalanceProblem q = p;
     (void)q.com_accelerations_mps2.push_back(
         Vector3d(uniform(rng, -0.6, 0.6), uniform(rng, -0.6, 0.6), uniform(rng, -0.6, 0.6)));
@@ -344,8 +332,8 @@ TEST_F(RegionProperties, AddingAnAccelerationNeverEnlargesTheRegion) {
           kMethods[m] == RegionMethod::kProjection ? large->stats.max_support_gap_m : tol;
       double v = -kInfinity;
       for (const Vector3d& x : small->vertices) v = std::max(v, halfspace_violation(*large, x));
-      EXPECT_LE(v, bound + kSlack) << text(q, kMethods[m], "stance " + std::to_string(i) +
-                                                             " (last acceleration added)");
+      EXPECT_LE(v, bound + kSlack)
+          << text(q, kMethods[m], "stance " + std::to_string(i) + " (last acceleration added)");
       worst[m - 1] = std::max(worst[m - 1], v - bound);
     }
   }
@@ -404,7 +392,8 @@ TEST_F(RegionProperties, InvalidInputsAreRejected) {
   add("no accelerations", [](BalanceProblem& p) { p.com_accelerations_mps2.clear(); });
   add("NaN acceleration", [](BalanceProblem& p) { p.com_accelerations_mps2[0].z() = kNaN; });
   add("no CoM bounds", [](BalanceProblem& p) { p.com_bounds.clear(); });
-  add("zero CoM bound normal", [](BalanceProblem& p) { p.com_bounds[2].normal = Vector3d::Zero(); });
+  add("zero CoM bound normal",
+      [](BalanceProblem& p) { p.com_bounds[2].normal = Vector3d::Zero(); });
   add("NaN CoM bound offset", [](BalanceProblem& p) { p.com_bounds[2].offset = kNaN; });
   add("friction_sides 2", [](BalanceProblem& p) { p.friction_sides = 2; });
   add("friction_sides 17", [](BalanceProblem& p) { p.friction_sides = 17; });
@@ -524,7 +513,8 @@ TEST_F(RegionProperties, ExtremeInputsNeverCrashNorGiveNaN) {
         while (p.contacts.size() > 1) p.contacts.pop_back();
         break;
       case 3:  // fmin = fmax
-        for (ContactPoint& c : p.contacts) c.fmin_N = c.fmax_N = p.mass_kg * 9.81 / p.contacts.size();
+        for (ContactPoint& c : p.contacts)
+          c.fmin_N = c.fmax_N = p.mass_kg * 9.81 / p.contacts.size();
         break;
       case 4:  // huge coordinates
         for (ContactPoint& c : p.contacts) c.position_m *= 1e4;
@@ -555,7 +545,8 @@ TEST_F(RegionProperties, ExtremeInputsNeverCrashNorGiveNaN) {
       if (!usable(st)) {
         expect_cleared(*r, text(p, m, "case " + std::to_string(i % 10)));
       } else {
-        EXPECT_EQ(check_region_structure(*r, 1e-6), "") << text(p, m, "case " + std::to_string(i % 10));
+        EXPECT_EQ(check_region_structure(*r, 1e-6), "")
+            << text(p, m, "case " + std::to_string(i % 10));
       }
       EXPECT_NE(st, RegionStatus::kInvalidProblem) << text(p, m, "case " + std::to_string(i % 10));
     }
@@ -571,11 +562,13 @@ TEST_F(RegionProperties, ExtremeInputsNeverCrashNorGiveNaN) {
 bool identical(const Region& a, const Region& b) {
   auto same = [](const auto& x, const auto& y) {
     return x.size() == y.size() &&
-           std::memcmp(x.data(), y.data(), sizeof(*x.data()) * static_cast<std::size_t>(x.size())) == 0;
+           std::memcmp(x.data(), y.data(),
+                       sizeof(*x.data()) * static_cast<std::size_t>(x.size())) == 0;
   };
   return a.status == b.status && same(a.vertices, b.vertices) && same(a.face_start, b.face_start) &&
          same(a.face_indices, b.face_indices) && same(a.halfspaces, b.halfspaces) &&
-         a.stats.max_support_gap_m == b.stats.max_support_gap_m && a.stats.measure == b.stats.measure;
+         a.stats.max_support_gap_m == b.stats.max_support_gap_m &&
+         a.stats.measure == b.stats.measure;
 }
 
 TEST_F(RegionProperties, ResultsAreBitIdenticalAcrossWorkspaces) {
