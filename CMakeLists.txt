@@ -15,6 +15,7 @@ option(BALANCE_BUILD_TOOLS "Build the command-line tools (need nlohmann-json and
 option(BALANCE_BUILD_TESTS "Build the tests" ON)
 option(BALANCE_ORACLE_TESTS "Build tests that use test-only oracles (GLPK, qhull)" ON)
 option(BALANCE_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(WBC_BUILD_LOADERS "Build the URDF / RSDF loaders (need tinyxml2)" ON)
 option(BALANCE_NO_MALLOC_CHECK "Build the allocation-checking test variant" ON)
 set(BALANCE_SANITIZE "" CACHE STRING "Sanitizers for a test build, e.g. address,undefined")
 
@@ -34,6 +35,10 @@ endif()
 find_package(Threads REQUIRED)
 
 add_subdirectory(balance)
+add_subdirectory(wbc)
+if(WBC_BUILD_LOADERS)
+  add_subdirectory(models)
+endif()
 
 if(BALANCE_BUILD_TESTS)
   enable_testing()

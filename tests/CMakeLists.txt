@@ -29,6 +29,7 @@ endfunction()
 
 add_subdirectory(support)
 add_subdirectory(unit)
+add_subdirectory(wbc)
 if(BALANCE_BUILD_TOOLS)
   add_subdirectory(cli)
 endif()

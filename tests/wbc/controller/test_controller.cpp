@@ -1,0 +1,397 @@
+// The whole-body QP controller on scripted HRP-4 scenes (hrp4_scenes.hpp). Oracles: Newton's
+// law for the whole robot (sum of contact forces = m (cdd - g)), the friction pyramids and
+// force bounds, the region's half-spaces, the KKT conditions of the QP it built, the moment
+// balance behind the CoM admittance matrix, and the targets the tasks must reach.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "alloc_counter.hpp"
+#include "hrp4_scenes.hpp"
+
+namespace wbc::test {
+namespace {
+
+// Newton for the whole robot: sum f = m (cdd - g), cdd = Jcom qdd + drift at the solved qdd.
+Vector3 newton_residual(const Hrp4Scene& s) {
+  const Data& d = s.data->dynamics;
+  const Vector3 cdd = d.com_jacobian * s.output.qdd + d.com_drift_mps2;
+  Vector3 sum = Vector3::Zero();
+  for (int c = 0; c < s.input.contacts.size(); ++c) sum += s.output.contact_forces_N[c];
+  return sum - s.model->total_mass_kg * (cdd - s.model->gravity_mps2);
+}
+
+// Checks the physical invariants of the last solved tick (the controller's dynamics data still
+// hold the state the QP was built at).
+void expect_physical(const Hrp4Scene& s, const char* where) {
+  ASSERT_EQ(s.output.status, ControllerStatus::kOk) << where;
+  EXPECT_LT(newton_residual(s).norm(), 1e-6 * s.model->total_mass_kg * 9.81) << where;
+  for (int c = 0; c < s.input.contacts.size(); ++c) {
+    const ContactConstraint& k = s.input.contacts[c];
+    const Vector3 f = s.output.contact_forces_N[c];
+    const Vector3 m = s.output.contact_moments_Nm[c];
+    const Matrix3 r = frame_placement(*s.model, s.data->dynamics, k.frame).linear();
+    const double fn = r.col(2).dot(f);
+    const double ft1 = r.col(0).dot(f), ft2 = r.col(1).dot(f);
+    EXPECT_GE(fn, k.min_normal_force_N - 1e-6) << where << " contact " << c;
+    EXPECT_LE(fn, k.max_normal_force_N + 1e-6) << where << " contact " << c;
+    // The 4-edge pyramid inside the cone: |ft1| + |ft2| <= mu fn.
+    EXPECT_LE(std::abs(ft1) + std::abs(ft2), k.friction * fn + 1e-6) << where << " contact " << c;
+    // Unilateral point forces: the centre of pressure lies in the polygon's bounding box.
+    if (fn > 1.0) {
+      const Vector3 ml = r.transpose() * m;  // surface axes: ml = p x f summed, p in the plane
+      const double cop_x = -ml.y() / fn, cop_y = ml.x() / fn;
+      double xmin = 1e9, xmax = -1e9, ymin = 1e9, ymax = -1e9;
+      for (const auto& p : k.points_m) {
+        xmin = std::min(xmin, p.x()), xmax = std::max(xmax, p.x());
+        ymin = std::min(ymin, p.y()), ymax = std::max(ymax, p.y());
+      }
+      // Points lie in the plane z = 0, so tangential forces add no moment about x or y.
+      EXPECT_GE(cop_x, xmin - 1e-9) << where;
+      EXPECT_LE(cop_x, xmax + 1e-9) << where;
+      EXPECT_GE(cop_y, ymin - 1e-9) << where;
+      EXPECT_LE(cop_y, ymax + 1e-9) << where;
+    }
+  }
+  for (int j = 0; j < s.model->n_joints; ++j) {
+    const double tmax = s.model->limits[j].effort_max;
+    if (std::isfinite(tmax)) {
+      EXPECT_LE(std::abs(s.output.torques_Nm(j)), tmax + 1e-6) << where;
+    }
+  }
+}
+
+TEST(Controller, StandingForcesBalanceGravityAndRespectCones) {
+  Hrp4Scene s;
+  ASSERT_TRUE(s.ok);
+  for (int i = 0; i < 200; ++i) {
+    ASSERT_EQ(s.step(), ControllerStatus::kOk) << "tick " << i;
+    expect_physical(s, "standing");
+  }
+  // Standing still: the feet carry the weight, half each within a third.
+  const double weight = s.model->total_mass_kg * 9.81;
+  const double fz = s.output.contact_forces_N[0].z() + s.output.contact_forces_N[1].z();
+  EXPECT_NEAR(fz, weight, 1e-3 * weight);
+  EXPECT_GT(s.output.contact_forces_N[0].z(), weight / 6);
+  EXPECT_GT(s.output.contact_forces_N[1].z(), weight / 6);
+  EXPECT_GT(s.output.balance_margin_m, 0.0);
+}
+
+TEST(Controller, TorquesAndContactWrenchesSatisfyTheFullDynamics) {
+  Hrp4Scene s;
+  ASSERT_TRUE(s.ok);
+  ASSERT_EQ(s.run_to(SceneStage::kTable), 0);
+  ASSERT_EQ(s.step(), ControllerStatus::kOk);
+  // RNEA at the solved qdd minus the contact wrenches through the frame Jacobians must be
+  // [0 (unactuated base); the output torques].
+  Data d = s.data->dynamics;  // the state the QP was built at
+  VectorV id;
+  ASSERT_EQ(inverse_dynamics(*s.model, d, s.output.qdd, id), DynamicsStatus::kOk);
+  Matrix6V jac;
+  for (int c = 0; c < s.input.contacts.size(); ++c) {
+    frame_jacobian(*s.model, d, s.input.contacts[c].frame, jac);
+    Vector6 w;
+    w << s.output.contact_forces_N[c], s.output.contact_moments_Nm[c];
+    id -= jac.transpose() * w;
+  }
+  const double scale = s.model->total_mass_kg * 9.81;
+  EXPECT_LT(id.head(6).cwiseAbs().maxCoeff(), 1e-6 * scale);
+  EXPECT_LT((id.tail(s.model->n_joints) - s.output.torques_Nm).cwiseAbs().maxCoeff(), 1e-6 * scale);
+}
+
+TEST(Controller, PalmsReachContactsAndForcesConvergeInThePushStance) {
+  Hrp4Scene s;
+  ASSERT_TRUE(s.ok);
+  EXPECT_EQ(s.run_to(SceneStage::kPushBox), 0);
+  expect_physical(s, "push box");
+  // Force admittance: measured (spring) forces at their targets.
+  const double table = s.input.measured_forces_N[s.table_contact].z();
+  const double box = -s.input.measured_forces_N[s.box_contact].x();
+  EXPECT_NEAR(table, kTableForce_N, 1.0);
+  EXPECT_NEAR(box, kBoxForce_N, 1.0);
+  // The QP's own force distribution carries the same forces.
+  EXPECT_NEAR(s.output.contact_forces_N[s.table_contact].z(), kTableForce_N, 2.0);
+  EXPECT_NEAR(-s.output.contact_forces_N[s.box_contact].x(), kBoxForce_N, 2.0);
+  // Palms where they were sent (in the plane of their surfaces).
+  const Isometry3 rh = s.surface_pose(s.right_hand);
+  const Isometry3 lh = s.surface_pose(s.left_hand);
+  EXPECT_NEAR(rh.translation().x(), 0.40, 2e-3);
+  EXPECT_NEAR(rh.translation().y(), -0.30, 2e-3);
+  EXPECT_NEAR(lh.translation().y(), 0.30, 2e-3);
+  EXPECT_NEAR(lh.translation().z(), 0.85, 2e-3);
+  EXPECT_GT(s.output.balance_margin_m, 0.0);
+}
+
+TEST(Controller, EveryTickOfTheScriptIsPhysicalAndInsideTheRegion) {
+  Hrp4Scene s;
+  ASSERT_TRUE(s.ok);
+  double worst_margin = balance::kInfinity;
+  int ticks = 0, max_iterations = 0;
+  s.on_tick = [&](const Hrp4Scene& scene, ControllerStatus st) {
+    ++ticks;
+    if (st != ControllerStatus::kOk) return;  // counted by run_to
+    expect_physical(scene, "script");
+    if (scene.input.region)
+      worst_margin = std::min(worst_margin, balance::signed_margin_m(*scene.input.region, scene.output.com_m));
+    max_iterations = std::max(max_iterations, scene.output.qp_iterations);
+  };
+  EXPECT_EQ(s.run_to(SceneStage::kPushBox), 0);
+  EXPECT_GT(ticks, 1000);
+  EXPECT_GT(worst_margin, -1e-3);
+  std::printf("%d ticks, worst balance margin %.4f m, max QP iterations %d\n", ticks,
+              worst_margin, max_iterations);
+}
+
+TEST(Controller, BalanceConstraintStopsACoMTaskThatLeavesTheRegion) {
+  for (const bool constrained : {true, false}) {
+    Hrp4Scene s;
+    ASSERT_TRUE(s.ok);
+    s.settings.balance.enabled = constrained;
+    ASSERT_EQ(s.run_to(SceneStage::kStanding), 0);
+    // Ask the CoM to go 25 cm forward: far outside the feet's support polygon.
+    s.input.com.enabled = true;
+    s.input.com.target_m = s.output.com_m + Vector3(0.25, 0.0, 0.0);
+    s.input.com.stiffness = 4.0;
+    s.input.com.damping = 4.0;
+    double worst_margin = balance::kInfinity;
+    for (int i = 0; i < 600; ++i) {
+      if (s.step() != ControllerStatus::kOk) break;
+      worst_margin = std::min(worst_margin, balance::signed_margin_m(*s.region, s.output.com_m));
+    }
+    if (constrained) {
+      EXPECT_GT(worst_margin, -1e-3) << "the damper lets the CoM out";
+      EXPECT_LT(worst_margin, s.settings.balance.activation_distance_m)
+          << "the CoM never approached the boundary: the test would not test the constraint";
+      EXPECT_GT(s.output.balance_rows, 0);
+    } else {
+      EXPECT_LT(worst_margin, -0.02) << "without the constraint the CoM task should leave";
+    }
+  }
+}
+
+TEST(Controller, PostureTaskConvergesAndJointDampersHoldLimits) {
+  Hrp4Scene s;
+  ASSERT_TRUE(s.ok);
+  ASSERT_EQ(s.run_to(SceneStage::kStanding), 0);
+  const int elbow = s.model->find_joint("R_ELBOW_P");
+  const int shoulder = s.model->find_joint("L_SHOULDER_P");
+  ASSERT_GE(elbow, 0);
+  ASSERT_GE(shoulder, 0);
+  const double target = s.input.q.joint_positions(elbow) - 0.3;
+  s.input.posture.target_rad(elbow) = target;
+  // Beyond the upper limit: the damper must stop the joint inside.
+  const double qmax = s.model->limits[shoulder].position_max;
+  s.input.posture.target_rad(shoulder) = qmax + 0.5;
+  s.input.posture.weight = 10.0;
+  double max_shoulder = -1e9;
+  for (int i = 0; i < 800; ++i) {
+    ASSERT_EQ(s.step(), ControllerStatus::kOk) << i;
+    max_shoulder = std::max(max_shoulder, s.input.q.joint_positions(shoulder));
+  }
+  EXPECT_NEAR(s.input.q.joint_positions(elbow), target, 2e-3);
+  EXPECT_LE(max_shoulder, qmax);
+  EXPECT_GT(max_shoulder, qmax - s.settings.joint_dampers.activation_distance_rad);
+}
+
+TEST(Controller, MovingContactFollowsItsCommandedSlide) {
+  Hrp4Scene s;
+  ASSERT_TRUE(s.ok);
+  ASSERT_EQ(s.run_to(SceneStage::kTable), 0);
+  const Isometry3 before = s.surface_pose(s.right_hand);
+  ContactConstraint& c = s.input.contacts[s.table_contact];
+  c.reference_velocity(1) = 0.04;  // slide 4 cm/s to the left along the table
+  for (int i = 0; i < 200; ++i) {
+    ASSERT_EQ(s.step(), ControllerStatus::kOk);
+    expect_physical(s, "sliding");
+  }
+  const Isometry3 after = s.surface_pose(s.right_hand);
+  EXPECT_NEAR(after.translation().y() - before.translation().y(), 0.04, 4e-3);
+  EXPECT_NEAR(after.translation().x(), before.translation().x(), 2e-3);
+  EXPECT_NEAR(s.input.measured_forces_N[s.table_contact].z(), kTableForce_N, 3.0);
+}
+
+TEST(Controller, ComAdmittanceMatrixFollowsTheMomentBalance) {
+  // Oracle: with the moment balance r x f + c x m g = 0 holding for (c, f), the CoM shifted by
+  // K df satisfies it again (x and y rows) for f + df (gain 1).
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const double m = 39.0, g = 9.81;
+  for (int trial = 0; trial < 200; ++trial) {
+    const Vector3 r(u(rng), u(rng), 0.5 + 0.5 * u(rng));
+    const Vector3 df(10 * u(rng), 10 * u(rng), 10 * u(rng));
+    const Eigen::Matrix3d k = com_admittance_matrix(r, m, g, 1.0);
+    const Vector3 dc = k * df;
+    const Vector3 moment = r.cross(df) + dc.cross(Vector3(0, 0, -m * g));
+    EXPECT_NEAR(moment.x(), 0.0, 1e-9);
+    EXPECT_NEAR(moment.y(), 0.0, 1e-9);
+    EXPECT_EQ(dc.z(), 0.0);
+  }
+}
+
+TEST(Controller, ComAdmittanceMovesTheCoMTowardsMoreHandForce) {
+  Hrp4Scene s;
+  ASSERT_TRUE(s.ok);
+  ASSERT_EQ(s.run_to(SceneStage::kTable), 0);
+  // Ask for more downward push on the table than measured: the CoM must move towards the
+  // hand (forward and to the right), as the moment balance predicts.
+  s.input.com_admittance.enabled = true;
+  s.input.com_admittance.contact = s.table_contact;
+  s.input.com_admittance.target_force_N = Vector3(0, 0, kTableForce_N + 15.0);
+  s.input.com_admittance.gain = 1.0;
+  const Vector3 c0 = s.output.com_m;
+  for (int i = 0; i < 100; ++i) ASSERT_EQ(s.step(), ControllerStatus::kOk);
+  const Vector3 v = s.output.com_admittance_velocity_mps;
+  EXPECT_GT(v.x(), 0.0);
+  EXPECT_LT(v.y(), 0.0);
+  const Vector3 dc = s.output.com_m - c0;
+  EXPECT_GT(dc.x(), 1e-3);
+  EXPECT_LT(dc.y(), -1e-4);
+}
+
+TEST(Controller, KktOfTheQpItBuilt) {
+  Hrp4Scene s;
+  ASSERT_TRUE(s.ok);
+  ASSERT_EQ(s.run_to(SceneStage::kPushBox), 0);
+  ASSERT_EQ(s.step(), ControllerStatus::kOk);
+  const QpProblem& qp = s.data->qp;
+  const QpWorkspace& w = s.data->qp_workspace;
+  const int n = qp.n;
+  const QpVector x = w.x.head(n);
+  // Stationarity: H x + g = A_eq^T y + C^T z + z_b.
+  const QpVector grad = qp.H.topLeftCorner(n, n) * x + qp.g.head(n);
+  QpVector rhs = QpVector::Zero(n);
+  if (qp.me > 0) rhs += qp.A_eq.topRows(qp.me).leftCols(n).transpose() * w.y_eq.head(qp.me);
+  if (qp.mi > 0) rhs += qp.C.topRows(qp.mi).leftCols(n).transpose() * w.z_in.head(qp.mi);
+  rhs += w.z_bound.head(n);
+  const double scale = 1.0 + qp.g.head(n).cwiseAbs().maxCoeff();
+  EXPECT_LT((grad - rhs).cwiseAbs().maxCoeff(), 1e-7 * scale);
+  // Primal feasibility and complementarity.
+  const double tol = 1e-7;
+  for (int i = 0; i < qp.me; ++i)
+    EXPECT_NEAR(qp.A_eq.row(i).head(n).dot(x), qp.b_eq(i), tol * (1 + std::abs(qp.b_eq(i))));
+  for (int i = 0; i < qp.mi; ++i) {
+    const double cx = qp.C.row(i).head(n).dot(x);
+    EXPECT_GE(cx, qp.l(i) - tol * (1 + std::abs(qp.l(i))));
+    EXPECT_LE(cx, qp.u(i) + tol * (1 + std::abs(qp.u(i))));
+    if (w.z_in(i) > 1e-9) {
+      EXPECT_NEAR(cx, qp.l(i), 1e-6 * (1 + std::abs(qp.l(i))));
+    }
+    if (w.z_in(i) < -1e-9) {
+      EXPECT_NEAR(cx, qp.u(i), 1e-6 * (1 + std::abs(qp.u(i))));
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    EXPECT_GE(x(i), qp.x_lower(i) - tol);
+    EXPECT_LE(x(i), qp.x_upper(i) + tol);
+    if (w.z_bound(i) > 1e-9) {
+      EXPECT_NEAR(x(i), qp.x_lower(i), 1e-6);
+    }
+    if (w.z_bound(i) < -1e-9) {
+      EXPECT_NEAR(x(i), qp.x_upper(i), 1e-6);
+    }
+  }
+  std::printf("push-box QP: n=%d me=%d mi=%d, %d iterations, %d active\n", n, qp.me, qp.mi,
+              w.iterations, w.active_count);
+}
+
+TEST(Controller, InfeasibleContactsGiveAStatusAndAFiniteHold) {
+  Hrp4Scene s;
+  ASSERT_TRUE(s.ok);
+  ASSERT_EQ(s.run_to(SceneStage::kStanding), 0);
+  const Configuration q_before = s.input.q;
+  // No torque at any joint and no force at the feet: the only motion left is free fall, which
+  // the fixed-foot constraints forbid. (More foot force than the weight is not infeasible: the
+  // CoM may accelerate upwards.)
+  auto weak = std::make_unique<Model>(*s.model);
+  for (int j = 0; j < weak->n_joints; ++j) weak->limits[j].effort_max = 0.0;
+  auto data = std::make_unique<ControllerData>();
+  ASSERT_EQ(init_controller(*weak, s.settings, *data), ControllerStatus::kOk);
+  for (auto& c : s.input.contacts) c.max_normal_force_N = 0.0;
+  const ControllerStatus st = update(*weak, s.settings, *data, s.input, s.output);
+  EXPECT_EQ(st, ControllerStatus::kQpInfeasible) << to_string(st);
+  EXPECT_TRUE(s.output.hold);
+  EXPECT_TRUE(s.output.q_next.joint_positions.isApprox(q_before.joint_positions, 0.0));
+  EXPECT_TRUE(s.output.v_next.isZero(0.0));
+  EXPECT_TRUE(s.output.qdd.allFinite());
+  EXPECT_TRUE(s.output.torques_Nm.allFinite());
+}
+
+TEST(Controller, BadInputsGiveStatusesNeverNaN) {
+  Hrp4Scene s;
+  ASSERT_TRUE(s.ok);
+  ASSERT_EQ(s.run_to(SceneStage::kStanding), 0);
+  {
+    ControllerInput in = s.input;
+    in.q.joint_positions(3) = std::nan("");
+    EXPECT_EQ(update(*s.model, s.settings, *s.data, in, s.output), ControllerStatus::kNanInput);
+    EXPECT_TRUE(s.output.hold);
+    EXPECT_TRUE(s.output.q_next.joint_positions.allFinite());
+  }
+  {
+    ControllerInput in = s.input;
+    in.measured_forces_N[0].x() = std::nan("");
+    EXPECT_EQ(update(*s.model, s.settings, *s.data, in, s.output), ControllerStatus::kNanInput);
+  }
+  {
+    ControllerInput in = s.input;
+    in.contacts[0].frame = 10000;  // unknown frame
+    EXPECT_EQ(update(*s.model, s.settings, *s.data, in, s.output), ControllerStatus::kBadInput);
+  }
+  {
+    ControllerInput in = s.input;
+    in.contacts[0].points_m.clear();  // empty polygon
+    EXPECT_EQ(update(*s.model, s.settings, *s.data, in, s.output), ControllerStatus::kBadInput);
+  }
+  {
+    ControllerInput in = s.input;
+    ForceAdmittanceTask t;
+    t.contact = 0;  // a foot whose normal axis is constrained: cannot regulate force
+    (void)in.force_tasks.push_back(t);
+    EXPECT_EQ(update(*s.model, s.settings, *s.data, in, s.output), ControllerStatus::kBadInput);
+  }
+  {
+    ControllerInput in = s.input;
+    in.contacts[1].min_normal_force_N = 10;
+    in.contacts[1].max_normal_force_N = 5;  // inconsistent bounds
+    EXPECT_EQ(update(*s.model, s.settings, *s.data, in, s.output), ControllerStatus::kBadInput);
+  }
+  {
+    ControllerInput in = s.input;
+    in.q.base_orientation.coeffs() *= 3.0;  // not a rotation
+    EXPECT_EQ(update(*s.model, s.settings, *s.data, in, s.output), ControllerStatus::kDynamicsError);
+    EXPECT_TRUE(s.output.q_next.joint_positions.allFinite());
+  }
+  // And the controller recovers on the next good input.
+  EXPECT_EQ(s.step(), ControllerStatus::kOk);
+}
+
+TEST(Controller, NoAllocationDuringTheControlStep) {
+  Hrp4Scene s;
+  ASSERT_TRUE(s.ok);
+  ASSERT_EQ(s.run_to(SceneStage::kPushBox), 0);
+  balance::test::AllocationGuard guard;
+  int failures = 0;
+  for (int i = 0; i < 50; ++i)
+    if (update(*s.model, s.settings, *s.data, s.input, s.output) != ControllerStatus::kOk)
+      ++failures;
+  const std::size_t n = guard.count();
+  guard.release();
+  EXPECT_EQ(failures, 0);
+  EXPECT_EQ(n, 0u) << guard.report();
+}
+
+TEST(Controller, DeterministicBitForBit) {
+  Hrp4Scene a, b;
+  ASSERT_TRUE(a.ok && b.ok);
+  EXPECT_EQ(a.run_to(SceneStage::kPushBox), 0);
+  EXPECT_EQ(b.run_to(SceneStage::kPushBox), 0);
+  EXPECT_EQ(a.input.q.joint_positions, b.input.q.joint_positions);
+  EXPECT_EQ(a.input.q.base_position_m, b.input.q.base_position_m);
+  EXPECT_EQ(a.output.qdd, b.output.qdd);
+  for (int c = 0; c < a.input.contacts.size(); ++c)
+    EXPECT_EQ(a.output.contact_forces_N[c], b.output.contact_forces_N[c]);
+}
+
+}  // namespace
+}  // namespace wbc::test

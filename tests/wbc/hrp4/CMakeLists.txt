@@ -1,0 +1,17 @@
+# Tests of the bundled HRP-4 description (models/hrp4) and its helper library. liburdfdom is a
+# test-only oracle (an independent URDF reader).
+find_path(URDFDOM_INCLUDE_DIR urdf_parser/urdf_parser.h PATH_SUFFIXES urdfdom)
+find_path(URDFDOM_HEADERS_DIR urdf_model/model.h PATH_SUFFIXES urdfdom_headers)
+find_library(URDFDOM_MODEL_LIBRARY urdfdom_model)
+if(NOT TARGET hrp4_description OR NOT URDFDOM_INCLUDE_DIR OR NOT URDFDOM_MODEL_LIBRARY
+   OR NOT TARGET tinyxml2::tinyxml2)
+  message(STATUS "hrp4 tests skipped (need hrp4_description, liburdfdom-dev and tinyxml2)")
+  return()
+endif()
+
+foreach(t hrp4_urdf_test hrp4_rsdf_test hrp4_load_test)
+  wbc_add_test(${t} SOURCES ${t}.cpp
+    LIBS hrp4_description wbc_loaders ${URDFDOM_MODEL_LIBRARY} tinyxml2::tinyxml2 LABELS unit)
+  target_include_directories(${t} PRIVATE ${URDFDOM_INCLUDE_DIR} ${URDFDOM_HEADERS_DIR}
+    ${CMAKE_CURRENT_SOURCE_DIR})
+endforeach()

@@ -1,0 +1,26 @@
+# wbc: rigid-body model and dynamics, our QP solver, and the whole-body QP controller
+# (real-time library; depends on balance/ only).
+add_library(wbc
+  src/model.cpp
+  src/dynamics.cpp
+  src/qp_solver.cpp
+  src/controller.cpp
+  src/balance_problem.cpp
+)
+target_include_directories(wbc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(wbc PUBLIC balance Eigen3::Eigen)
+rt_target_options(wbc)
+# The QP's inequality matrix (400 x 160 doubles) is one fixed-capacity object: allow it (it
+# lives in the heap-allocated workspace, never on a thread stack).
+target_compile_definitions(wbc PUBLIC EIGEN_STACK_ALLOCATION_LIMIT=524288)
+
+# Configure-time loaders (URDF, RSDF surfaces): tinyxml2, may allocate, never in the loop.
+if(WBC_BUILD_LOADERS)
+  include(${CMAKE_SOURCE_DIR}/toolchain/tinyxml2.cmake)
+  add_library(wbc_loaders
+    src/urdf_loader.cpp
+    src/surfaces.cpp
+  )
+  target_link_libraries(wbc_loaders PUBLIC wbc PRIVATE tinyxml2::tinyxml2)
+  rt_target_options(wbc_loaders)
+endif()

@@ -1,0 +1,732 @@
+// Goldfarb-Idnani dual active-set QP solver (D. Goldfarb, A. Idnani, "A numerically stable dual
+// method for solving strictly convex quadratic programs", Math. Programming 27, 1983).
+//
+// Every constraint is written as n^T x >= b (upper sides and upper bounds with n = -row) or
+// n^T x = b. With H = L L^T and the working-set normals N (q columns), the solver keeps
+//     J = L^-T Q,   L^-1 N = Q [R; 0],   R upper triangular (q x q),
+// so that J1 = J(:, 0:q) and J2 = J(:, q:n) give the step directions
+//     z = J2 J2^T n   (primal, in the null space of the working set, H-metric),
+//     r = R^-1 J1^T n (change of the working-set multipliers per unit multiplier of n).
+// Adding a constraint rotates the trailing columns of J with Givens rotations; dropping one
+// removes a column of R and restores it to triangular form with Givens rotations on its rows
+// (and the same rotations on the columns of J). Both cost O(n^2).
+#include "wbc/qp_solver.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace wbc {
+
+const char* to_string(QpStatus status) {
+  switch (status) {
+    case QpStatus::kOptimal:
+      return "optimal";
+    case QpStatus::kInfeasible:
+      return "infeasible";
+    case QpStatus::kIterationLimit:
+      return "iteration limit";
+    case QpStatus::kNanInput:
+      return "non-finite input";
+    case QpStatus::kNotPositiveDefinite:
+      return "H not positive definite";
+    case QpStatus::kBadDimensions:
+      return "bad dimensions";
+    case QpStatus::kInconsistentBounds:
+      return "inconsistent bounds";
+    case QpStatus::kDependentEqualities:
+      return "dependent inconsistent equalities";
+  }
+  return "unknown";
+}
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+}  // namespace
+
+bool QpProblem::resize(int n_variables, int n_equalities, int n_inequalities) {
+  if (n_variables < 0 || n_variables > kQpMaxVariables || n_equalities < 0 ||
+      n_equalities > kQpMaxEqualities || n_inequalities < 0 ||
+      n_inequalities > kQpMaxInequalities) {
+    return false;
+  }
+  n = n_variables;
+  me = n_equalities;
+  mi = n_inequalities;
+  H.setZero(n, n);
+  g.setZero(n);
+  A_eq.setZero(me, n);
+  b_eq.setZero(me);
+  C.setZero(mi, n);
+  l.setConstant(mi, -kInf);
+  u.setConstant(mi, kInf);
+  x_lower.setConstant(n, -kInf);
+  x_upper.setConstant(n, kInf);
+  return true;
+}
+
+namespace {
+
+constexpr std::uint8_t kFree = 0;
+constexpr std::uint8_t kAtLower = 1;
+constexpr std::uint8_t kAtUpper = 2;
+// Cholesky pivots below this fraction of the diagonal entry count as "not positive definite".
+constexpr double kPivotTolerance = 64.0 * std::numeric_limits<double>::epsilon();
+// Components of r below this fraction of max |r| are rounding noise (not a blocking constraint).
+constexpr double kRatioTolerance = 1e-13;
+
+bool all_finite(const double* p, int count) {
+  for (int i = 0; i < count; ++i) {
+    if (!std::isfinite(p[i])) return false;
+  }
+  return true;
+}
+
+bool any_nan(const double* p, int count) {
+  for (int i = 0; i < count; ++i) {
+    if (std::isnan(p[i])) return true;
+  }
+  return false;
+}
+
+bool is_inequality(QpConstraintKind kind) { return kind != QpConstraintKind::kEquality; }
+
+class GiSolver {
+ public:
+  GiSolver(const QpProblem& problem, const QpSettings& settings, QpWorkspace& w)
+      : p_(problem), s_(settings), w_(w), n_(problem.n) {}
+
+  QpStatus run(int warm_count);
+
+ private:
+  double* jcol(int j) { return w_.J.data() + static_cast<std::ptrdiff_t>(j) * n_; }
+  double* rcol(int j) { return w_.R.data() + static_cast<std::ptrdiff_t>(j) * n_; }
+  // Rows of column j of J that may be nonzero (J starts upper triangular; a rotation of two
+  // columns gives both the longer extent).
+  int jend(int j) const { return w_.j_rows[j]; }
+  void merge_rows(int a, int b) {
+    const int m = w_.j_rows[a] > w_.j_rows[b] ? w_.j_rows[a] : w_.j_rows[b];
+    w_.j_rows[a] = m;
+    w_.j_rows[b] = m;
+  }
+
+  QpStatus factorize();
+  double rhs(QpActiveConstraint c) const;
+  double dot_normal(QpActiveConstraint c, const double* v) const;
+  void compute_d(QpActiveConstraint c);
+  bool prepare_step(QpActiveConstraint c, double* d2sq);
+  void take_step(double t, double* u_plus);
+  void add(QpActiveConstraint c, double multiplier);
+  void drop(int k);
+  void set_state(QpActiveConstraint c, std::uint8_t state);
+  bool select_violated(QpActiveConstraint* c);
+  int blocking_constraint(double* t1) const;
+  void fill_results(const QpActiveConstraint* pending, double pending_multiplier);
+
+  const QpProblem& p_;
+  const QpSettings& s_;
+  QpWorkspace& w_;
+  const int n_;
+  int q_ = 0;
+};
+
+QpStatus GiSolver::factorize() {
+  // Left-looking Cholesky H = L L^T on the lower triangle of H (column axpys, contiguous).
+  w_.L.resize(n_, n_);
+  double* L = w_.L.data();
+  for (int j = 0; j < n_; ++j) {
+    double* lj = L + static_cast<std::ptrdiff_t>(j) * n_;
+    for (int i = j; i < n_; ++i) lj[i] = p_.H(i, j);
+    for (int k = 0; k < j; ++k) {
+      const double* lk = L + static_cast<std::ptrdiff_t>(k) * n_;
+      const double f = lk[j];
+      if (f == 0.0) continue;
+      for (int i = j; i < n_; ++i) lj[i] -= f * lk[i];
+    }
+    const double pivot = lj[j];
+    if (!(pivot > kPivotTolerance * std::fabs(p_.H(j, j))) || !(pivot > 0.0)) {
+      return QpStatus::kNotPositiveDefinite;
+    }
+    const double root = std::sqrt(pivot);
+    const double inv = 1.0 / root;
+    lj[j] = root;
+    for (int i = j + 1; i < n_; ++i) lj[i] *= inv;
+    for (int i = 0; i < j; ++i) lj[i] = 0.0;
+  }
+  // X = L^-1 (lower triangular) column by column into R (scratch here), then J = X^T.
+  w_.R.resize(n_, n_);
+  w_.J.resize(n_, n_);
+  for (int c = 0; c < n_; ++c) {
+    double* x = rcol(c);
+    for (int i = 0; i < n_; ++i) x[i] = 0.0;
+    x[c] = 1.0;
+    for (int k = c; k < n_; ++k) {
+      const double* lk = L + static_cast<std::ptrdiff_t>(k) * n_;
+      const double v = x[k] / lk[k];
+      x[k] = v;
+      for (int i = k + 1; i < n_; ++i) x[i] -= v * lk[i];
+    }
+  }
+  for (int j = 0; j < n_; ++j) {
+    double* jj = jcol(j);
+    for (int i = 0; i < n_; ++i) jj[i] = w_.R(j, i);
+  }
+  for (int j = 0; j < n_; ++j) w_.j_rows[j] = j + 1;
+  return QpStatus::kOptimal;
+}
+
+double GiSolver::rhs(QpActiveConstraint c) const {
+  switch (c.kind) {
+    case QpConstraintKind::kEquality:
+      return p_.b_eq[c.index];
+    case QpConstraintKind::kLower:
+      return p_.l[c.index];
+    case QpConstraintKind::kUpper:
+      return -p_.u[c.index];
+    case QpConstraintKind::kBoundLower:
+      return p_.x_lower[c.index];
+    case QpConstraintKind::kBoundUpper:
+      return -p_.x_upper[c.index];
+  }
+  return 0.0;
+}
+
+double GiSolver::dot_normal(QpActiveConstraint c, const double* v) const {
+  double sum = 0.0;
+  switch (c.kind) {
+    case QpConstraintKind::kEquality:
+      for (int j = 0; j < n_; ++j) sum += p_.A_eq(c.index, j) * v[j];
+      return sum;
+    case QpConstraintKind::kLower:
+    case QpConstraintKind::kUpper:
+      for (int j = 0; j < n_; ++j) sum += p_.C(c.index, j) * v[j];
+      return c.kind == QpConstraintKind::kLower ? sum : -sum;
+    case QpConstraintKind::kBoundLower:
+      return v[c.index];
+    case QpConstraintKind::kBoundUpper:
+      return -v[c.index];
+  }
+  return 0.0;
+}
+
+// d = J^T n for the normal n of c (a row gather plus n dot products, or one row of J for a
+// bound).
+void GiSolver::compute_d(QpActiveConstraint c) {
+  double* d = w_.d.data();
+  if (c.kind == QpConstraintKind::kBoundLower || c.kind == QpConstraintKind::kBoundUpper) {
+    const double sign = c.kind == QpConstraintKind::kBoundLower ? 1.0 : -1.0;
+    for (int j = 0; j < n_; ++j) d[j] = sign * w_.J(c.index, j);
+    return;
+  }
+  double* np = w_.s_scratch.data();
+  if (c.kind == QpConstraintKind::kEquality) {
+    for (int i = 0; i < n_; ++i) np[i] = p_.A_eq(c.index, i);
+  } else {
+    const double sign = c.kind == QpConstraintKind::kLower ? 1.0 : -1.0;
+    for (int i = 0; i < n_; ++i) np[i] = sign * p_.C(c.index, i);
+  }
+  for (int j = 0; j < n_; ++j) {
+    const int end = jend(j);
+    d[j] = Eigen::Map<const Eigen::VectorXd>(jcol(j), end)
+               .dot(Eigen::Map<const Eigen::VectorXd>(np, end));
+  }
+}
+
+// From d = J^T n: r = R^-1 d1, |d2|^2 and whether n depends on the working set. If not, the
+// columns q.. of J are rotated so that d2 = (h, 0, ..., 0) (a change of basis of the null
+// space, valid whether n is added next or not; it is the rotation an add needs anyway), and
+// z = J2 d2 = h J(:, q).
+bool GiSolver::prepare_step(QpActiveConstraint c, double* d2sq) {
+  compute_d(c);
+  double* d = w_.d.data();
+  double* z = w_.z_step.data();
+  double* r = w_.r_step.data();
+  double s1 = 0.0, s2 = 0.0;
+  for (int j = 0; j < q_; ++j) s1 += d[j] * d[j];
+  for (int j = q_; j < n_; ++j) s2 += d[j] * d[j];
+  *d2sq = s2;
+  // Column-oriented back substitution.
+  for (int i = 0; i < q_; ++i) r[i] = d[i];
+  for (int j = q_ - 1; j >= 0; --j) {
+    const double* rj = rcol(j);
+    const double v = r[j] / rj[j];
+    r[j] = v;
+    for (int i = 0; i < j; ++i) r[i] -= v * rj[i];
+  }
+  const double tol = s_.dependency_tolerance;
+  if (!(s2 > tol * tol * (s1 + s2)) || s2 == 0.0) {
+    for (int i = 0; i < n_; ++i) z[i] = 0.0;
+    return false;
+  }
+  for (int j = n_ - 1; j > q_; --j) {
+    const double b = d[j];
+    if (b == 0.0) continue;
+    const double a = d[j - 1];
+    const double h = std::sqrt(a * a + b * b);
+    const double cs = a / h, sn = b / h;
+    d[j - 1] = h;
+    d[j] = 0.0;
+    merge_rows(j - 1, j);
+    double* ja = jcol(j - 1);
+    double* jb = jcol(j);
+    const int end = jend(j);
+    for (int i = 0; i < end; ++i) {
+      const double va = ja[i], vb = jb[i];
+      ja[i] = cs * va + sn * vb;
+      jb[i] = cs * vb - sn * va;
+    }
+  }
+  const double h = d[q_];
+  const double* jq = jcol(q_);
+  const int end = jend(q_);
+  for (int i = 0; i < end; ++i) z[i] = h * jq[i];
+  for (int i = end; i < n_; ++i) z[i] = 0.0;
+  return true;
+}
+
+// x += t z, u -= t r, u_plus += t.
+void GiSolver::take_step(double t, double* u_plus) {
+  double* x = w_.x.data();
+  const double* z = w_.z_step.data();
+  for (int i = 0; i < n_; ++i) x[i] += t * z[i];
+  double* u = w_.u_mult.data();
+  const double* r = w_.r_step.data();
+  for (int i = 0; i < q_; ++i) u[i] -= t * r[i];
+  *u_plus += t;
+}
+
+void GiSolver::set_state(QpActiveConstraint c, std::uint8_t state) {
+  switch (c.kind) {
+    case QpConstraintKind::kEquality:
+      break;
+    case QpConstraintKind::kLower:
+    case QpConstraintKind::kUpper:
+      w_.row_state[c.index] = state;
+      break;
+    case QpConstraintKind::kBoundLower:
+    case QpConstraintKind::kBoundUpper:
+      w_.bound_state[c.index] = state;
+      break;
+  }
+}
+
+// Appends c to the working set after prepare_step(c) returned true (d = (d1, h, 0...)):
+// R(:, q) = d(0:q+1).
+void GiSolver::add(QpActiveConstraint c, double multiplier) {
+  const double* d = w_.d.data();
+  double* rq = rcol(q_);
+  for (int i = 0; i <= q_; ++i) rq[i] = d[i];
+  w_.active[q_] = c;
+  w_.u_mult[q_] = multiplier;
+  const bool lower_side =
+      c.kind == QpConstraintKind::kLower || c.kind == QpConstraintKind::kBoundLower;
+  set_state(c, lower_side ? kAtLower : kAtUpper);
+  ++q_;
+}
+
+// Removes working-set entry k: shifts the columns of R, then restores the upper triangle
+// with rotations of rows (j, j+1), applied to the columns (j, j+1) of J as well.
+void GiSolver::drop(int k) {
+  set_state(w_.active[k], kFree);
+  for (int j = k; j + 1 < q_; ++j) {
+    const double* src = rcol(j + 1);
+    double* dst = rcol(j);
+    for (int i = 0; i <= j + 1; ++i) dst[i] = src[i];
+    w_.active[j] = w_.active[j + 1];
+    w_.u_mult[j] = w_.u_mult[j + 1];
+  }
+  --q_;
+  for (int j = k; j < q_; ++j) {
+    double* rj = rcol(j);
+    const double b = rj[j + 1];
+    if (b == 0.0) continue;
+    const double a = rj[j];
+    const double h = std::sqrt(a * a + b * b);
+    const double cs = a / h, sn = b / h;
+    rj[j] = h;
+    rj[j + 1] = 0.0;
+    for (int col = j + 1; col < q_; ++col) {
+      double* rc = rcol(col);
+      const double va = rc[j], vb = rc[j + 1];
+      rc[j] = cs * va + sn * vb;
+      rc[j + 1] = cs * vb - sn * va;
+    }
+    merge_rows(j, j + 1);
+    double* ja = jcol(j);
+    double* jb = jcol(j + 1);
+    const int end = jend(j + 1);
+    for (int i = 0; i < end; ++i) {
+      const double va = ja[i], vb = jb[i];
+      ja[i] = cs * va + sn * vb;
+      jb[i] = cs * vb - sn * va;
+    }
+  }
+}
+
+// Most violated inactive constraint (violation scaled by the row norm); false if none exceeds
+// the feasibility tolerance.
+bool GiSolver::select_violated(QpActiveConstraint* c) {
+  const double* x = w_.x.data();
+  const double tol = s_.feasibility_tolerance;
+  double best = 0.0;
+  bool found = false;
+  const int mi = p_.mi;
+  if (mi > 0) {
+    double* cx = w_.cx.data();
+    for (int i = 0; i < mi; ++i) cx[i] = 0.0;
+    const double* cd = p_.C.data();
+    for (int j = 0; j < n_; ++j) {
+      const double xj = x[j];
+      if (xj == 0.0) continue;
+      const double* col = cd + static_cast<std::ptrdiff_t>(j) * mi;
+      for (int i = 0; i < mi; ++i) cx[i] += xj * col[i];
+    }
+    const double* rn = w_.row_norm.data();
+    for (int i = 0; i < mi; ++i) {
+      if (w_.row_state[i] != kFree) continue;
+      const double inv = 1.0 / rn[i];
+      const double lo = p_.l[i], hi = p_.u[i];
+      const double vl = (lo - cx[i]) * inv;
+      if (vl > best && vl > tol * (1.0 + std::fabs(lo) * inv)) {
+        best = vl;
+        *c = {QpConstraintKind::kLower, i};
+        found = true;
+      }
+      const double vu = (cx[i] - hi) * inv;
+      if (vu > best && vu > tol * (1.0 + std::fabs(hi) * inv)) {
+        best = vu;
+        *c = {QpConstraintKind::kUpper, i};
+        found = true;
+      }
+    }
+  }
+  for (int j = 0; j < n_; ++j) {
+    if (w_.bound_state[j] != kFree) continue;
+    const double lo = p_.x_lower[j], hi = p_.x_upper[j];
+    const double vl = lo - x[j];
+    if (vl > best && vl > tol * (1.0 + std::fabs(lo))) {
+      best = vl;
+      *c = {QpConstraintKind::kBoundLower, j};
+      found = true;
+    }
+    const double vu = x[j] - hi;
+    if (vu > best && vu > tol * (1.0 + std::fabs(hi))) {
+      best = vu;
+      *c = {QpConstraintKind::kBoundUpper, j};
+      found = true;
+    }
+  }
+  return found;
+}
+
+// Ratio test over the working-set inequalities: min u_j / r_j over r_j > 0. Returns the
+// position of the blocking constraint, or -1 (t1 = inf).
+int GiSolver::blocking_constraint(double* t1) const {
+  const double* r = w_.r_step.data();
+  const double* u = w_.u_mult.data();
+  double rmax = 0.0;
+  for (int j = 0; j < q_; ++j) rmax = std::fmax(rmax, std::fabs(r[j]));
+  const double rtol = kRatioTolerance * rmax;
+  int k = -1;
+  double best = kInf;
+  for (int j = 0; j < q_; ++j) {
+    if (!is_inequality(w_.active[j].kind) || !(r[j] > rtol)) continue;
+    const double ratio = u[j] / r[j];
+    if (ratio < best) {
+      best = ratio;
+      k = j;
+    }
+  }
+  *t1 = best;
+  return k;
+}
+
+void GiSolver::fill_results(const QpActiveConstraint* pending, double pending_multiplier) {
+  w_.y_eq.setZero(p_.me);
+  w_.z_in.setZero(p_.mi);
+  w_.z_bound.setZero(n_);
+  const auto put = [this](QpActiveConstraint c, double v) {
+    switch (c.kind) {
+      case QpConstraintKind::kEquality:
+        w_.y_eq[c.index] += v;
+        break;
+      case QpConstraintKind::kLower:
+        w_.z_in[c.index] += v;
+        break;
+      case QpConstraintKind::kUpper:
+        w_.z_in[c.index] -= v;
+        break;
+      case QpConstraintKind::kBoundLower:
+        w_.z_bound[c.index] += v;
+        break;
+      case QpConstraintKind::kBoundUpper:
+        w_.z_bound[c.index] -= v;
+        break;
+    }
+  };
+  for (int j = 0; j < q_; ++j) put(w_.active[j], w_.u_mult[j]);
+  if (pending != nullptr) put(*pending, pending_multiplier);
+  w_.active_count = q_;
+  // objective = 1/2 x^T H x + g^T x from the lower triangle of H.
+  const double* x = w_.x.data();
+  double quad = 0.0, lin = 0.0;
+  for (int j = 0; j < n_; ++j) {
+    double off = 0.0;
+    for (int i = j + 1; i < n_; ++i) off += p_.H(i, j) * x[i];
+    quad += x[j] * (0.5 * p_.H(j, j) * x[j] + off);
+    lin += p_.g[j] * x[j];
+  }
+  w_.objective = quad + lin;
+}
+
+QpStatus GiSolver::run(int warm_count) {
+  const QpStatus factor_status = factorize();
+  if (factor_status != QpStatus::kOptimal) return factor_status;
+
+  w_.d.resize(n_);
+  w_.z_step.resize(n_);
+  w_.r_step.resize(n_);
+  w_.s_scratch.resize(n_);
+  w_.x_scratch.resize(n_);
+  w_.u_mult.resize(n_);
+  w_.x.resize(n_);
+  w_.cx.resize(p_.mi);
+  w_.row_norm.resize(p_.mi);
+  {
+    const int mi = p_.mi;
+    double* rn = w_.row_norm.data();
+    for (int i = 0; i < mi; ++i) rn[i] = 0.0;
+    for (int j = 0; j < n_ && mi > 0; ++j) {
+      const double* col = p_.C.data() + static_cast<std::ptrdiff_t>(j) * mi;
+      for (int i = 0; i < mi; ++i) rn[i] += col[i] * col[i];
+    }
+    for (int i = 0; i < mi; ++i) {
+      w_.row_state[i] = kFree;
+      rn[i] = rn[i] > 0.0 ? std::sqrt(rn[i]) : 1.0;
+    }
+  }
+  for (int j = 0; j < n_; ++j) w_.bound_state[j] = kFree;
+
+  // Unconstrained minimiser x = -J J^T g.
+  {
+    double* t = w_.x_scratch.data();
+    for (int j = 0; j < n_; ++j) {
+      const double* jj = jcol(j);
+      double s = 0.0;
+      for (int i = 0; i <= j; ++i) s += jj[i] * p_.g[i];
+      t[j] = s;
+    }
+    double* x = w_.x.data();
+    for (int i = 0; i < n_; ++i) x[i] = 0.0;
+    for (int j = 0; j < n_; ++j) {
+      const double* jj = jcol(j);
+      for (int i = 0; i <= j; ++i) x[i] -= t[j] * jj[i];
+    }
+  }
+  q_ = 0;
+  w_.iterations = 0;
+  const double tol = s_.feasibility_tolerance;
+
+  // Equalities: full steps (their multipliers are free), dependent ones skipped if consistent.
+  for (int i = 0; i < p_.me; ++i) {
+    const QpActiveConstraint c{QpConstraintKind::kEquality, i};
+    double d2sq = 0.0;
+    const bool independent = prepare_step(c, &d2sq);
+    const double s = dot_normal(c, w_.x.data()) - rhs(c);
+    if (!independent) {
+      double norm2 = 0.0;
+      for (int j = 0; j < n_; ++j) norm2 += p_.A_eq(i, j) * p_.A_eq(i, j);
+      const double norm = std::sqrt(norm2);
+      if (std::fabs(s) > tol * (norm + std::fabs(p_.b_eq[i]))) {
+        fill_results(nullptr, 0.0);
+        return QpStatus::kDependentEqualities;
+      }
+      continue;
+    }
+    double u_plus = 0.0;
+    take_step(-s / d2sq, &u_plus);
+    add(c, u_plus);
+  }
+
+  // Warm start: previous inequalities added as if equalities, then negative multipliers
+  // dropped (moving x to the minimiser on the reduced set) until the pair is dual feasible.
+  for (int w = 0; w < warm_count; ++w) {
+    const QpActiveConstraint c = w_.warm[w];
+    const int idx = c.index;
+    bool usable = false;
+    switch (c.kind) {
+      case QpConstraintKind::kLower:
+        usable = idx >= 0 && idx < p_.mi && std::isfinite(p_.l[idx]) && w_.row_state[idx] == kFree;
+        break;
+      case QpConstraintKind::kUpper:
+        usable = idx >= 0 && idx < p_.mi && std::isfinite(p_.u[idx]) && w_.row_state[idx] == kFree;
+        break;
+      case QpConstraintKind::kBoundLower:
+        usable =
+            idx >= 0 && idx < n_ && std::isfinite(p_.x_lower[idx]) && w_.bound_state[idx] == kFree;
+        break;
+      case QpConstraintKind::kBoundUpper:
+        usable =
+            idx >= 0 && idx < n_ && std::isfinite(p_.x_upper[idx]) && w_.bound_state[idx] == kFree;
+        break;
+      default:  // equalities were added above; anything else is garbage
+        break;
+    }
+    if (!usable || q_ >= n_) continue;
+    double d2sq = 0.0;
+    if (!prepare_step(c, &d2sq)) continue;
+    const double s = dot_normal(c, w_.x.data()) - rhs(c);
+    double u_plus = 0.0;
+    take_step(-s / d2sq, &u_plus);
+    add(c, u_plus);
+  }
+  for (;;) {
+    int k = -1;
+    double most_negative = 0.0;
+    for (int j = 0; j < q_; ++j) {
+      if (is_inequality(w_.active[j].kind) && w_.u_mult[j] < most_negative) {
+        most_negative = w_.u_mult[j];
+        k = j;
+      }
+    }
+    if (k < 0) break;
+    if (w_.iterations >= s_.max_iterations) {
+      fill_results(nullptr, 0.0);
+      return QpStatus::kIterationLimit;
+    }
+    const QpActiveConstraint c = w_.active[k];
+    drop(k);
+    ++w_.iterations;
+    double d2sq = 0.0;
+    (void)prepare_step(c, &d2sq);
+    double ignored = 0.0;
+    take_step(-most_negative, &ignored);
+  }
+
+  // Goldfarb-Idnani iterations.
+  double* u = w_.u_mult.data();
+  for (;;) {
+    QpActiveConstraint c{};
+    if (!select_violated(&c)) {
+      fill_results(nullptr, 0.0);
+      return QpStatus::kOptimal;
+    }
+    if (w_.iterations >= s_.max_iterations) {
+      fill_results(nullptr, 0.0);
+      return QpStatus::kIterationLimit;
+    }
+    const double b = rhs(c);
+    double u_plus = 0.0;
+    for (;;) {
+      double d2sq = 0.0;
+      const bool dependent = !prepare_step(c, &d2sq);
+      double t1 = kInf;
+      const int k = blocking_constraint(&t1);
+      double t = t1;
+      bool full = false;
+      if (!dependent) {
+        const double s = dot_normal(c, w_.x.data()) - b;
+        const double t2 = s < 0.0 ? -s / d2sq : 0.0;
+        if (t2 <= t1) {
+          t = t2;
+          full = true;
+        }
+      } else if (k < 0) {
+        // n is a combination of working-set normals with nonpositive inequality weights and
+        // is violated: a Farkas certificate of primal infeasibility.
+        fill_results(&c, u_plus);
+        return QpStatus::kInfeasible;
+      }
+      if (dependent) {
+        // Dual step only: x does not move.
+        double* r = w_.r_step.data();
+        for (int j = 0; j < q_; ++j) u[j] -= t * r[j];
+        u_plus += t;
+      } else {
+        take_step(t, &u_plus);
+      }
+      for (int j = 0; j < q_; ++j) {
+        if (is_inequality(w_.active[j].kind) && u[j] < 0.0) u[j] = 0.0;
+      }
+      if (full) {
+        add(c, u_plus);
+        ++w_.iterations;
+        break;
+      }
+      drop(k);
+      ++w_.iterations;
+      if (w_.iterations >= s_.max_iterations) {
+        fill_results(&c, u_plus);
+        return QpStatus::kIterationLimit;
+      }
+    }
+  }
+}
+
+QpStatus validate(const QpProblem& p) {
+  if (p.n < 1 || p.n > kQpMaxVariables || p.me < 0 || p.me > kQpMaxEqualities || p.mi < 0 ||
+      p.mi > kQpMaxInequalities) {
+    return QpStatus::kBadDimensions;
+  }
+  if (p.H.rows() != p.n || p.H.cols() != p.n || p.g.size() != p.n || p.x_lower.size() != p.n ||
+      p.x_upper.size() != p.n || p.A_eq.rows() != p.me || (p.me > 0 && p.A_eq.cols() != p.n) ||
+      p.b_eq.size() != p.me || p.C.rows() != p.mi || (p.mi > 0 && p.C.cols() != p.n) ||
+      p.l.size() != p.mi || p.u.size() != p.mi) {
+    return QpStatus::kBadDimensions;
+  }
+  if (!all_finite(p.H.data(), p.n * p.n) || !all_finite(p.g.data(), p.n) ||
+      !all_finite(p.A_eq.data(), p.me * p.n) || !all_finite(p.b_eq.data(), p.me) ||
+      !all_finite(p.C.data(), p.mi * p.n) || any_nan(p.l.data(), p.mi) ||
+      any_nan(p.u.data(), p.mi) || any_nan(p.x_lower.data(), p.n) ||
+      any_nan(p.x_upper.data(), p.n)) {
+    return QpStatus::kNanInput;
+  }
+  for (int i = 0; i < p.mi; ++i) {
+    if (p.l[i] > p.u[i] || p.l[i] == kInf || p.u[i] == -kInf) {
+      return QpStatus::kInconsistentBounds;
+    }
+  }
+  for (int j = 0; j < p.n; ++j) {
+    if (p.x_lower[j] > p.x_upper[j] || p.x_lower[j] == kInf || p.x_upper[j] == -kInf) {
+      return QpStatus::kInconsistentBounds;
+    }
+  }
+  return QpStatus::kOptimal;
+}
+
+}  // namespace
+
+QpStatus solve_qp(const QpProblem& problem, const QpSettings& settings, QpWorkspace& workspace) {
+  // Keep the previous working set before it is overwritten.
+  int warm_count = 0;
+  if (settings.warm_start) {
+    const int cap = kQpMaxEqualities + kQpMaxVariables;
+    warm_count = workspace.active_count;
+    if (warm_count < 0) warm_count = 0;
+    if (warm_count > cap) warm_count = cap;
+    for (int i = 0; i < warm_count; ++i) workspace.warm[i] = workspace.active[i];
+  }
+  workspace.active_count = 0;
+  workspace.iterations = 0;
+  workspace.objective = 0.0;
+  const QpStatus input_status = validate(problem);
+  if (input_status != QpStatus::kOptimal) {
+    const int n = problem.n >= 0 && problem.n <= kQpMaxVariables ? problem.n : 0;
+    workspace.x.setZero(n);
+    workspace.y_eq.setZero(0);
+    workspace.z_in.setZero(0);
+    workspace.z_bound.setZero(0);
+    return input_status;
+  }
+  GiSolver solver(problem, settings, workspace);
+  const QpStatus status = solver.run(warm_count);
+  if (status == QpStatus::kNotPositiveDefinite) {
+    workspace.x.setZero(problem.n);
+    workspace.y_eq.setZero(problem.me);
+    workspace.z_in.setZero(problem.mi);
+    workspace.z_bound.setZero(problem.n);
+    workspace.active_count = 0;
+  }
+  return status;
+}
+
+}  // namespace wbc
