@@ -19,6 +19,7 @@ ASAN_OPTIONS=detect_leaks=1 ctest --test-dir build-asan --output-on-failure -j "
 echo "== aarch64 cross build under qemu-user"
 cmake -S . -B build-aarch64 -G Ninja -DCMAKE_BUILD_TYPE=Release \
   -DCMAKE_TOOLCHAIN_FILE=toolchain/aarch64-linux-gnu.cmake \
-  -DBALANCE_BUILD_TOOLS=OFF -DBALANCE_ORACLE_TESTS=OFF -DBALANCE_BUILD_BENCH=OFF >/dev/null
+  -DBALANCE_BUILD_TOOLS=OFF -DWBC_BUILD_LOADERS=OFF -DBALANCE_ORACLE_TESTS=OFF \
+  -DBALANCE_BUILD_BENCH=OFF >/dev/null
 cmake --build build-aarch64 -j "$jobs"
 ctest --test-dir build-aarch64 --output-on-failure -j "$jobs" -L unit -LE slow

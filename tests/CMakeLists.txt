@@ -23,7 +23,10 @@ function(balance_add_test name)
   target_compile_definitions(${name} PRIVATE
     BALANCE_SHARED_DIR="${BALANCE_SHARED_DIR}"
     BALANCE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-  string(REPLACE ";" "\\;" _labels "${T_LABELS}")
+  # One label joining all of them ("unit:oracle"): CMake 3.25's gtest_discover_tests cannot
+  # pass a list-valued property, and ctest -L / -LE take regular expressions, so
+  # `ctest -L oracle` and `-LE slow` still select by any part.
+  list(JOIN T_LABELS ":" _labels)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS "${_labels}")
 endfunction()
 

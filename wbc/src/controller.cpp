@@ -133,6 +133,7 @@ ControllerStatus init_controller(const Model& model, const ControllerSettings& s
   data.frame_jacobian.setZero(6, model.nv());
   for (auto& j : data.contact_jacobian) j.setZero(6, model.nv());
   data.admittance_filter_mps.fill(0.0);
+  data.admittance_reference_m.fill(0.0);
   data.admittance_contact_frame.fill(-1);
   data.selected_planes.clear();
   data.qp_workspace.active_count = 0;
@@ -407,12 +408,14 @@ ControllerStatus build_qp(const Model& model, const ControllerSettings& settings
     const auto is = static_cast<std::size_t>(i);
     const ContactConstraint& k = in.contacts[t.contact];
     const auto cs = static_cast<std::size_t>(t.contact);
-    if (data.admittance_contact_frame[is] != k.frame) {
-      data.admittance_contact_frame[is] = k.frame;  // a new task starts from rest
-      data.admittance_filter_mps[is] = 0.0;
-    }
     const Isometry3 pose = frame_placement(model, dyn, k.frame);
     const Vector3 normal = pose.linear().col(2);
+    const double position = normal.dot(pose.translation());
+    if (data.admittance_contact_frame[is] != k.frame) {
+      data.admittance_contact_frame[is] = k.frame;  // a new task starts from rest, here
+      data.admittance_filter_mps[is] = 0.0;
+      data.admittance_reference_m[is] = position;
+    }
     const double f_measured = normal.dot(in.measured_forces_N[cs]);
     // Too little force: move along -normal, into the environment.
     const double v_raw = std::clamp(-t.admittance_mps_per_N * (t.target_normal_force_N - f_measured),
@@ -421,10 +424,14 @@ ControllerStatus build_qp(const Model& model, const ControllerSettings& settings
     data.admittance_filter_mps[is] += alpha * (v_raw - data.admittance_filter_mps[is]);
     const double v_ref = data.admittance_filter_mps[is];
     out.admittance_velocity_mps[is] = v_ref;
+    data.admittance_reference_m[is] =
+        std::clamp(data.admittance_reference_m[is] + v_ref * dt, position - t.max_lead_m,
+                   position + t.max_lead_m);
     const Matrix6V& jac = data.contact_jacobian[cs];
     const Vector6 vel = frame_velocity(model, dyn, k.frame);
     const Vector6 drift = frame_drift(model, dyn, k.frame);
-    const double a = t.damping * (v_ref - normal.dot(vel.head<3>())) - normal.dot(drift.head<3>());
+    const double a = t.stiffness * (data.admittance_reference_m[is] - position) +
+                     t.damping * (v_ref - normal.dot(vel.head<3>())) - normal.dot(drift.head<3>());
     add_task_row(qp, nv, normal.transpose() * jac.topRows(3), a, t.weight);
     // Force distribution towards the target (weights of this contact sum to its normal force).
     const int off = lambda_offset[cs];

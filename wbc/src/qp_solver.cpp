@@ -130,45 +130,39 @@ class GiSolver {
 };
 
 QpStatus GiSolver::factorize() {
-  // Left-looking Cholesky H = L L^T on the lower triangle of H (column axpys, contiguous).
+  // Cholesky H = U^T U in dot-product form on the upper triangle of U = L^T (stored in w_.L):
+  //   U_ij = (H_ij - U(0:i, i) . U(0:i, j)) / U_ii, contiguous column dots, no stores in the
+  // inner loops. H is read from its lower triangle.
   w_.L.resize(n_, n_);
-  double* L = w_.L.data();
+  double* U = w_.L.data();
+  using Map = Eigen::Map<const Eigen::VectorXd>;
   for (int j = 0; j < n_; ++j) {
-    double* lj = L + static_cast<std::ptrdiff_t>(j) * n_;
-    for (int i = j; i < n_; ++i) lj[i] = p_.H(i, j);
-    for (int k = 0; k < j; ++k) {
-      const double* lk = L + static_cast<std::ptrdiff_t>(k) * n_;
-      const double f = lk[j];
-      if (f == 0.0) continue;
-      for (int i = j; i < n_; ++i) lj[i] -= f * lk[i];
+    double* uj = U + static_cast<std::ptrdiff_t>(j) * n_;
+    for (int i = 0; i < j; ++i) {
+      const double* ui = U + static_cast<std::ptrdiff_t>(i) * n_;
+      const double dot = i > 0 ? Map(ui, i).dot(Map(uj, i)) : 0.0;
+      uj[i] = (p_.H(j, i) - dot) / ui[i];
     }
-    const double pivot = lj[j];
+    const double pivot = p_.H(j, j) - (j > 0 ? Map(uj, j).squaredNorm() : 0.0);
     if (!(pivot > kPivotTolerance * std::fabs(p_.H(j, j))) || !(pivot > 0.0)) {
       return QpStatus::kNotPositiveDefinite;
     }
-    const double root = std::sqrt(pivot);
-    const double inv = 1.0 / root;
-    lj[j] = root;
-    for (int i = j + 1; i < n_; ++i) lj[i] *= inv;
-    for (int i = 0; i < j; ++i) lj[i] = 0.0;
+    uj[j] = std::sqrt(pivot);
+    for (int i = j + 1; i < n_; ++i) uj[i] = 0.0;
   }
-  // X = L^-1 (lower triangular) column by column into R (scratch here), then J = X^T.
+  // J = L^-T = U^-1 (upper triangular), column j by back substitution U y = e_j.
   w_.R.resize(n_, n_);
   w_.J.resize(n_, n_);
-  for (int c = 0; c < n_; ++c) {
-    double* x = rcol(c);
-    for (int i = 0; i < n_; ++i) x[i] = 0.0;
-    x[c] = 1.0;
-    for (int k = c; k < n_; ++k) {
-      const double* lk = L + static_cast<std::ptrdiff_t>(k) * n_;
-      const double v = x[k] / lk[k];
-      x[k] = v;
-      for (int i = k + 1; i < n_; ++i) x[i] -= v * lk[i];
-    }
-  }
   for (int j = 0; j < n_; ++j) {
-    double* jj = jcol(j);
-    for (int i = 0; i < n_; ++i) jj[i] = w_.R(j, i);
+    double* y = jcol(j);
+    for (int i = 0; i < n_; ++i) y[i] = 0.0;
+    y[j] = 1.0;
+    for (int k = j; k >= 0; --k) {
+      const double* uk = U + static_cast<std::ptrdiff_t>(k) * n_;
+      const double v = y[k] / uk[k];
+      y[k] = v;
+      for (int i = 0; i < k; ++i) y[i] -= v * uk[i];
+    }
   }
   for (int j = 0; j < n_; ++j) w_.j_rows[j] = j + 1;
   return QpStatus::kOptimal;

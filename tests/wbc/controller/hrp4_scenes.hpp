@@ -13,6 +13,7 @@
 
 #include "balance/balance_region.hpp"
 #include "balance/region_queries.hpp"
+#include "balance/region_worker.hpp"
 #include "hrp4/hrp4.hpp"
 #include "wbc/balance_problem.hpp"
 #include "wbc/controller.hpp"
@@ -49,6 +50,9 @@ struct Hrp4Scene {
   double time_s = 0.0;
   int table_contact = -1, box_contact = -1;  // indices in input.contacts
   bool ok = false;
+  // With a worker, regions come from its thread (the newest published one each tick) instead of
+  // being computed in the tick that changed the contacts.
+  balance::RegionWorker* worker = nullptr;
   // Called after every tick (tests check invariants on each one).
   std::function<void(const Hrp4Scene&, ControllerStatus)> on_tick;
 
@@ -92,6 +96,10 @@ struct Hrp4Scene {
     if (!make_balance_problem(*model, d, input.contacts.data(), input.contacts.size(),
                               BalanceProblemSettings{}, p))
       return false;
+    if (worker) {
+      worker->submit(p);
+      return true;
+    }
     balance::RegionSettings rs;
     rs.tolerance_m = 1e-3;
     region_status = balance::compute_region(p, balance::RegionMethod::kExact, rs, *balance_data,
@@ -122,6 +130,10 @@ struct Hrp4Scene {
 
   // One control tick: measure, solve, take the command as the new state.
   ControllerStatus step() {
+    if (worker) {
+      const balance::Region* latest = worker->acquire_latest();
+      input.region = latest && latest->status == balance::RegionStatus::kOk ? latest : nullptr;
+    }
     measure();
     const ControllerStatus st = update(*model, settings, *data, input, output);
     if (on_tick) on_tick(*this, st);
@@ -141,6 +153,8 @@ struct Hrp4Scene {
     const Isometry3 start = surface_pose(surface);
     FrameTask task;
     task.frame = surfaces.surfaces[surface].frame;
+    task.stiffness = 200.0;
+    task.damping = 28.3;
     const int slot = input.frame_tasks.size();
     (void)input.frame_tasks.push_back(task);
     const Eigen::Quaterniond q0(start.linear()), q1(target.linear());
@@ -195,8 +209,10 @@ struct Hrp4Scene {
     for (int i = 0; i < 100; ++i)
       if (step() != ControllerStatus::kOk) ++failures;
     if (stage == SceneStage::kStanding) return failures;
-    // Right palm: facing down onto the table (surface z up = world z).
+    // Right palm: facing down onto the table (surface z up = world z), fingers forward (the
+    // right palm's y runs towards the wrist: y = -x).
     Isometry3 above = Isometry3::Identity();
+    above.linear() = Eigen::AngleAxisd(M_PI / 2, Vector3::UnitZ()).toRotationMatrix();
     above.translation() = Vector3(0.40, -0.30, kTableHeight_m + 0.05);
     (void)reach(right_hand, above, 2.0, &failures);
     Isometry3 touch = above;
@@ -204,9 +220,12 @@ struct Hrp4Scene {
     (void)reach(right_hand, touch, 0.5, &failures);
     (void)make_contact(right_hand, kTableForce_N, 1.0, &table_contact, &failures);
     if (stage == SceneStage::kTable) return failures;
-    // Left palm: facing forward onto the box side (surface z = -x: the box pushes back).
+    // Left palm: facing forward onto the box side (surface z = -x: the box pushes back),
+    // fingers up (the left palm's y runs towards the fingers: y = z, x = -y).
     Isometry3 before = Isometry3::Identity();
-    before.linear() = Eigen::AngleAxisd(-M_PI / 2, Vector3::UnitY()).toRotationMatrix();
+    before.linear() << 0, 0, -1,  //
+        -1, 0, 0,                 //
+        0, 1, 0;
     before.translation() = Vector3(kBoxSideX_m - 0.05, 0.30, 0.85);
     (void)reach(left_hand, before, 2.0, &failures);
     Isometry3 at = before;

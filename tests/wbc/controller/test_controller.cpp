@@ -143,6 +143,32 @@ TEST(Controller, EveryTickOfTheScriptIsPhysicalAndInsideTheRegion) {
               worst_margin, max_iterations);
 }
 
+TEST(Controller, RunsOnTheNewestRegionTheBalanceWorkerPublished) {
+  // Timing-dependent by nature (which tick sees which region): invariants only.
+  balance::RegionWorker worker;
+  balance::RegionSettings rs;
+  rs.tolerance_m = 1e-3;
+  ASSERT_TRUE(worker.start(balance::RegionMethod::kExact, rs));
+  Hrp4Scene s;
+  ASSERT_TRUE(s.ok);
+  s.worker = &worker;
+  ASSERT_TRUE(s.update_region());
+  int with_region = 0, ticks = 0;
+  double worst_margin = balance::kInfinity;
+  s.on_tick = [&](const Hrp4Scene& scene, ControllerStatus st) {
+    ++ticks;
+    if (st != ControllerStatus::kOk || !scene.input.region) return;
+    ++with_region;
+    worst_margin =
+        std::min(worst_margin, balance::signed_margin_m(*scene.input.region, scene.output.com_m));
+  };
+  EXPECT_EQ(s.run_to(SceneStage::kPushBox), 0);
+  EXPECT_GT(with_region, ticks * 9 / 10);
+  EXPECT_GT(worst_margin, -1e-3);
+  EXPECT_GE(worker.computed_count(), 3u);
+  worker.stop();
+}
+
 TEST(Controller, BalanceConstraintStopsACoMTaskThatLeavesTheRegion) {
   for (const bool constrained : {true, false}) {
     Hrp4Scene s;

@@ -327,8 +327,8 @@ TEST_F(Hrp4Urdf, HalfSittingIsPhysicallyMeaningful) {
 // The box-pushing stance: from half-sitting legs, the chest and arm joints reach the right palm
 // facing down on a 0.70 m table at (0.40, -0.30) and the left palm facing +x on a box side at
 // (0.40, 0.30, 0.85), at least 5 degrees inside every joint limit. Damped least squares on our
-// urdfdom chain (limits by an active set) with
-// a null-space pull to half-sitting; the palm's rotation about its normal is left free.
+// urdfdom chain (limits by an active set, a null-space pull to mid-range, several fixed-seed
+// starts); the palm's rotation about its normal is left free.
 TEST_F(Hrp4Urdf, BoxPushingContactsAreReachableWithinLimits) {
   const std::vector<std::string> vars = {
       "CHEST_P",   "CHEST_Y",   "R_SHOULDER_P", "R_SHOULDER_R", "R_SHOULDER_Y", "R_ELBOW_P",

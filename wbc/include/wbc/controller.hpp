@@ -94,16 +94,20 @@ struct FrameTask {
   Vector6 axis_weights = Vector6::Ones();  // [x y z rx ry rz], world axes
 };
 
-// Contact-force admittance of a position-controlled robot: the contact surface moves along its
-// normal with velocity -admittance * (f_target - f_measured) (clamped, low-pass filtered), so a
-// too-small measured force pushes the surface further into the environment.
+// Contact-force admittance of a position-controlled robot: the contact surface's reference
+// moves along its normal with velocity -admittance * (f_target - f_measured) (clamped, low-pass
+// filtered), so a too-small measured force pushes the surface further into the environment; the
+// surface tracks that reference (stiffness + damping), and the integrated reference removes the
+// steady force error other tasks would otherwise leave (anti-windup: max_lead_m).
 struct ForceAdmittanceTask {
   int contact = -1;                     // index into ControllerInput::contacts
   double target_normal_force_N = 0.0;   // along the surface z (force on the robot)
   double admittance_mps_per_N = 5e-4;
   double max_velocity_mps = 0.05;
   double filter_time_constant_s = 0.02;
-  double damping = 50.0;                // 1/s, tracks the admittance velocity
+  double stiffness = 400.0;             // 1/s^2, tracks the integrated reference
+  double damping = 40.0;                // 1/s, tracks the admittance velocity
+  double max_lead_m = 0.02;             // reference ahead of the surface at most this much
   double weight = 1000.0;
   double force_weight = 1e-3;           // QP force distribution towards the target
 };
@@ -190,6 +194,7 @@ struct ControllerData {
   Matrix6V frame_jacobian;
   std::array<Matrix6V, kMaxContacts> contact_jacobian{};
   std::array<double, kMaxForceTasks> admittance_filter_mps{};  // filter state per force task
+  std::array<double, kMaxForceTasks> admittance_reference_m{};  // along the normal, world
   std::array<int, kMaxForceTasks> admittance_contact_frame{};  // resets the filter on change
   balance::FixedVector<int, kMaxBalancePlanes> selected_planes;
   int lambda_count = 0;
