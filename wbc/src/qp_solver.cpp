@@ -136,18 +136,21 @@ QpStatus GiSolver::factorize() {
   w_.L.resize(n_, n_);
   double* U = w_.L.data();
   using Map = Eigen::Map<const Eigen::VectorXd>;
+  w_.x_scratch.resize(n_);
+  double* inv_diag = w_.x_scratch.data();  // 1 / U_ii: multiplications instead of divisions
   for (int j = 0; j < n_; ++j) {
     double* uj = U + static_cast<std::ptrdiff_t>(j) * n_;
     for (int i = 0; i < j; ++i) {
       const double* ui = U + static_cast<std::ptrdiff_t>(i) * n_;
       const double dot = i > 0 ? Map(ui, i).dot(Map(uj, i)) : 0.0;
-      uj[i] = (p_.H(j, i) - dot) / ui[i];
+      uj[i] = (p_.H(j, i) - dot) * inv_diag[i];
     }
     const double pivot = p_.H(j, j) - (j > 0 ? Map(uj, j).squaredNorm() : 0.0);
     if (!(pivot > kPivotTolerance * std::fabs(p_.H(j, j))) || !(pivot > 0.0)) {
       return QpStatus::kNotPositiveDefinite;
     }
     uj[j] = std::sqrt(pivot);
+    inv_diag[j] = 1.0 / uj[j];
     for (int i = j + 1; i < n_; ++i) uj[i] = 0.0;
   }
   // J = L^-T = U^-1 (upper triangular), column j by back substitution U y = e_j.
@@ -159,7 +162,7 @@ QpStatus GiSolver::factorize() {
     y[j] = 1.0;
     for (int k = j; k >= 0; --k) {
       const double* uk = U + static_cast<std::ptrdiff_t>(k) * n_;
-      const double v = y[k] / uk[k];
+      const double v = y[k] * inv_diag[k];
       y[k] = v;
       for (int i = 0; i < k; ++i) y[i] -= v * uk[i];
     }
@@ -256,7 +259,8 @@ bool GiSolver::prepare_step(QpActiveConstraint c, double* d2sq) {
     if (b == 0.0) continue;
     const double a = d[j - 1];
     const double h = std::sqrt(a * a + b * b);
-    const double cs = a / h, sn = b / h;
+    const double inv = 1.0 / h;
+    const double cs = a * inv, sn = b * inv;
     d[j - 1] = h;
     d[j] = 0.0;
     merge_rows(j - 1, j);

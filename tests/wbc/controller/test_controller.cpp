@@ -275,50 +275,64 @@ TEST(Controller, ComAdmittanceMovesTheCoMTowardsMoreHandForce) {
   EXPECT_LT(dc.y(), -1e-4);
 }
 
-TEST(Controller, KktOfTheQpItBuilt) {
-  Hrp4Scene s;
-  ASSERT_TRUE(s.ok);
-  ASSERT_EQ(s.run_to(SceneStage::kPushBox), 0);
-  ASSERT_EQ(s.step(), ControllerStatus::kOk);
-  const QpProblem& qp = s.data->qp;
-  const QpWorkspace& w = s.data->qp_workspace;
+// KKT conditions of a solved QP, computed here from the problem data and the multipliers:
+// stationarity, primal feasibility, dual signs and complementarity (scaled residuals).
+struct Kkt {
+  double stationarity = 0, primal = 0, complementarity = 0;
+  int wrong_signs = 0;
+};
+Kkt kkt_of(const QpProblem& qp, const QpWorkspace& w) {
+  Kkt k;
   const int n = qp.n;
   const QpVector x = w.x.head(n);
-  // Stationarity: H x + g = A_eq^T y + C^T z + z_b.
-  const QpVector grad = qp.H.topLeftCorner(n, n) * x + qp.g.head(n);
-  QpVector rhs = QpVector::Zero(n);
-  if (qp.me > 0) rhs += qp.A_eq.topRows(qp.me).leftCols(n).transpose() * w.y_eq.head(qp.me);
-  if (qp.mi > 0) rhs += qp.C.topRows(qp.mi).leftCols(n).transpose() * w.z_in.head(qp.mi);
-  rhs += w.z_bound.head(n);
-  const double scale = 1.0 + qp.g.head(n).cwiseAbs().maxCoeff();
-  EXPECT_LT((grad - rhs).cwiseAbs().maxCoeff(), 1e-7 * scale);
-  // Primal feasibility and complementarity.
-  const double tol = 1e-7;
-  for (int i = 0; i < qp.me; ++i)
-    EXPECT_NEAR(qp.A_eq.row(i).head(n).dot(x), qp.b_eq(i), tol * (1 + std::abs(qp.b_eq(i))));
-  for (int i = 0; i < qp.mi; ++i) {
-    const double cx = qp.C.row(i).head(n).dot(x);
-    EXPECT_GE(cx, qp.l(i) - tol * (1 + std::abs(qp.l(i))));
-    EXPECT_LE(cx, qp.u(i) + tol * (1 + std::abs(qp.u(i))));
-    if (w.z_in(i) > 1e-9) {
-      EXPECT_NEAR(cx, qp.l(i), 1e-6 * (1 + std::abs(qp.l(i))));
-    }
-    if (w.z_in(i) < -1e-9) {
-      EXPECT_NEAR(cx, qp.u(i), 1e-6 * (1 + std::abs(qp.u(i))));
-    }
+  QpVector residual = qp.H.topLeftCorner(n, n) * x + qp.g.head(n) - w.z_bound.head(n);
+  if (qp.me > 0) residual -= qp.A_eq.topRows(qp.me).leftCols(n).transpose() * w.y_eq.head(qp.me);
+  if (qp.mi > 0) residual -= qp.C.topRows(qp.mi).leftCols(n).transpose() * w.z_in.head(qp.mi);
+  k.stationarity = residual.cwiseAbs().maxCoeff() / (1.0 + qp.g.head(n).cwiseAbs().maxCoeff());
+  auto side = [&](double value, double lo, double hi, double z) {
+    const double scale = 1.0 + std::abs(value);
+    k.primal = std::max(k.primal, std::max(lo - value, value - hi) / scale);
+    if (z > 0) k.complementarity = std::max(k.complementarity, z * std::abs(value - lo) / scale);
+    if (z < 0) k.complementarity = std::max(k.complementarity, -z * std::abs(value - hi) / scale);
+    if ((z > 0 && !std::isfinite(lo)) || (z < 0 && !std::isfinite(hi))) ++k.wrong_signs;
+  };
+  for (int i = 0; i < qp.me; ++i) {
+    const double ax = qp.A_eq.row(i).head(n).dot(x);
+    k.primal = std::max(k.primal, std::abs(ax - qp.b_eq(i)) / (1.0 + std::abs(qp.b_eq(i))));
   }
-  for (int i = 0; i < n; ++i) {
-    EXPECT_GE(x(i), qp.x_lower(i) - tol);
-    EXPECT_LE(x(i), qp.x_upper(i) + tol);
-    if (w.z_bound(i) > 1e-9) {
-      EXPECT_NEAR(x(i), qp.x_lower(i), 1e-6);
-    }
-    if (w.z_bound(i) < -1e-9) {
-      EXPECT_NEAR(x(i), qp.x_upper(i), 1e-6);
-    }
-  }
-  std::printf("push-box QP: n=%d me=%d mi=%d, %d iterations, %d active\n", n, qp.me, qp.mi,
-              w.iterations, w.active_count);
+  for (int i = 0; i < qp.mi; ++i) side(qp.C.row(i).head(n).dot(x), qp.l(i), qp.u(i), w.z_in(i));
+  for (int i = 0; i < n; ++i) side(x(i), qp.x_lower(i), qp.x_upper(i), w.z_bound(i));
+  return k;
+}
+
+void expect_kkt(const Hrp4Scene& s, const char* where) {
+  const Kkt k = kkt_of(s.data->qp, s.data->qp_workspace);
+  EXPECT_LT(k.stationarity, 1e-8) << where;
+  EXPECT_LT(k.primal, 1e-8) << where;
+  EXPECT_LT(k.complementarity, 1e-6) << where;
+  EXPECT_EQ(k.wrong_signs, 0) << where;
+}
+
+TEST(Controller, KktOfEveryQpTheScriptBuilt) {
+  Hrp4Scene s;
+  ASSERT_TRUE(s.ok);
+  Kkt worst;
+  int solved = 0;
+  s.on_tick = [&](const Hrp4Scene& scene, ControllerStatus st) {
+    if (st != ControllerStatus::kOk) return;
+    ++solved;
+    expect_kkt(scene, "script");
+    const Kkt k = kkt_of(scene.data->qp, scene.data->qp_workspace);
+    worst.stationarity = std::max(worst.stationarity, k.stationarity);
+    worst.primal = std::max(worst.primal, k.primal);
+    worst.complementarity = std::max(worst.complementarity, k.complementarity);
+  };
+  EXPECT_EQ(s.run_to(SceneStage::kPushBox), 0);
+  const QpProblem& qp = s.data->qp;
+  std::printf("%d QPs (push box: n=%d me=%d mi=%d, %d active): worst stationarity %.1e, "
+              "primal %.1e, complementarity %.1e\n",
+              solved, qp.n, qp.me, qp.mi, s.data->qp_workspace.active_count, worst.stationarity,
+              worst.primal, worst.complementarity);
 }
 
 TEST(Controller, InfeasibleContactsGiveAStatusAndAFiniteHold) {

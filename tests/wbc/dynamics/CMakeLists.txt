@@ -8,6 +8,10 @@ wbc_add_test(test_wbc_dynamics SOURCES dynamics_test.cpp LIBS ${_dyn_libs} LABEL
 # No heap allocation in a full control-cycle update.
 wbc_add_test(test_wbc_dynamics_alloc SOURCES dynamics_alloc_test.cpp LIBS alloc_counter ${_dyn_libs}
              LABELS unit)
+if(TARGET wbc_loaders)  # the URDF cases (HRP-4, HRP-4C, JVRC-1); random models always
+  target_compile_definitions(test_wbc_dynamics PRIVATE WBC_HAVE_LOADERS)
+  target_compile_definitions(test_wbc_dynamics_alloc PRIVATE WBC_HAVE_LOADERS)
+endif()
 
 if(BALANCE_BUILD_BENCH AND NOT CMAKE_CROSSCOMPILING)
   find_package(benchmark REQUIRED)

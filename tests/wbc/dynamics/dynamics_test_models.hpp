@@ -10,7 +10,7 @@
 
 #include "wbc/dynamics.hpp"
 #include "wbc/model.hpp"
-#if __has_include("wbc/urdf_loader.hpp")
+#if defined(WBC_HAVE_LOADERS)
 #include "wbc/urdf_loader.hpp"
 #endif
 
@@ -109,7 +109,7 @@ inline std::string load_case(const std::string& name, Model& model) {
     make_random_model(static_cast<uint32_t>(1000 + k), kSizes[k % 8], model);
     return "";
   }
-#if __has_include("wbc/urdf_loader.hpp")
+#if defined(WBC_HAVE_LOADERS)
   std::string path;
   if (name == "jvrc1" || name == "hrp4c") {
     if (!path_exists(BALANCE_SHARED_DIR)) {

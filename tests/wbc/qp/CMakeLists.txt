@@ -2,16 +2,12 @@
 # error-status / no-allocation / determinism tests; GLPK feasibility oracle for kInfeasible.
 wbc_add_test(test_qp_solver SOURCES test_qp_solver.cpp qp_test_util.cpp LIBS alloc_counter
              LABELS unit)
-# QpProblem / QpWorkspace exceed Eigen's default 128 KiB static-size check (see qp_solver.hpp).
-set(QP_EIGEN_LIMIT EIGEN_STACK_ALLOCATION_LIMIT=524288)
-target_compile_definitions(test_qp_solver PRIVATE ${QP_EIGEN_LIMIT})
 if(BALANCE_ORACLE_TESTS)
   if(NOT GLPK_LIB)
     find_library(GLPK_LIB glpk REQUIRED)
   endif()
   wbc_add_test(test_qp_solver_glpk SOURCES test_qp_solver_glpk.cpp qp_test_util.cpp
                LIBS ${GLPK_LIB} LABELS unit oracle)
-  target_compile_definitions(test_qp_solver_glpk PRIVATE ${QP_EIGEN_LIMIT})
 endif()
 
 # Timing at the whole-body controller's QP size (not a test).
@@ -20,5 +16,4 @@ if(BALANCE_BUILD_BENCH AND NOT CMAKE_CROSSCOMPILING)
   add_executable(bench_qp_solver bench_qp_solver.cpp qp_test_util.cpp)
   target_link_libraries(bench_qp_solver PRIVATE wbc benchmark::benchmark)
   tool_target_options(bench_qp_solver)
-  target_compile_definitions(bench_qp_solver PRIVATE ${QP_EIGEN_LIMIT})
 endif()
