@@ -29,8 +29,7 @@ Hrp4Scene& scene_at(SceneStage stage) {
   return *s;
 }
 
-void add_stats(benchmark::State& state, std::vector<double>& us, double iterations,
-               double active) {
+void add_stats(benchmark::State& state, std::vector<double>& us, double iterations, double active) {
   if (us.empty()) return;
   std::sort(us.begin(), us.end());
   state.counters["median_us"] = us[us.size() / 2];

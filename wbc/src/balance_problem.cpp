@@ -23,8 +23,8 @@ bool make_balance_problem(const Model& model, const Data& data, const ContactCon
     for (int i = 0; i < k.points_m.size(); ++i)
       corners[i] = pose * Eigen::Vector3d(k.points_m[i].x(), k.points_m[i].y(), 0.0);
     const double share = 1.0 / k.points_m.size();
-    const double fmax = std::isfinite(k.max_normal_force_N) ? k.max_normal_force_N * share
-                                                            : balance::kInfinity;
+    const double fmax =
+        std::isfinite(k.max_normal_force_N) ? k.max_normal_force_N * share : balance::kInfinity;
     if (!balance::add_surface_contact(problem, corners, k.points_m.size(), pose.linear().col(2),
                                       k.friction, k.min_normal_force_N * share, fmax))
       return false;

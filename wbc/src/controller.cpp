@@ -99,15 +99,24 @@ void add_task_row(QpProblem& qp, int nv, const Row& a, double b, double w) {
 
 const char* to_string(ControllerStatus status) {
   switch (status) {
-    case ControllerStatus::kOk: return "ok";
-    case ControllerStatus::kNanInput: return "non-finite input";
-    case ControllerStatus::kBadInput: return "bad input (index, polygon or task set)";
-    case ControllerStatus::kCapacityExceeded: return "capacity exceeded";
-    case ControllerStatus::kDynamicsError: return "dynamics rejected the state";
-    case ControllerStatus::kQpInfeasible: return "QP infeasible (hold)";
-    case ControllerStatus::kQpIterationLimit: return "QP iteration limit (hold)";
-    case ControllerStatus::kQpFailure: return "QP failure (hold)";
-    case ControllerStatus::kNanOutput: return "non-finite solution (hold)";
+    case ControllerStatus::kOk:
+      return "ok";
+    case ControllerStatus::kNanInput:
+      return "non-finite input";
+    case ControllerStatus::kBadInput:
+      return "bad input (index, polygon or task set)";
+    case ControllerStatus::kCapacityExceeded:
+      return "capacity exceeded";
+    case ControllerStatus::kDynamicsError:
+      return "dynamics rejected the state";
+    case ControllerStatus::kQpInfeasible:
+      return "QP infeasible (hold)";
+    case ControllerStatus::kQpIterationLimit:
+      return "QP iteration limit (hold)";
+    case ControllerStatus::kQpFailure:
+      return "QP failure (hold)";
+    case ControllerStatus::kNanOutput:
+      return "non-finite solution (hold)";
   }
   return "unknown";
 }
@@ -234,7 +243,8 @@ ControllerStatus build_qp(const Model& model, const ControllerSettings& settings
       }
       int i = count - 1;
       while (i > 0 && plane_distance[static_cast<std::size_t>(i - 1)] > d) {
-        plane_distance[static_cast<std::size_t>(i)] = plane_distance[static_cast<std::size_t>(i - 1)];
+        plane_distance[static_cast<std::size_t>(i)] =
+            plane_distance[static_cast<std::size_t>(i - 1)];
         data.selected_planes[i] = data.selected_planes[i - 1];
         --i;
       }
@@ -376,8 +386,8 @@ ControllerStatus build_qp(const Model& model, const ControllerSettings& settings
   {
     const PostureTask& t = in.posture;
     for (int j = 0; j < nj; ++j) {
-      const double a = t.stiffness * (t.target_rad(j) - in.q.joint_positions(j)) -
-                       t.damping * in.v(6 + j);
+      const double a =
+          t.stiffness * (t.target_rad(j) - in.q.joint_positions(j)) - t.damping * in.v(6 + j);
       qp.H(6 + j, 6 + j) += t.weight;
       qp.g(6 + j) -= t.weight * a;
     }
@@ -418,15 +428,15 @@ ControllerStatus build_qp(const Model& model, const ControllerSettings& settings
     }
     const double f_measured = normal.dot(in.measured_forces_N[cs]);
     // Too little force: move along -normal, into the environment.
-    const double v_raw = std::clamp(-t.admittance_mps_per_N * (t.target_normal_force_N - f_measured),
-                                    -t.max_velocity_mps, t.max_velocity_mps);
+    const double v_raw =
+        std::clamp(-t.admittance_mps_per_N * (t.target_normal_force_N - f_measured),
+                   -t.max_velocity_mps, t.max_velocity_mps);
     const double alpha = dt / (std::max(t.filter_time_constant_s, 0.0) + dt);
     data.admittance_filter_mps[is] += alpha * (v_raw - data.admittance_filter_mps[is]);
     const double v_ref = data.admittance_filter_mps[is];
     out.admittance_velocity_mps[is] = v_ref;
-    data.admittance_reference_m[is] =
-        std::clamp(data.admittance_reference_m[is] + v_ref * dt, position - t.max_lead_m,
-                   position + t.max_lead_m);
+    data.admittance_reference_m[is] = std::clamp(data.admittance_reference_m[is] + v_ref * dt,
+                                                 position - t.max_lead_m, position + t.max_lead_m);
     const Matrix6V& jac = data.contact_jacobian[cs];
     const Vector6 vel = frame_velocity(model, dyn, k.frame);
     const Vector6 drift = frame_drift(model, dyn, k.frame);
@@ -451,7 +461,8 @@ ControllerStatus build_qp(const Model& model, const ControllerSettings& settings
       ++others;
     }
     if (others > 0) reference /= others;
-    const Vector3 r = frame_placement(model, dyn, in.contacts[t.contact].frame).translation() - reference;
+    const Vector3 r =
+        frame_placement(model, dyn, in.contacts[t.contact].frame).translation() - reference;
     const Eigen::Matrix3d gain =
         com_admittance_matrix(r, model.total_mass_kg, -model.gravity_mps2.z(), t.gain);
     Vector3 cd_ref = gain * (t.target_force_N - in.measured_forces_N[cs]);
@@ -459,8 +470,7 @@ ControllerStatus build_qp(const Model& model, const ControllerSettings& settings
     if (norm > t.max_velocity_mps) cd_ref *= t.max_velocity_mps / norm;
     out.com_admittance_velocity_mps = cd_ref;
     for (int i = 0; i < 2; ++i) {
-      const double a =
-          t.damping * (cd_ref(i) - dyn.com_velocity_mps(i)) - dyn.com_drift_mps2(i);
+      const double a = t.damping * (cd_ref(i) - dyn.com_velocity_mps(i)) - dyn.com_drift_mps2(i);
       add_task_row(qp, nv, dyn.com_jacobian.row(i), a, t.weight);
     }
   }
@@ -491,9 +501,10 @@ ControllerStatus solve_built_qp(const Model& model, const ControllerSettings& se
   out.qp_active_set = data.qp_workspace.active_count;
   if (qs != QpStatus::kOptimal) {
     data.qp_workspace.active_count = 0;  // do not warm start from a failed solve
-    const ControllerStatus st = qs == QpStatus::kInfeasible       ? ControllerStatus::kQpInfeasible
-                                : qs == QpStatus::kIterationLimit ? ControllerStatus::kQpIterationLimit
-                                                                  : ControllerStatus::kQpFailure;
+    const ControllerStatus st = qs == QpStatus::kInfeasible ? ControllerStatus::kQpInfeasible
+                                : qs == QpStatus::kIterationLimit
+                                    ? ControllerStatus::kQpIterationLimit
+                                    : ControllerStatus::kQpFailure;
     return fail(st, model, data, in, true, out);
   }
   const auto& x = data.qp_workspace.x;

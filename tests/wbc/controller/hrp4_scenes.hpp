@@ -53,6 +53,9 @@ struct Hrp4Scene {
   // With a worker, regions come from its thread (the newest published one each tick) instead of
   // being computed in the tick that changed the contacts.
   balance::RegionWorker* worker = nullptr;
+  // Robust regions: equilibrium for the 8 CoM accelerations (+-0.4, +-0.3, +-0.3) m/s^2.
+  bool robust = false;
+  double region_tolerance_m = 1e-3;
   // Called after every tick (tests check invariants on each one).
   std::function<void(const Hrp4Scene&, ControllerStatus)> on_tick;
 
@@ -93,6 +96,10 @@ struct Hrp4Scene {
     balance::BalanceProblem p;
     Data& d = data->dynamics;
     if (forward_kinematics(*model, d, input.q, input.v) != DynamicsStatus::kOk) return false;
+    if (robust)
+      for (int k = 0; k < 8; ++k)
+        (void)p.com_accelerations_mps2.push_back(
+            Eigen::Vector3d((k & 1) ? -0.4 : 0.4, (k & 2) ? -0.3 : 0.3, (k & 4) ? -0.3 : 0.3));
     if (!make_balance_problem(*model, d, input.contacts.data(), input.contacts.size(),
                               BalanceProblemSettings{}, p))
       return false;
@@ -101,9 +108,9 @@ struct Hrp4Scene {
       return true;
     }
     balance::RegionSettings rs;
-    rs.tolerance_m = 1e-3;
-    region_status = balance::compute_region(p, balance::RegionMethod::kExact, rs, *balance_data,
-                                            *region);
+    rs.tolerance_m = region_tolerance_m;
+    region_status =
+        balance::compute_region(p, balance::RegionMethod::kExact, rs, *balance_data, *region);
     input.region = region_status == balance::RegionStatus::kOk ? region.get() : nullptr;
     return region_status == balance::RegionStatus::kOk;
   }
@@ -148,8 +155,7 @@ struct Hrp4Scene {
   }
 
   // Moves a palm with a frame task to `target` (surface frame) over `duration_s`.
-  ControllerStatus reach(int surface, const Isometry3& target, double duration_s,
-                         int* failures) {
+  ControllerStatus reach(int surface, const Isometry3& target, double duration_s, int* failures) {
     const Isometry3 start = surface_pose(surface);
     FrameTask task;
     task.frame = surfaces.surfaces[surface].frame;

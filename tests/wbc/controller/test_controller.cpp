@@ -133,14 +133,15 @@ TEST(Controller, EveryTickOfTheScriptIsPhysicalAndInsideTheRegion) {
     if (st != ControllerStatus::kOk) return;  // counted by run_to
     expect_physical(scene, "script");
     if (scene.input.region)
-      worst_margin = std::min(worst_margin, balance::signed_margin_m(*scene.input.region, scene.output.com_m));
+      worst_margin =
+          std::min(worst_margin, balance::signed_margin_m(*scene.input.region, scene.output.com_m));
     max_iterations = std::max(max_iterations, scene.output.qp_iterations);
   };
   EXPECT_EQ(s.run_to(SceneStage::kPushBox), 0);
   EXPECT_GT(ticks, 1000);
   EXPECT_GT(worst_margin, -1e-3);
-  std::printf("%d ticks, worst balance margin %.4f m, max QP iterations %d\n", ticks,
-              worst_margin, max_iterations);
+  std::printf("%d ticks, worst balance margin %.4f m, max QP iterations %d\n", ticks, worst_margin,
+              max_iterations);
 }
 
 TEST(Controller, RunsOnTheNewestRegionTheBalanceWorkerPublished) {
@@ -167,6 +168,91 @@ TEST(Controller, RunsOnTheNewestRegionTheBalanceWorkerPublished) {
   EXPECT_GT(worst_margin, -1e-3);
   EXPECT_GE(worker.computed_count(), 3u);
   worker.stop();
+}
+
+TEST(Controller, RobustRegionWithManyFacesOnlyTheNearestBecomeRows) {
+  Hrp4Scene s;
+  ASSERT_TRUE(s.ok);
+  s.robust = true;
+  s.region_tolerance_m = 1e-5;  // a fine region: many faces near any boundary point
+  ASSERT_TRUE(s.update_region());
+  EXPECT_EQ(s.run_to(SceneStage::kTable), 0);
+  // Drive the CoM backwards, away from the hand, against the region's faces there.
+  s.input.com.enabled = true;
+  s.input.com.target_m = s.output.com_m + Vector3(-0.25, 0.1, 0.0);
+  s.input.com.stiffness = 4.0;
+  s.input.com.damping = 4.0;
+  // A wide activation distance: more planes qualify than the row budget takes.
+  s.settings.balance.activation_distance_m = 0.25;
+  s.settings.balance.damping_mps = 0.5;
+  int max_rows = 0, max_faces = 0, not_nearest = 0;
+  double worst_margin = balance::kInfinity;
+  s.on_tick = [&](const Hrp4Scene& scene, ControllerStatus st) {
+    if (st != ControllerStatus::kOk || !scene.input.region) return;
+    max_rows = std::max(max_rows, scene.output.balance_rows);
+    // The rows are the nearest planes: none left out is nearer than one taken.
+    const balance::Region& region = *scene.input.region;
+    const auto& taken = scene.data->selected_planes;
+    auto distance = [&](int h) {
+      return region.halfspaces[h].offset - region.halfspaces[h].normal.dot(scene.output.com_m);
+    };
+    double farthest_taken = -balance::kInfinity;
+    for (int i = 0; i < taken.size(); ++i)
+      farthest_taken = std::max(farthest_taken, distance(taken[i]));
+    for (int h = 0; h < region.halfspaces.size(); ++h) {
+      bool in = false;
+      for (int i = 0; i < taken.size(); ++i) in = in || taken[i] == h;
+      if (!in && taken.size() > 0 && distance(h) < farthest_taken - 1e-12) ++not_nearest;
+    }
+    max_faces = std::max(max_faces, scene.input.region->halfspaces.size());
+    worst_margin =
+        std::min(worst_margin, balance::signed_margin_m(*scene.input.region, scene.output.com_m));
+  };
+  for (int i = 0; i < 600; ++i) ASSERT_EQ(s.step(), ControllerStatus::kOk) << i;
+  EXPECT_GT(max_faces, 100) << "a robust multi-contact region has many faces";
+  EXPECT_EQ(max_rows, s.settings.balance.max_planes) << "the row budget was never reached";
+  EXPECT_EQ(not_nearest, 0);
+  EXPECT_GT(worst_margin, -1e-3);
+  std::printf("robust regions: up to %d faces, up to %d rows, worst margin %.4f m\n", max_faces,
+              max_rows, worst_margin);
+}
+
+TEST(Controller, RemovingAContactRampsItsForceToZeroFirst) {
+  Hrp4Scene s;
+  ASSERT_TRUE(s.ok);
+  ASSERT_EQ(s.run_to(SceneStage::kPushBox), 0);
+  const int box = s.box_contact;
+  ASSERT_EQ(box, s.input.contacts.size() - 1);
+  const int task = s.input.force_tasks.size() - 1;
+  ASSERT_EQ(s.input.force_tasks[task].contact, box);
+  // Ramp out over 1 s: force bound and target to zero; every tick physical.
+  const double t0 = s.time_s;
+  while (s.time_s < t0 + 1.5) {
+    const double r = 1.0 - smooth_step(s.time_s, t0, 1.0);
+    s.input.contacts[box].max_normal_force_N = 2.0 * kBoxForce_N * r;
+    s.input.force_tasks[task].target_normal_force_N = kBoxForce_N * r;
+    ASSERT_EQ(s.step(), ControllerStatus::kOk);
+    expect_physical(s, "ramp out");
+  }
+  EXPECT_LT(s.output.contact_forces_N[box].norm(), 1e-6);
+  EXPECT_LT(s.input.measured_forces_N[box].norm(), 1.0) << "the palm backs off the box";
+  // Now the contact can go without a jump in the other forces; as a scenario would, a pose
+  // task takes over the palm where the contact leaves it.
+  const Vector3 table_before = s.output.contact_forces_N[s.table_contact];
+  FrameTask hold;
+  hold.frame = s.input.contacts[box].frame;
+  hold.target = s.surface_pose(s.left_hand);
+  (void)s.input.frame_tasks.push_back(hold);
+  s.input.force_tasks.pop_back();
+  s.input.contacts.pop_back();
+  s.box_contact = -1;
+  ASSERT_TRUE(s.update_region());
+  ASSERT_EQ(s.step(), ControllerStatus::kOk);
+  EXPECT_LT((s.output.contact_forces_N[s.table_contact] - table_before).norm(), 1.0);
+  for (int i = 0; i < 100; ++i) {
+    ASSERT_EQ(s.step(), ControllerStatus::kOk);
+    expect_physical(s, "after removal");
+  }
 }
 
 TEST(Controller, BalanceConstraintStopsACoMTaskThatLeavesTheRegion) {
@@ -329,10 +415,11 @@ TEST(Controller, KktOfEveryQpTheScriptBuilt) {
   };
   EXPECT_EQ(s.run_to(SceneStage::kPushBox), 0);
   const QpProblem& qp = s.data->qp;
-  std::printf("%d QPs (push box: n=%d me=%d mi=%d, %d active): worst stationarity %.1e, "
-              "primal %.1e, complementarity %.1e\n",
-              solved, qp.n, qp.me, qp.mi, s.data->qp_workspace.active_count, worst.stationarity,
-              worst.primal, worst.complementarity);
+  std::printf(
+      "%d QPs (push box: n=%d me=%d mi=%d, %d active): worst stationarity %.1e, "
+      "primal %.1e, complementarity %.1e\n",
+      solved, qp.n, qp.me, qp.mi, s.data->qp_workspace.active_count, worst.stationarity,
+      worst.primal, worst.complementarity);
 }
 
 TEST(Controller, InfeasibleContactsGiveAStatusAndAFiniteHold) {
@@ -399,7 +486,8 @@ TEST(Controller, BadInputsGiveStatusesNeverNaN) {
   {
     ControllerInput in = s.input;
     in.q.base_orientation.coeffs() *= 3.0;  // not a rotation
-    EXPECT_EQ(update(*s.model, s.settings, *s.data, in, s.output), ControllerStatus::kDynamicsError);
+    EXPECT_EQ(update(*s.model, s.settings, *s.data, in, s.output),
+              ControllerStatus::kDynamicsError);
     EXPECT_TRUE(s.output.q_next.joint_positions.allFinite());
   }
   // And the controller recovers on the next good input.

@@ -7,10 +7,10 @@
 //   constraints  floating-base dynamics (6 rows)           M_b qdd + h_b = sum J_b^T G lambda
 //                contact motion (per constrained axis)       J qdd + Jd qd = a_ref
 //                normal-force bounds (ramped by the caller)  fmin <= sum lambda <= fmax
-//                torque limits                               |M_j qdd + h_j - J_j^T G lambda| <= tau_max
-//                joint position / velocity dampers           bounds on qdd
-//                balance region planes with a velocity damper (nearest within the activation
-//                distance first)                            a . cdd <= (xi (d - ds)/(di - ds) - a . cd)/dt
+//                torque limits                               |M_j qdd + h_j - J_j^T G lambda| <=
+//                tau_max joint position / velocity dampers           bounds on qdd balance region
+//                planes with a velocity damper (nearest within the activation distance first) a .
+//                cdd <= (xi (d - ds)/(di - ds) - a . cd)/dt
 //   tasks        posture, CoM (optional), frame poses, contact-force admittance (the surface
 //                moves along its normal in proportion to the force error), the paper's CoM
 //                admittance task (damping-only CoM velocity task, eq. comAdmittance1), force
@@ -43,14 +43,14 @@ inline constexpr double kInf = std::numeric_limits<double>::infinity();
 
 enum class ControllerStatus : uint8_t {
   kOk,
-  kNanInput,           // non-finite state, target or measured force
-  kBadInput,           // unknown frame / contact index, empty polygon, inconsistent task set
-  kCapacityExceeded,   // more contacts, points, tasks or QP rows than compiled
-  kDynamicsError,      // forward_kinematics rejected the state (see dynamics_status)
-  kQpInfeasible,       // constraints contradict each other: safe hold
-  kQpIterationLimit,   // the solver ran out of iterations: safe hold
-  kQpFailure,          // other solver statuses (see qp_status): safe hold
-  kNanOutput,          // the solution had a non-finite entry: safe hold
+  kNanInput,          // non-finite state, target or measured force
+  kBadInput,          // unknown frame / contact index, empty polygon, inconsistent task set
+  kCapacityExceeded,  // more contacts, points, tasks or QP rows than compiled
+  kDynamicsError,     // forward_kinematics rejected the state (see dynamics_status)
+  kQpInfeasible,      // constraints contradict each other: safe hold
+  kQpIterationLimit,  // the solver ran out of iterations: safe hold
+  kQpFailure,         // other solver statuses (see qp_status): safe hold
+  kNanOutput,         // the solution had a non-finite entry: safe hold
 };
 [[nodiscard]] const char* to_string(ControllerStatus status);
 
@@ -100,16 +100,16 @@ struct FrameTask {
 // surface tracks that reference (stiffness + damping), and the integrated reference removes the
 // steady force error other tasks would otherwise leave (anti-windup: max_lead_m).
 struct ForceAdmittanceTask {
-  int contact = -1;                     // index into ControllerInput::contacts
-  double target_normal_force_N = 0.0;   // along the surface z (force on the robot)
+  int contact = -1;                    // index into ControllerInput::contacts
+  double target_normal_force_N = 0.0;  // along the surface z (force on the robot)
   double admittance_mps_per_N = 5e-4;
   double max_velocity_mps = 0.05;
   double filter_time_constant_s = 0.02;
-  double stiffness = 400.0;             // 1/s^2, tracks the integrated reference
-  double damping = 40.0;                // 1/s, tracks the admittance velocity
-  double max_lead_m = 0.02;             // reference ahead of the surface at most this much
+  double stiffness = 400.0;  // 1/s^2, tracks the integrated reference
+  double damping = 40.0;     // 1/s, tracks the admittance velocity
+  double max_lead_m = 0.02;  // reference ahead of the surface at most this much
   double weight = 1000.0;
-  double force_weight = 1e-3;           // QP force distribution towards the target
+  double force_weight = 1e-3;  // QP force distribution towards the target
 };
 
 // The paper's CoM admittance task (eqs. comAdmittance1, comAdmittanceMatrix): a damping-only CoM
@@ -122,7 +122,7 @@ struct ComAdmittanceTask {
   Vector3 target_force_N = Vector3::Zero();  // force on the robot, world axes
   double gain = 1.0;                         // k_ad (dimensionless with the 1/(m g) inside K)
   double max_velocity_mps = 0.05;
-  double damping = 10.0;                     // 1/s
+  double damping = 10.0;  // 1/s
   double weight = 100.0;
 };
 
@@ -174,16 +174,16 @@ struct ControllerOutput {
   int qp_iterations = 0;
   int qp_active_set = 0;
   int qp_variables = 0, qp_equalities = 0, qp_inequalities = 0;
-  int balance_rows = 0;                  // region planes that became rows
-  double balance_margin_m = kInf;        // signed distance of the CoM to the nearest plane
-  VectorV qdd;                           // generalized accelerations
-  VectorJ torques_Nm;                    // joint torques from the dynamics rows
-  std::array<Vector3, kMaxContacts> contact_forces_N{};  // total per contact, on the robot, world
+  int balance_rows = 0;            // region planes that became rows
+  double balance_margin_m = kInf;  // signed distance of the CoM to the nearest plane
+  VectorV qdd;                     // generalized accelerations
+  VectorJ torques_Nm;              // joint torques from the dynamics rows
+  std::array<Vector3, kMaxContacts> contact_forces_N{};    // total per contact, on the robot, world
   std::array<Vector3, kMaxContacts> contact_moments_Nm{};  // about the surface frame origin, world
   Vector3 com_m = Vector3::Zero(), com_velocity_mps = Vector3::Zero();
   Vector3 com_admittance_velocity_mps = Vector3::Zero();  // cd_ref of the CoM admittance task
   std::array<double, kMaxForceTasks> admittance_velocity_mps{};  // filtered, per force task
-  Configuration q_next;                  // command for the next tick
+  Configuration q_next;                                          // command for the next tick
   VectorV v_next;
 };
 
@@ -193,9 +193,9 @@ struct ControllerData {
   QpWorkspace qp_workspace;
   Matrix6V frame_jacobian;
   std::array<Matrix6V, kMaxContacts> contact_jacobian{};
-  std::array<double, kMaxForceTasks> admittance_filter_mps{};  // filter state per force task
+  std::array<double, kMaxForceTasks> admittance_filter_mps{};   // filter state per force task
   std::array<double, kMaxForceTasks> admittance_reference_m{};  // along the normal, world
-  std::array<int, kMaxForceTasks> admittance_contact_frame{};  // resets the filter on change
+  std::array<int, kMaxForceTasks> admittance_contact_frame{};   // resets the filter on change
   balance::FixedVector<int, kMaxBalancePlanes> selected_planes;
   int lambda_count = 0;
   int built_contacts = -1;  // contacts of the QP build_qp() built (-1: none)
@@ -203,7 +203,8 @@ struct ControllerData {
 };
 
 // Configure time: sizes the workspace for the model.
-[[nodiscard]] ControllerStatus init_controller(const Model& model, const ControllerSettings& settings,
+[[nodiscard]] ControllerStatus init_controller(const Model& model,
+                                               const ControllerSettings& settings,
                                                ControllerData& data);
 // Fills `input` with a neutral task set for `model` (posture target = q), no contacts.
 void init_input(const Model& model, ControllerInput& input);
@@ -219,7 +220,8 @@ void init_input(const Model& model, ControllerInput& input);
 [[nodiscard]] ControllerStatus build_qp(const Model& model, const ControllerSettings& settings,
                                         ControllerData& data, const ControllerInput& input,
                                         ControllerOutput& output);
-[[nodiscard]] ControllerStatus solve_built_qp(const Model& model, const ControllerSettings& settings,
+[[nodiscard]] ControllerStatus solve_built_qp(const Model& model,
+                                              const ControllerSettings& settings,
                                               ControllerData& data, const ControllerInput& input,
                                               ControllerOutput& output);
 

@@ -45,18 +45,18 @@ enum class JointType : uint8_t { kRevolute, kPrismatic };
 // Mass properties of a rigid body, expressed in the body (joint) frame.
 struct Inertia {
   double mass_kg = 0.0;
-  Vector3 com_m = Vector3::Zero();                   // centre of mass in the body frame
+  Vector3 com_m = Vector3::Zero();                    // centre of mass in the body frame
   Matrix3 rotational_inertia_kgm2 = Matrix3::Zero();  // about the CoM, body-frame axes
 };
 
 // One moving body. Body 0 is the floating base; every other body hangs from one actuated
 // joint whose frame is the body frame. Bodies are stored parents first.
 struct Body {
-  Name name;                      // the URDF link
-  int parent = -1;                // parent body index (-1 for the base)
-  int joint = -1;                 // actuated joint index (= index into q and v[6+..]), -1 base
+  Name name;        // the URDF link
+  int parent = -1;  // parent body index (-1 for the base)
+  int joint = -1;   // actuated joint index (= index into q and v[6+..]), -1 base
   JointType type = JointType::kRevolute;
-  Vector3 axis = Vector3::UnitZ();  // unit joint axis in the body frame
+  Vector3 axis = Vector3::UnitZ();                    // unit joint axis in the body frame
   Isometry3 parent_to_joint = Isometry3::Identity();  // joint frame in the parent frame at q=0
   Inertia inertia;  // including every link merged into it through fixed joints
 };
@@ -79,8 +79,8 @@ struct Model {
   Name robot_name;
   int n_joints = 0;
   balance::FixedVector<Body, kMaxBodies> bodies;  // bodies[0] is the floating base
-  std::array<Name, kMaxJoints> joint_names{};      // in joint-index order
-  std::array<int, kMaxJoints> joint_body{};        // body of each joint
+  std::array<Name, kMaxJoints> joint_names{};     // in joint-index order
+  std::array<int, kMaxJoints> joint_body{};       // body of each joint
   std::array<JointLimits, kMaxJoints> limits{};
   balance::FixedVector<Frame, kMaxFrames> frames;
   Vector3 gravity_mps2 = Vector3(0.0, 0.0, -9.81);

@@ -29,13 +29,13 @@ enum class SurfaceStatus : uint8_t {
   kOk,
   kFileNotFound,
   kXmlError,
-  kUnknownLink,       // the surface's link is not a frame of the model
+  kUnknownLink,  // the surface's link is not a frame of the model
   kBadNumber,
   kTooManySurfaces,
   kTooManyPoints,
-  kTooFewPoints,      // fewer than 3 points
+  kTooFewPoints,  // fewer than 3 points
   kDuplicateName,
-  kTooManyFrames,     // the model has no room for the surface frame
+  kTooManyFrames,  // the model has no room for the surface frame
 };
 
 [[nodiscard]] const char* to_string(SurfaceStatus status);

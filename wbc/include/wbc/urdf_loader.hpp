@@ -13,13 +13,13 @@ namespace wbc {
 enum class UrdfStatus : uint8_t {
   kOk,
   kFileNotFound,
-  kXmlError,              // not well-formed XML
-  kNoRobot,               // no <robot> element
+  kXmlError,  // not well-formed XML
+  kNoRobot,   // no <robot> element
   kNoLinks,
-  kMissingInertia,        // a moving body whose (merged) mass or inertia is zero / not SPD
-  kBadInertia,            // negative mass, non-symmetric or indefinite inertia, triangle inequality
-  kBadNumber,             // an attribute that does not parse as the numbers it must hold
-  kUnknownLink,           // a joint names a parent or child link that does not exist
+  kMissingInertia,  // a moving body whose (merged) mass or inertia is zero / not SPD
+  kBadInertia,      // negative mass, non-symmetric or indefinite inertia, triangle inequality
+  kBadNumber,       // an attribute that does not parse as the numbers it must hold
+  kUnknownLink,     // a joint names a parent or child link that does not exist
   kDuplicateName,
   kMultipleParents,       // a link is the child of two joints
   kLoop,                  // the joint graph has a cycle
@@ -36,11 +36,12 @@ enum class UrdfStatus : uint8_t {
 
 struct UrdfError {
   UrdfStatus status = UrdfStatus::kOk;
-  int line = 0;              // XML line of the offending element when known
-  char message[256] = {};    // human-readable: what and where (link / joint name)
+  int line = 0;            // XML line of the offending element when known
+  char message[256] = {};  // human-readable: what and where (link / joint name)
 };
 
 [[nodiscard]] UrdfStatus load_urdf_file(const char* path, Model& model, UrdfError* error = nullptr);
-[[nodiscard]] UrdfStatus load_urdf_string(const char* xml, Model& model, UrdfError* error = nullptr);
+[[nodiscard]] UrdfStatus load_urdf_string(const char* xml, Model& model,
+                                          UrdfError* error = nullptr);
 
 }  // namespace wbc
