@@ -306,7 +306,8 @@ ControllerStatus build_qp(const Model& model, const ControllerSettings& settings
       for (int e = 0; e < kEdgesPerPoint; ++e, ++col) {
         const Vector3 edge = normal + k.friction * dirs[static_cast<std::size_t>(e)];
         Vector6 wrench;
-        wrench << edge, r.cross(edge);
+        wrench.head<3>() = edge;  // (not a comma initializer: GCC 12 -Warray-bounds with AVX)
+        wrench.tail<3>() = r.cross(edge);
         // Generalized force of a unit edge weight: J^T w (nv).
         for (int i = 0; i < 6; ++i) qp.A_eq(i, col) = -jac.col(i).dot(wrench);
         for (int j = 0; j < nj; ++j) {
@@ -536,7 +537,8 @@ ControllerStatus solve_built_qp(const Model& model, const ControllerSettings& se
         force += edge;
         moment += r.cross(edge);
         Vector6 wrench;
-        wrench << edge, r.cross(edge);
+        wrench.head<3>() = edge;  // (not a comma initializer: GCC 12 -Warray-bounds with AVX)
+        wrench.tail<3>() = r.cross(edge);
         for (int j = 0; j < nj; ++j) out.torques_Nm(j) -= jac.col(6 + j).dot(wrench);
       }
     }

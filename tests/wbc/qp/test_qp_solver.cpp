@@ -410,6 +410,242 @@ TEST(QpSolverWarmStart, GarbageWarmSetIsSafe) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// (5b) Block-structured problems like the whole-body controller's: H = diag(dense block,
+// regularised rank-one blocks, diagonal), cross blocks zero; rows over the dense block only,
+// over one rank-one block only, or over everything; lambda >= 0 bounds. They exercise the
+// envelope Cholesky and the structure-keeping initial working set; the oracles are the KKT
+// conditions and the same problem with its variables permuted (the structure then is gone).
+struct BlockLayout {
+  int na = 0;               // dense block
+  std::vector<int> blocks;  // sizes of the "force" blocks after it
+  int n() const {
+    int n = na;
+    for (int b : blocks) n += b;
+    return n;
+  }
+};
+
+void make_block_qp(std::mt19937_64& rng, const BlockLayout& layout, int me_dense, int me_block,
+                   int mi_force, int mi_dense, QpProblem* p) {
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  const int n = layout.n(), na = layout.na;
+  const int me = me_dense + me_block, mi = mi_force + mi_dense;
+  ASSERT_TRUE(p->resize(n, me, mi));
+  Eigen::MatrixXd gauss(na, na);
+  for (int i = 0; i < na; ++i)
+    for (int j = 0; j < na; ++j) gauss(i, j) = normal(rng);
+  const Eigen::MatrixXd q = Eigen::HouseholderQR<Eigen::MatrixXd>(gauss).householderQ();
+  Eigen::VectorXd eig(na);
+  for (int i = 0; i < na; ++i) eig[i] = std::pow(1e3, uniform(rng));
+  Eigen::MatrixXd haa = q * eig.asDiagonal() * q.transpose();
+  p->H.topLeftCorner(na, na) = 0.5 * (haa + haa.transpose());
+  std::vector<int> start;
+  int off = na;
+  for (int b : layout.blocks) {
+    start.push_back(off);
+    const double w = uniform(rng) < 0.7 ? std::pow(10.0, 2.0 * uniform(rng) - 1.0) : 0.0;
+    for (int i = 0; i < b; ++i) {
+      for (int j = 0; j < b; ++j) p->H(off + i, off + j) = w;
+      p->H(off + i, off + i) += 1e-6 + 1e-3 * uniform(rng);
+    }
+    off += b;
+  }
+  // Feasible point: forces >= 0, some exactly 0.
+  Eigen::VectorXd x0(n);
+  for (int i = 0; i < n; ++i) x0[i] = normal(rng);
+  for (int i = na; i < n; ++i) x0[i] = uniform(rng) < 0.5 ? 0.0 : std::fabs(x0[i]);
+  const Eigen::MatrixXd h = p->H;
+  Eigen::VectorXd xu = x0;
+  for (int i = 0; i < n; ++i) xu[i] += 3.0 * normal(rng);
+  p->g = -h * xu;
+  for (int r = 0; r < me; ++r) {
+    const bool dense = r < me_dense;
+    for (int j = 0; j < (dense ? n : na); ++j) p->A_eq(r, j) = normal(rng);
+    p->b_eq[r] = p->A_eq.row(r).dot(x0);
+  }
+  for (int r = 0; r < mi; ++r) {
+    if (r < mi_force) {  // sum of one block's forces >= a minimum
+      const int b = r % static_cast<int>(layout.blocks.size());
+      for (int i = 0; i < layout.blocks[b]; ++i) p->C(r, start[b] + i) = 1.0;
+      p->l[r] = p->C.row(r).dot(x0) - uniform(rng);
+    } else {
+      for (int j = 0; j < n; ++j) p->C(r, j) = normal(rng);
+      const double v = p->C.row(r).dot(x0);
+      p->l[r] = v - uniform(rng);
+      p->u[r] = v + uniform(rng);
+    }
+  }
+  for (int i = 0; i < na; ++i) {
+    if (uniform(rng) < 0.5) {
+      p->x_lower[i] = x0[i] - uniform(rng);
+      p->x_upper[i] = x0[i] + uniform(rng);
+    }
+  }
+  for (int i = na; i < n; ++i) p->x_lower[i] = 0.0;
+}
+
+// The same problem in the variables y = x(perm): H' = P H P^T etc.
+void permute_problem(const QpProblem& p, const std::vector<int>& perm, QpProblem* out) {
+  ASSERT_TRUE(out->resize(p.n, p.me, p.mi));
+  for (int i = 0; i < p.n; ++i) {
+    for (int j = 0; j < p.n; ++j) out->H(i, j) = p.H(perm[i], perm[j]);
+    out->g[i] = p.g[perm[i]];
+    out->x_lower[i] = p.x_lower[perm[i]];
+    out->x_upper[i] = p.x_upper[perm[i]];
+    for (int r = 0; r < p.me; ++r) out->A_eq(r, i) = p.A_eq(r, perm[i]);
+    for (int r = 0; r < p.mi; ++r) out->C(r, i) = p.C(r, perm[i]);
+  }
+  out->b_eq = p.b_eq;
+  out->l = p.l;
+  out->u = p.u;
+}
+
+TEST(QpSolverStructured, BlockStructuredMatchesPermutedAndKkt) {
+  Fixture f;
+  auto permuted = std::make_unique<QpProblem>();
+  auto ws_perm = std::make_unique<QpWorkspace>();
+  std::mt19937_64 rng(1357);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  KktResiduals worst;
+  double worst_dx = 0.0;
+  int total_active = 0;
+  constexpr int kProblems = 300;
+  for (int trial = 0; trial < kProblems; ++trial) {
+    BlockLayout layout;
+    layout.na = 4 + trial % 25;
+    const int blocks = 1 + trial % 4;
+    for (int b = 0; b < blocks; ++b)
+      layout.blocks.push_back(1 + static_cast<int>(uniform(rng) * 12));
+    const int me_dense = trial % 4;
+    const int me_block = static_cast<int>(uniform(rng) * 0.5 * layout.na);
+    make_block_qp(rng, layout, me_dense, me_block, blocks, static_cast<int>(uniform(rng) * 10),
+                  f.problem.get());
+    ASSERT_EQ(f.solve(), QpStatus::kOptimal) << trial;
+    expect_kkt(*f.problem, *f.ws, 1e-8, &worst);
+    total_active += f.ws->active_count;
+    std::vector<int> perm(static_cast<std::size_t>(f.problem->n));
+    for (int i = 0; i < f.problem->n; ++i) perm[static_cast<std::size_t>(i)] = i;
+    std::shuffle(perm.begin(), perm.end(), rng);
+    permute_problem(*f.problem, perm, permuted.get());
+    ASSERT_EQ(solve_qp(*permuted, f.settings, *ws_perm), QpStatus::kOptimal) << trial;
+    const Eigen::VectorXd x = f.ws->x;
+    double dx = 0.0;
+    for (int i = 0; i < f.problem->n; ++i)
+      dx = std::max(dx, std::fabs(ws_perm->x[i] - x[perm[static_cast<std::size_t>(i)]]));
+    dx /= 1.0 + x.cwiseAbs().maxCoeff();
+    EXPECT_LE(dx, 1e-8) << trial;
+    worst_dx = std::max(worst_dx, dx);
+  }
+  EXPECT_GT(total_active, 5 * kProblems);
+  std::printf(
+      "block-structured: %d problems, worst KKT stationarity %.2e primal %.2e, worst "
+      "|x - x_permuted| %.2e, mean active %.1f\n",
+      kProblems, worst.stationarity, worst.primal, worst_dx, double(total_active) / kProblems);
+}
+
+TEST(QpSolverStructured, WarmStartWithManyConstraints) {
+  Fixture f;
+  f.settings.max_iterations = 5000;  // cold solves of these take a few hundred active-set changes
+  std::mt19937_64 rng(2468);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  int warm_total = 0, cold_total = 0, active_total = 0;
+  for (int trial = 0; trial < 100; ++trial) {
+    BlockLayout layout;
+    layout.na = 30 + trial % 11;
+    layout.blocks = {16, 16, 16, 16};
+    make_block_qp(rng, layout, 6, 16, 4, 20, f.problem.get());
+    f.settings.warm_start = false;
+    ASSERT_EQ(f.solve(), QpStatus::kOptimal) << trial;
+    const Eigen::VectorXd x_cold = f.ws->x;
+    cold_total += f.ws->iterations;
+    active_total += f.ws->active_count;
+    // Same problem, warm: the previous working set is optimal at once.
+    f.settings.warm_start = true;
+    ASSERT_EQ(f.solve(), QpStatus::kOptimal) << trial;
+    EXPECT_EQ(f.ws->iterations, 0) << trial;
+    EXPECT_LE((f.ws->x - x_cold).cwiseAbs().maxCoeff(), 1e-10 * (1.0 + x_cold.norm())) << trial;
+    expect_kkt(*f.problem, *f.ws, 1e-9, nullptr);
+    // Perturbed, warm (several ticks in a row): KKT, and the cold solve agrees.
+    QpProblem& p = *f.problem;
+    for (int tick = 0; tick < 3; ++tick) {
+      for (int j = 0; j < p.n; ++j) p.g[j] += 0.05 * normal(rng);
+      f.settings.warm_start = true;
+      ASSERT_EQ(f.solve(), QpStatus::kOptimal) << trial;
+      expect_kkt(p, *f.ws, 1e-8, nullptr);
+      warm_total += f.ws->iterations;
+      const Eigen::VectorXd x_warm = f.ws->x;
+      auto cold = std::make_unique<QpWorkspace>();
+      QpSettings cold_settings = f.settings;
+      cold_settings.warm_start = false;
+      ASSERT_EQ(solve_qp(p, cold_settings, *cold), QpStatus::kOptimal);
+      EXPECT_LE((cold->x - x_warm).cwiseAbs().maxCoeff(), 1e-8 * (1.0 + x_warm.norm()));
+    }
+  }
+  EXPECT_GT(active_total, 100 * 30);  // many constraints in the warm set
+  std::printf("structured warm start: mean active %.1f, cold iterations %d, warm %d (300 ticks)\n",
+              active_total / 100.0, cold_total, warm_total);
+}
+
+// The initial working set takes narrow normals first; an equality that depends on warm-start
+// constraints taken before it must stay in the set (only equalities decide consistency), and a
+// warm-start constraint that depends on the equalities is skipped.
+TEST(QpSolverStructured, EqualityDependentOnWarmBoundsIsKept) {
+  Fixture f;
+  // min 1/2 |x|^2 + g^T x, x0 + x1 = 1, x0 >= 0.2, x1 >= 0.3, x2 free.
+  ASSERT_TRUE(f.problem->resize(3, 1, 0));
+  f.problem->H.setIdentity();
+  f.problem->g << 1.0, 1.0, -1.0;
+  f.problem->A_eq.row(0) << 1.0, 1.0, 0.0;
+  f.problem->b_eq[0] = 0.5;  // = 0.2 + 0.3: the bounds and the equality meet at one point
+  f.problem->x_lower << 0.2, 0.3, -kInf;
+  ASSERT_EQ(f.solve(), QpStatus::kOptimal);
+  EXPECT_NEAR(f.ws->x[0], 0.2, 1e-14);
+  EXPECT_NEAR(f.ws->x[1], 0.3, 1e-14);
+  EXPECT_NEAR(f.ws->x[2], 1.0, 1e-14);
+  // Warm set: both bounds (width 1, taken before the width-2 equality, which then depends on
+  // them) plus garbage.
+  f.settings.warm_start = true;
+  f.ws->active_count = 3;
+  f.ws->active[0] = {QpConstraintKind::kBoundLower, 0};
+  f.ws->active[1] = {QpConstraintKind::kBoundLower, 1};
+  f.ws->active[2] = {QpConstraintKind::kEquality, 0};
+  ASSERT_EQ(f.solve(), QpStatus::kOptimal);
+  expect_kkt(*f.problem, *f.ws, 1e-12, nullptr);
+  EXPECT_NEAR(f.ws->x[0], 0.2, 1e-14);
+  EXPECT_NEAR(f.ws->x[1], 0.3, 1e-14);
+  bool has_equality = false;
+  for (int i = 0; i < f.ws->active_count; ++i)
+    has_equality = has_equality || f.ws->active[i].kind == QpConstraintKind::kEquality;
+  EXPECT_TRUE(has_equality);
+  // Now the equality is off the bounds' corner: x0 + x1 = 2 (bounds inactive at the optimum
+  // x = (1, 1, 1) of min 1/2|x|^2 + g^T x on the line... = (0.5+0.5, ...)). Warm from the
+  // bounds: the result is the cold one, not kDependentEqualities.
+  f.problem->b_eq[0] = 2.0;
+  f.ws->active_count = 2;
+  f.ws->active[0] = {QpConstraintKind::kBoundLower, 0};
+  f.ws->active[1] = {QpConstraintKind::kBoundLower, 1};
+  ASSERT_EQ(f.solve(), QpStatus::kOptimal);
+  expect_kkt(*f.problem, *f.ws, 1e-12, nullptr);
+  EXPECT_NEAR(f.ws->x[0], 1.0, 1e-14);
+  EXPECT_NEAR(f.ws->x[1], 1.0, 1e-14);
+  // A warm-start row identical to the equality: dependent, skipped; the equality carries it.
+  ASSERT_TRUE(f.problem->resize(3, 1, 1));
+  f.problem->H.setIdentity();
+  f.problem->g << 1.0, 1.0, -1.0;
+  f.problem->A_eq.row(0) << 1.0, 1.0, 0.0;
+  f.problem->b_eq[0] = 2.0;
+  f.problem->C.row(0) << 1.0, 1.0, 0.0;
+  f.problem->l[0] = 2.0;
+  f.ws->active_count = 1;
+  f.ws->active[0] = {QpConstraintKind::kLower, 0};
+  ASSERT_EQ(f.solve(), QpStatus::kOptimal);
+  expect_kkt(*f.problem, *f.ws, 1e-12, nullptr);
+  EXPECT_NEAR(f.ws->x[0], 1.0, 1e-14);
+  EXPECT_NEAR(f.ws->x[1], 1.0, 1e-14);
+}
+
+// ---------------------------------------------------------------------------------------------
 // (6) Iteration cap.
 TEST(QpSolverLimits, IterationCapReturnsLimitWithFiniteX) {
   Fixture f;
@@ -579,6 +815,39 @@ TEST(QpSolverRealTime, NoAllocationAndBitIdenticalResults) {
   EXPECT_EQ(std::memcmp(f.ws->x.data(), again->x.data(), sizeof(double) * f.problem->n), 0);
   EXPECT_EQ(std::memcmp(f.ws->z_in.data(), again->z_in.data(), sizeof(double) * f.problem->mi), 0);
   EXPECT_EQ(f.ws->iterations, again->iterations);
+  expect_kkt(*f.problem, *f.ws, 1e-8, nullptr);
+}
+
+TEST(QpSolverRealTime, StructuredWarmStartNoAllocationAndBitIdentical) {
+  Fixture f;
+  std::mt19937_64 rng(9);
+  BlockLayout layout;
+  layout.na = 40;
+  layout.blocks = {16, 16, 16, 16};
+  make_block_qp(rng, layout, 6, 22, 4, 34, f.problem.get());
+  ASSERT_EQ(f.solve(), QpStatus::kOptimal);
+  ASSERT_GT(f.ws->active_count, 30);
+  // Two workspaces with the same warm set.
+  auto ws2 = std::make_unique<QpWorkspace>();
+  ws2->active_count = f.ws->active_count;
+  std::copy(f.ws->active, f.ws->active + f.ws->active_count, ws2->active);
+  f.problem->g *= 1.01;
+  f.settings.warm_start = true;
+  QpStatus s1 = QpStatus::kNanInput, s2 = QpStatus::kNanInput;
+  {
+    balance::test::AllocationGuard guard;
+    s1 = solve_qp(*f.problem, f.settings, *f.ws);
+    s2 = solve_qp(*f.problem, f.settings, *ws2);
+    const std::size_t count = guard.count();
+    guard.release();
+    EXPECT_EQ(count, 0u) << guard.report();
+  }
+  ASSERT_EQ(s1, QpStatus::kOptimal);
+  ASSERT_EQ(s2, QpStatus::kOptimal);
+  EXPECT_EQ(std::memcmp(f.ws->x.data(), ws2->x.data(), sizeof(double) * f.problem->n), 0);
+  EXPECT_EQ(std::memcmp(f.ws->z_bound.data(), ws2->z_bound.data(), sizeof(double) * f.problem->n),
+            0);
+  EXPECT_EQ(f.ws->active_count, ws2->active_count);
   expect_kkt(*f.problem, *f.ws, 1e-8, nullptr);
 }
 

@@ -97,13 +97,25 @@ struct QpWorkspace {
   QpActiveConstraint active[kQpMaxEqualities + kQpMaxVariables];
   // Internal factorisations and scratch (J = L^-T Q, R, step vectors ...), sized at capacity.
   QpMatrixH L, J, R;
-  QpVector d, z_step, r_step, s_scratch, x_scratch;
+  QpVector d, z_step, r_step, s_scratch, x_scratch, inv_diag, x_free;
   QpVector u_mult;
+  QpVectorEq ax;
   QpVectorIn row_norm, cx;
   std::uint8_t row_state[kQpMaxInequalities] = {};  // 0 inactive, 1 at l, 2 at u
   std::uint8_t bound_state[kQpMaxVariables] = {};   // 0 inactive, 1 at x_lower, 2 at x_upper
   QpActiveConstraint warm[kQpMaxEqualities + kQpMaxVariables];  // copy of the previous set
-  int j_rows[kQpMaxVariables] = {};  // rows 0..j_rows[j] of column j of J may be nonzero
+  // Envelopes: rows j_first[j] .. j_rows[j] - 1 of column j of J may be nonzero (the rest are
+  // exact zeros); row i of the Cholesky factor L starts at column l_first[i].
+  int j_first[kQpMaxVariables] = {};
+  int j_rows[kQpMaxVariables] = {};
+  int l_first[kQpMaxVariables] = {};
+  int h_col_end[kQpMaxVariables] = {};
+  int support[kQpMaxVariables] = {};  // nonzero positions of a Householder vector  // rows >
+                                      // h_col_end[j] - 1 of column j of H are zero
+  // Initial working set (equalities + usable warm-start constraints) in processing order, and
+  // the support width of each normal (the sort key).
+  QpActiveConstraint initial[2 * kQpMaxEqualities + kQpMaxVariables];
+  int initial_width[2 * kQpMaxEqualities + kQpMaxVariables] = {};
 };
 
 // Sign convention of the multipliers (KKT): H x + g = A_eq^T y_eq + C^T z_in + z_bound, with
