@@ -1,0 +1,29 @@
+# sim_physics: the ODE physics of the simulation (robot from its URDF, floor, table, box,
+# position servos, sensors). Depends on external libraries only (ODE, tinyxml2, Eigen); sim_hal
+# (below) adapts it to the HAL.
+find_package(PkgConfig QUIET)
+if(PkgConfig_FOUND)
+  pkg_check_modules(ODE QUIET IMPORTED_TARGET ode)
+endif()
+if(NOT TARGET PkgConfig::ODE)
+  message(WARNING "ODE (libode-dev) not found: sim_physics is not built (SIM_BUILD_PHYSICS=OFF to silence)")
+  return()
+endif()
+include(${CMAKE_SOURCE_DIR}/toolchain/tinyxml2.cmake)
+
+add_library(sim_physics
+  src/physics_world.cpp
+  src/urdf_description.cpp
+)
+target_include_directories(sim_physics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(sim_physics PUBLIC Eigen3::Eigen PRIVATE PkgConfig::ODE tinyxml2::tinyxml2)
+# Debian's libode is the double-precision build; the headers default to dDOUBLE, say it anyway.
+target_compile_definitions(sim_physics PRIVATE dIDEDOUBLE)
+rt_target_options(sim_physics)
+
+# sim_hal: the simulation backend of the HAL (sim::SimRobotHal, hal::RobotHal over a
+# PhysicsWorld). Kept out of sim_physics so that the physics stays HAL-agnostic.
+add_library(sim_hal src/sim_robot_hal.cpp)
+target_include_directories(sim_hal PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(sim_hal PUBLIC hal sim_physics)
+rt_target_options(sim_hal)

@@ -1,0 +1,346 @@
+#pragma once
+// ODE physics of the simulation (no HAL here): the robot read from its URDF, a floor, a table
+// and a box, HRP-4-like stiff position servos and the robot's sensors (encoders, joint torques,
+// force-torque sensors, IMU), stepped at a fixed 1 ms.
+//
+// Life cycle: create() (configure time: parses the URDF, builds the ODE world, allocates
+// everything, warms ODE's stepping arena up), reset() (posture, soles flat on the floor), then
+// set_joint_commands() / step() / read_sensors() in the loop: those never allocate, never throw.
+// An ODE error (ODE's dError / dDebug, e.g. a failed internal assertion) or a non-finite state
+// puts the world in a fault state: step() returns Status::kFault until the next reset().
+//
+// Body model (see sim/README.md): one ODE body per moving link, links on fixed joints merged
+// into their parent's body (mass at the CoM, inertia about it, body position = CoM, body axes =
+// the axes of the link that carries the body). A link that carries a force-torque sensor frame
+// (fixed child named in SceneConfig::ft_sensor_frames) is cut in two at the sensor's xy plane:
+// the link's inertia is taken as that of its equivalent uniform box (principal axes, one of
+// them along the sensor z), and the part on the far side of the plane from the link's own
+// origin (the parent joint) becomes a separate body, with everything attached there (collision
+// box, sole / palm frames, finger joints), joined to the near part by an ODE fixed joint whose
+// dJointFeedback is the FT reading.
+//
+// Conventions: SI units; world z up, floor at z = 0; quaternions sensor-to-world.
+// FT sign: the wrench that the side beyond the sensor (the foot / hand side, hence the
+// environment) applies on the robot side, about the sensor origin, in sensor axes. A robot
+// standing still reads +z force = the weight above the sensors; the contact force on the robot
+// is the reading plus the weight of the part beyond the sensor (ft_child_mass()).
+// Joint torque: torque the joint drive (motor + limit stop) applies on the child link about the
+// joint axis (the URDF sign of the joint angle).
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <array>
+#include <csetjmp>
+#include <cstdint>
+#include <memory>
+#include <random>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "sim/status.hpp"
+
+namespace sim {
+
+using Quat = Eigen::Quaterniond;
+
+inline constexpr int kMaxJoints = 64;
+inline constexpr int kMaxFtSensors = 8;
+inline constexpr int kMaxContacts = 128;       // contact joints per substep (all pairs)
+inline constexpr int kMaxContactsPerPair = 8;  // dCollide result size for one geom pair
+inline constexpr int kMaxExternalForces = 8;
+
+// Contact model: every contact is a soft constraint (ERP / CFM from a spring-damper of the
+// given stiffness and damping per contact point at the step size) with a Coulomb friction
+// pyramid (dContactApprox1: the bound is mu times the normal force of the same step).
+struct ContactConfig {
+  double mu_robot_floor = 1.0;  // soles (and any other robot box) on the floor
+  double mu_robot_table = 0.5;  // palm on the table
+  double mu_robot_box = 0.5;    // palm on the box
+  double mu_box_table =
+      0.24;  // box on the table (paper: 12.5 kg holds at 26 N, 7.5 kg slides ~18 N)
+  double mu_box_floor = 0.24;
+  double stiffness_N_per_m = 1.0e6;  // per contact point
+  double damping_N_s_per_m = 2.0e3;  // per contact point
+};
+
+// The table: a static box from the floor to top_z over [x_min, x_max] x [y_min, y_max].
+// Default: the right palm target (0.40, -0.30) and the box (below) are on it, with 0.3 m of
+// room for pushing the box forward.
+struct TableConfig {
+  bool enabled = true;
+  double x_min = 0.25, x_max = 1.05;
+  double y_min = -0.60, y_max = 0.60;
+  double top_z = 0.70;
+};
+
+// The box: on the table by default, its -x face at x = 0.40 and its centre at the height of the
+// left palm target (0.40, 0.30, 0.85).
+struct BoxConfig {
+  bool enabled = true;
+  double mass_kg = 12.5;
+  Vec3 size_m = Vec3(0.30, 0.30, 0.30);
+  Vec3 center_m = Vec3(0.55, 0.30, 0.85);
+};
+
+// Position servo: ODE's hinge motor as an implicit velocity servo,
+//   target rate = clamp(gain * (q_cmd - q) + qd_ff, +-velocity limit), |torque| <= effort limit,
+// solved inside the constraint step (unconditionally stable, zero steady-state error under load
+// while the torque is below the URDF effort limit): the joint error decays by (1 - gain * dt)
+// per step.
+struct ServoConfig {
+  double gain_per_s = 100.0;
+  bool clamp_to_velocity_limit = true;  // URDF <limit velocity>
+  double effort_scale = 1.0;            // x URDF <limit effort>
+};
+
+// Sensor models. Noise is zero-mean Gaussian (std below, 0 = off) from std::mt19937_64 seeded
+// with `seed` at reset(): the same seed and commands give the same readings.
+struct SensorConfig {
+  int64_t encoder_counts_per_rev = int64_t{1} << 18;  // at the joint; <= 0: no quantization
+  double encoder_noise_rad = 0.0;                     // added before quantization
+  double velocity_noise_rad_s = 0.0;
+  double torque_noise_Nm = 0.0;
+  double ft_force_noise_N = 0.0;
+  double ft_torque_noise_Nm = 0.0;
+  double gyro_noise_rad_s = 0.0;
+  double accel_noise_m_s2 = 0.0;
+  uint64_t seed = 0x5eed'0001ULL;
+};
+
+struct SceneConfig {
+  std::string urdf_path;  // empty: no robot (environment only)
+  double time_step_s = 1.0e-3;
+  double gravity_m_s2 = 9.81;
+  std::vector<std::string> ft_sensor_frames = {"R_ANKLE_FT", "L_ANKLE_FT", "R_WRIST_FT",
+                                               "L_WRIST_FT"};
+  std::string imu_frame = "IMU";
+  std::vector<std::string> sole_frames = {"R_SOLE", "L_SOLE"};  // placed flat on z = 0
+  TableConfig table;
+  BoxConfig box;
+  ContactConfig contact;
+  ServoConfig servo;
+  SensorConfig sensors;
+  // Solver: dWorldStep (direct LCP, exact for the stiff servo chains; ~1 ms per substep for
+  // HRP-4) by default, or dWorldQuickStep (projected Gauss-Seidel, much cheaper, approximate).
+  bool use_quick_step = false;
+  int quick_step_iterations = 50;
+  // ODE's stepping arena is reserved once at create() (no reallocation while stepping).
+  uint32_t step_memory_reserve_bytes = 8u << 20;
+};
+
+struct FtReading {
+  Vec3 force_N = Vec3::Zero();    // sensor axes
+  Vec3 torque_Nm = Vec3::Zero();  // about the sensor origin, sensor axes
+};
+
+struct ImuReading {
+  Quat orientation = Quat::Identity();           // sensor -> world
+  Vec3 angular_velocity_rad_s = Vec3::Zero();    // sensor axes
+  Vec3 linear_acceleration_m_s2 = Vec3::Zero();  // specific force, sensor axes (+g up at rest)
+};
+
+// One sample of every sensor, all at the same simulated time.
+struct SensorReadings {
+  double time_s = 0.0;
+  int num_joints = 0;
+  std::array<double, kMaxJoints> position_rad{};  // quantized encoder
+  std::array<double, kMaxJoints> velocity_rad_s{};
+  std::array<double, kMaxJoints> torque_Nm{};
+  int num_ft = 0;
+  std::array<FtReading, kMaxFtSensors> ft{};  // order of SceneConfig::ft_sensor_frames
+  ImuReading imu;
+};
+
+// Totals over the contact points of a step: force on the first-named object, world axes.
+enum class ContactPair : uint8_t { kRobotFloor, kRobotTable, kRobotBox, kBoxTable, kBoxFloor };
+inline constexpr int kNumContactPairs = 5;
+
+class PhysicsWorld {
+ public:
+  PhysicsWorld();
+  ~PhysicsWorld();
+  PhysicsWorld(const PhysicsWorld&) = delete;
+  PhysicsWorld& operator=(const PhysicsWorld&) = delete;
+
+  // Configure time (allocates). Any previous world is destroyed first.
+  [[nodiscard]] Status create(const SceneConfig& config);
+  // Robot at joint angles `q_rad` (num_joints(), URDF order of the movable joints), zero
+  // velocity, first sole frame parallel to the world, the midpoint of the sole frames at the
+  // world origin; servo targets = q_rad; the box at its configured pose; time 0; fault cleared.
+  [[nodiscard]] Status reset(std::span<const double> q_rad);
+
+  // Servo targets (held until changed). qd_ff empty: zero feed-forward. Rejected (state
+  // unchanged) on a wrong size or a non-finite value.
+  [[nodiscard]] Status set_joint_commands(std::span<const double> q_cmd_rad,
+                                          std::span<const double> qd_ff_rad_s = {});
+  // A force (world axes) applied at a point fixed in a frame, every substep until cleared.
+  [[nodiscard]] Status set_external_force(int slot, int frame, const Vec3& point_in_frame_m,
+                                          const Vec3& force_world_N);
+  void clear_external_forces();
+  // A force (world axes) at the box centre, every substep until changed.
+  [[nodiscard]] Status set_box_force(const Vec3& force_world_N);
+
+  // Advances n substeps of time_step_s. kFault once ODE failed (state no longer meaningful).
+  [[nodiscard]] Status step(int n_substeps = 1);
+  // Sensor sample at the current time (draws noise: advances the RNG).
+  void read_sensors(SensorReadings& out);
+
+  [[nodiscard]] Status status() const { return status_; }
+  [[nodiscard]] const char* fault_message() const { return fault_message_; }
+
+  // Model queries.
+  [[nodiscard]] bool has_robot() const { return !links_.empty(); }
+  [[nodiscard]] int num_joints() const { return static_cast<int>(joints_.size()); }
+  [[nodiscard]] const char* joint_name(int i) const { return joints_[i].name.c_str(); }
+  [[nodiscard]] int joint_index(const char* name) const;  // -1 if absent
+  [[nodiscard]] double joint_effort_limit(int i) const { return joints_[i].effort; }
+  [[nodiscard]] double joint_velocity_limit(int i) const { return joints_[i].velocity_limit; }
+  // URDF position range of joint i (the servo target is clamped to it); -inf / +inf when the
+  // joint has none (continuous, or no valid <limit>).
+  [[nodiscard]] double joint_lower_limit(int i) const;
+  [[nodiscard]] double joint_upper_limit(int i) const;
+  [[nodiscard]] int frame_index(const char* name) const;  // any URDF link; -1 if absent
+  [[nodiscard]] int num_ft_sensors() const { return static_cast<int>(fts_.size()); }
+  [[nodiscard]] int ft_index(const char* frame_name) const;
+  [[nodiscard]] double ft_child_mass(int i) const;  // mass beyond sensor i (kg)
+  [[nodiscard]] double robot_mass() const { return robot_mass_; }
+  [[nodiscard]] int num_bodies() const { return static_cast<int>(bodies_.size()); }
+  [[nodiscard]] double time() const { return time_s_; }
+  // Substeps since the last reset(): the exact simulated time is step_count() x time_step().
+  [[nodiscard]] int64_t step_count() const { return step_count_; }
+  [[nodiscard]] double time_step() const { return config_.time_step_s; }
+  [[nodiscard]] const SceneConfig& config() const { return config_; }
+
+  // Ground truth (world axes).
+  [[nodiscard]] Pose base_pose() const;             // root link frame
+  [[nodiscard]] Vec3 base_linear_velocity() const;  // of the root link origin
+  [[nodiscard]] Vec3 base_angular_velocity() const;
+  [[nodiscard]] Pose frame_pose(int frame) const;
+  [[nodiscard]] Vec3 robot_com() const;
+  [[nodiscard]] double joint_position(int i) const;
+  [[nodiscard]] double joint_velocity(int i) const;
+  [[nodiscard]] double joint_torque(int i) const { return joint_torque_[i]; }
+  [[nodiscard]] FtReading ft_true(int i) const { return ft_true_[i]; }
+  [[nodiscard]] Pose box_pose() const;
+  [[nodiscard]] Vec3 box_linear_velocity() const;
+  [[nodiscard]] Vec3 contact_force(ContactPair pair) const {
+    return contact_force_[static_cast<int>(pair)];
+  }
+  [[nodiscard]] int num_contacts() const { return num_contacts_; }
+  // The full dynamic state (positions, quaternions, velocities of every body), for
+  // bit-for-bit comparisons. Writes 13 values per body into `out` (resized: not for the loop).
+  void state_vector(std::vector<double>& out) const;
+
+  // Test hooks: raise an ODE error through ODE's own dError inside the guarded region, or
+  // corrupt a body's velocity to NaN (ODE is then stepped on it).
+  void debug_raise_ode_error();
+  void debug_set_nan_velocity();
+
+  // Internal (ODE callbacks).
+  struct Impl;
+
+ private:
+  struct LinkInfo {
+    std::string name;
+    int body = -1;
+    Pose in_body = Pose::Identity();  // link frame in the ODE body frame (origin at the CoM)
+  };
+  struct JointInfo {
+    std::string name;
+    void* ode_joint = nullptr;  // dJointID
+    int parent_body = -1, child_body = -1;
+    Pose in_parent_ref = Pose::Identity();  // joint frame in the parent body's reference frame
+    Vec3 axis = Vec3::UnitZ();              // joint frame axes
+    double lower = 0.0, upper = 0.0, effort = 0.0, velocity_limit = 0.0;
+    bool limited = false;
+  };
+  struct BodyInfo {
+    void* ode_body = nullptr;  // dBodyID
+    int parent_joint = -1;     // movable joint that creates it (-1: root or FT child)
+    int same_ref_as = -1;      // FT child: the body sharing its reference frame
+    Vec3 com_in_ref = Vec3::Zero();
+    double mass = 0.0;
+  };
+  struct FtInfo {
+    std::string name;
+    void* ode_joint = nullptr;  // fixed joint: body1 = child side, body2 = parent side
+    int parent_body = -1, child_body = -1;
+    Pose in_ref = Pose::Identity();  // sensor frame in the (shared) reference frame
+    double child_mass = 0.0;         // mass beyond the sensor (bodies downstream included)
+  };
+
+  void destroy();
+  [[nodiscard]] Pose body_ref_pose(int body) const;
+  void place_bodies(const Pose& base, std::span<const double> q);
+  void apply_servos();
+  void collide();
+  void after_step();
+  void compute_ft();
+  void compute_joint_torques();
+  [[nodiscard]] bool state_finite() const;
+  [[nodiscard]] Vec3 imu_point_velocity() const;
+  void set_fault(const char* message);
+
+  SceneConfig config_;
+  Status status_ = Status::kNotReady;
+  char fault_message_[256] = {};
+  double time_s_ = 0.0;
+  int64_t step_count_ = 0;
+  double robot_mass_ = 0.0;
+
+  void* world_ = nullptr;     // dWorldID
+  void* space_ = nullptr;     // dSpaceID
+  void* contacts_ = nullptr;  // dJointGroupID
+  void* floor_geom_ = nullptr;
+  void* table_geom_ = nullptr;
+  void* box_body_ = nullptr;
+  void* box_geom_ = nullptr;
+  std::vector<void*> robot_geoms_;  // dGeomID, each with its link's body
+  struct OdeStorage;                // dJointFeedback blocks (joints, fts, contacts)
+  std::unique_ptr<OdeStorage> ode_;
+
+  std::vector<LinkInfo> links_;
+  std::vector<JointInfo> joints_;
+  std::vector<BodyInfo> bodies_;
+  std::vector<FtInfo> fts_;
+  int imu_frame_ = -1;
+  std::vector<int> sole_frames_;
+
+  std::array<double, kMaxJoints> q_cmd_{};
+  std::array<double, kMaxJoints> qd_ff_{};
+  std::array<double, kMaxJoints> joint_torque_{};
+  std::array<FtReading, kMaxFtSensors> ft_true_{};
+  struct ExternalForce {
+    bool active = false;
+    int frame = -1;
+    Vec3 point = Vec3::Zero();
+    Vec3 force = Vec3::Zero();
+  };
+  std::array<ExternalForce, kMaxExternalForces> external_{};
+  Vec3 box_force_ = Vec3::Zero();
+
+  // Contacts of the current substep.
+  int num_contacts_ = 0;
+  std::array<uint8_t, kMaxContacts> contact_pair_{};
+  std::array<bool, kMaxContacts> contact_first_is_body1_{};
+  struct CollisionPair {
+    void* a = nullptr;  // dGeomID of the first-named object (robot or box)
+    void* b = nullptr;
+    uint8_t pair = 0;  // ContactPair
+    double mu = 0.0;
+  };
+  std::vector<CollisionPair> collision_pairs_;  // fixed order: deterministic contacts
+  std::array<Vec3, kNumContactPairs> contact_force_{};
+  double soft_erp_ = 0.2, soft_cfm_ = 1e-5;
+
+  Vec3 imu_velocity_prev_ = Vec3::Zero();
+  Vec3 imu_acceleration_ = Vec3::Zero();  // world, from the last substep
+
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> normal_{0.0, 1.0};
+
+  std::jmp_buf* jump_ = nullptr;  // set while ODE runs inside a guarded region
+  friend struct Impl;
+};
+
+}  // namespace sim

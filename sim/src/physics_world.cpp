@@ -1,0 +1,979 @@
+#include "sim/physics_world.hpp"
+
+#include <ode/ode.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <cstring>
+#include <limits>
+
+#include "sim/urdf_description.hpp"
+
+#ifndef dDOUBLE
+#error "sim_physics needs ODE built in double precision (dDOUBLE)"
+#endif
+static_assert(sizeof(dReal) == sizeof(double), "ODE dReal must be double");
+
+namespace sim {
+
+struct PhysicsWorld::OdeStorage {
+  std::vector<dJointFeedback> joint_feedback;
+  std::vector<dJointFeedback> ft_feedback;
+  std::array<dJointFeedback, kMaxContacts> contact_feedback{};
+  std::array<dContactGeom, kMaxContactsPerPair> contact_geoms{};
+};
+
+namespace {
+
+enum GeomTag : uintptr_t { kTagRobot = 1, kTagFloor = 2, kTagTable = 3, kTagBox = 4 };
+
+dBodyID B(void* p) { return static_cast<dBodyID>(p); }
+dJointID J(void* p) { return static_cast<dJointID>(p); }
+dGeomID G(void* p) { return static_cast<dGeomID>(p); }
+
+void set_tag(dGeomID g, GeomTag tag) { dGeomSetData(g, reinterpret_cast<void*>(tag)); }
+
+Vec3 to_vec(const dReal* v) { return Vec3(v[0], v[1], v[2]); }
+
+Mat3 to_mat(const dReal* r) {  // ODE dMatrix3: 3 x 4 row-major
+  Mat3 m;
+  m << r[0], r[1], r[2], r[4], r[5], r[6], r[8], r[9], r[10];
+  return m;
+}
+
+void from_mat(const Mat3& m, dMatrix3 r) {
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) r[4 * i + j] = m(i, j);
+    r[4 * i + 3] = 0.0;
+  }
+}
+
+// ---- ODE error routing: the handlers never return into ODE (ODE exits / aborts after them).
+thread_local PhysicsWorld* t_active_world = nullptr;  // world whose ODE call is running
+thread_local char t_last_message[256] = {};
+
+}  // namespace
+
+struct PhysicsWorld::Impl {
+  static void handle(const char* kind, int num, const char* msg, va_list ap) {
+    PhysicsWorld* w = t_active_world;
+    char text[200];
+    std::vsnprintf(text, sizeof(text), msg, ap);
+    if (w != nullptr && w->jump_ != nullptr) {
+      std::snprintf(w->fault_message_, sizeof(w->fault_message_), "ODE %s %d: %s", kind, num, text);
+      std::longjmp(*w->jump_, 1);
+    }
+    // Outside a guarded call there is nothing to unwind to: report and let ODE end the process.
+    std::fprintf(stderr, "sim: unguarded ODE %s %d: %s\n", kind, num, text);
+  }
+  static void on_error(int num, const char* msg, va_list ap) { handle("error", num, msg, ap); }
+  static void on_debug(int num, const char* msg, va_list ap) { handle("debug", num, msg, ap); }
+  static void on_message(int num, const char* msg, va_list ap) {
+    // Warnings only: keep the last one, carry on.
+    char text[200];
+    std::vsnprintf(text, sizeof(text), msg, ap);
+    std::snprintf(t_last_message, sizeof(t_last_message), "ODE message %d: %s", num, text);
+  }
+
+  // Runs dWorldStep with the handlers able to jump back here. Only trivially destructible
+  // objects live in this frame (longjmp skips destructors).
+  static bool guarded_step(PhysicsWorld& w, dReal dt) {
+    std::jmp_buf buf;
+    w.jump_ = &buf;
+    t_active_world = &w;
+    volatile bool ok = false;  // written between setjmp and a possible longjmp
+    if (setjmp(buf) == 0) {
+      dWorldID world = static_cast<dWorldID>(w.world_);
+      ok = (w.config_.use_quick_step ? dWorldQuickStep(world, dt) : dWorldStep(world, dt)) != 0;
+      if (!ok) std::snprintf(w.fault_message_, sizeof(w.fault_message_), "dWorldStep failed");
+    }
+    w.jump_ = nullptr;
+    t_active_world = nullptr;
+    return ok;
+  }
+
+  static bool guarded_error(PhysicsWorld& w) {
+    std::jmp_buf buf;
+    w.jump_ = &buf;
+    t_active_world = &w;
+    volatile bool ok = false;
+    if (setjmp(buf) == 0) {
+      dError(d_ERR_UASSERT, "test: raised on purpose (%d)", 42);
+      ok = true;  // not reached: dError never returns
+    }
+    w.jump_ = nullptr;
+    t_active_world = nullptr;
+    return ok;
+  }
+};
+
+namespace {
+
+bool ode_ready() {
+  static const bool ok = [] {
+    if (dInitODE2(0) == 0) return false;
+    dSetErrorHandler(&PhysicsWorld::Impl::on_error);
+    dSetDebugHandler(&PhysicsWorld::Impl::on_debug);
+    dSetMessageHandler(&PhysicsWorld::Impl::on_message);
+    return dCheckConfiguration("ODE_double_precision") != 0;
+  }();
+  if (!ok) return false;
+  thread_local const bool thread_ok = dAllocateODEDataForThread(dAllocateMaskAll) != 0;
+  return thread_ok;
+}
+
+// Mass properties accumulated in a body's reference frame.
+struct MassAccum {
+  double m = 0.0;
+  Vec3 first = Vec3::Zero();
+  Mat3 inertia_origin = Mat3::Zero();  // about the reference origin
+  void add(double mass, const Vec3& com, const Mat3& inertia_com) {
+    m += mass;
+    first += mass * com;
+    inertia_origin +=
+        inertia_com + mass * (com.squaredNorm() * Mat3::Identity() - com * com.transpose());
+  }
+  [[nodiscard]] Vec3 com() const { return m > 0.0 ? Vec3(first / m) : Vec3::Zero(); }
+  [[nodiscard]] Mat3 inertia_com() const {
+    const Vec3 c = com();
+    return inertia_origin - m * (c.squaredNorm() * Mat3::Identity() - c * c.transpose());
+  }
+};
+
+struct Piece {
+  double m = 0.0;
+  Vec3 com = Vec3::Zero();
+  Mat3 inertia = Mat3::Zero();
+};
+
+// Cuts a link's equivalent uniform box (principal axes of `inertia`, one along `n`) by the plane
+// through `p` with normal `n`; `near` gets the part on the side of `origin`. Fractions are
+// clamped to [2 %, 98 %] so that both ODE bodies keep a mass.
+bool split_box(double m, const Vec3& com, const Mat3& inertia, const Vec3& p, const Vec3& n,
+               const Vec3& origin, Piece& near, Piece& far) {
+  if (m <= 0.0) return false;
+  Eigen::SelfAdjointEigenSolver<Mat3> es(inertia);
+  const Mat3 V = es.eigenvectors();
+  const Vec3 lam = es.eigenvalues();
+  int k = 0;
+  for (int i = 1; i < 3; ++i)
+    if (std::abs(V.col(i).dot(n)) > std::abs(V.col(k).dot(n))) k = i;
+  if (std::abs(V.col(k).dot(n)) < 0.999) return false;
+  Vec3 d2;  // squared box edge lengths along the principal axes
+  for (int i = 0; i < 3; ++i) {
+    const int a = (i + 1) % 3, b = (i + 2) % 3;
+    d2[i] = std::max(0.0, 6.0 / m * (lam[a] + lam[b] - lam[i]));
+  }
+  const double h = 0.5 * std::sqrt(d2[k]);
+  if (h <= 0.0) return false;
+  const Vec3 u = V.col(k).dot(n) > 0.0 ? Vec3(V.col(k)) : Vec3(-V.col(k));  // = n, principal
+  const double s_raw = u.dot(p - com);  // plane coordinate from the CoM along u
+  const double sigma = u.dot(origin - p) >= 0.0 ? 1.0 : -1.0;
+  const double s = std::clamp(s_raw, -h + 0.04 * h, h - 0.04 * h);
+  auto make = [&](double a, double b) {
+    Piece piece;
+    const double len = b - a;
+    piece.m = m * len / (2.0 * h);
+    piece.com = com + u * (0.5 * (a + b));
+    Vec3 e = d2;
+    e[k] = len * len;
+    Vec3 diag;
+    for (int i = 0; i < 3; ++i) {
+      const int a2 = (i + 1) % 3, b2 = (i + 2) % 3;
+      diag[i] = piece.m / 12.0 * (e[a2] + e[b2]);
+    }
+    piece.inertia = V * diag.asDiagonal() * V.transpose();
+    return piece;
+  };
+  if (sigma > 0.0) {
+    near = make(s, h);
+    far = make(-h, s);
+  } else {
+    near = make(-h, s);
+    far = make(s, h);
+  }
+  return true;
+}
+
+Pose make_pose(const Mat3& r, const Vec3& p) {
+  Pose t = Pose::Identity();
+  t.linear() = r;
+  t.translation() = p;
+  return t;
+}
+
+}  // namespace
+
+PhysicsWorld::PhysicsWorld() : ode_(std::make_unique<OdeStorage>()) {}
+
+PhysicsWorld::~PhysicsWorld() { destroy(); }
+
+void PhysicsWorld::destroy() {
+  if (contacts_ != nullptr) dJointGroupDestroy(static_cast<dJointGroupID>(contacts_));
+  for (void* g : robot_geoms_) dGeomDestroy(G(g));
+  if (floor_geom_ != nullptr) dGeomDestroy(G(floor_geom_));
+  if (table_geom_ != nullptr) dGeomDestroy(G(table_geom_));
+  if (box_geom_ != nullptr) dGeomDestroy(G(box_geom_));
+  if (world_ != nullptr) dWorldDestroy(static_cast<dWorldID>(world_));  // bodies, joints
+  contacts_ = floor_geom_ = table_geom_ = box_geom_ = box_body_ = world_ = space_ = nullptr;
+  robot_geoms_.clear();
+  links_.clear();
+  joints_.clear();
+  bodies_.clear();
+  fts_.clear();
+  collision_pairs_.clear();
+  sole_frames_.clear();
+  imu_frame_ = -1;
+  robot_mass_ = 0.0;
+  status_ = Status::kNotReady;
+}
+
+int PhysicsWorld::joint_index(const char* name) const {
+  for (std::size_t i = 0; i < joints_.size(); ++i)
+    if (joints_[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
+int PhysicsWorld::frame_index(const char* name) const {
+  for (std::size_t i = 0; i < links_.size(); ++i)
+    if (links_[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
+int PhysicsWorld::ft_index(const char* frame_name) const {
+  for (std::size_t i = 0; i < fts_.size(); ++i)
+    if (fts_[i].name == frame_name) return static_cast<int>(i);
+  return -1;
+}
+
+double PhysicsWorld::joint_lower_limit(int i) const {
+  return joints_[i].limited ? joints_[i].lower : -std::numeric_limits<double>::infinity();
+}
+
+double PhysicsWorld::joint_upper_limit(int i) const {
+  return joints_[i].limited ? joints_[i].upper : std::numeric_limits<double>::infinity();
+}
+
+double PhysicsWorld::ft_child_mass(int i) const {
+  return (i >= 0 && i < num_ft_sensors()) ? fts_[i].child_mass : 0.0;
+}
+
+Status PhysicsWorld::create(const SceneConfig& config) {
+  destroy();
+  config_ = config;
+  if (!ode_ready()) return Status::kOdeUnavailable;
+  const double dt = config.time_step_s;
+  if (!(dt > 0.0) || !(config.contact.stiffness_N_per_m > 0.0) ||
+      !(config.contact.damping_N_s_per_m >= 0.0) || !(config.servo.gain_per_s >= 0.0) ||
+      config.servo.gain_per_s * dt >= 2.0 || !(config.box.mass_kg > 0.0) ||
+      config.box.size_m.minCoeff() <= 0.0)
+    return Status::kBadConfig;
+
+  dWorldID world = dWorldCreate();
+  world_ = world;
+  dWorldSetGravity(world, 0.0, 0.0, -config.gravity_m_s2);
+  dWorldSetAutoDisableFlag(world, 0);
+  dWorldSetContactSurfaceLayer(world, 0.0);
+  if (config.quick_step_iterations < 1) return Status::kBadConfig;
+  dWorldSetQuickStepNumIterations(world, config.quick_step_iterations);
+  // Reserve the stepping arena once (default policy grows it by 20 % whenever it is short).
+  dWorldStepReserveInfo reserve{sizeof(dWorldStepReserveInfo), 1.5f,
+                                config.step_memory_reserve_bytes};
+  if (dWorldSetStepMemoryReservationPolicy(world, &reserve) == 0) return Status::kOdeUnavailable;
+  contacts_ = dJointGroupCreate(0);
+
+  const double k = config.contact.stiffness_N_per_m, c = config.contact.damping_N_s_per_m;
+  soft_erp_ = dt * k / (dt * k + c);
+  soft_cfm_ = 1.0 / (dt * k + c);
+
+  // ---- Robot.
+  if (!config.urdf_path.empty()) {
+    UrdfDescription urdf;
+    if (const Status s = parse_urdf_file(config.urdf_path.c_str(), urdf); s != Status::kOk)
+      return s;
+    const int n_links = static_cast<int>(urdf.links.size());
+    std::vector<int> parent_joint(n_links, -1);
+    for (std::size_t j = 0; j < urdf.joints.size(); ++j) {
+      const int child = urdf.link_index(urdf.joints[j].child);
+      if (parent_joint[child] >= 0) return Status::kParseError;  // two parents
+      parent_joint[child] = static_cast<int>(j);
+    }
+    int root = -1;
+    for (int l = 0; l < n_links; ++l)
+      if (parent_joint[l] < 0) {
+        if (root >= 0) return Status::kParseError;  // two roots
+        root = l;
+      }
+    if (root < 0) return Status::kParseError;
+
+    links_.resize(n_links);
+    for (int l = 0; l < n_links; ++l) links_[l].name = urdf.links[l].name;
+    std::vector<MassAccum> mass;
+    std::vector<Pose> link_in_ref(n_links, Pose::Identity());
+    std::vector<int> body_parent;  // parent body (-1: root)
+    struct GeomSpec {
+      int body;
+      Pose in_ref;
+      Vec3 size;
+    };
+    std::vector<GeomSpec> geoms;
+    int movable = 0;
+    for (const UrdfJoint& j : urdf.joints)
+      if (j.type != UrdfJointType::kFixed) ++movable;
+    if (movable > kMaxJoints) return Status::kCapacityExceeded;
+    if (config.ft_sensor_frames.size() > static_cast<std::size_t>(kMaxFtSensors))
+      return Status::kCapacityExceeded;
+    std::vector<int> joint_slot(urdf.joints.size(), -1);  // movable joint index (file order)
+    {
+      int next = 0;
+      for (std::size_t j = 0; j < urdf.joints.size(); ++j)
+        if (urdf.joints[j].type != UrdfJointType::kFixed) joint_slot[j] = next++;
+    }
+    joints_.resize(movable);
+    auto is_ft = [&](const std::string& name) {
+      return std::find(config.ft_sensor_frames.begin(), config.ft_sensor_frames.end(), name) !=
+             config.ft_sensor_frames.end();
+    };
+    auto new_body = [&](int parent) {
+      bodies_.emplace_back();
+      mass.emplace_back();
+      body_parent.push_back(parent);
+      return static_cast<int>(bodies_.size()) - 1;
+    };
+    auto add_inertial = [&](int body, const Pose& in_ref, const UrdfInertial& in) {
+      if (!in.present || in.mass_kg <= 0.0) return;
+      const Pose t = in_ref * in.origin;
+      mass[body].add(in.mass_kg, t.translation(), t.linear() * in.inertia * t.linear().transpose());
+    };
+    Status build = Status::kOk;
+    // Depth-first over the tree; bodies are created parents first.
+    auto process = [&](auto&& self, int link, int body, const Pose& in_ref) -> void {
+      if (build != Status::kOk) return;
+      links_[link].body = body;
+      link_in_ref[link] = in_ref;
+      const UrdfLink& L = urdf.links[link];
+      // An FT sensor on this link?
+      int ft_joint = -1;
+      for (std::size_t j = 0; j < urdf.joints.size(); ++j)
+        if (urdf.joints[j].parent == L.name && urdf.joints[j].type == UrdfJointType::kFixed &&
+            is_ft(urdf.joints[j].child)) {
+          if (ft_joint >= 0) {
+            build = Status::kUnsupportedModel;  // two sensors on one link
+            return;
+          }
+          ft_joint = static_cast<int>(j);
+        }
+      int far_body = -1;
+      Vec3 plane_p = Vec3::Zero(), plane_n = Vec3::UnitZ();
+      if (ft_joint >= 0) {
+        if (!in_ref.isApprox(Pose::Identity())) {
+          build = Status::kUnsupportedModel;  // the sensor link must carry its own body
+          return;
+        }
+        far_body = new_body(body);
+        bodies_[far_body].same_ref_as = body;
+        const Pose s = urdf.joints[ft_joint].origin;
+        plane_p = s.translation();
+        plane_n = s.linear().col(2);
+        FtInfo ft;
+        ft.name = urdf.joints[ft_joint].child;
+        ft.parent_body = body;
+        ft.child_body = far_body;
+        ft.in_ref = s;
+        fts_.push_back(ft);
+        const UrdfInertial& in = L.inertial;
+        if (in.present && in.mass_kg > 0.0) {
+          Piece near_piece, far_piece;
+          const Vec3 com = in.origin.translation();
+          const Mat3 inertia = in.origin.linear() * in.inertia * in.origin.linear().transpose();
+          if (!split_box(in.mass_kg, com, inertia, plane_p, plane_n, Vec3::Zero(), near_piece,
+                         far_piece)) {
+            build = Status::kUnsupportedModel;
+            return;
+          }
+          mass[body].add(near_piece.m, near_piece.com, near_piece.inertia);
+          mass[far_body].add(far_piece.m, far_piece.com, far_piece.inertia);
+        } else {
+          build = Status::kUnsupportedModel;  // nothing to split
+          return;
+        }
+      } else {
+        add_inertial(body, in_ref, L.inertial);
+      }
+      // Which body an item at `x` (reference frame) belongs to.
+      const double origin_side = plane_n.dot(Vec3::Zero() - plane_p);
+      auto side = [&](const Vec3& x) {
+        if (far_body < 0) return body;
+        const double sx = plane_n.dot(x - plane_p);
+        return (sx * origin_side > 0.0 || (sx == 0.0 && origin_side == 0.0)) ? body : far_body;
+      };
+      for (const UrdfBox& b : L.collision_boxes) {
+        const Pose t = in_ref * b.origin;
+        geoms.push_back({side(t.translation()), t, b.size_m});
+      }
+      for (std::size_t j = 0; j < urdf.joints.size(); ++j) {
+        const UrdfJoint& uj = urdf.joints[j];
+        if (uj.parent != L.name) continue;
+        const int child = urdf.link_index(uj.child);
+        const Pose t = in_ref * uj.origin;
+        const int target = static_cast<int>(j) == ft_joint ? far_body : side(t.translation());
+        if (uj.type == UrdfJointType::kFixed) {
+          self(self, child, target, t);
+          continue;
+        }
+        if (uj.type != UrdfJointType::kRevolute && uj.type != UrdfJointType::kContinuous) {
+          build = Status::kUnsupportedModel;
+          return;
+        }
+        JointInfo& ji = joints_[joint_slot[j]];
+        ji.name = uj.name;
+        ji.parent_body = target;
+        ji.in_parent_ref = t;
+        ji.axis = uj.axis;
+        ji.limited = uj.type == UrdfJointType::kRevolute && uj.has_limit && uj.lower < uj.upper;
+        ji.lower = uj.lower;
+        ji.upper = uj.upper;
+        ji.effort = uj.effort * config.servo.effort_scale;
+        ji.velocity_limit = uj.velocity;
+        const int nb = new_body(target);
+        ji.child_body = nb;
+        bodies_[nb].parent_joint = joint_slot[j];
+        self(self, child, nb, Pose::Identity());
+      }
+    };
+    const int root_body = new_body(-1);
+    process(process, root, root_body, Pose::Identity());
+    if (build != Status::kOk) return build;
+    if (fts_.size() != config.ft_sensor_frames.size()) return Status::kBadConfig;
+    // FT order = configured order.
+    {
+      std::vector<FtInfo> ordered;
+      for (const std::string& name : config.ft_sensor_frames) {
+        const int i = ft_index(name.c_str());
+        if (i < 0) return Status::kBadConfig;
+        ordered.push_back(fts_[i]);
+      }
+      fts_ = ordered;
+    }
+    // Mass properties; every body needs a positive mass for ODE.
+    for (std::size_t b = 0; b < bodies_.size(); ++b) {
+      if (!(mass[b].m > 0.0)) return Status::kUnsupportedModel;
+      bodies_[b].mass = mass[b].m;
+      bodies_[b].com_in_ref = mass[b].com();
+      robot_mass_ += mass[b].m;
+    }
+    for (int l = 0; l < n_links; ++l) {
+      const int b = links_[l].body;
+      links_[l].in_body = Eigen::Translation3d(-bodies_[b].com_in_ref) * link_in_ref[l];
+    }
+    for (FtInfo& ft : fts_) {
+      ft.child_mass = 0.0;
+      for (std::size_t b = 0; b < bodies_.size(); ++b) {
+        int a = static_cast<int>(b);
+        while (a >= 0 && a != ft.child_body) a = body_parent[a];
+        if (a == ft.child_body) ft.child_mass += bodies_[b].mass;
+      }
+    }
+    imu_frame_ = frame_index(config.imu_frame.c_str());
+    if (!config.imu_frame.empty() && imu_frame_ < 0) return Status::kBadConfig;
+    for (const std::string& s : config.sole_frames) {
+      const int f = frame_index(s.c_str());
+      if (f < 0) return Status::kBadConfig;
+      sole_frames_.push_back(f);
+    }
+
+    // ODE bodies at the zero posture (base at the origin), then the joints (their zero angle
+    // is the posture at creation), then the geoms.
+    for (std::size_t b = 0; b < bodies_.size(); ++b) {
+      dBodyID body = dBodyCreate(world);
+      bodies_[b].ode_body = body;
+      const Mat3 I = mass[b].inertia_com();
+      dMass m;
+      dMassSetParameters(&m, mass[b].m, 0.0, 0.0, 0.0, I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2),
+                         I(1, 2));
+      if (dMassCheck(&m) == 0) return Status::kUnsupportedModel;
+      dBodySetMass(body, &m);
+    }
+    std::array<double, kMaxJoints> zero{};
+    place_bodies(Pose::Identity(), std::span<const double>(zero.data(), joints_.size()));
+    ode_->joint_feedback.assign(joints_.size(), dJointFeedback{});
+    for (std::size_t j = 0; j < joints_.size(); ++j) {
+      JointInfo& ji = joints_[j];
+      dJointID h = dJointCreateHinge(world, nullptr);
+      ji.ode_joint = h;
+      // body1 = child: ODE's hinge angle is body1 relative to body2, the URDF sign.
+      dJointAttach(h, B(bodies_[ji.child_body].ode_body), B(bodies_[ji.parent_body].ode_body));
+      const Pose t = body_ref_pose(ji.parent_body) * ji.in_parent_ref;
+      const Vec3 a = t.translation(), ax = t.linear() * ji.axis;
+      dJointSetHingeAnchor(h, a.x(), a.y(), a.z());
+      dJointSetHingeAxis(h, ax.x(), ax.y(), ax.z());
+      // No ODE stops: at a stop ODE applies the motor's full FMax explicitly, which kicks a
+      // light link commanded to its limit (e.g. a thumb at 0). The servo target is clamped to
+      // the URDF range instead (apply_servos).
+      dJointSetHingeParam(h, dParamFMax, std::max(0.0, ji.effort));
+      dJointSetHingeParam(h, dParamVel, 0.0);
+      dJointSetFeedback(h, &ode_->joint_feedback[j]);
+    }
+    ode_->ft_feedback.assign(fts_.size(), dJointFeedback{});
+    for (std::size_t i = 0; i < fts_.size(); ++i) {
+      dJointID f = dJointCreateFixed(world, nullptr);
+      fts_[i].ode_joint = f;
+      dJointAttach(f, B(bodies_[fts_[i].child_body].ode_body),
+                   B(bodies_[fts_[i].parent_body].ode_body));
+      dJointSetFixed(f);
+      dJointSetFeedback(f, &ode_->ft_feedback[i]);
+    }
+    for (const GeomSpec& g : geoms) {
+      dGeomID geom = dCreateBox(nullptr, g.size.x(), g.size.y(), g.size.z());
+      set_tag(geom, kTagRobot);
+      dGeomSetBody(geom, B(bodies_[g.body].ode_body));
+      const Pose in_body = Eigen::Translation3d(-bodies_[g.body].com_in_ref) * g.in_ref;
+      dGeomSetOffsetPosition(geom, in_body.translation().x(), in_body.translation().y(),
+                             in_body.translation().z());
+      dMatrix3 r;
+      from_mat(in_body.linear(), r);
+      dGeomSetOffsetRotation(geom, r);
+      robot_geoms_.push_back(geom);
+    }
+  }
+
+  // ---- Environment.
+  floor_geom_ = dCreatePlane(nullptr, 0.0, 0.0, 1.0, 0.0);
+  set_tag(G(floor_geom_), kTagFloor);
+  const TableConfig& tc = config.table;
+  if (tc.enabled) {
+    if (!(tc.x_max > tc.x_min && tc.y_max > tc.y_min && tc.top_z > 0.0)) return Status::kBadConfig;
+    table_geom_ = dCreateBox(nullptr, tc.x_max - tc.x_min, tc.y_max - tc.y_min, tc.top_z);
+    dGeomSetPosition(G(table_geom_), 0.5 * (tc.x_min + tc.x_max), 0.5 * (tc.y_min + tc.y_max),
+                     0.5 * tc.top_z);
+    set_tag(G(table_geom_), kTagTable);
+  }
+  if (config.box.enabled) {
+    dBodyID box = dBodyCreate(world);
+    box_body_ = box;
+    dMass m;
+    dMassSetBoxTotal(&m, config.box.mass_kg, config.box.size_m.x(), config.box.size_m.y(),
+                     config.box.size_m.z());
+    dBodySetMass(box, &m);
+    box_geom_ =
+        dCreateBox(nullptr, config.box.size_m.x(), config.box.size_m.y(), config.box.size_m.z());
+    set_tag(G(box_geom_), kTagBox);
+    dGeomSetBody(G(box_geom_), box);
+  }
+  // Fixed collision pairs (no self-collision of the robot).
+  const ContactConfig& cc = config.contact;
+  for (void* g : robot_geoms_) {
+    collision_pairs_.push_back(
+        {g, floor_geom_, static_cast<uint8_t>(ContactPair::kRobotFloor), cc.mu_robot_floor});
+    if (table_geom_ != nullptr)
+      collision_pairs_.push_back(
+          {g, table_geom_, static_cast<uint8_t>(ContactPair::kRobotTable), cc.mu_robot_table});
+    if (box_geom_ != nullptr)
+      collision_pairs_.push_back(
+          {g, box_geom_, static_cast<uint8_t>(ContactPair::kRobotBox), cc.mu_robot_box});
+  }
+  if (box_geom_ != nullptr) {
+    if (table_geom_ != nullptr)
+      collision_pairs_.push_back(
+          {box_geom_, table_geom_, static_cast<uint8_t>(ContactPair::kBoxTable), cc.mu_box_table});
+    collision_pairs_.push_back(
+        {box_geom_, floor_geom_, static_cast<uint8_t>(ContactPair::kBoxFloor), cc.mu_box_floor});
+  }
+
+  // ---- Warm-up (all the allocations ODE makes lazily): the contact joint arena, the
+  // per-thread collision data and the stepping arena. reset() overwrites the state.
+  {
+    dContact dummy{};
+    for (int i = 0; i < kMaxContacts; ++i)
+      dJointCreateContact(world, static_cast<dJointGroupID>(contacts_), &dummy);
+    dJointGroupEmpty(static_cast<dJointGroupID>(contacts_));
+  }
+  status_ = Status::kOk;
+  std::array<double, kMaxJoints> zero{};
+  if (const Status s = reset(std::span<const double>(zero.data(), joints_.size()));
+      s != Status::kOk)
+    return s;
+  if (const Status s = step(1); s != Status::kOk) return s;
+  status_ = Status::kNotReady;  // the user's reset() starts the run
+  return Status::kOk;
+}
+
+Pose PhysicsWorld::body_ref_pose(int body) const {
+  const BodyInfo& b = bodies_[body];
+  dBodyID id = B(b.ode_body);
+  const Mat3 r = to_mat(dBodyGetRotation(id));
+  return make_pose(r, to_vec(dBodyGetPosition(id)) - r * b.com_in_ref);
+}
+
+void PhysicsWorld::place_bodies(const Pose& base, std::span<const double> q) {
+  // Reference poses in creation order (parents first). Bounded stack buffer: no allocation.
+  constexpr int kMaxBodies = kMaxJoints + kMaxFtSensors + 1;
+  std::array<Pose, kMaxBodies> ref;
+  for (std::size_t b = 0; b < bodies_.size() && b < ref.size(); ++b) {
+    const BodyInfo& bi = bodies_[b];
+    if (bi.parent_joint >= 0) {
+      const JointInfo& ji = joints_[bi.parent_joint];
+      ref[b] =
+          ref[ji.parent_body] * ji.in_parent_ref * Eigen::AngleAxisd(q[bi.parent_joint], ji.axis);
+    } else if (bi.same_ref_as >= 0) {
+      ref[b] = ref[bi.same_ref_as];
+    } else {
+      ref[b] = base;
+    }
+    dBodyID id = B(bi.ode_body);
+    const Vec3 p = ref[b] * bi.com_in_ref;
+    dBodySetPosition(id, p.x(), p.y(), p.z());
+    dMatrix3 r;
+    from_mat(ref[b].linear(), r);
+    dBodySetRotation(id, r);
+    dBodySetLinearVel(id, 0.0, 0.0, 0.0);
+    dBodySetAngularVel(id, 0.0, 0.0, 0.0);
+  }
+}
+
+Status PhysicsWorld::reset(std::span<const double> q_rad) {
+  if (world_ == nullptr) return Status::kNotReady;
+  if (status_ == Status::kFault) {
+    // ODE was left mid-step: rebuild the world from the same configuration.
+    const SceneConfig config = config_;
+    if (const Status s = create(config); s != Status::kOk) return s;
+  }
+  if (q_rad.size() != joints_.size()) return Status::kInvalidArgument;
+  for (double v : q_rad)
+    if (!std::isfinite(v)) return Status::kInvalidArgument;
+  if (has_robot()) {
+    // Base such that the first sole frame is parallel to the world and the sole midpoint is at
+    // the origin.
+    place_bodies(Pose::Identity(), q_rad);
+    Pose base = Pose::Identity();
+    if (!sole_frames_.empty()) {
+      Vec3 mid = Vec3::Zero();
+      for (int f : sole_frames_) mid += frame_pose(f).translation();
+      mid /= static_cast<double>(sole_frames_.size());
+      const Mat3 r = frame_pose(sole_frames_[0]).linear().transpose();
+      base = make_pose(r, -(r * mid));
+    }
+    place_bodies(base, q_rad);
+  }
+  for (std::size_t j = 0; j < joints_.size(); ++j) {
+    q_cmd_[j] = q_rad[j];
+    qd_ff_[j] = 0.0;
+    joint_torque_[j] = 0.0;
+  }
+  if (box_body_ != nullptr) {
+    const Vec3& c = config_.box.center_m;
+    dBodySetPosition(B(box_body_), c.x(), c.y(), c.z());
+    dMatrix3 r;
+    from_mat(Mat3::Identity(), r);
+    dBodySetRotation(B(box_body_), r);
+    dBodySetLinearVel(B(box_body_), 0.0, 0.0, 0.0);
+    dBodySetAngularVel(B(box_body_), 0.0, 0.0, 0.0);
+  }
+  for (ExternalForce& e : external_) e = ExternalForce{};
+  box_force_ = Vec3::Zero();
+  for (FtReading& f : ft_true_) f = FtReading{};
+  for (Vec3& f : contact_force_) f = Vec3::Zero();
+  num_contacts_ = 0;
+  time_s_ = 0.0;
+  step_count_ = 0;
+  imu_velocity_prev_ = has_robot() && imu_frame_ >= 0 ? imu_point_velocity() : Vec3::Zero();
+  imu_acceleration_ = Vec3::Zero();
+  rng_.seed(config_.sensors.seed);
+  normal_.reset();
+  fault_message_[0] = '\0';
+  status_ = Status::kOk;
+  return Status::kOk;
+}
+
+Status PhysicsWorld::set_joint_commands(std::span<const double> q_cmd_rad,
+                                        std::span<const double> qd_ff_rad_s) {
+  if (q_cmd_rad.size() != joints_.size() ||
+      (!qd_ff_rad_s.empty() && qd_ff_rad_s.size() != joints_.size()))
+    return Status::kInvalidArgument;
+  for (double v : q_cmd_rad)
+    if (!std::isfinite(v)) return Status::kInvalidArgument;
+  for (double v : qd_ff_rad_s)
+    if (!std::isfinite(v)) return Status::kInvalidArgument;
+  for (std::size_t j = 0; j < joints_.size(); ++j) {
+    q_cmd_[j] = q_cmd_rad[j];
+    qd_ff_[j] = qd_ff_rad_s.empty() ? 0.0 : qd_ff_rad_s[j];
+  }
+  return Status::kOk;
+}
+
+Status PhysicsWorld::set_external_force(int slot, int frame, const Vec3& point_in_frame_m,
+                                        const Vec3& force_world_N) {
+  if (slot < 0 || slot >= kMaxExternalForces || frame < 0 ||
+      frame >= static_cast<int>(links_.size()) || !point_in_frame_m.allFinite() ||
+      !force_world_N.allFinite())
+    return Status::kInvalidArgument;
+  external_[slot] = {true, frame, point_in_frame_m, force_world_N};
+  return Status::kOk;
+}
+
+void PhysicsWorld::clear_external_forces() {
+  for (ExternalForce& e : external_) e = ExternalForce{};
+}
+
+Status PhysicsWorld::set_box_force(const Vec3& force_world_N) {
+  if (box_body_ == nullptr) return Status::kBadConfig;
+  if (!force_world_N.allFinite()) return Status::kInvalidArgument;
+  box_force_ = force_world_N;
+  return Status::kOk;
+}
+
+void PhysicsWorld::apply_servos() {
+  const ServoConfig& sc = config_.servo;
+  for (std::size_t j = 0; j < joints_.size(); ++j) {
+    const JointInfo& ji = joints_[j];
+    dJointID h = J(ji.ode_joint);
+    const double target = ji.limited ? std::clamp(q_cmd_[j], ji.lower, ji.upper) : q_cmd_[j];
+    double v = sc.gain_per_s * (target - dJointGetHingeAngle(h)) + qd_ff_[j];
+    if (sc.clamp_to_velocity_limit && ji.velocity_limit > 0.0)
+      v = std::clamp(v, -ji.velocity_limit, ji.velocity_limit);
+    dJointSetHingeParam(h, dParamVel, v);
+  }
+  for (const ExternalForce& e : external_) {
+    if (!e.active) continue;
+    const Pose t = frame_pose(e.frame);
+    const Vec3 p = t * e.point;
+    dBodyAddForceAtPos(B(bodies_[links_[e.frame].body].ode_body), e.force.x(), e.force.y(),
+                       e.force.z(), p.x(), p.y(), p.z());
+  }
+  if (box_body_ != nullptr)
+    dBodyAddForce(B(box_body_), box_force_.x(), box_force_.y(), box_force_.z());
+}
+
+void PhysicsWorld::collide() {
+  dWorldID world = static_cast<dWorldID>(world_);
+  dJointGroupID group = static_cast<dJointGroupID>(contacts_);
+  num_contacts_ = 0;
+  for (const CollisionPair& cp : collision_pairs_) {
+    const int n = dCollide(G(cp.a), G(cp.b), kMaxContactsPerPair, ode_->contact_geoms.data(),
+                           sizeof(dContactGeom));
+    for (int i = 0; i < n && num_contacts_ < kMaxContacts; ++i) {
+      dContact c{};
+      c.surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM;
+      c.surface.mu = cp.mu;
+      c.surface.soft_erp = soft_erp_;
+      c.surface.soft_cfm = soft_cfm_;
+      c.geom = ode_->contact_geoms[i];
+      dJointID j = dJointCreateContact(world, group, &c);
+      dBodyID b1 = dGeomGetBody(c.geom.g1), b2 = dGeomGetBody(c.geom.g2);
+      dJointAttach(j, b1, b2);
+      dJointSetFeedback(j, &ode_->contact_feedback[num_contacts_]);
+      contact_pair_[num_contacts_] = cp.pair;
+      contact_first_is_body1_[num_contacts_] = c.geom.g1 == G(cp.a);
+      ++num_contacts_;
+    }
+  }
+}
+
+bool PhysicsWorld::state_finite() const {
+  auto body_ok = [](dBodyID b) {
+    const dReal* p = dBodyGetPosition(b);
+    const dReal* q = dBodyGetQuaternion(b);
+    const dReal* v = dBodyGetLinearVel(b);
+    const dReal* w = dBodyGetAngularVel(b);
+    for (int i = 0; i < 3; ++i)
+      if (!std::isfinite(p[i]) || !std::isfinite(v[i]) || !std::isfinite(w[i])) return false;
+    for (int i = 0; i < 4; ++i)
+      if (!std::isfinite(q[i])) return false;
+    return true;
+  };
+  for (const BodyInfo& b : bodies_)
+    if (!body_ok(B(b.ode_body))) return false;
+  return box_body_ == nullptr || body_ok(B(box_body_));
+}
+
+void PhysicsWorld::set_fault(const char* message) {
+  status_ = Status::kFault;
+  if (message != nullptr) std::snprintf(fault_message_, sizeof(fault_message_), "%s", message);
+}
+
+Status PhysicsWorld::step(int n_substeps) {
+  if (status_ != Status::kOk) return status_ == Status::kFault ? Status::kFault : Status::kNotReady;
+  if (n_substeps < 0) return Status::kInvalidArgument;
+  const double dt = config_.time_step_s;
+  for (int s = 0; s < n_substeps; ++s) {
+    if (!state_finite()) {
+      set_fault("non-finite state before the step");
+      return Status::kFault;
+    }
+    apply_servos();
+    collide();
+    const bool ok = Impl::guarded_step(*this, dt);
+    if (!ok) {
+      status_ = Status::kFault;  // message set by the handler or guarded_step
+      return Status::kFault;
+    }
+    after_step();
+    dJointGroupEmpty(static_cast<dJointGroupID>(contacts_));
+    if (!state_finite()) {
+      set_fault("non-finite state after the step");
+      return Status::kFault;
+    }
+    time_s_ += dt;
+    ++step_count_;
+  }
+  return Status::kOk;
+}
+
+void PhysicsWorld::after_step() {
+  for (Vec3& f : contact_force_) f = Vec3::Zero();
+  for (int i = 0; i < num_contacts_; ++i) {
+    const dJointFeedback& fb = ode_->contact_feedback[i];
+    contact_force_[contact_pair_[i]] += contact_first_is_body1_[i] ? to_vec(fb.f1) : to_vec(fb.f2);
+  }
+  compute_joint_torques();
+  compute_ft();
+  if (has_robot() && imu_frame_ >= 0) {
+    const Vec3 v = imu_point_velocity();
+    imu_acceleration_ = (v - imu_velocity_prev_) / config_.time_step_s;
+    imu_velocity_prev_ = v;
+  }
+}
+
+void PhysicsWorld::compute_joint_torques() {
+  for (std::size_t j = 0; j < joints_.size(); ++j) {
+    const JointInfo& ji = joints_[j];
+    dJointID h = J(ji.ode_joint);
+    const dJointFeedback& fb = ode_->joint_feedback[j];
+    dVector3 a, ax;
+    dJointGetHingeAnchor(h, a);
+    dJointGetHingeAxis(h, ax);
+    const Vec3 x1 = to_vec(dBodyGetPosition(B(bodies_[ji.child_body].ode_body)));
+    // Torque on the child (body1) about the anchor; the positional rows act at the anchor and
+    // the rotational rows are normal to the axis, so the axial part is the drive's torque.
+    const Vec3 tau = to_vec(fb.t1) + (x1 - to_vec(a)).cross(to_vec(fb.f1));
+    joint_torque_[j] = to_vec(ax).dot(tau);
+  }
+}
+
+void PhysicsWorld::compute_ft() {
+  for (std::size_t i = 0; i < fts_.size(); ++i) {
+    const FtInfo& ft = fts_[i];
+    const dJointFeedback& fb = ode_->ft_feedback[i];
+    const Pose s = body_ref_pose(ft.parent_body) * ft.in_ref;
+    const Vec3 x2 = to_vec(dBodyGetPosition(B(bodies_[ft.parent_body].ode_body)));
+    // Wrench on the parent side (body2) by the child side, moved to the sensor origin.
+    const Vec3 f = to_vec(fb.f2);
+    const Vec3 tau = to_vec(fb.t2) + (x2 - s.translation()).cross(f);
+    ft_true_[i].force_N = s.linear().transpose() * f;
+    ft_true_[i].torque_Nm = s.linear().transpose() * tau;
+  }
+}
+
+Vec3 PhysicsWorld::imu_point_velocity() const {
+  const Vec3 p = frame_pose(imu_frame_).translation();
+  dVector3 v;
+  dBodyGetPointVel(B(bodies_[links_[imu_frame_].body].ode_body), p.x(), p.y(), p.z(), v);
+  return to_vec(v);
+}
+
+void PhysicsWorld::read_sensors(SensorReadings& out) {
+  const SensorConfig& sc = config_.sensors;
+  auto noise = [&](double std_dev) { return std_dev > 0.0 ? std_dev * normal_(rng_) : 0.0; };
+  out.time_s = time_s_;
+  out.num_joints = num_joints();
+  const double res = sc.encoder_counts_per_rev > 0
+                         ? 2.0 * M_PI / static_cast<double>(sc.encoder_counts_per_rev)
+                         : 0.0;
+  for (int j = 0; j < num_joints(); ++j) {
+    const double q = joint_position(j) + noise(sc.encoder_noise_rad);
+    out.position_rad[j] = res > 0.0 ? std::nearbyint(q / res) * res : q;
+    out.velocity_rad_s[j] = joint_velocity(j) + noise(sc.velocity_noise_rad_s);
+    out.torque_Nm[j] = joint_torque_[j] + noise(sc.torque_noise_Nm);
+  }
+  out.num_ft = num_ft_sensors();
+  for (int i = 0; i < out.num_ft; ++i) {
+    out.ft[i] = ft_true_[i];
+    for (int k = 0; k < 3; ++k) {
+      out.ft[i].force_N[k] += noise(sc.ft_force_noise_N);
+      out.ft[i].torque_Nm[k] += noise(sc.ft_torque_noise_Nm);
+    }
+  }
+  if (has_robot() && imu_frame_ >= 0) {
+    const Pose t = frame_pose(imu_frame_);
+    const Mat3 rt = t.linear().transpose();
+    const Vec3 w = to_vec(dBodyGetAngularVel(B(bodies_[links_[imu_frame_].body].ode_body)));
+    const Vec3 g(0.0, 0.0, -config_.gravity_m_s2);
+    out.imu.orientation = Quat(t.linear());
+    out.imu.angular_velocity_rad_s = rt * w;
+    out.imu.linear_acceleration_m_s2 = rt * (imu_acceleration_ - g);
+    for (int k = 0; k < 3; ++k) {
+      out.imu.angular_velocity_rad_s[k] += noise(sc.gyro_noise_rad_s);
+      out.imu.linear_acceleration_m_s2[k] += noise(sc.accel_noise_m_s2);
+    }
+  }
+}
+
+Pose PhysicsWorld::base_pose() const { return body_ref_pose(0); }
+
+Vec3 PhysicsWorld::base_linear_velocity() const {
+  const Vec3 p = base_pose().translation();
+  dVector3 v;
+  dBodyGetPointVel(B(bodies_[0].ode_body), p.x(), p.y(), p.z(), v);
+  return to_vec(v);
+}
+
+Vec3 PhysicsWorld::base_angular_velocity() const {
+  return to_vec(dBodyGetAngularVel(B(bodies_[0].ode_body)));
+}
+
+Pose PhysicsWorld::frame_pose(int frame) const {
+  const LinkInfo& l = links_[frame];
+  dBodyID id = B(bodies_[l.body].ode_body);
+  return make_pose(to_mat(dBodyGetRotation(id)), to_vec(dBodyGetPosition(id))) * l.in_body;
+}
+
+Vec3 PhysicsWorld::robot_com() const {
+  Vec3 c = Vec3::Zero();
+  for (const BodyInfo& b : bodies_) c += b.mass * to_vec(dBodyGetPosition(B(b.ode_body)));
+  return robot_mass_ > 0.0 ? Vec3(c / robot_mass_) : c;
+}
+
+double PhysicsWorld::joint_position(int i) const {
+  return dJointGetHingeAngle(J(joints_[i].ode_joint));
+}
+
+double PhysicsWorld::joint_velocity(int i) const {
+  return dJointGetHingeAngleRate(J(joints_[i].ode_joint));
+}
+
+Pose PhysicsWorld::box_pose() const {
+  if (box_body_ == nullptr) return Pose::Identity();
+  return make_pose(to_mat(dBodyGetRotation(B(box_body_))), to_vec(dBodyGetPosition(B(box_body_))));
+}
+
+Vec3 PhysicsWorld::box_linear_velocity() const {
+  return box_body_ == nullptr ? Vec3::Zero() : to_vec(dBodyGetLinearVel(B(box_body_)));
+}
+
+void PhysicsWorld::state_vector(std::vector<double>& out) const {
+  out.clear();
+  auto push = [&](dBodyID b) {
+    for (const dReal* v : {dBodyGetPosition(b), dBodyGetLinearVel(b), dBodyGetAngularVel(b)})
+      out.insert(out.end(), v, v + 3);
+    const dReal* q = dBodyGetQuaternion(b);
+    out.insert(out.end(), q, q + 4);
+  };
+  for (const BodyInfo& b : bodies_) push(B(b.ode_body));
+  if (box_body_ != nullptr) push(B(box_body_));
+}
+
+void PhysicsWorld::debug_raise_ode_error() {
+  if (world_ == nullptr) return;
+  if (!Impl::guarded_error(*this)) status_ = Status::kFault;
+}
+
+void PhysicsWorld::debug_set_nan_velocity() {
+  if (bodies_.empty() && box_body_ == nullptr) return;
+  dBodyID b = bodies_.empty() ? B(box_body_) : B(bodies_[0].ode_body);
+  dBodySetLinearVel(b, std::nan(""), 0.0, 0.0);
+}
+
+}  // namespace sim
