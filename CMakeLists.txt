@@ -22,6 +22,11 @@ set(BALANCE_SANITIZE "" CACHE STRING "Sanitizers for a test build, e.g. address,
 
 if(BALANCE_SANITIZE)
   add_compile_options(-fsanitize=${BALANCE_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  if(BALANCE_SANITIZE MATCHES "undefined")
+    # UBSan's vptr check needs RTTI, which the real-time libraries are built without: a test
+    # (with RTTI) calling a polymorphic real-time class (the HAL backends) would not link.
+    add_compile_options(-fno-sanitize=vptr)
+  endif()
   add_link_options(-fsanitize=${BALANCE_SANITIZE})
 endif()
 

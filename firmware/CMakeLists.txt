@@ -11,3 +11,23 @@ target_include_directories(firmware_log PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inclu
 target_link_libraries(firmware_log PUBLIC Threads::Threads)
 rt_target_options(firmware_log)
 include(${CMAKE_CURRENT_SOURCE_DIR}/estimator.cmake)
+
+# --- Control loop -----------------------------------------------------------------------------
+# firmware_app: the paper's scenarios (FSM) and the 5 ms loop over the simulation HAL backend
+# (firmware alone chooses the backend). Real-time flags: the loop's tick runs in the control
+# thread (configure/activate/finish allocate, tick() does not).
+if(TARGET sim_hal AND TARGET hrp4_description)
+  add_library(firmware_app
+    src/scenario.cpp
+    src/control_loop.cpp
+  )
+  target_include_directories(firmware_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(firmware_app PUBLIC firmware_estimator firmware_log sim_hal hrp4_description
+                        wbc balance Threads::Threads)
+  rt_target_options(firmware_app)
+
+  # The command-line program (argument parsing and file-system setup: tool flags).
+  add_executable(hrp4-controller src/main.cpp)
+  target_link_libraries(hrp4-controller PRIVATE firmware_app)
+  tool_target_options(hrp4-controller)
+endif()

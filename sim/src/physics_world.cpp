@@ -735,6 +735,12 @@ void PhysicsWorld::apply_servos() {
     if (sc.clamp_to_velocity_limit && ji.velocity_limit > 0.0)
       v = std::clamp(v, -ji.velocity_limit, ji.velocity_limit);
     dJointSetHingeParam(h, dParamVel, v);
+    if (sc.stiffness_per_effort_per_rad > 0.0) {
+      // Saturated P servo: the torque bound grows with the position error (see ServoConfig).
+      const double kp = sc.stiffness_per_effort_per_rad * ji.effort;
+      const double bound = kp * std::abs(target - dJointGetHingeAngle(h)) + sc.stiffness_margin_Nm;
+      dJointSetHingeParam(h, dParamFMax, std::clamp(bound, 0.0, std::max(0.0, ji.effort)));
+    }
   }
   for (const ExternalForce& e : external_) {
     if (!e.active) continue;

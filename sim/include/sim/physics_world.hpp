@@ -87,10 +87,18 @@ struct BoxConfig {
 // solved inside the constraint step (unconditionally stable, zero steady-state error under load
 // while the torque is below the URDF effort limit): the joint error decays by (1 - gain * dt)
 // per step.
+//
+// Finite stiffness (stiffness_per_effort_per_rad > 0): the motor's force bound each substep is
+// min(effort, Kp_j |q_cmd - q| + stiffness_margin_Nm) with Kp_j = stiffness_per_effort_per_rad x
+// effort_j, i.e. a saturated P servo: under a static load tau the joint settles at an error
+// of about (|tau| - margin) / Kp_j. Without it (0, the default) the servo is rigid up to the
+// effort limit, and a palm pressed into the rigid table makes a force set by the torque limits.
 struct ServoConfig {
   double gain_per_s = 100.0;
-  bool clamp_to_velocity_limit = true;  // URDF <limit velocity>
-  double effort_scale = 1.0;            // x URDF <limit effort>
+  bool clamp_to_velocity_limit = true;        // URDF <limit velocity>
+  double effort_scale = 1.0;                  // x URDF <limit effort>
+  double stiffness_per_effort_per_rad = 0.0;  // Kp_j / effort_j (1/rad); 0: rigid servo
+  double stiffness_margin_Nm = 0.5;           // torque available at zero error (finite Kp only)
 };
 
 // Sensor models. Noise is zero-mean Gaussian (std below, 0 = off) from std::mt19937_64 seeded

@@ -14,4 +14,9 @@ foreach(t hrp4_urdf_test hrp4_rsdf_test hrp4_load_test)
     LIBS hrp4_description wbc_loaders ${URDFDOM_MODEL_LIBRARY} tinyxml2::tinyxml2 LABELS unit)
   target_include_directories(${t} PRIVATE ${URDFDOM_INCLUDE_DIR} ${URDFDOM_HEADERS_DIR}
     ${CMAKE_CURRENT_SOURCE_DIR})
+  # GCC 12 reports a false -Wmaybe-uninitialized inside libstdc++'s <regex> at -O2 with
+  # sanitizers (std::function in the regex automaton).
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(${t} PRIVATE -Wno-maybe-uninitialized)
+  endif()
 endforeach()

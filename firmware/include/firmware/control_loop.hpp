@@ -1,0 +1,172 @@
+#pragma once
+// The 5 ms control loop of the paper's experiments on the ODE simulation, through the HAL.
+//
+// configure(): loads the HRP-4 model, builds the scene (sim::PhysicsWorld: robot, table, box of
+// the scenario's mass) and its HAL backend (sim::SimRobotHal: firmware alone picks the
+// backend), sizes the controller, the estimator, the balance-region worker (mode kWorker) and
+// the CSV log writer. Everything that allocates happens here.
+// activate(): HAL active; the command state q_cmd starts at the estimated configuration, v = 0.
+// tick(): deadline += 5 ms; hal.read; estimate; scenario; region; controller (linearised about
+// the command state, measured forces from the estimate); hal.write(q_next joints); command
+// state = q_next / v_next; one LogRecord; hal.wait_for_tick(deadline). Ground truth from the
+// simulator goes to the log only (box x, base estimation error), never into the control.
+// On a controller failure the command holds (the controller's safe hold); on a HAL fault the
+// loop deactivates the HAL and stops with the fault reported.
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "balance/balance_region.hpp"
+#include "balance/region_worker.hpp"
+#include "firmware/log_record.hpp"
+#include "firmware/log_writer.hpp"
+#include "firmware/scenario.hpp"
+#include "firmware/state_estimator.hpp"
+#include "hal/types.hpp"
+#include "sim/physics_world.hpp"
+#include "sim/sim_robot_hal.hpp"
+#include "wbc/balance_problem.hpp"
+#include "wbc/controller.hpp"
+
+namespace firmware {
+
+enum class RegionMode : uint8_t { kWorker, kInline };
+
+enum class LoopStatus : uint8_t {
+  kOk,
+  kDone,        // the scenario finished (or the duration cap was reached)
+  kHalFault,    // the HAL reported a fault: deactivated, see fault()
+  kModelError,  // the HRP-4 model or surfaces did not load
+  kSimError,    // the physics world could not be created / reset
+  kHalError,    // configure / activate / read refused (not a fault)
+  kEstimatorError,
+  kControllerError,  // init_controller failed
+  kRegionError,      // the worker did not start / the first region failed
+  kLogError,         // the log writer did not start
+  kWrongState,
+};
+[[nodiscard]] const char* to_string(LoopStatus status);
+
+struct LoopConfig {
+  ScenarioId scenario = ScenarioId::kBoxPush;
+  RegionMode region_mode = RegionMode::kWorker;
+  std::string log_path;         // empty: no log
+  double duration_cap_s = 0.0;  // > 0: stop after this much controller time
+  int log_digits = 9;           // significant digits in the CSV (17: exact)
+  ScenarioSettings scenario_settings;
+  // Simulator: a saturated-P servo of Kp_j = this x effort_j N m/rad (see sim::ServoConfig);
+  // 0 gives the rigid ODE motor.
+  double servo_stiffness_per_effort = 100.0;
+  double region_tolerance_m = 1e-3;  // exact method
+  int region_every_ticks = 20;       // recomputation period during force ramps
+};
+
+struct ContactStats {
+  int samples = 0;
+  double sum_sq = 0.0;
+  double max_abs = 0.0;
+  [[nodiscard]] double rms() const;
+};
+
+struct LoopSummary {
+  LoopStatus outcome = LoopStatus::kOk;
+  hal::Fault fault;
+  uint64_t ticks = 0;
+  double time_s = 0.0;
+  std::array<ContactStats, 2> force_error{};  // right / left hand, regulated phases
+  double box_start_x_m = 0.0, box_end_x_m = 0.0;
+  double min_margin_m = 1e9;  // command CoM vs the region in use (ticks with a region)
+  int ticks_without_region = 0;
+  int qp_failures = 0;
+  int overruns = 0;
+  int region_computations = 0;
+  double region_compute_max_us = 0.0;  // inline mode: the loop's region computation
+  double tick_p50_us = 0.0, tick_p99_us = 0.0, tick_max_us = 0.0;
+  int qp_iterations_max = 0;
+  double qp_iterations_mean = 0.0;
+  uint64_t log_records_dropped = 0;
+  std::string log_path;
+};
+
+// Prints the one-screen summary.
+void print_summary(const LoopSummary& summary, const LoopConfig& config);
+
+class ControlLoop {
+ public:
+  ControlLoop();
+  ~ControlLoop();
+  ControlLoop(const ControlLoop&) = delete;
+  ControlLoop& operator=(const ControlLoop&) = delete;
+
+  [[nodiscard]] LoopStatus configure(const LoopConfig& config);
+  [[nodiscard]] LoopStatus activate();
+  // One tick: kOk, kDone (scenario finished or cap reached) or kHalFault.
+  [[nodiscard]] LoopStatus tick();
+  // Stops the worker and the log, fills the summary (call once, after the last tick).
+  const LoopSummary& finish();
+  // configure + activate + tick until done / fault + finish.
+  [[nodiscard]] LoopStatus run(const LoopConfig& config);
+
+  [[nodiscard]] const LogRecord& last_record() const { return record_; }
+  [[nodiscard]] const LoopSummary& summary() const { return summary_; }
+  [[nodiscard]] sim::SimRobotHal& hal() { return *hal_; }
+  [[nodiscard]] const sim::PhysicsWorld& world() const { return *world_; }
+  [[nodiscard]] const wbc::ControllerInput& input() const { return input_; }
+  [[nodiscard]] const wbc::ControllerOutput& output() const { return output_; }
+  [[nodiscard]] const Estimate& estimate_now() const { return estimate_; }
+  [[nodiscard]] const ScenarioState& scenario() const { return scenario_; }
+  [[nodiscard]] const wbc::Model& model() const { return *model_; }
+  // Region the controller used this tick (nullptr: none).
+  [[nodiscard]] const balance::Region* region_in_use() const { return input_.region; }
+  // The last command written to the HAL.
+  [[nodiscard]] const hal::Commands& commands() const { return commands_; }
+
+ private:
+  [[nodiscard]] bool update_region(bool due);
+
+  LoopConfig config_;
+  bool configured_ = false, active_ = false, finished_ = false;
+  std::unique_ptr<wbc::Model> model_;
+  wbc::SurfaceSet surfaces_;
+  std::unique_ptr<sim::PhysicsWorld> world_;
+  std::unique_ptr<sim::SimRobotHal> hal_;
+  hal::HalConfig hal_config_;
+  hal::Readings readings_;
+  hal::Commands commands_;
+  EstimatorSettings estimator_settings_;
+  EstimatorState estimator_;
+  Estimate estimate_;
+  ContactHints hints_;
+  wbc::ControllerSettings controller_settings_;
+  std::unique_ptr<wbc::ControllerData> controller_;
+  wbc::ControllerInput input_;
+  wbc::ControllerOutput output_;
+  wbc::Data kinematics_;  // forward kinematics of the command state
+  ScenarioState scenario_;
+  ScenarioSurfaces scenario_surfaces_;
+  // Region.
+  std::unique_ptr<balance::BalanceProblem> problem_;
+  std::unique_ptr<balance::Region> region_;  // inline mode
+  balance::BalanceDataPtr region_data_;
+  std::unique_ptr<balance::RegionWorker> worker_;
+  wbc::BalanceProblemSettings problem_settings_;
+  int ticks_since_region_ = 0;
+  uint32_t region_sequence_ = 0;
+  uint64_t worker_sequence_ = 0;
+  const balance::Region* worker_region_ = nullptr;
+  // Log.
+  std::unique_ptr<LogWriter> log_;
+  LogRecord record_{};
+  SnapshotScheduler snapshots_;
+  // Run.
+  int64_t deadline_ns_ = 0;
+  uint64_t tick_ = 0;
+  int sim_base_frame_ = -1;
+  std::vector<double> tick_us_;  // reserved at configure
+  double qp_iterations_sum_ = 0.0;
+  LoopSummary summary_;
+};
+
+}  // namespace firmware

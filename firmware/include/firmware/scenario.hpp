@@ -1,0 +1,145 @@
+#pragma once
+// The paper's experiments (section V) as a fixed-size finite-state machine that edits the
+// controller's task set each tick: which contacts exist, their ramped normal-force bounds, the
+// force targets of the regulated hand contacts, and the frame tasks that move the palms.
+//
+//  1 right-hand force regulation: stand 1 s; right palm 5 cm above the table at (0.40, -0.30)
+//    facing down, down to the table, contact added (normal axis free, force bound 0 -> max and
+//    target 0 -> 50 N over 1 s), hold, cosine 50 -> 17 -> 50 N, ramp to 0 N, contact removed
+//    (a frame task holds the palm), the palm leaves upwards.
+//  2 box pushing (12.5 kg): the right palm on the table regulated to 37.5 N; the left palm on
+//    the box side (0.40 ahead, 0.30 left, 0.85 high) regulated to 26 N; the box pushed 15 cm
+//    forward; left then right contacts ramped to 0 N and removed.
+//  3 the same with a 7.5 kg box.
+//
+// Pushing: the left contact's normal (surface z = -x world) becomes a constrained axis whose
+// reference velocity (world +x) follows a smooth-step of 15 cm; the admittance task on that
+// contact is removed for the push (a force task on a constrained axis is rejected by the
+// controller) and restarts from rest afterwards (ScenarioEvents::force_task_restarted). The
+// force during the push is whatever the box's friction needs; the right hand stays regulated.
+//
+// The CoM has no target (ComTask off). update() allocates nothing.
+#include <array>
+#include <cstdint>
+#include <string_view>
+
+#include "wbc/controller.hpp"
+#include "wbc/dynamics.hpp"
+#include "wbc/model.hpp"
+#include "wbc/surfaces.hpp"
+
+namespace firmware {
+
+enum class ScenarioId : uint8_t { kHandForce = 1, kBoxPush = 2, kBoxPushLight = 3 };
+
+enum class Phase : uint8_t {
+  kStand,
+  kRightApproach,  // frame task to 5 cm above the table
+  kRightDescend,   // frame task down to the table top
+  kRightRampIn,    // contact added, bound and target ramp up
+  kRightHold,      // target constant
+  kRightCosine,    // scenario 1: target follows a cosine 50 -> 17 -> 50 N
+  kLeftApproach,
+  kLeftDescend,  // towards the box side
+  kLeftRampIn,
+  kLeftHold,
+  kPush,  // left normal constrained, reference velocity +x
+  kLeftRampOut,
+  kLeftLeave,  // contact removed, frame task backs off
+  kRightRampOut,
+  kRightLeave,  // contact removed, frame task lifts the palm
+  kDone,
+};
+inline constexpr int kPhaseCount = 16;
+inline constexpr std::array<std::string_view, kPhaseCount> kPhaseNames = {
+    "stand",        "right_approach", "right_descend", "right_ramp_in",
+    "right_hold",   "right_cosine",   "left_approach", "left_descend",
+    "left_ramp_in", "left_hold",      "push",          "left_ramp_out",
+    "left_leave",   "right_ramp_out", "right_leave",   "done"};
+[[nodiscard]] const char* to_string(Phase phase);
+[[nodiscard]] const char* to_string(ScenarioId id);
+
+// Hand indices (0 right, 1 left), as EstimatorState / Estimate::hand_contact_force_N.
+struct ScenarioSettings {
+  double table_height_m = 0.70;
+  double right_x_m = 0.40, right_y_m = -0.30;  // palm target on the table
+  double box_side_x_m = 0.40, box_y_m = 0.30, box_z_m = 0.85;
+  double approach_offset_m = 0.05;   // above the table / before the box side
+  double box_standoff_m = 0.01;      // the left descend stops short of the box side (the
+                                     // admittance closes the gap: no impact on the box)
+  double table_force_N = 50.0;       // scenario 1
+  double push_table_force_N = 37.5;  // scenarios 2 and 3
+  double cosine_min_force_N = 17.0;  // scenario 1
+  double cosine_period_s = 4.0;
+  double box_force_N = 26.0;
+  double push_distance_m = 0.15;
+  double push_duration_s = 2.5;
+  double bound_factor = 2.0;  // max normal-force bound = factor x the largest target
+  double friction = 0.5;      // palm contacts (the simulator's robot-table / robot-box mu)
+  double foot_friction = 0.7;
+  // Admittance of the regulated contacts (see wbc::ForceAdmittanceTask).
+  double admittance_mps_per_N = 5e-4;
+  // Frame tasks moving the palms.
+  double frame_stiffness = 200.0, frame_damping = 28.3;
+  double leave_distance_m = 0.10;
+};
+
+// What changed this tick (the loop schedules the region and the logs from it).
+struct ScenarioEvents {
+  bool contact_set_changed = false;   // a contact was added or removed (or its axes changed)
+  bool ramping = false;               // a contact's force bound changes this tick
+  bool force_task_restarted = false;  // a force task of the same contact frame came back
+  bool done = false;
+};
+
+struct ScenarioState {
+  // Configure-time constants.
+  ScenarioId id = ScenarioId::kBoxPush;
+  ScenarioSettings settings;
+  std::array<int, 4> surface_frames{-1, -1, -1, -1};  // ContactSlot order: rf, lf, rh, lh
+  // Run state.
+  int step = 0;  // index in the phase sequence
+  double phase_start_s = 0.0;
+  bool entered = false;
+  wbc::Isometry3 move_start = wbc::Isometry3::Identity();
+  wbc::Isometry3 move_target = wbc::Isometry3::Identity();
+  double move_duration_s = 1.0;
+  int move_frame = -1;
+  double push_start_x_m = 0.0;
+  // Per hand (0 right, 1 left): the force target and whether it is in a regulated phase.
+  std::array<double, 2> target_force_N{};
+  std::array<bool, 2> regulated{};
+  // Frame of the contact ramping out (-1: none). The region of a ramp-out is the one of the
+  // contact set without it (the end of the ramp), so that the CoM is inside the final region
+  // before the contact is gone.
+  int leaving_frame = -1;
+};
+
+// Surface indices in the SurfaceSet (RightFoot, LeftFoot, RightHand, LeftHand).
+struct ScenarioSurfaces {
+  std::array<int, 4> index{-1, -1, -1, -1};
+};
+
+// Configure time: resolves the surfaces, sets the foot contacts and the posture target
+// (= q, the posture at activation) in `input`. False when a surface is missing.
+[[nodiscard]] bool configure_scenario(ScenarioId id, const ScenarioSettings& settings,
+                                      const wbc::SurfaceSet& surfaces, ScenarioState& state,
+                                      ScenarioSurfaces& surface_index);
+void start_scenario(const wbc::SurfaceSet& surfaces, const ScenarioSurfaces& si,
+                    ScenarioState& state, wbc::ControllerInput& input);
+
+// One tick at controller time `t_s`. `data` holds forward_kinematics of the command state
+// (input.q, input.v). Edits input.contacts / force_tasks / frame_tasks.
+[[nodiscard]] ScenarioEvents update_scenario(const wbc::Model& model, const wbc::Data& data,
+                                             const wbc::SurfaceSet& surfaces,
+                                             const ScenarioSurfaces& si, double t_s,
+                                             ScenarioState& state, wbc::ControllerInput& input);
+
+[[nodiscard]] Phase current_phase(const ScenarioState& state);
+// Total scripted duration (s).
+[[nodiscard]] double scenario_duration_s(ScenarioId id);
+
+// Smooth 0 -> 1 over [0, 1] (C1 smooth-step), clamped.
+[[nodiscard]] double smooth_step(double u);
+
+}  // namespace firmware

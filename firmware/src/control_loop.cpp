@@ -1,0 +1,455 @@
+#include "firmware/control_loop.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <thread>
+
+#include "balance/region_queries.hpp"
+#include "hrp4/hrp4.hpp"
+
+namespace firmware {
+namespace {
+
+constexpr int64_t kPeriodNs = 5'000'000;
+constexpr double kPeriodS = 0.005;
+constexpr int kSettleTicks = 20;  // inactive ticks before activation: touchdown of reset()
+
+using Clock = std::chrono::steady_clock;
+double us_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
+}
+
+// FSM state of the loop (LogRecord::fsm_state).
+constexpr std::string_view kFsmNames[] = {"active", "hold", "fault"};
+constexpr uint8_t kFsmActive = 0, kFsmHold = 1, kFsmFault = 2;
+
+}  // namespace
+
+const char* to_string(LoopStatus s) {
+  switch (s) {
+    case LoopStatus::kOk:
+      return "ok";
+    case LoopStatus::kDone:
+      return "completed";
+    case LoopStatus::kHalFault:
+      return "hal fault";
+    case LoopStatus::kModelError:
+      return "model error";
+    case LoopStatus::kSimError:
+      return "simulator error";
+    case LoopStatus::kHalError:
+      return "hal error";
+    case LoopStatus::kEstimatorError:
+      return "estimator error";
+    case LoopStatus::kControllerError:
+      return "controller error";
+    case LoopStatus::kRegionError:
+      return "region error";
+    case LoopStatus::kLogError:
+      return "log error";
+    case LoopStatus::kWrongState:
+      return "wrong state";
+  }
+  return "unknown";
+}
+
+double ContactStats::rms() const { return samples > 0 ? std::sqrt(sum_sq / samples) : 0.0; }
+
+ControlLoop::ControlLoop() = default;
+ControlLoop::~ControlLoop() {
+  if (worker_) worker_->stop();
+  if (log_ && log_->running()) (void)log_->stop();
+}
+
+LoopStatus ControlLoop::configure(const LoopConfig& config) {
+  if (configured_) return LoopStatus::kWrongState;
+  config_ = config;
+  model_ = std::make_unique<wbc::Model>();
+  if (hrp4::load_hrp4(*model_, surfaces_) != hrp4::LoadStatus::kOk) return LoopStatus::kModelError;
+  const wbc::Model& model = *model_;
+
+  // The scene: robot, table, box of the scenario's mass.
+  sim::SceneConfig scene;
+  scene.urdf_path = hrp4::default_urdf_path();
+  scene.box.mass_kg = config.scenario == ScenarioId::kBoxPushLight ? 7.5 : 12.5;
+  scene.servo.stiffness_per_effort_per_rad = config.servo_stiffness_per_effort;
+  world_ = std::make_unique<sim::PhysicsWorld>();
+  if (const sim::Status ss = world_->create(scene); ss != sim::Status::kOk) {
+    std::fprintf(stderr, "physics world: %s\n", sim::to_string(ss));
+    return LoopStatus::kSimError;
+  }
+  wbc::Configuration q0 = wbc::neutral_configuration(model);
+  if (!hrp4::set_half_sitting(model, q0)) return LoopStatus::kModelError;
+  std::vector<double> q_world(static_cast<std::size_t>(world_->num_joints()), 0.0);
+  for (int j = 0; j < model.n_joints; ++j) {
+    const int w = world_->joint_index(model.joint_names[static_cast<std::size_t>(j)].c_str());
+    if (w < 0) return LoopStatus::kSimError;
+    q_world[static_cast<std::size_t>(w)] = q0.joint_positions[j];
+  }
+  if (const sim::Status ss = world_->reset(q_world); ss != sim::Status::kOk) {
+    std::fprintf(stderr, "physics world reset: %s\n", sim::to_string(ss));
+    return LoopStatus::kSimError;
+  }
+  sim_base_frame_ = world_->frame_index(hrp4::kBody);
+
+  // The HAL backend: firmware alone chooses it.
+  hal_ = std::make_unique<sim::SimRobotHal>(*world_);
+  hal_config_.joint_count = model.n_joints;
+  for (int j = 0; j < model.n_joints; ++j)
+    hal_config_.joint_names[static_cast<std::size_t>(j)] =
+        model.joint_names[static_cast<std::size_t>(j)].c_str();
+  for (std::size_t i = 0; i < hal::kForceSensorCount; ++i)
+    hal_config_.force_sensor_frames[i] = estimator_settings_.ft_frames[i];
+  hal_config_.imu_frame = estimator_settings_.imu_frame;
+  hal_config_.period_ns = kPeriodNs;
+  if (hal_->configure(hal_config_) != hal::HalStatus::kOk) return LoopStatus::kHalError;
+
+  if (configure_estimator(model, estimator_settings_, estimator_) != EstimatorStatus::kOk)
+    return LoopStatus::kEstimatorError;
+
+  controller_settings_.dt_s = kPeriodS;
+  controller_ = std::make_unique<wbc::ControllerData>();
+  if (wbc::init_controller(model, controller_settings_, *controller_) != wbc::ControllerStatus::kOk)
+    return LoopStatus::kControllerError;
+  wbc::init_input(model, input_);
+  wbc::init_data(model, kinematics_);
+  if (!configure_scenario(config.scenario, config.scenario_settings, surfaces_, scenario_,
+                          scenario_surfaces_))
+    return LoopStatus::kModelError;
+
+  problem_ = std::make_unique<balance::BalanceProblem>();
+  region_ = std::make_unique<balance::Region>();
+  region_data_ = balance::make_balance_data();
+  if (!region_data_) return LoopStatus::kRegionError;
+  if (config.region_mode == RegionMode::kWorker) {
+    worker_ = std::make_unique<balance::RegionWorker>();
+    balance::RegionSettings rs;
+    rs.tolerance_m = config.region_tolerance_m;
+    if (!worker_->start(balance::RegionMethod::kExact, rs)) return LoopStatus::kRegionError;
+  }
+
+  if (!config.log_path.empty()) {
+    log_ = std::make_unique<LogWriter>();
+    LogHeader header;
+    header.scenario = to_string(config.scenario);
+    header.backend = "sim";
+    header.period_s = kPeriodS;
+    header.phase_names = std::span<const std::string_view>(kPhaseNames.data(), kPhaseNames.size());
+    header.fsm_state_names = std::span<const std::string_view>(kFsmNames, std::size(kFsmNames));
+    LogWriterConfig lc;
+    lc.double_digits = config.log_digits;
+    if (log_->start(config.log_path, header, lc) != LogStatus::kOk) return LoopStatus::kLogError;
+  }
+  const double duration =
+      config.duration_cap_s > 0.0 ? config.duration_cap_s : scenario_duration_s(config.scenario);
+  tick_us_.reserve(static_cast<std::size_t>(duration / kPeriodS) + 64);
+  summary_ = LoopSummary{};
+  summary_.log_path = config.log_path;
+  summary_.box_start_x_m = world_->box_pose().translation().x();
+  configured_ = true;
+  return LoopStatus::kOk;
+}
+
+LoopStatus ControlLoop::activate() {
+  if (!configured_ || active_) return LoopStatus::kWrongState;
+  // Let the touchdown transient of the reset pass with the drives holding (inactive HAL),
+  // estimating all along so that the estimator's filters have started.
+  EstimatorStatus es = EstimatorStatus::kNotConfigured;
+  for (int k = 0; k < kSettleTicks; ++k) {
+    if (hal_->wait_for_tick(hal_->now_ns() + kPeriodNs) != hal::HalStatus::kOk)
+      return LoopStatus::kHalError;
+    if (hal_->read(readings_) != hal::HalStatus::kOk) return LoopStatus::kHalError;
+    es = estimate(*model_, estimator_settings_, estimator_, readings_, hints_, estimate_);
+  }
+  if (es != EstimatorStatus::kOk) return LoopStatus::kEstimatorError;
+  if (hal_->activate() != hal::HalStatus::kOk) return LoopStatus::kHalError;
+  // The command state starts at the estimate, at rest.
+  input_.q = estimate_.q;
+  input_.v.setZero(model_->nv());
+  start_scenario(surfaces_, scenario_surfaces_, scenario_, input_);
+  commands_.count = model_->n_joints;
+  for (int j = 0; j < model_->n_joints; ++j)
+    commands_.position_rad[static_cast<std::size_t>(j)] = input_.q.joint_positions[j];
+  // The first region before the first tick (configure-time latency is fine here).
+  if (!update_region(true)) return LoopStatus::kRegionError;
+  if (worker_) {
+    for (int k = 0; k < 5000 && worker_region_ == nullptr; ++k) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      (void)update_region(false);
+    }
+    if (worker_region_ == nullptr) return LoopStatus::kRegionError;
+  }
+  deadline_ns_ = hal_->now_ns();
+  tick_ = 0;
+  active_ = true;
+  return LoopStatus::kOk;
+}
+
+bool ControlLoop::update_region(bool due) {
+  if (due) {
+    ticks_since_region_ = 0;
+    if (wbc::forward_kinematics(*model_, kinematics_, input_.q, input_.v) !=
+        wbc::DynamicsStatus::kOk)
+      return false;
+    problem_->com_accelerations_mps2.clear();
+    // A contact ramping out does not count (the region at the end of its ramp).
+    balance::FixedVector<wbc::ContactConstraint, wbc::kMaxContacts> kept;
+    for (int c = 0; c < input_.contacts.size(); ++c)
+      if (input_.contacts[c].frame != scenario_.leaving_frame)
+        (void)kept.push_back(input_.contacts[c]);
+    if (!wbc::make_balance_problem(*model_, kinematics_, kept.data(), kept.size(),
+                                   problem_settings_, *problem_))
+      return false;
+    if (worker_) {
+      worker_->submit(*problem_);
+    } else {
+      balance::RegionSettings rs;
+      rs.tolerance_m = config_.region_tolerance_m;
+      const auto t0 = Clock::now();
+      const balance::RegionStatus st = balance::compute_region(
+          *problem_, balance::RegionMethod::kExact, rs, *region_data_, *region_);
+      const double us = us_since(t0);
+      ++summary_.region_computations;
+      summary_.region_compute_max_us = std::max(summary_.region_compute_max_us, us);
+      input_.region = st == balance::RegionStatus::kOk ? region_.get() : nullptr;
+      ++region_sequence_;
+      return st == balance::RegionStatus::kOk;
+    }
+  }
+  if (worker_) {
+    const balance::Region* r = worker_->acquire_latest();
+    if (r != nullptr) {
+      if (worker_->latest_sequence() != worker_sequence_) {
+        worker_sequence_ = worker_->latest_sequence();
+        ++region_sequence_;
+      }
+      worker_region_ = r->status == balance::RegionStatus::kOk ? r : nullptr;
+    }
+    input_.region = worker_region_;
+  }
+  return true;
+}
+
+LoopStatus ControlLoop::tick() {
+  if (!active_) return LoopStatus::kWrongState;
+  const wbc::Model& model = *model_;
+  const auto t_start = Clock::now();
+  reset(record_);
+  deadline_ns_ += kPeriodNs;
+  const double time_s = static_cast<double>(tick_) * kPeriodS;
+
+  auto on_fault = [&]() {
+    (void)hal_->deactivate();  // from kFault the drives already hold their last command
+    active_ = false;
+    summary_.outcome = LoopStatus::kHalFault;
+    summary_.fault = hal_->fault();
+    record_.fsm_state = kFsmFault;
+    if (log_) (void)log_->push(record_);
+    return LoopStatus::kHalFault;
+  };
+
+  if (hal_->read(readings_) != hal::HalStatus::kOk) return on_fault();
+  const EstimatorStatus es =
+      estimate(model, estimator_settings_, estimator_, readings_, hints_, estimate_);
+  (void)es;  // on a rejected reading the previous estimate stays (logged via the error)
+  const double estimate_us = us_since(t_start);
+
+  // Scenario on the kinematics of the command state.
+  (void)wbc::forward_kinematics(model, kinematics_, input_.q, input_.v);
+  const ScenarioEvents ev =
+      update_scenario(model, kinematics_, surfaces_, scenario_surfaces_, time_s, scenario_, input_);
+  if (ev.force_task_restarted)
+    for (int i = 0; i < input_.force_tasks.size(); ++i)
+      controller_->admittance_contact_frame[static_cast<std::size_t>(i)] = -1;
+
+  // Measured contact forces (world axes): feet from the ankle sensors, hands from the wrists.
+  for (int c = 0; c < input_.contacts.size(); ++c) {
+    const int frame = input_.contacts[c].frame;
+    wbc::Vector3 f = wbc::Vector3::Zero();
+    for (std::size_t s = 0; s < 4; ++s)
+      if (scenario_.surface_frames[s] == frame)
+        f = s < 2 ? estimate_.foot_contact_force_N[s] : estimate_.hand_contact_force_N[s - 2];
+    input_.measured_forces_N[static_cast<std::size_t>(c)] = f;
+  }
+
+  // Region: recomputed on contact changes and every N ticks while a bound ramps.
+  const auto t_region = Clock::now();
+  ++ticks_since_region_;
+  const bool due =
+      ev.contact_set_changed || (ev.ramping && ticks_since_region_ >= config_.region_every_ticks);
+  (void)update_region(due);
+  const double region_us = us_since(t_region);
+
+  // Whole-body QP about the command state.
+  const auto t_qp = Clock::now();
+  const wbc::ControllerStatus cs =
+      wbc::update(model, controller_settings_, *controller_, input_, output_);
+  const double qp_us = us_since(t_qp);
+  if (cs != wbc::ControllerStatus::kOk) ++summary_.qp_failures;
+  // On failure output_ is the safe hold (q_next = q, v_next = 0).
+  commands_.count = model.n_joints;
+  for (int j = 0; j < model.n_joints; ++j)
+    commands_.position_rad[static_cast<std::size_t>(j)] = output_.q_next.joint_positions[j];
+  const hal::HalStatus ws = hal_->write(commands_);
+  if (ws == hal::HalStatus::kFault) return on_fault();
+
+  // Log (before the command state moves on: margins of the state the QP constrained).
+  record_.tick = tick_;
+  record_.time_s = time_s;
+  record_.phase = static_cast<uint8_t>(current_phase(scenario_));
+  record_.fsm_state = cs == wbc::ControllerStatus::kOk ? kFsmActive : kFsmHold;
+  for (int c = 0; c < input_.contacts.size(); ++c) {
+    const int frame = input_.contacts[c].frame;
+    for (std::size_t s = 0; s < 4; ++s) {
+      if (scenario_.surface_frames[s] != frame) continue;
+      ContactLog& cl = record_.contacts[s];
+      const auto ci = static_cast<std::size_t>(c);
+      const wbc::Vector3 normal = wbc::frame_placement(model, kinematics_, frame).linear().col(2);
+      const wbc::Vector3& fm = input_.measured_forces_N[ci];
+      cl.active = 1;
+      cl.target_normal_force_n = s >= 2 ? scenario_.target_force_N[s - 2] : 0.0;
+      cl.measured_normal_force_n = normal.dot(fm);
+      for (int k = 0; k < 3; ++k) {
+        cl.measured_force_n[k] = fm(k);
+        cl.qp_force_n[k] = output_.contact_forces_N[ci](k);
+      }
+      if (s >= 2 && scenario_.regulated[s - 2]) {
+        ContactStats& st = summary_.force_error[s - 2];
+        const double e = std::abs(cl.target_normal_force_n - cl.measured_normal_force_n);
+        ++st.samples;
+        st.sum_sq += e * e;
+        st.max_abs = std::max(st.max_abs, e);
+      }
+    }
+  }
+  for (int k = 0; k < 3; ++k) {
+    record_.com_m[k] = estimate_.com_m(k);
+    record_.com_velocity_mps[k] = estimate_.com_velocity_mps(k);
+    record_.com_target_velocity_mps[k] = output_.com_admittance_velocity_mps(k);
+  }
+  if (input_.region != nullptr) {
+    record_.region_faces = static_cast<uint16_t>(input_.region->halfspaces.size());
+    record_.region_vertices = static_cast<uint16_t>(input_.region->vertices.size());
+    record_.region_margin_m = balance::signed_margin_m(*input_.region, output_.com_m);
+    summary_.min_margin_m = std::min(summary_.min_margin_m, record_.region_margin_m);
+  } else {
+    record_.region_margin_m = std::numeric_limits<double>::quiet_NaN();
+    ++summary_.ticks_without_region;
+  }
+  record_.region_sequence = region_sequence_;
+  record_.qp_status = static_cast<uint8_t>(output_.qp_status);
+  record_.qp_iterations = static_cast<uint16_t>(output_.qp_iterations);
+  record_.qp_active_set = static_cast<uint16_t>(output_.qp_active_set);
+  record_.controller_status = static_cast<uint8_t>(cs);
+  summary_.qp_iterations_max = std::max(summary_.qp_iterations_max, output_.qp_iterations);
+  qp_iterations_sum_ += output_.qp_iterations;
+  record_.estimate_us = estimate_us;
+  record_.region_us = region_us;
+  record_.qp_us = qp_us;
+  record_.box_x_m = world_->box_pose().translation().x();  // ground truth: log only
+  if (sim_base_frame_ >= 0)
+    record_.base_position_error_m =
+        (estimate_.q.base_position_m - world_->base_pose().translation()).norm();
+
+  // The command state moves on.
+  if (cs == wbc::ControllerStatus::kOk) {
+    input_.q = output_.q_next;
+    input_.v = output_.v_next;
+  } else {
+    input_.v.setZero();
+  }
+  record_.total_us = us_since(t_start);
+  if (tick_us_.size() < tick_us_.capacity()) tick_us_.push_back(record_.total_us);
+
+  const hal::HalStatus wt = hal_->wait_for_tick(deadline_ns_);
+  if (wt == hal::HalStatus::kDeadlineMiss) {
+    record_.overrun = 1;
+    ++summary_.overruns;
+    deadline_ns_ = hal_->now_ns();
+  }
+  if (log_) (void)log_->push(record_);
+  ++tick_;
+  summary_.ticks = tick_;
+  summary_.time_s = static_cast<double>(tick_) * kPeriodS;
+  if (wt == hal::HalStatus::kFault) return on_fault();
+  if (ev.done) return LoopStatus::kDone;
+  if (config_.duration_cap_s > 0.0 && summary_.time_s >= config_.duration_cap_s - 1e-9)
+    return LoopStatus::kDone;
+  return LoopStatus::kOk;
+}
+
+const LoopSummary& ControlLoop::finish() {
+  if (finished_) return summary_;
+  finished_ = true;
+  if (worker_) worker_->stop();
+  if (active_) {
+    (void)hal_->deactivate();
+    active_ = false;
+  }
+  if (summary_.outcome == LoopStatus::kOk) summary_.outcome = LoopStatus::kDone;
+  if (log_ && log_->running()) {
+    (void)log_->stop();
+    summary_.log_records_dropped = log_->stats().records_dropped;
+  }
+  if (world_) summary_.box_end_x_m = world_->box_pose().translation().x();
+  if (!tick_us_.empty()) {
+    std::vector<double> t = tick_us_;
+    std::sort(t.begin(), t.end());
+    auto pct = [&](double p) {
+      const auto i = static_cast<std::size_t>(p * static_cast<double>(t.size() - 1));
+      return t[i];
+    };
+    summary_.tick_p50_us = pct(0.5);
+    summary_.tick_p99_us = pct(0.99);
+    summary_.tick_max_us = t.back();
+  }
+  if (summary_.ticks > 0)
+    summary_.qp_iterations_mean = qp_iterations_sum_ / static_cast<double>(summary_.ticks);
+  return summary_;
+}
+
+LoopStatus ControlLoop::run(const LoopConfig& config) {
+  LoopStatus st = configure(config);
+  if (st != LoopStatus::kOk) return st;
+  st = activate();
+  if (st != LoopStatus::kOk) return st;
+  do {
+    st = tick();
+  } while (st == LoopStatus::kOk);
+  (void)finish();
+  return summary_.outcome;
+}
+
+void print_summary(const LoopSummary& s, const LoopConfig& config) {
+  std::printf("scenario      %s (region: %s)\n", to_string(config.scenario),
+              config.region_mode == RegionMode::kWorker ? "worker" : "inline");
+  std::printf("outcome       %s after %llu ticks (%.2f s)\n", to_string(s.outcome),
+              static_cast<unsigned long long>(s.ticks), s.time_s);
+  if (s.outcome == LoopStatus::kHalFault)
+    std::printf("fault         device %s index %d reason %s at %.3f s (detail %u)\n",
+                hal::to_string(s.fault.device), s.fault.index, hal::to_string(s.fault.reason),
+                1e-9 * static_cast<double>(s.fault.time_ns), s.fault.detail);
+  const char* hands[2] = {"right hand", "left hand"};
+  for (std::size_t h = 0; h < 2; ++h)
+    if (s.force_error[h].samples > 0)
+      std::printf("force error   %s: RMS %.2f N, max %.2f N over %d regulated ticks\n", hands[h],
+                  s.force_error[h].rms(), s.force_error[h].max_abs, s.force_error[h].samples);
+  std::printf("box           x %.4f -> %.4f m (displacement %.1f mm)\n", s.box_start_x_m,
+              s.box_end_x_m, 1e3 * (s.box_end_x_m - s.box_start_x_m));
+  std::printf("balance       min margin %.1f mm (command CoM); %d ticks without region\n",
+              1e3 * s.min_margin_m, s.ticks_without_region);
+  std::printf("qp            %d failures; iterations mean %.1f max %d\n", s.qp_failures,
+              s.qp_iterations_mean, s.qp_iterations_max);
+  std::printf("tick compute  p50 %.0f us, p99 %.0f us, max %.0f us; %d overruns\n", s.tick_p50_us,
+              s.tick_p99_us, s.tick_max_us, s.overruns);
+  if (config.region_mode == RegionMode::kInline)
+    std::printf("region inline %d computations, max %.0f us\n", s.region_computations,
+                s.region_compute_max_us);
+  std::printf("log           %s (%llu records dropped)\n",
+              s.log_path.empty() ? "(none)" : s.log_path.c_str(),
+              static_cast<unsigned long long>(s.log_records_dropped));
+}
+
+}  // namespace firmware

@@ -1,0 +1,402 @@
+#include "firmware/scenario.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "hrp4/hrp4.hpp"
+
+namespace firmware {
+namespace {
+
+struct Step {
+  Phase phase;
+  double duration_s;
+};
+
+constexpr Step kHandForce[] = {
+    {Phase::kStand, 1.0},       {Phase::kRightApproach, 2.5}, {Phase::kRightDescend, 1.0},
+    {Phase::kRightRampIn, 1.5}, {Phase::kRightHold, 1.0},     {Phase::kRightCosine, 4.0},
+    {Phase::kRightHold, 1.0},   {Phase::kRightRampOut, 1.0},  {Phase::kRightLeave, 1.5},
+    {Phase::kDone, 0.0},
+};
+constexpr Step kBoxPush[] = {
+    {Phase::kStand, 1.0},       {Phase::kRightApproach, 2.5}, {Phase::kRightDescend, 1.0},
+    {Phase::kRightRampIn, 1.5}, {Phase::kRightHold, 0.5},     {Phase::kLeftApproach, 2.5},
+    {Phase::kLeftDescend, 1.0}, {Phase::kLeftRampIn, 1.5},    {Phase::kLeftHold, 1.0},
+    {Phase::kPush, 3.0},        {Phase::kLeftHold, 1.0},      {Phase::kLeftRampOut, 1.5},
+    {Phase::kLeftLeave, 1.5},   {Phase::kRightRampOut, 1.5},  {Phase::kRightLeave, 1.5},
+    {Phase::kDone, 0.0},
+};
+
+constexpr double kMoveSettle_s = 0.5;  // a move ends this long before its phase
+constexpr double kRampIn_s = 1.0;      // bound and target ramps
+
+const Step* sequence(ScenarioId id, int* count) {
+  if (id == ScenarioId::kHandForce) {
+    *count = static_cast<int>(std::size(kHandForce));
+    return kHandForce;
+  }
+  *count = static_cast<int>(std::size(kBoxPush));
+  return kBoxPush;
+}
+
+// Slot indices (ContactSlot order).
+constexpr int kRh = 2, kLh = 3;
+
+int hand_slot(Phase p) {
+  switch (p) {
+    case Phase::kLeftApproach:
+    case Phase::kLeftDescend:
+    case Phase::kLeftRampIn:
+    case Phase::kLeftHold:
+    case Phase::kPush:
+    case Phase::kLeftRampOut:
+    case Phase::kLeftLeave:
+      return kLh;
+    default:
+      return kRh;
+  }
+}
+
+int find_contact(const wbc::ControllerInput& in, int frame) {
+  for (int c = 0; c < in.contacts.size(); ++c)
+    if (in.contacts[c].frame == frame) return c;
+  return -1;
+}
+
+int find_force_task(const wbc::ControllerInput& in, int contact) {
+  for (int i = 0; i < in.force_tasks.size(); ++i)
+    if (in.force_tasks[i].contact == contact) return i;
+  return -1;
+}
+
+void remove_force_task(wbc::ControllerInput& in, int contact) {
+  const int i = find_force_task(in, contact);
+  if (i < 0) return;
+  for (int k = i; k + 1 < in.force_tasks.size(); ++k) in.force_tasks[k] = in.force_tasks[k + 1];
+  in.force_tasks.pop_back();
+}
+
+void remove_contact(wbc::ControllerInput& in, int frame) {
+  const int c = find_contact(in, frame);
+  if (c < 0) return;
+  remove_force_task(in, c);
+  for (int k = c; k + 1 < in.contacts.size(); ++k) {
+    in.contacts[k] = in.contacts[k + 1];
+    in.measured_forces_N[static_cast<std::size_t>(k)] =
+        in.measured_forces_N[static_cast<std::size_t>(k + 1)];
+  }
+  in.contacts.pop_back();
+  for (int i = 0; i < in.force_tasks.size(); ++i)
+    if (in.force_tasks[i].contact > c) --in.force_tasks[i].contact;
+}
+
+int find_frame_task(const wbc::ControllerInput& in, int frame) {
+  for (int i = 0; i < in.frame_tasks.size(); ++i)
+    if (in.frame_tasks[i].frame == frame) return i;
+  return -1;
+}
+
+void remove_frame_task(wbc::ControllerInput& in, int frame) {
+  const int i = find_frame_task(in, frame);
+  if (i < 0) return;
+  for (int k = i; k + 1 < in.frame_tasks.size(); ++k) in.frame_tasks[k] = in.frame_tasks[k + 1];
+  in.frame_tasks.pop_back();
+}
+
+wbc::ContactConstraint contact_of(const wbc::Surface& s, double friction) {
+  wbc::ContactConstraint c;
+  c.frame = s.frame;
+  for (int i = 0; i < s.points_m.size() && i < wbc::kMaxPointsPerContact; ++i)
+    (void)c.points_m.push_back(s.points_m[i]);
+  c.friction = friction;
+  return c;
+}
+
+// Palm poses of the script (surface frames: z is the force on the robot).
+wbc::Isometry3 right_on_table(const ScenarioSettings& s, double lift_m) {
+  wbc::Isometry3 p = wbc::Isometry3::Identity();
+  // Facing down (surface z up), fingers forward: Rz(+90 deg).
+  p.linear() = Eigen::AngleAxisd(M_PI / 2, wbc::Vector3::UnitZ()).toRotationMatrix();
+  p.translation() = wbc::Vector3(s.right_x_m, s.right_y_m, s.table_height_m + lift_m);
+  return p;
+}
+
+wbc::Isometry3 left_on_box(const ScenarioSettings& s, double back_m) {
+  wbc::Isometry3 p = wbc::Isometry3::Identity();
+  // Facing the box (surface z = -x), fingers up (y = z, x = -y).
+  p.linear() << 0, 0, -1,  //
+      -1, 0, 0,            //
+      0, 1, 0;
+  p.translation() = wbc::Vector3(s.box_side_x_m - back_m, s.box_y_m, s.box_z_m);
+  return p;
+}
+
+double hand_force(const ScenarioState& st, int slot) {
+  if (slot == kLh) return st.settings.box_force_N;
+  return st.id == ScenarioId::kHandForce ? st.settings.table_force_N
+                                         : st.settings.push_table_force_N;
+}
+
+}  // namespace
+
+double smooth_step(double u) {
+  const double s = std::clamp(u, 0.0, 1.0);
+  return s * s * (3.0 - 2.0 * s);
+}
+
+const char* to_string(Phase phase) {
+  const auto i = static_cast<std::size_t>(phase);
+  return i < kPhaseNames.size() ? kPhaseNames[i].data() : "unknown";
+}
+
+const char* to_string(ScenarioId id) {
+  switch (id) {
+    case ScenarioId::kHandForce:
+      return "hand-force";
+    case ScenarioId::kBoxPush:
+      return "box-push-12.5kg";
+    case ScenarioId::kBoxPushLight:
+      return "box-push-7.5kg";
+  }
+  return "unknown";
+}
+
+double scenario_duration_s(ScenarioId id) {
+  int n = 0;
+  const Step* seq = sequence(id, &n);
+  double t = 0.0;
+  for (int i = 0; i < n; ++i) t += seq[i].duration_s;
+  return t;
+}
+
+bool configure_scenario(ScenarioId id, const ScenarioSettings& settings,
+                        const wbc::SurfaceSet& surfaces, ScenarioState& state,
+                        ScenarioSurfaces& si) {
+  state = ScenarioState{};
+  state.id = id;
+  state.settings = settings;
+  const char* names[4] = {hrp4::kRightFootSurface, hrp4::kLeftFootSurface, hrp4::kRightHandSurface,
+                          hrp4::kLeftHandSurface};
+  for (std::size_t i = 0; i < 4; ++i) {
+    si.index[i] = surfaces.find(names[i]);
+    if (si.index[i] < 0) return false;
+    state.surface_frames[i] = surfaces.surfaces[si.index[i]].frame;
+  }
+  return true;
+}
+
+void start_scenario(const wbc::SurfaceSet& surfaces, const ScenarioSurfaces& si,
+                    ScenarioState& state, wbc::ControllerInput& input) {
+  state.step = 0;
+  state.entered = false;
+  state.target_force_N = {};
+  state.regulated = {};
+  input.contacts.clear();
+  input.force_tasks.clear();
+  input.frame_tasks.clear();
+  input.com.enabled = false;
+  input.com_admittance.enabled = false;
+  input.posture.target_rad = input.q.joint_positions;
+  for (std::size_t f = 0; f < 2; ++f)
+    (void)input.contacts.push_back(
+        contact_of(surfaces.surfaces[si.index[f]], state.settings.foot_friction));
+}
+
+Phase current_phase(const ScenarioState& state) {
+  int n = 0;
+  const Step* seq = sequence(state.id, &n);
+  return seq[std::min(state.step, n - 1)].phase;
+}
+
+ScenarioEvents update_scenario(const wbc::Model& model, const wbc::Data& data,
+                               const wbc::SurfaceSet& surfaces, const ScenarioSurfaces& si,
+                               double t_s, ScenarioState& st, wbc::ControllerInput& in) {
+  ScenarioEvents ev;
+  int n = 0;
+  const Step* seq = sequence(st.id, &n);
+  // Advance through finished phases (entry actions run below, once per phase).
+  if (!st.entered) {
+    st.phase_start_s = t_s;
+  } else if (seq[st.step].phase != Phase::kDone &&
+             t_s >= st.phase_start_s + seq[st.step].duration_s - 1e-9) {
+    st.phase_start_s += seq[st.step].duration_s;
+    ++st.step;
+    st.entered = false;
+  }
+  const Phase phase = seq[st.step].phase;
+  const double duration = seq[st.step].duration_s;
+  const int slot = hand_slot(phase);
+  const int hand = slot == kRh ? 0 : 1;
+  const std::size_t hs = static_cast<std::size_t>(hand);
+  const int frame = st.surface_frames[static_cast<std::size_t>(slot)];
+  const wbc::Surface& surface = surfaces.surfaces[si.index[static_cast<std::size_t>(slot)]];
+  const ScenarioSettings& s = st.settings;
+  const double force = hand_force(st, slot);
+  const double bound =
+      s.bound_factor * (slot == kRh && st.id == ScenarioId::kHandForce ? s.table_force_N : force);
+  const bool entering = !st.entered;
+  st.entered = true;
+  const double tau = t_s - st.phase_start_s;
+
+  auto start_move = [&](const wbc::Isometry3& target, double move_s) {
+    st.move_start = wbc::frame_placement(model, data, frame);
+    st.move_target = target;
+    st.move_duration_s = move_s;
+    st.move_frame = frame;
+    if (find_frame_task(in, frame) < 0) {
+      wbc::FrameTask task;
+      task.frame = frame;
+      task.stiffness = s.frame_stiffness;
+      task.damping = s.frame_damping;
+      (void)in.frame_tasks.push_back(task);
+    }
+  };
+
+  switch (phase) {
+    case Phase::kStand:
+    case Phase::kDone:
+      break;
+    case Phase::kRightApproach:
+      if (entering) start_move(right_on_table(s, s.approach_offset_m), duration - kMoveSettle_s);
+      break;
+    case Phase::kRightDescend:
+      if (entering) start_move(right_on_table(s, 0.0), duration - kMoveSettle_s);
+      break;
+    case Phase::kLeftApproach:
+      if (entering) start_move(left_on_box(s, s.approach_offset_m), duration - kMoveSettle_s);
+      break;
+    case Phase::kLeftDescend:
+      if (entering) start_move(left_on_box(s, s.box_standoff_m), duration - kMoveSettle_s);
+      break;
+    case Phase::kRightRampIn:
+    case Phase::kLeftRampIn: {
+      if (entering) {
+        remove_frame_task(in, frame);
+        st.move_frame = -1;
+        wbc::ContactConstraint c = contact_of(surface, s.friction);
+        c.constrained_axes[2] = false;  // the normal is the admittance task's
+        c.max_normal_force_N = 0.0;
+        (void)in.contacts.push_back(c);
+        wbc::ForceAdmittanceTask f;
+        f.contact = in.contacts.size() - 1;
+        f.admittance_mps_per_N = s.admittance_mps_per_N;
+        (void)in.force_tasks.push_back(f);
+        ev.contact_set_changed = true;
+      }
+      const double u = smooth_step(tau / kRampIn_s);
+      const int c = find_contact(in, frame);
+      if (c >= 0) in.contacts[c].max_normal_force_N = bound * u;
+      st.target_force_N[hs] = force * u;
+      ev.ramping = tau <= kRampIn_s + 1e-9;
+      st.regulated[hs] = tau > kRampIn_s + 0.25;  // after the ramp's transient
+      break;
+    }
+    case Phase::kRightHold:
+    case Phase::kLeftHold: {
+      const int c = find_contact(in, frame);
+      if (entering && c >= 0 && find_force_task(in, c) < 0) {
+        // Back from a push: the normal is free again, the admittance restarts from rest.
+        in.contacts[c].constrained_axes[2] = false;
+        in.contacts[c].reference_velocity.setZero();
+        in.contacts[c].reference_acceleration.setZero();
+        wbc::ForceAdmittanceTask f;
+        f.contact = c;
+        f.admittance_mps_per_N = s.admittance_mps_per_N;
+        (void)in.force_tasks.push_back(f);
+        ev.contact_set_changed = true;
+        ev.force_task_restarted = true;
+      }
+      // After a push the force is the box's, not the target: regulate from the next phase.
+      st.target_force_N[hs] = force;
+      const bool after_push = st.step > 0 && seq[st.step - 1].phase == Phase::kPush;
+      st.regulated[hs] = !(after_push && tau < 0.5);
+      break;
+    }
+    case Phase::kRightCosine: {
+      const double mid = 0.5 * (force + s.cosine_min_force_N);
+      const double amp = 0.5 * (force - s.cosine_min_force_N);
+      st.target_force_N[hs] = mid + amp * std::cos(2.0 * M_PI * tau / s.cosine_period_s);
+      st.regulated[hs] = true;
+      break;
+    }
+    case Phase::kPush: {
+      const int c = find_contact(in, frame);
+      if (c < 0) break;
+      if (entering) {
+        remove_force_task(in, c);
+        in.contacts[c].constrained_axes[2] = true;
+        st.regulated[hs] = false;
+        ev.contact_set_changed = true;
+      }
+      const double T = s.push_duration_s;
+      const double u = std::clamp(tau / T, 0.0, 1.0);
+      const double v = s.push_distance_m / T * 6.0 * u * (1.0 - u);
+      const double a = tau < T ? s.push_distance_m / (T * T) * 6.0 * (1.0 - 2.0 * u) : 0.0;
+      in.contacts[c].reference_velocity.setZero();
+      in.contacts[c].reference_acceleration.setZero();
+      in.contacts[c].reference_velocity(0) = v;
+      in.contacts[c].reference_acceleration(0) = a;
+      break;
+    }
+    case Phase::kRightRampOut:
+    case Phase::kLeftRampOut: {
+      if (entering) {
+        st.leaving_frame = frame;
+        ev.contact_set_changed = true;  // the region of the set without it, once
+      }
+      const double u = 1.0 - smooth_step(tau / duration);
+      const int c = find_contact(in, frame);
+      if (c >= 0) in.contacts[c].max_normal_force_N = bound * u;
+      st.target_force_N[hs] = force * u;
+      st.regulated[hs] = false;
+      break;
+    }
+    case Phase::kRightLeave:
+    case Phase::kLeftLeave:
+      if (entering) {
+        remove_contact(in, frame);
+        st.leaving_frame = -1;
+        st.target_force_N[hs] = 0.0;
+        ev.contact_set_changed = true;
+        wbc::Isometry3 target = wbc::frame_placement(model, data, frame);
+        if (slot == kRh)
+          target.translation().z() += s.leave_distance_m;
+        else
+          target.translation().x() -= s.leave_distance_m;
+        start_move(target, duration - kMoveSettle_s);
+      }
+      break;
+  }
+
+  // The palm's frame task follows its move (smooth position, slerped orientation).
+  if (st.move_frame >= 0) {
+    const int i = find_frame_task(in, st.move_frame);
+    if (i >= 0) {
+      const bool moving = phase == Phase::kRightApproach || phase == Phase::kRightDescend ||
+                          phase == Phase::kLeftApproach || phase == Phase::kLeftDescend ||
+                          phase == Phase::kRightLeave || phase == Phase::kLeftLeave;
+      const double u = moving ? smooth_step(tau / st.move_duration_s) : 1.0;
+      const Eigen::Quaterniond q0(st.move_start.linear()), q1(st.move_target.linear());
+      wbc::Isometry3 pose = wbc::Isometry3::Identity();
+      pose.translation() = (1 - u) * st.move_start.translation() + u * st.move_target.translation();
+      pose.linear() = q0.slerp(u, q1).toRotationMatrix();
+      in.frame_tasks[i].target = pose;
+    }
+  }
+  // Regulated contacts' targets into their force tasks.
+  for (int h = 0; h < 2; ++h) {
+    const int c = find_contact(in, st.surface_frames[static_cast<std::size_t>(2 + h)]);
+    if (c < 0) {
+      st.regulated[static_cast<std::size_t>(h)] = false;
+      continue;
+    }
+    const int f = find_force_task(in, c);
+    if (f >= 0)
+      in.force_tasks[f].target_normal_force_N = st.target_force_N[static_cast<std::size_t>(h)];
+  }
+  ev.done = phase == Phase::kDone;
+  return ev;
+}
+
+}  // namespace firmware

@@ -1,0 +1,236 @@
+// Tests of the controller executable's loop (firmware::ControlLoop) running the paper's
+// scenario 1 (right-hand force regulation on the table) on the ODE simulation through the HAL.
+// Oracles are the simulator's ground truth, never the loop's own numbers: the palm-table
+// contact force summed by ODE (ContactPair::kRobotTable), the palm's true pose, the joints'
+// true angles. Also: determinism of the log, and a HAL fault mid-run.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "balance/region_queries.hpp"
+#include "firmware/control_loop.hpp"
+#include "firmware/scenario.hpp"
+#include "hrp4/hrp4.hpp"
+
+namespace {
+
+using firmware::LoopStatus;
+using firmware::Phase;
+
+std::string temp_path(const char* name) {
+  return (std::filesystem::temp_directory_path() / name).string();
+}
+
+firmware::LoopConfig hand_force_config(const std::string& log) {
+  firmware::LoopConfig c;
+  c.scenario = firmware::ScenarioId::kHandForce;
+  c.region_mode = firmware::RegionMode::kInline;
+  c.log_path = log;
+  return c;
+}
+
+// Measured on scenario 1 with the default servo (Kp_j = 20 effort_j) and admittance; see
+// firmware/README.md for the numbers.
+constexpr double kForceRmsTolerance_N = 5.0;  // measured 3.6 N (true contact force)
+
+bool regulated_phase(Phase p) { return p == Phase::kRightHold || p == Phase::kRightCosine; }
+
+TEST(Scenario, DurationsAndPhases) {
+  EXPECT_NEAR(firmware::scenario_duration_s(firmware::ScenarioId::kHandForce), 14.5, 1e-12);
+  EXPECT_NEAR(firmware::scenario_duration_s(firmware::ScenarioId::kBoxPush), 22.5, 1e-12);
+  EXPECT_GT(firmware::scenario_duration_s(firmware::ScenarioId::kBoxPush), 20.0);
+  EXPECT_EQ(firmware::smooth_step(-1.0), 0.0);
+  EXPECT_EQ(firmware::smooth_step(2.0), 1.0);
+  EXPECT_NEAR(firmware::smooth_step(0.5), 0.5, 1e-15);
+}
+
+// The whole scenario 1, inline region: no QP failure, the command CoM inside the region the
+// QP used on every tick, the true table force tracks the target, the hand leaves.
+TEST(Scenario, HandForceRegulationCompletes) {
+  auto loop = std::make_unique<firmware::ControlLoop>();
+  const std::string log = temp_path("test_scenario_hand.csv");
+  ASSERT_EQ(loop->configure(hand_force_config(log)), LoopStatus::kOk);
+  ASSERT_EQ(loop->activate(), LoopStatus::kOk);
+  const sim::PhysicsWorld& w = loop->world();
+  const int palm = w.frame_index(hrp4::kRightPalm);
+  ASSERT_GE(palm, 0);
+  int ticks = 0, without_region = 0, outside = 0, failures = 0;
+  double worst_margin = 1e9, sum_sq = 0.0, max_err = 0.0;
+  int regulated = 0;
+  double peak_force = 0.0;
+  LoopStatus st = LoopStatus::kOk;
+  while (st == LoopStatus::kOk && ticks < 4000) {
+    const double target = loop->scenario().target_force_N[0];
+    const Phase phase = firmware::current_phase(loop->scenario());
+    st = loop->tick();
+    ++ticks;
+    if (loop->output().status != wbc::ControllerStatus::kOk) ++failures;
+    // Independent check of the margin: the region in use against the QP's CoM.
+    const balance::Region* r = loop->region_in_use();
+    if (r == nullptr) {
+      ++without_region;
+    } else {
+      const double m = balance::signed_margin_m(*r, loop->output().com_m);
+      worst_margin = std::min(worst_margin, m);
+      if (m < -1e-6) ++outside;
+    }
+    // Ground truth: the table's force on the robot (vertical), after the tick's physics.
+    const double truth_N = w.contact_force(sim::ContactPair::kRobotTable).z();
+    peak_force = std::max(peak_force, truth_N);
+    if (regulated_phase(phase)) {
+      const double e = target - truth_N;
+      sum_sq += e * e;
+      max_err = std::max(max_err, std::abs(e));
+      ++regulated;
+    }
+  }
+  const firmware::LoopSummary& s = loop->finish();
+  const double rms = regulated > 0 ? std::sqrt(sum_sq / regulated) : 1e9;
+  std::printf(
+      "[hand force] %d ticks, %d regulated: true-force error RMS %.2f N max %.2f N, "
+      "peak %.1f N; logged (estimated) RMS %.2f max %.2f; worst margin %.1f mm; tick "
+      "p50 %.0f p99 %.0f max %.0f us; QP iterations max %d\n",
+      ticks, regulated, rms, max_err, peak_force, s.force_error[0].rms(), s.force_error[0].max_abs,
+      1e3 * worst_margin, s.tick_p50_us, s.tick_p99_us, s.tick_max_us, s.qp_iterations_max);
+  EXPECT_EQ(st, LoopStatus::kDone);
+  EXPECT_EQ(s.outcome, LoopStatus::kDone);
+  EXPECT_EQ(failures, 0);
+  EXPECT_EQ(s.qp_failures, 0);
+  EXPECT_EQ(without_region, 0);
+  EXPECT_EQ(outside, 0) << "worst margin " << worst_margin;
+  EXPECT_GT(regulated, 900);  // 1 + 4 + 1 s of regulation
+  EXPECT_LT(rms, kForceRmsTolerance_N);
+  // The hand left: no table force, the true palm well above the table.
+  EXPECT_LT(std::abs(w.contact_force(sim::ContactPair::kRobotTable).z()), 1e-6);
+  EXPECT_GT(w.frame_pose(palm).translation().z(), 0.70 + 0.05);
+  EXPECT_EQ(s.log_records_dropped, 0u);
+  std::filesystem::remove(log);
+}
+
+// The simulator's saturated-P servo (sim::ServoConfig::stiffness_per_effort_per_rad, added
+// for the force regulation): standing still, every loaded joint settles where its torque bound
+// equals its load, |q_cmd - q| = (|tau| - margin) / Kp_j, tau the joint torque ODE reports.
+TEST(Scenario, SimServoStiffnessIsASaturatedPServo) {
+  sim::SceneConfig c;
+  c.urdf_path = hrp4::default_urdf_path();
+  c.table.enabled = false;
+  c.box.enabled = false;
+  c.servo.stiffness_per_effort_per_rad = 100.0;
+  sim::PhysicsWorld w;
+  ASSERT_EQ(w.create(c), sim::Status::kOk);
+  std::vector<double> q(static_cast<std::size_t>(w.num_joints()), 0.0);
+  for (const hrp4::JointAngleDeg& ja : hrp4::kHalfSitting)
+    q[static_cast<std::size_t>(w.joint_index(ja.joint))] = ja.degrees * M_PI / 180.0;
+  ASSERT_EQ(w.reset(q), sim::Status::kOk);
+  ASSERT_EQ(w.step(1500), sim::Status::kOk);
+  int checked = 0;
+  for (int j = 0; j < w.num_joints(); ++j) {
+    const double tau = std::abs(w.joint_torque(j));
+    if (tau < 2.0) continue;  // unloaded joints sit inside the margin
+    const double kp = 100.0 * w.joint_effort_limit(j);
+    const double expected = (tau - c.servo.stiffness_margin_Nm) / kp;
+    const double err = std::abs(q[static_cast<std::size_t>(j)] - w.joint_position(j));
+    EXPECT_NEAR(err, expected, 0.05 * expected + 2e-5) << w.joint_name(j) << " tau " << tau;
+    ++checked;
+  }
+  EXPECT_GE(checked, 6);  // at least the legs' pitch joints carry the weight
+}
+
+// Log lines without the timing columns (wall-clock compute times are not reproducible).
+std::vector<std::string> log_without_timing(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::string> lines;
+  std::string line;
+  std::vector<bool> drop;
+  while (std::getline(in, line)) {
+    if (line.rfind('#', 0) == 0) continue;
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) cells.push_back(cell);
+    if (drop.empty()) {
+      for (const std::string& c : cells)
+        drop.push_back(c.rfind("t_", 0) == 0 && c.size() > 3 && c.substr(c.size() - 3) == "_us");
+    }
+    std::string kept;
+    for (std::size_t i = 0; i < cells.size(); ++i)
+      if (i >= drop.size() || !drop[i]) kept += cells[i] + ",";
+    lines.push_back(kept);
+  }
+  return lines;
+}
+
+// Two runs of the same scenario (inline region: no thread timing involved) log the same
+// numbers to the last bit (17 significant digits).
+TEST(Scenario, InlineRunsAreDeterministic) {
+  std::string paths[2] = {temp_path("test_scenario_det_a.csv"),
+                          temp_path("test_scenario_det_b.csv")};
+  for (const std::string& p : paths) {
+    firmware::LoopConfig c = hand_force_config(p);
+    c.duration_cap_s = 6.0;  // through the approach, the touch and the force ramp
+    c.log_digits = 17;
+    auto loop = std::make_unique<firmware::ControlLoop>();
+    ASSERT_EQ(loop->run(c), LoopStatus::kDone);
+  }
+  const std::vector<std::string> a = log_without_timing(paths[0]);
+  const std::vector<std::string> b = log_without_timing(paths[1]);
+  ASSERT_EQ(a.size(), 1u + 1200u);  // header + 6 s of 5 ms ticks
+  ASSERT_EQ(a.size(), b.size());
+  int differing = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) differing += a[i] == b[i] ? 0 : 1;
+  EXPECT_EQ(differing, 0);
+  // The timing columns were removed, nothing else (43 + 4 x 11 columns remain).
+  EXPECT_NE(a[0].find("rh_meas_fn_n"), std::string::npos);
+  EXPECT_EQ(a[0].find("_us,"), std::string::npos);
+  for (const std::string& p : paths) std::filesystem::remove(p);
+}
+
+// A drive fault mid-run (palm on the table): the loop stops with the fault reported, and the
+// robot holds its last command (true joint angles stay near it, the base does not fall).
+TEST(Scenario, HalFaultStopsTheLoopAndTheRobotHolds) {
+  auto loop = std::make_unique<firmware::ControlLoop>();
+  firmware::LoopConfig c = hand_force_config("");
+  ASSERT_EQ(loop->configure(c), LoopStatus::kOk);
+  ASSERT_EQ(loop->activate(), LoopStatus::kOk);
+  for (int k = 0; k < 1300; ++k) ASSERT_EQ(loop->tick(), LoopStatus::kOk) << k;  // 6.5 s
+  ASSERT_EQ(firmware::current_phase(loop->scenario()), Phase::kRightHold);
+  const hal::Commands last = loop->commands();
+  hal::Fault f;
+  f.device = hal::Device::kJoint;
+  f.index = 3;
+  f.reason = hal::FaultReason::kDriveFault;
+  f.detail = 0x2310;
+  loop->hal().inject_fault(f);
+  EXPECT_EQ(loop->tick(), LoopStatus::kHalFault);
+  EXPECT_EQ(loop->tick(), LoopStatus::kWrongState);  // stopped
+  const firmware::LoopSummary& s = loop->finish();
+  EXPECT_EQ(s.outcome, LoopStatus::kHalFault);
+  EXPECT_EQ(s.fault.device, hal::Device::kJoint);
+  EXPECT_EQ(s.fault.index, 3);
+  EXPECT_EQ(s.fault.reason, hal::FaultReason::kDriveFault);
+  EXPECT_EQ(s.fault.detail, 0x2310u);
+  EXPECT_EQ(loop->hal().state(), hal::LifecycleState::kFault);
+  // The physics goes on (the HAL steps it in kFault) with the drives on the last command.
+  const sim::PhysicsWorld& w = loop->world();
+  const double base_z0 = w.base_pose().translation().z();
+  sim::SimRobotHal& h = loop->hal();
+  for (int k = 0; k < 100; ++k)
+    EXPECT_EQ(h.wait_for_tick(h.now_ns() + 5'000'000), hal::HalStatus::kFault);
+  double worst = 0.0;
+  for (int j = 0; j < last.count; ++j)
+    worst = std::max(worst, std::abs(w.joint_position(h.world_joint(j)) -
+                                     last.position_rad[static_cast<std::size_t>(j)]));
+  std::printf("[fault] after 0.5 s of hold: max |q - q_cmd| %.4f rad, base z %.4f -> %.4f m\n",
+              worst, base_z0, w.base_pose().translation().z());
+  EXPECT_LT(worst, 0.05);  // the finite servo stiffness lets loaded joints sag a little
+  EXPECT_NEAR(w.base_pose().translation().z(), base_z0, 0.01);
+}
+
+}  // namespace
