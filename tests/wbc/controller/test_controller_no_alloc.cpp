@@ -53,7 +53,11 @@ TEST(ControllerNoAlloc, TheChecksSeeAnAllocation) {
   const std::size_t n = guard.count();
   guard.release();
   Eigen::internal::set_is_malloc_allowed(true);
-  EXPECT_GE(n, 1u);
+  // Under sanitizers the C allocator belongs to the sanitizer runtime and is not counted
+  // (Eigen allocates with malloc); Eigen's own check still sees it.
+  if (balance::test::malloc_is_counted()) {
+    EXPECT_GE(n, 1u);
+  }
   EXPECT_GE(g_eigen_assert_failures - eigen_before, 1);
   EXPECT_EQ(m(3, 3), 1.0);
 }
