@@ -43,6 +43,19 @@ Vector3 rotation_error(const Matrix3& target, const Matrix3& current) {
   return aa.axis() * aa.angle();
 }
 
+// Wrench at the surface frame origin of a unit weight on edge `e` of the friction pyramid of
+// the point `point_m` (surface xy): edges n + mu (+-t1, +-t2), so n . edge = 1. World axes.
+Vector6 unit_edge_wrench(const Matrix3& rot, const Eigen::Vector2d& point_m, double friction,
+                         int e) {
+  const Vector3 tangent = (e < 2 ? rot.col(0) : rot.col(1)) * ((e % 2 == 0) ? 1.0 : -1.0);
+  const Vector3 edge = rot.col(2) + friction * tangent;
+  const Vector3 r = rot * Vector3(point_m.x(), point_m.y(), 0.0);
+  Vector6 wrench;
+  wrench.head<3>() = edge;  // (not a comma initializer: GCC 12 -Warray-bounds with AVX)
+  wrench.tail<3>() = r.cross(edge);
+  return wrench;
+}
+
 ControllerStatus check_input(const Model& model, const ControllerInput& in) {
   const int nv = model.nv();
   if (in.q.joint_positions.size() != model.n_joints || in.v.size() != nv ||
@@ -297,17 +310,11 @@ ControllerStatus build_qp(const Model& model, const ControllerSettings& settings
     const Vector6 vel = frame_velocity(model, dyn, k.frame);
     const Vector6 drift = frame_drift(model, dyn, k.frame);
     const Matrix3 rot = pose.linear();
-    const Vector3 normal = rot.col(2), t1 = rot.col(0), t2 = rot.col(1);
-    const std::array<Vector3, kEdgesPerPoint> dirs{t1, Vector3(-t1), t2, Vector3(-t2)};
 
     int col = lambda_offset[cs];
     for (int p = 0; p < k.points_m.size(); ++p) {
-      const Vector3 r = rot * Vector3(k.points_m[p].x(), k.points_m[p].y(), 0.0);
       for (int e = 0; e < kEdgesPerPoint; ++e, ++col) {
-        const Vector3 edge = normal + k.friction * dirs[static_cast<std::size_t>(e)];
-        Vector6 wrench;
-        wrench.head<3>() = edge;  // (not a comma initializer: GCC 12 -Warray-bounds with AVX)
-        wrench.tail<3>() = r.cross(edge);
+        const Vector6 wrench = unit_edge_wrench(rot, k.points_m[p], k.friction, e);
         // Generalized force of a unit edge weight: J^T w (nv).
         for (int i = 0; i < 6; ++i) qp.A_eq(i, col) = -jac.col(i).dot(wrench);
         for (int j = 0; j < nj; ++j) {
@@ -526,24 +533,17 @@ ControllerStatus solve_built_qp(const Model& model, const ControllerSettings& se
     const auto cs = static_cast<std::size_t>(c);
     const Matrix6V& jac = data.contact_jacobian[cs];
     const Matrix3 rot = frame_placement(model, dyn, k.frame).linear();
-    const Vector3 normal = rot.col(2), t1 = rot.col(0), t2 = rot.col(1);
-    const std::array<Vector3, kEdgesPerPoint> dirs{t1, Vector3(-t1), t2, Vector3(-t2)};
-    Vector3 force = Vector3::Zero(), moment = Vector3::Zero();
+    Vector6 total = Vector6::Zero();
     int col = lambda_offset[cs];
     for (int p = 0; p < k.points_m.size(); ++p) {
-      const Vector3 r = rot * Vector3(k.points_m[p].x(), k.points_m[p].y(), 0.0);
       for (int e = 0; e < kEdgesPerPoint; ++e, ++col) {
-        const Vector3 edge = (normal + k.friction * dirs[static_cast<std::size_t>(e)]) * x(col);
-        force += edge;
-        moment += r.cross(edge);
-        Vector6 wrench;
-        wrench.head<3>() = edge;  // (not a comma initializer: GCC 12 -Warray-bounds with AVX)
-        wrench.tail<3>() = r.cross(edge);
+        const Vector6 wrench = x(col) * unit_edge_wrench(rot, k.points_m[p], k.friction, e);
+        total += wrench;
         for (int j = 0; j < nj; ++j) out.torques_Nm(j) -= jac.col(6 + j).dot(wrench);
       }
     }
-    out.contact_forces_N[cs] = force;
-    out.contact_moments_Nm[cs] = moment;
+    out.contact_forces_N[cs] = total.head<3>();
+    out.contact_moments_Nm[cs] = total.tail<3>();
   }
   for (int c = in.contacts.size(); c < kMaxContacts; ++c) {
     out.contact_forces_N[static_cast<std::size_t>(c)].setZero();
