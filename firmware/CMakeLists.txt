@@ -26,8 +26,20 @@ if(TARGET sim_hal AND TARGET hrp4_description)
                         wbc balance Threads::Threads)
   rt_target_options(firmware_app)
 
-  # The command-line program (argument parsing and file-system setup: tool flags).
+  # firmware_cli: the program's command line (parsed into a LoopConfig) and its JSON summary.
+  # Not control-path code (run before / after the loop): tool flags.
+  add_library(firmware_cli
+    src/cli_options.cpp
+    src/summary_json.cpp
+  )
+  target_include_directories(firmware_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(firmware_cli PUBLIC firmware_app)
+  tool_target_options(firmware_cli)
+
+  # The command-line program (argument parsing and file-system setup: tool flags). --plots runs
+  # scripts/plot-log.py of this source tree.
   add_executable(hrp4-controller src/main.cpp)
-  target_link_libraries(hrp4-controller PRIVATE firmware_app)
+  target_link_libraries(hrp4-controller PRIVATE firmware_cli)
+  target_compile_definitions(hrp4-controller PRIVATE HRP4_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   tool_target_options(hrp4-controller)
 endif()

@@ -21,6 +21,11 @@ double us_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
 }
 
+// Base (BODY) height below which the robot has fallen (half-sitting: about 0.73 m).
+constexpr double kFallHeight_m = 0.45;
+// Region snapshot labels (RegionSnapshot::label).
+constexpr std::string_view kSnapshotLabels[] = {"contact_change", "ramp_or_move"};
+
 // FSM state of the loop (LogRecord::fsm_state).
 constexpr std::string_view kFsmNames[] = {"active", "hold", "fault"};
 constexpr uint8_t kFsmActive = 0, kFsmHold = 1, kFsmFault = 2;
@@ -49,6 +54,8 @@ const char* to_string(LoopStatus s) {
       return "region error";
     case LoopStatus::kLogError:
       return "log error";
+    case LoopStatus::kBackendUnavailable:
+      return "backend unavailable (the CAN backend is issue 5: not in this build)";
     case LoopStatus::kWrongState:
       return "wrong state";
   }
@@ -65,6 +72,7 @@ ControlLoop::~ControlLoop() {
 
 LoopStatus ControlLoop::configure(const LoopConfig& config) {
   if (configured_) return LoopStatus::kWrongState;
+  if (config.backend != Backend::kSim) return LoopStatus::kBackendUnavailable;
   config_ = config;
   model_ = std::make_unique<wbc::Model>();
   if (hrp4::load_hrp4(*model_, surfaces_) != hrp4::LoadStatus::kOk) return LoopStatus::kModelError;
@@ -74,6 +82,7 @@ LoopStatus ControlLoop::configure(const LoopConfig& config) {
   sim::SceneConfig scene;
   scene.urdf_path = hrp4::default_urdf_path();
   scene.box.mass_kg = config.scenario == ScenarioId::kBoxPushLight ? 7.5 : 12.5;
+  config_.scenario_settings.com_admittance = config.com_admittance;
   scene.servo.stiffness_per_effort_per_rad = config.servo_stiffness_per_effort;
   world_ = std::make_unique<sim::PhysicsWorld>();
   if (const sim::Status ss = world_->create(scene); ss != sim::Status::kOk) {
@@ -93,6 +102,7 @@ LoopStatus ControlLoop::configure(const LoopConfig& config) {
     return LoopStatus::kSimError;
   }
   sim_base_frame_ = world_->frame_index(hrp4::kBody);
+  sim_sole_frames_ = {world_->frame_index(hrp4::kRightSole), world_->frame_index(hrp4::kLeftSole)};
 
   // The HAL backend: firmware alone chooses it.
   hal_ = std::make_unique<sim::SimRobotHal>(*world_);
@@ -115,7 +125,8 @@ LoopStatus ControlLoop::configure(const LoopConfig& config) {
     return LoopStatus::kControllerError;
   wbc::init_input(model, input_);
   wbc::init_data(model, kinematics_);
-  if (!configure_scenario(config.scenario, config.scenario_settings, surfaces_, scenario_,
+  wbc::init_data(model, measured_kinematics_);
+  if (!configure_scenario(config.scenario, config_.scenario_settings, surfaces_, scenario_,
                           scenario_surfaces_))
     return LoopStatus::kModelError;
 
@@ -138,6 +149,8 @@ LoopStatus ControlLoop::configure(const LoopConfig& config) {
     header.period_s = kPeriodS;
     header.phase_names = std::span<const std::string_view>(kPhaseNames.data(), kPhaseNames.size());
     header.fsm_state_names = std::span<const std::string_view>(kFsmNames, std::size(kFsmNames));
+    header.snapshot_labels =
+        std::span<const std::string_view>(kSnapshotLabels, std::size(kSnapshotLabels));
     LogWriterConfig lc;
     lc.double_digits = config.log_digits;
     if (log_->start(config.log_path, header, lc) != LogStatus::kOk) return LoopStatus::kLogError;
@@ -181,8 +194,14 @@ LoopStatus ControlLoop::activate() {
     }
     if (worker_region_ == nullptr) return LoopStatus::kRegionError;
   }
+  for (std::size_t f = 0; f < 2; ++f)
+    if (sim_sole_frames_[f] >= 0)
+      sole_start_m_[f] = world_->frame_pose(sim_sole_frames_[f]).translation();
+  snapshots_ = SnapshotScheduler{};
+  push_snapshot(true);
   deadline_ns_ = hal_->now_ns();
   tick_ = 0;
+  wall_start_ = Clock::now();
   active_ = true;
   return LoopStatus::kOk;
 }
@@ -194,11 +213,17 @@ bool ControlLoop::update_region(bool due) {
         wbc::DynamicsStatus::kOk)
       return false;
     problem_->com_accelerations_mps2.clear();
-    // A contact ramping out does not count (the region at the end of its ramp).
+    // A contact ramping out counts with its bound a little ahead of the ramp (the region is
+    // used until the next one arrives, while the bound keeps falling).
     balance::FixedVector<wbc::ContactConstraint, wbc::kMaxContacts> kept;
-    for (int c = 0; c < input_.contacts.size(); ++c)
-      if (input_.contacts[c].frame != scenario_.leaving_frame)
-        (void)kept.push_back(input_.contacts[c]);
+    for (int c = 0; c < input_.contacts.size(); ++c) {
+      (void)kept.push_back(input_.contacts[c]);
+      if (input_.contacts[c].frame == scenario_.ramp_out_frame) {
+        wbc::ContactConstraint& k = kept[kept.size() - 1];
+        k.max_normal_force_N = std::min(k.max_normal_force_N, scenario_.ramp_out_region_bound_N);
+        if (k.max_normal_force_N <= k.min_normal_force_N + 1e-9) kept.pop_back();
+      }
+    }
     if (!wbc::make_balance_problem(*model_, kinematics_, kept.data(), kept.size(),
                                    problem_settings_, *problem_))
       return false;
@@ -256,10 +281,19 @@ LoopStatus ControlLoop::tick() {
   (void)es;  // on a rejected reading the previous estimate stays (logged via the error)
   const double estimate_us = us_since(t_start);
 
+  // What the scenario measures: palms from the estimated configuration, hand forces.
+  if (wbc::forward_kinematics(model, measured_kinematics_, estimate_.q, estimate_.v) ==
+      wbc::DynamicsStatus::kOk)
+    for (std::size_t h = 0; h < 2; ++h)
+      measured_.palm_m[h] =
+          wbc::frame_placement(model, measured_kinematics_, scenario_.surface_frames[2 + h])
+              .translation();
+  measured_.hand_force_N = estimate_.hand_contact_force_N;
+  measured_.command_com_m = output_.com_m;
   // Scenario on the kinematics of the command state.
   (void)wbc::forward_kinematics(model, kinematics_, input_.q, input_.v);
-  const ScenarioEvents ev =
-      update_scenario(model, kinematics_, surfaces_, scenario_surfaces_, time_s, scenario_, input_);
+  const ScenarioEvents ev = update_scenario(model, kinematics_, surfaces_, scenario_surfaces_,
+                                            measured_, time_s, scenario_, input_);
   if (ev.force_task_restarted)
     for (int i = 0; i < input_.force_tasks.size(); ++i)
       controller_->admittance_contact_frame[static_cast<std::size_t>(i)] = -1;
@@ -324,7 +358,14 @@ LoopStatus ControlLoop::tick() {
       }
     }
   }
+  for (std::size_t slot = 0; slot < 4; ++slot) {
+    const wbc::Vector3 p =
+        wbc::frame_placement(model, measured_kinematics_, scenario_.surface_frames[slot])
+            .translation();
+    for (int k = 0; k < 3; ++k) record_.contacts[slot].position_m[k] = p(k);
+  }
   for (int k = 0; k < 3; ++k) {
+    record_.command_com_m[k] = output_.com_m(k);
     record_.com_m[k] = estimate_.com_m(k);
     record_.com_velocity_mps[k] = estimate_.com_velocity_mps(k);
     record_.com_target_velocity_mps[k] = output_.com_admittance_velocity_mps(k);
@@ -352,6 +393,22 @@ LoopStatus ControlLoop::tick() {
   if (sim_base_frame_ >= 0)
     record_.base_position_error_m =
         (estimate_.q.base_position_m - world_->base_pose().translation()).norm();
+  // Falls and foot slip: ground truth, statistics only.
+  const double base_z = world_->base_pose().translation().z();
+  record_.base_height_m = base_z;
+  summary_.base_height_min_m = std::min(summary_.base_height_min_m, base_z);
+  if (base_z < kFallHeight_m) summary_.fell = true;
+  for (std::size_t f = 0; f < 2; ++f) {
+    if (sim_sole_frames_[f] < 0) continue;
+    const wbc::Vector3 d =
+        world_->frame_pose(sim_sole_frames_[f]).translation() - sole_start_m_[f];
+    summary_.foot_slip_max_m = std::max(summary_.foot_slip_max_m, d.head<2>().norm());
+  }
+  record_.foot_slip_m = summary_.foot_slip_max_m;
+  if (input_.region != nullptr && record_.region_margin_m < 0.0)
+    ++summary_.com_outside_region_ticks;
+  if (snapshots_.due(tick_, ev.contact_set_changed, ev.ramping))
+    push_snapshot(ev.contact_set_changed);
 
   // The command state moves on.
   if (cs == wbc::ControllerStatus::kOk) {
@@ -380,9 +437,32 @@ LoopStatus ControlLoop::tick() {
   return LoopStatus::kOk;
 }
 
+void ControlLoop::push_snapshot(bool contact_set_changed) {
+  // The region in use at this tick: with the worker it may be a few ticks older than the
+  // contact set (its sequence number says which).
+  if (!log_ || input_.region == nullptr) return;
+  RegionSnapshot& s = snapshot_;
+  reset(s);
+  s.tick = tick_;
+  s.time_s = static_cast<double>(tick_) * kPeriodS;
+  s.label = contact_set_changed ? 0 : 1;
+  s.region_sequence = region_sequence_;
+  for (int k = 0; k < 3; ++k) s.com_m[k] = output_.com_m(k);
+  for (int c = 0; c < input_.contacts.size(); ++c)
+    for (std::size_t slot = 0; slot < 4; ++slot)
+      if (scenario_.surface_frames[slot] == input_.contacts[c].frame) {
+        s.force_bounds_n[slot][0] = input_.contacts[c].min_normal_force_N;
+        s.force_bounds_n[slot][1] = input_.contacts[c].max_normal_force_N;
+      }
+  (void)set_polygon(s, input_.region->vertices);
+  (void)log_->push_snapshot(s);
+}
+
 const LoopSummary& ControlLoop::finish() {
   if (finished_) return summary_;
   finished_ = true;
+  if (active_ || summary_.ticks > 0)
+    summary_.wall_time_s = std::chrono::duration<double>(Clock::now() - wall_start_).count();
   if (worker_) worker_->stop();
   if (active_) {
     (void)hal_->deactivate();

@@ -107,10 +107,16 @@ void visit_record(const LogRecord& r, V& v) {
     v.d(p, "qp_fx_n", c.qp_force_n[0]);
     v.d(p, "qp_fy_n", c.qp_force_n[1]);
     v.d(p, "qp_fz_n", c.qp_force_n[2]);
+    v.d(p, "x_m", c.position_m[0]);
+    v.d(p, "y_m", c.position_m[1]);
+    v.d(p, "z_m", c.position_m[2]);
   }
   v.d("com", "x_m", r.com_m[0]);
   v.d("com", "y_m", r.com_m[1]);
   v.d("com", "z_m", r.com_m[2]);
+  v.d("com", "cmd_x_m", r.command_com_m[0]);
+  v.d("com", "cmd_y_m", r.command_com_m[1]);
+  v.d("com", "cmd_z_m", r.command_com_m[2]);
   v.d("com", "vx_mps", r.com_velocity_mps[0]);
   v.d("com", "vy_mps", r.com_velocity_mps[1]);
   v.d("com", "vz_mps", r.com_velocity_mps[2]);
@@ -132,6 +138,8 @@ void visit_record(const LogRecord& r, V& v) {
   v.u(nullptr, "overrun", r.overrun);
   v.d(nullptr, "box_x_m", r.box_x_m);
   v.d(nullptr, "base_error_m", r.base_position_error_m);
+  v.d(nullptr, "base_z_m", r.base_height_m);
+  v.d(nullptr, "foot_slip_m", r.foot_slip_m);
 }
 
 // Columns of a snapshot line before the vertex columns.

@@ -1,101 +1,168 @@
-// hrp4-controller: runs one of the paper's experiments (section V) on the ODE simulation
-// through the HAL, at 5 ms, and prints a one-screen summary.
-//   hrp4-controller [--scenario 1|2|3] [--log PATH] [--region worker|inline] [--duration-s S]
-// Exit code: 0 completed, 1 fault (or a configure / activate failure), 2 bad arguments.
+// hrp4-controller: runs one of the paper's experiments (section V) through the HAL at 5 ms,
+// prints a one-screen summary, and optionally writes it as JSON and plots the log.
+// Flags: firmware/include/firmware/cli_options.hpp (or --help).
+// Exit code: 0 completed, 1 fault or failure (configure / activate, summary not written),
+// 2 bad arguments (including a log directory or summary file that cannot be created).
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
 
+#include "firmware/cli_options.hpp"
 #include "firmware/control_loop.hpp"
+#include "firmware/summary_json.hpp"
+
+extern char** environ;
 
 namespace {
 
-void usage() {
-  std::fprintf(stderr,
-               "usage: hrp4-controller [--scenario 1|2|3] [--log PATH] [--region worker|inline] "
-               "[--duration-s S]\n"
-               "  1 right-hand force regulation, 2 box pushing 12.5 kg (default), 3 box 7.5 kg\n"
-               "  --log default: out/scenario<N>.csv\n"
-               "  tuning: --servo-kp-per-effort K (sim servo Kp_j = K x effort_j, 0: rigid, "
-               "default 100), --admittance A (m/s/N, default 5e-4)\n");
+namespace fs = std::filesystem;
+
+// Runs argv[0] (searched on PATH when it has no '/') and waits; the exit status, or -1 if it
+// could not be started or did not exit normally. quiet: stdout and stderr to /dev/null.
+int run_program(const std::vector<std::string>& args, bool quiet) {
+  std::vector<char*> argv;
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  if (quiet) {
+    posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+  }
+  std::fflush(nullptr);  // our buffered output before the child's
+  pid_t pid = 0;
+  const int rc = posix_spawnp(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) return -1;
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) return -1;
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-bool parse_double(const char* s, double* out) {
-  char* end = nullptr;
-  *out = std::strtod(s, &end);
-  return end != s && *end == '\0';
+// The first interpreter that can import matplotlib: $BALANCE_PYTHON, python3 on PATH (may be a
+// pyenv or venv one without it), then Debian's. Empty if none.
+std::string python_with_matplotlib() {
+  std::vector<std::string> candidates;
+  if (const char* env = std::getenv("BALANCE_PYTHON"); env != nullptr && *env != '\0')
+    candidates.emplace_back(env);
+  candidates.emplace_back("python3");
+  candidates.emplace_back("/usr/bin/python3");
+  for (const std::string& py : candidates)
+    if (run_program({py, "-c", "import matplotlib"}, true) == 0) return py;
+  return {};
+}
+
+// Plots the log into dir with scripts/plot-log.py of this source tree; false (with a message
+// on stderr) when it could not.
+bool plot_log(const std::string& log_path, const std::string& dir) {
+  const std::string script = std::string(HRP4_SOURCE_DIR) + "/scripts/plot-log.py";
+  std::error_code ec;
+  if (!fs::exists(script, ec)) {
+    std::fprintf(stderr, "hrp4-controller: plots: %s not found\n", script.c_str());
+    return false;
+  }
+  if (!fs::exists(log_path, ec)) {
+    std::fprintf(stderr, "hrp4-controller: plots: no log at %s\n", log_path.c_str());
+    return false;
+  }
+  const std::string py = python_with_matplotlib();
+  if (py.empty()) {
+    std::fprintf(stderr,
+                 "hrp4-controller: plots: no python3 with matplotlib (tried $BALANCE_PYTHON, "
+                 "python3, /usr/bin/python3)\n");
+    return false;
+  }
+  const int rc = run_program({py, script, log_path, "--out", dir}, false);
+  if (rc != 0) {
+    std::fprintf(stderr, "hrp4-controller: plots: %s %s failed (exit %d)\n", py.c_str(),
+                 script.c_str(), rc);
+    return false;
+  }
+  std::printf("plots         %s/*.png\n", dir.c_str());
+  return true;
+}
+
+void print_extra(const firmware::LoopSummary& s) {
+  if (s.wall_time_s > 0.0)
+    std::printf("realtime      %.2f x (%.2f s simulated in %.2f s wall)\n",
+                s.time_s / s.wall_time_s, s.time_s, s.wall_time_s);
+  std::printf(
+      "fell          %s (base min height %.3f m, foot slip max %.1f mm); CoM outside "
+      "region %d ticks\n",
+      s.fell ? "YES" : "no", s.base_height_min_m < 1e9 ? s.base_height_min_m : 0.0,
+      1e3 * s.foot_slip_max_m, s.com_outside_region_ticks);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  firmware::LoopConfig config;
-  int scenario = 2;
-  std::string log_path;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    const bool has_value = i + 1 < argc;
-    if (a == "--help" || a == "-h") {
-      usage();
-      return 0;
-    } else if (a == "--scenario" && has_value) {
-      const std::string v = argv[++i];
-      if (v != "1" && v != "2" && v != "3") {
-        usage();
-        return 2;
-      }
-      scenario = v[0] - '0';
-    } else if (a == "--log" && has_value) {
-      log_path = argv[++i];
-    } else if (a == "--region" && has_value) {
-      const std::string v = argv[++i];
-      if (v == "worker") {
-        config.region_mode = firmware::RegionMode::kWorker;
-      } else if (v == "inline") {
-        config.region_mode = firmware::RegionMode::kInline;
-      } else {
-        usage();
-        return 2;
-      }
-    } else if (a == "--duration-s" && has_value) {
-      if (!parse_double(argv[++i], &config.duration_cap_s) || !(config.duration_cap_s > 0.0)) {
-        usage();
-        return 2;
-      }
-    } else if (a == "--servo-kp-per-effort" && has_value) {
-      if (!parse_double(argv[++i], &config.servo_stiffness_per_effort) ||
-          !(config.servo_stiffness_per_effort >= 0.0)) {
-        usage();
-        return 2;
-      }
-    } else if (a == "--admittance" && has_value) {
-      if (!parse_double(argv[++i], &config.scenario_settings.admittance_mps_per_N) ||
-          !(config.scenario_settings.admittance_mps_per_N > 0.0)) {
-        usage();
-        return 2;
-      }
-    } else {
-      usage();
+  firmware::CliOptions options;
+  const firmware::CliResult parsed = firmware::parse_cli(argc, argv, options);
+  if (parsed.status == firmware::CliStatus::kHelp) {
+    std::fputs(firmware::usage_text().c_str(), stdout);
+    return 0;
+  }
+  if (parsed.status != firmware::CliStatus::kOk) {
+    std::fprintf(stderr, "hrp4-controller: %s\n%s", parsed.message.c_str(),
+                 firmware::usage_text().c_str());
+    return 2;
+  }
+  const firmware::LoopConfig& config = options.loop;
+
+  // Output places first: a typo in a path should not cost a whole run.
+  std::error_code ec;
+  fs::create_directories(options.log_dir, ec);
+  if (ec || !fs::is_directory(options.log_dir)) {
+    std::fprintf(stderr, "hrp4-controller: --log %s: cannot create the directory (%s)\n",
+                 options.log_dir.c_str(), ec ? ec.message().c_str() : "not a directory");
+    return 2;
+  }
+  if (!options.summary_path.empty()) {
+    std::FILE* f = std::fopen(options.summary_path.c_str(), "w");
+    if (f == nullptr) {
+      std::fprintf(stderr, "hrp4-controller: --summary %s: %s\n", options.summary_path.c_str(),
+                   std::strerror(errno));
       return 2;
     }
+    std::fclose(f);
   }
-  config.scenario = static_cast<firmware::ScenarioId>(scenario);
-  config.log_path =
-      log_path.empty() ? "out/scenario" + std::to_string(scenario) + ".csv" : log_path;
-  const std::filesystem::path parent = std::filesystem::path(config.log_path).parent_path();
-  std::error_code ec;
-  if (!parent.empty()) std::filesystem::create_directories(parent, ec);
 
   // The loop's workspace is large (controller, regions): on the heap.
   auto loop = std::make_unique<firmware::ControlLoop>();
   const firmware::LoopStatus st = loop->run(config);
-  if (st != firmware::LoopStatus::kDone && st != firmware::LoopStatus::kHalFault) {
+  firmware::LoopSummary summary = loop->summary();
+  summary.outcome = st;  // configure / activate failures never reach finish()
+  const bool ran = st == firmware::LoopStatus::kDone || st == firmware::LoopStatus::kHalFault;
+  if (ran) {
+    firmware::print_summary(summary, config);
+    print_extra(summary);
+  } else {
     std::fprintf(stderr, "hrp4-controller: %s\n", firmware::to_string(st));
-    return 1;
   }
-  firmware::print_summary(loop->summary(), config);
-  return st == firmware::LoopStatus::kDone ? 0 : 1;
+
+  bool ok = st == firmware::LoopStatus::kDone;
+  if (!options.summary_path.empty()) {
+    if (firmware::write_summary_json(options.summary_path, summary, config)) {
+      if (ran) std::printf("summary       %s\n", options.summary_path.c_str());
+    } else {
+      std::fprintf(stderr, "hrp4-controller: --summary %s: %s\n", options.summary_path.c_str(),
+                   std::strerror(errno));
+      ok = false;
+    }
+  }
+  // Plots are for people: their failure is reported but does not change the outcome.
+  if (options.plots && ran) (void)plot_log(config.log_path, options.log_dir);
+  std::fflush(stdout);
+  return ok ? 0 : 1;
 }

@@ -23,13 +23,15 @@ constexpr Step kBoxPush[] = {
     {Phase::kStand, 1.0},       {Phase::kRightApproach, 2.5}, {Phase::kRightDescend, 1.0},
     {Phase::kRightRampIn, 1.5}, {Phase::kRightHold, 0.5},     {Phase::kLeftApproach, 2.5},
     {Phase::kLeftDescend, 1.0}, {Phase::kLeftRampIn, 1.5},    {Phase::kLeftHold, 1.0},
-    {Phase::kPush, 3.0},        {Phase::kLeftHold, 1.0},      {Phase::kLeftRampOut, 1.5},
+    {Phase::kPush, 3.0},        {Phase::kLeftHold, 1.0},      {Phase::kRecentre, 3.0},
+    {Phase::kLeftRampOut, 1.5},
     {Phase::kLeftLeave, 1.5},   {Phase::kRightRampOut, 1.5},  {Phase::kRightLeave, 1.5},
     {Phase::kDone, 0.0},
 };
 
 constexpr double kMoveSettle_s = 0.5;  // a move ends this long before its phase
 constexpr double kRampIn_s = 1.0;      // bound and target ramps
+constexpr double kApproachRiseLead = 2.5;  // approaches reach their height at 1/2.5 of the move
 
 const Step* sequence(ScenarioId id, int* count) {
   if (id == ScenarioId::kHandForce) {
@@ -50,6 +52,7 @@ int hand_slot(Phase p) {
     case Phase::kLeftRampIn:
     case Phase::kLeftHold:
     case Phase::kPush:
+    case Phase::kRecentre:
     case Phase::kLeftRampOut:
     case Phase::kLeftLeave:
       return kLh;
@@ -116,7 +119,7 @@ wbc::ContactConstraint contact_of(const wbc::Surface& s, double friction) {
 // Palm poses of the script (surface frames: z is the force on the robot).
 wbc::Isometry3 right_on_table(const ScenarioSettings& s, double lift_m) {
   wbc::Isometry3 p = wbc::Isometry3::Identity();
-  // Facing down (surface z up), fingers forward: Rz(+90 deg).
+  // Facing down (surface z up): Rz(+90 deg) of the world, surface y (fingers) towards the robot.
   p.linear() = Eigen::AngleAxisd(M_PI / 2, wbc::Vector3::UnitZ()).toRotationMatrix();
   p.translation() = wbc::Vector3(s.right_x_m, s.right_y_m, s.table_height_m + lift_m);
   return p;
@@ -124,10 +127,11 @@ wbc::Isometry3 right_on_table(const ScenarioSettings& s, double lift_m) {
 
 wbc::Isometry3 left_on_box(const ScenarioSettings& s, double back_m) {
   wbc::Isometry3 p = wbc::Isometry3::Identity();
-  // Facing the box (surface z = -x), fingers up (y = z, x = -y).
+  // Facing the box (surface z = -x), fingers (surface y) down, x = +y: the wrist is 9 cm above
+  // the palm, within reach of the shoulder (fingers up would need a 20 cm lean).
   p.linear() << 0, 0, -1,  //
-      -1, 0, 0,            //
-      0, 1, 0;
+      1, 0, 0,             //
+      0, -1, 0;
   p.translation() = wbc::Vector3(s.box_side_x_m - back_m, s.box_y_m, s.box_z_m);
   return p;
 }
@@ -192,6 +196,8 @@ void start_scenario(const wbc::SurfaceSet& surfaces, const ScenarioSurfaces& si,
   state.entered = false;
   state.target_force_N = {};
   state.regulated = {};
+  state.recentring = false;
+  state.ramp_out_frame = -1;
   input.contacts.clear();
   input.force_tasks.clear();
   input.frame_tasks.clear();
@@ -211,7 +217,8 @@ Phase current_phase(const ScenarioState& state) {
 
 ScenarioEvents update_scenario(const wbc::Model& model, const wbc::Data& data,
                                const wbc::SurfaceSet& surfaces, const ScenarioSurfaces& si,
-                               double t_s, ScenarioState& st, wbc::ControllerInput& in) {
+                               const ScenarioMeasurements& measured, double t_s,
+                               ScenarioState& st, wbc::ControllerInput& in) {
   ScenarioEvents ev;
   int n = 0;
   const Step* seq = sequence(st.id, &n);
@@ -320,6 +327,21 @@ ScenarioEvents update_scenario(const wbc::Model& model, const wbc::Data& data,
       st.regulated[hs] = true;
       break;
     }
+    case Phase::kRecentre:
+      if (entering) {
+        st.recentring = true;
+        st.recentre_start_s = t_s;
+        st.recentre_from_m = measured.command_com_m;
+        const wbc::Vector3 feet =
+            0.5 * (wbc::frame_placement(model, data, st.surface_frames[0]).translation() +
+                   wbc::frame_placement(model, data, st.surface_frames[1]).translation());
+        st.recentre_to_m = measured.command_com_m;
+        st.recentre_to_m.x() = feet.x() + s.recentre_forward_offset_m;
+        st.recentre_to_m.y() = feet.y();
+      }
+      st.target_force_N[hs] = force;
+      st.regulated[hs] = true;
+      break;
     case Phase::kPush: {
       const int c = find_contact(in, frame);
       if (c < 0) break;
@@ -327,36 +349,44 @@ ScenarioEvents update_scenario(const wbc::Model& model, const wbc::Data& data,
         remove_force_task(in, c);
         in.contacts[c].constrained_axes[2] = true;
         st.regulated[hs] = false;
+        st.push_measured_start_x_m = measured.palm_m[hs].x();
         ev.contact_set_changed = true;
       }
+      // Smooth-step plan of the advance, plus feedback on the measured advance (the servos
+      // yield under the box's friction).
       const double T = s.push_duration_s;
       const double u = std::clamp(tau / T, 0.0, 1.0);
-      const double v = s.push_distance_m / T * 6.0 * u * (1.0 - u);
+      const double planned = s.push_distance_m * smooth_step(u);
+      const double advanced = measured.palm_m[hs].x() - st.push_measured_start_x_m;
+      const double v_plan = s.push_distance_m / T * 6.0 * u * (1.0 - u);
       const double a = tau < T ? s.push_distance_m / (T * T) * 6.0 * (1.0 - 2.0 * u) : 0.0;
+      const double v = std::clamp(v_plan + s.push_feedback_per_s * (planned - advanced),
+                                  -s.push_max_velocity_mps, s.push_max_velocity_mps);
       in.contacts[c].reference_velocity.setZero();
       in.contacts[c].reference_acceleration.setZero();
       in.contacts[c].reference_velocity(0) = v;
       in.contacts[c].reference_acceleration(0) = a;
+      ev.ramping = true;  // the contact moves: the region follows it
       break;
     }
     case Phase::kRightRampOut:
     case Phase::kLeftRampOut: {
-      if (entering) {
-        st.leaving_frame = frame;
-        ev.contact_set_changed = true;  // the region of the set without it, once
-      }
       const double u = 1.0 - smooth_step(tau / duration);
       const int c = find_contact(in, frame);
       if (c >= 0) in.contacts[c].max_normal_force_N = bound * u;
       st.target_force_N[hs] = force * u;
       st.regulated[hs] = false;
+      st.ramp_out_frame = frame;
+      st.ramp_out_region_bound_N =
+          bound * (1.0 - smooth_step((tau + s.ramp_out_region_lead_s) / duration));
+      ev.ramping = true;
       break;
     }
     case Phase::kRightLeave:
     case Phase::kLeftLeave:
       if (entering) {
         remove_contact(in, frame);
-        st.leaving_frame = -1;
+        st.ramp_out_frame = -1;
         st.target_force_N[hs] = 0.0;
         ev.contact_set_changed = true;
         wbc::Isometry3 target = wbc::frame_placement(model, data, frame);
@@ -377,9 +407,16 @@ ScenarioEvents update_scenario(const wbc::Model& model, const wbc::Data& data,
                           phase == Phase::kLeftApproach || phase == Phase::kLeftDescend ||
                           phase == Phase::kRightLeave || phase == Phase::kLeftLeave;
       const double u = moving ? smooth_step(tau / st.move_duration_s) : 1.0;
+      // Approaches rise first (the height leads): a straight line from the hanging hand to
+      // above the table would cut through the table's edge.
+      const bool approach = phase == Phase::kRightApproach || phase == Phase::kLeftApproach;
+      const double uz =
+          approach ? smooth_step(std::min(1.0, kApproachRiseLead * tau / st.move_duration_s)) : u;
       const Eigen::Quaterniond q0(st.move_start.linear()), q1(st.move_target.linear());
       wbc::Isometry3 pose = wbc::Isometry3::Identity();
       pose.translation() = (1 - u) * st.move_start.translation() + u * st.move_target.translation();
+      pose.translation().z() =
+          (1 - uz) * st.move_start.translation().z() + uz * st.move_target.translation().z();
       pose.linear() = q0.slerp(u, q1).toRotationMatrix();
       in.frame_tasks[i].target = pose;
     }
@@ -394,6 +431,46 @@ ScenarioEvents update_scenario(const wbc::Model& model, const wbc::Data& data,
     const int f = find_force_task(in, c);
     if (f >= 0)
       in.force_tasks[f].target_normal_force_N = st.target_force_N[static_cast<std::size_t>(h)];
+  }
+  // Recentring: a horizontal CoM task along a smooth-step from where the CoM was to above the
+  // feet, then held there (in place of the CoM admittance, which would pull it elsewhere).
+  in.com.enabled = st.recentring;
+  if (st.recentring) {
+    const double u = smooth_step((t_s - st.recentre_start_s) / s.recentre_duration_s);
+    in.com.target_m = (1.0 - u) * st.recentre_from_m + u * st.recentre_to_m;
+    in.com.target_velocity_mps.setZero();
+    in.com.stiffness = s.recentre_stiffness;
+    in.com.damping = s.recentre_damping;
+    in.com.weight = s.recentre_weight;
+    in.com.axis_weights = wbc::Vector3(1.0, 1.0, 0.0);
+  }
+  // The paper's CoM admittance on the regulated hand of this phase (the right one during the
+  // push, whose left normal is a motion): only the normal force error moves the CoM.
+  in.com_admittance.enabled = false;
+  if (s.com_admittance && !st.recentring) {
+    const int h = phase == Phase::kPush ? 0 : hand;
+    const int c = find_contact(in, st.surface_frames[static_cast<std::size_t>(2 + h)]);
+    if (c >= 0 && find_force_task(in, c) >= 0) {
+      const wbc::Vector3 normal =
+          wbc::frame_placement(model, data, in.contacts[c].frame).linear().col(2);
+      const wbc::Vector3& fm = measured.hand_force_N[static_cast<std::size_t>(h)];
+      in.com_admittance.enabled = true;
+      in.com_admittance.contact = c;
+      in.com_admittance.gain = s.com_admittance_gain;
+      in.com_admittance.target_force_N =
+          fm + (st.target_force_N[static_cast<std::size_t>(h)] - normal.dot(fm)) * normal;
+    }
+  }
+  // Otherwise a damping-only CoM task (the CoM admittance's form with a zero reference): without
+  // it the QP's cheapest way to move a hand sways the whole body (6 cm sideways for the right
+  // hand's approach, unloading a foot).
+  if (!in.com.enabled && !in.com_admittance.enabled) {
+    in.com.enabled = true;
+    in.com.target_velocity_mps.setZero();
+    in.com.stiffness = 0.0;
+    in.com.damping = s.com_damping_per_s;
+    in.com.weight = s.com_damping_weight;
+    in.com.axis_weights = wbc::Vector3(1.0, 1.0, 0.0);
   }
   ev.done = phase == Phase::kDone;
   return ev;

@@ -11,3 +11,64 @@ if(TARGET firmware_app)
   # sanitizer and cross stages of scripts/test.sh (label slow).
   balance_add_test(test_scenario SOURCES test_scenario.cpp LIBS firmware_app LABELS unit slow)
 endif()
+
+# hrp4-controller's command line and JSON summary (firmware_cli).
+if(TARGET firmware_cli)
+  balance_add_test(test_cli_options SOURCES test_cli_options.cpp LIBS firmware_cli LABELS unit)
+  # Parsed back by nlohmann::json (independent, strict); it is also what balance-region uses.
+  find_package(nlohmann_json 3.2 QUIET)
+  if(nlohmann_json_FOUND)
+    balance_add_test(test_summary_json SOURCES test_summary_json.cpp
+      LIBS firmware_cli nlohmann_json::nlohmann_json LABELS unit)
+  else()
+    message(STATUS "nlohmann_json not found: test_summary_json not built")
+  endif()
+endif()
+
+# The real hrp4-controller (label cli; driver: run_controller.cmake). Runs stay at 1 s of
+# controller time (200 ticks); the summary is checked by Python's json module.
+if(TARGET hrp4-controller)
+  find_package(Python3 COMPONENTS Interpreter)
+  set(CTRL_OUT ${CMAKE_CURRENT_BINARY_DIR}/cli_controller)
+  # controller_cli_test(name RC code [WORK dir] [ARGS a b ...] [STDERR regex] [STDOUT regex]
+  #                     [CHECK cmd args ...])
+  function(controller_cli_test name)
+    cmake_parse_arguments(C "" "RC;WORK;STDERR;STDOUT" "ARGS;CHECK" ${ARGN})
+    string(JOIN "|" args ${C_ARGS})
+    string(JOIN "|" check ${C_CHECK})
+    add_test(NAME cli_controller_${name}
+      COMMAND ${CMAKE_COMMAND}
+        -DEXE=$<TARGET_FILE:hrp4-controller>
+        "-DARGS=${args}"
+        -DEXPECT_RC=${C_RC}
+        "-DWORK_DIR=${C_WORK}"
+        "-DSTDERR_REGEX=${C_STDERR}"
+        "-DSTDOUT_REGEX=${C_STDOUT}"
+        "-DCHECK=${check}"
+        -P ${CMAKE_CURRENT_SOURCE_DIR}/run_controller.cmake)
+    set_tests_properties(cli_controller_${name} PROPERTIES LABELS cli)
+  endfunction()
+
+  if(Python3_Interpreter_FOUND)
+    set(work ${CTRL_OUT}/force_regulation)
+    controller_cli_test(force_regulation_summary RC 0 WORK ${work}
+      ARGS --scenario force-regulation --duration-s 1 --log ${work} --summary ${work}/s.json
+           --plots
+      STDOUT "outcome +completed.*realtime .*summary +${work}/s.json"
+      CHECK ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_controller_summary.py
+            ${work}/s.json --scenario force-regulation --ticks 200 --log-dir ${work} --plots)
+  endif()
+  controller_cli_test(backend_can RC 1 WORK ${CTRL_OUT}/can
+    ARGS --backend can --scenario 1 --duration-s 1 --log ${CTRL_OUT}/can
+    STDERR "backend unavailable")
+  controller_cli_test(help RC 0 ARGS --help STDOUT "Usage: hrp4-controller.*--no-com-admittance")
+  controller_cli_test(unknown_flag RC 2 ARGS --scenario 1 --frobnicate
+    STDERR "unknown option --frobnicate")
+  controller_cli_test(bad_scenario RC 2 ARGS --scenario 4 STDERR "--scenario '4'")
+  controller_cli_test(bad_number RC 2 ARGS --duration-s 1s STDERR "--duration-s '1s'")
+  controller_cli_test(missing_value RC 2 ARGS --scenario 1 --log STDERR "--log needs a value")
+  # Checked before the run: no wasted simulation.
+  controller_cli_test(unwritable_summary RC 2 WORK ${CTRL_OUT}/unwritable
+    ARGS --duration-s 1 --log ${CTRL_OUT}/unwritable --summary ${CTRL_OUT}/unwritable/no/s.json
+    STDERR "--summary .*/no/s.json")
+endif()

@@ -44,7 +44,7 @@ bool regulated_phase(Phase p) { return p == Phase::kRightHold || p == Phase::kRi
 
 TEST(Scenario, DurationsAndPhases) {
   EXPECT_NEAR(firmware::scenario_duration_s(firmware::ScenarioId::kHandForce), 14.5, 1e-12);
-  EXPECT_NEAR(firmware::scenario_duration_s(firmware::ScenarioId::kBoxPush), 22.5, 1e-12);
+  EXPECT_NEAR(firmware::scenario_duration_s(firmware::ScenarioId::kBoxPush), 25.5, 1e-12);
   EXPECT_GT(firmware::scenario_duration_s(firmware::ScenarioId::kBoxPush), 20.0);
   EXPECT_EQ(firmware::smooth_step(-1.0), 0.0);
   EXPECT_EQ(firmware::smooth_step(2.0), 1.0);

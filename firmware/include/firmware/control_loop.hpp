@@ -13,6 +13,7 @@
 // On a controller failure the command holds (the controller's safe hold); on a HAL fault the
 // loop deactivates the HAL and stops with the fault reported.
 #include <array>
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -33,6 +34,8 @@
 namespace firmware {
 
 enum class RegionMode : uint8_t { kWorker, kInline };
+// The HAL backend (firmware alone chooses it). kCan is the SocketCAN master of hal/ (issue 5).
+enum class Backend : uint8_t { kSim, kCan };
 
 enum class LoopStatus : uint8_t {
   kOk,
@@ -45,12 +48,19 @@ enum class LoopStatus : uint8_t {
   kControllerError,  // init_controller failed
   kRegionError,      // the worker did not start / the first region failed
   kLogError,         // the log writer did not start
+  kBackendUnavailable,  // the requested backend is not built in this binary
   kWrongState,
 };
 [[nodiscard]] const char* to_string(LoopStatus status);
 
 struct LoopConfig {
   ScenarioId scenario = ScenarioId::kBoxPush;
+  Backend backend = Backend::kSim;
+  // Pace the loop to the wall clock (absolute 5 ms deadlines, clock_nanosleep); otherwise the
+  // simulation runs as fast as it can, in lock-step.
+  bool realtime = false;
+  // The paper's CoM admittance task (section IV-B) on the regulated hand contacts.
+  bool com_admittance = true;
   RegionMode region_mode = RegionMode::kWorker;
   std::string log_path;         // empty: no log
   double duration_cap_s = 0.0;  // > 0: stop after this much controller time
@@ -80,6 +90,12 @@ struct LoopSummary {
   double min_margin_m = 1e9;  // command CoM vs the region in use (ticks with a region)
   int ticks_without_region = 0;
   int qp_failures = 0;
+  // Falls and slips (ground truth of the simulator, for the summary and tests only).
+  bool fell = false;                 // base below kFallHeight_m or a foot lifted / slid away
+  double base_height_min_m = 1e9;    // simulator base (BODY) height
+  double foot_slip_max_m = 0.0;      // horizontal sole displacement since activation
+  int com_outside_region_ticks = 0;  // command CoM outside the region in use (margin < 0)
+  double wall_time_s = 0.0;          // activate .. finish, wall clock
   int overruns = 0;
   int region_computations = 0;
   double region_compute_max_us = 0.0;  // inline mode: the loop's region computation
@@ -125,6 +141,7 @@ class ControlLoop {
 
  private:
   [[nodiscard]] bool update_region(bool due);
+  void push_snapshot(bool contact_set_changed);
 
   LoopConfig config_;
   bool configured_ = false, active_ = false, finished_ = false;
@@ -143,7 +160,9 @@ class ControlLoop {
   std::unique_ptr<wbc::ControllerData> controller_;
   wbc::ControllerInput input_;
   wbc::ControllerOutput output_;
-  wbc::Data kinematics_;  // forward kinematics of the command state
+  wbc::Data kinematics_;           // forward kinematics of the command state
+  wbc::Data measured_kinematics_;  // forward kinematics of the estimate (sensors)
+  ScenarioMeasurements measured_;
   ScenarioState scenario_;
   ScenarioSurfaces scenario_surfaces_;
   // Region.
@@ -160,10 +179,15 @@ class ControlLoop {
   std::unique_ptr<LogWriter> log_;
   LogRecord record_{};
   SnapshotScheduler snapshots_;
+  RegionSnapshot snapshot_{};  // ~4 kB: a member, not on the control thread's stack
   // Run.
   int64_t deadline_ns_ = 0;
   uint64_t tick_ = 0;
   int sim_base_frame_ = -1;
+  // Ground truth for the fall / slip statistics (never fed to the control).
+  std::array<int, 2> sim_sole_frames_{-1, -1};
+  std::array<wbc::Vector3, 2> sole_start_m_{wbc::Vector3::Zero(), wbc::Vector3::Zero()};
+  std::chrono::steady_clock::time_point wall_start_{};
   std::vector<double> tick_us_;  // reserved at configure
   double qp_iterations_sum_ = 0.0;
   LoopSummary summary_;

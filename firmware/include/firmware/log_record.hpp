@@ -24,6 +24,7 @@ struct ContactLog {
   double measured_normal_force_n;  // measured force projected on the contact normal
   double measured_force_n[3];      // measured contact force, world frame
   double qp_force_n[3];            // contact force chosen by the whole-body QP, world frame
+  double position_m[3];            // surface frame origin, measured (encoders + estimate)
 };
 
 struct LogRecord {
@@ -33,6 +34,7 @@ struct LogRecord {
   uint8_t fsm_state;  // FSM state index (names in the header)
   ContactLog contacts[kLogContactSlots];
   double com_m[3];                    // estimated CoM position
+  double command_com_m[3];            // CoM of the command state (the one the planes bound)
   double com_velocity_mps[3];         // estimated CoM velocity
   double com_target_velocity_mps[3];  // CoM admittance task's target velocity
   // Balance region in use this tick (computed by the region thread).
@@ -54,6 +56,8 @@ struct LogRecord {
   uint8_t overrun;  // 1 when the tick missed its deadline
   double box_x_m;   // box position x, simulator ground truth; NaN when unknown (hardware)
   double base_position_error_m;  // |estimated - true base position|; NaN when unknown
+  double base_height_m;          // true base (BODY) height, simulator; NaN when unknown
+  double foot_slip_m;            // largest true horizontal sole displacement so far; NaN unknown
 };
 
 // Polygons of more vertices are decimated (see set_polygon).
@@ -79,6 +83,8 @@ inline void reset(LogRecord& r) {
   std::memset(&r, 0, sizeof(r));
   r.box_x_m = std::numeric_limits<double>::quiet_NaN();
   r.base_position_error_m = std::numeric_limits<double>::quiet_NaN();
+  r.base_height_m = std::numeric_limits<double>::quiet_NaN();
+  r.foot_slip_m = std::numeric_limits<double>::quiet_NaN();
 }
 
 inline void reset(RegionSnapshot& s) { std::memset(&s, 0, sizeof(s)); }
@@ -92,8 +98,9 @@ int set_polygon(RegionSnapshot& s, const Points& points) {
   const long kept = n < kMaxSnapshotVertices ? n : kMaxSnapshotVertices;
   for (long i = 0; i < kept; ++i) {
     const long src = kept == n ? i : (i * n) / kept;
-    s.vertices_xy_m[i][0] = static_cast<double>(points[src][0]);
-    s.vertices_xy_m[i][1] = static_cast<double>(points[src][1]);
+    const auto& p = points[static_cast<int>(src)];
+    s.vertices_xy_m[i][0] = static_cast<double>(p[0]);
+    s.vertices_xy_m[i][1] = static_cast<double>(p[1]);
   }
   s.vertex_count = static_cast<uint16_t>(kept);
   return static_cast<int>(kept);

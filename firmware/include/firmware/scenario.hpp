@@ -9,7 +9,8 @@
 //    (a frame task holds the palm), the palm leaves upwards.
 //  2 box pushing (12.5 kg): the right palm on the table regulated to 37.5 N; the left palm on
 //    the box side (0.40 ahead, 0.30 left, 0.85 high) regulated to 26 N; the box pushed 15 cm
-//    forward; left then right contacts ramped to 0 N and removed.
+//    forward; the CoM brought back over the feet (the reach and the push leave it ahead of the
+//    toes, held by the hands); left then right contacts ramped to 0 N and removed.
 //  3 the same with a 7.5 kg box.
 //
 // Pushing: the left contact's normal (surface z = -x world) becomes a constrained axis whose
@@ -18,7 +19,16 @@
 // controller) and restarts from rest afterwards (ScenarioEvents::force_task_restarted). The
 // force during the push is whatever the box's friction needs; the right hand stays regulated.
 //
-// The CoM has no target (ComTask off). update() allocates nothing.
+// The CoM has no position target (a damping-only ComTask): the balance region bounds it and the paper's CoM
+// admittance task (section IV-B) moves it where the force of the regulated hand of the current
+// phase needs it (the right hand during the push). While a contact's force bound ramps out the
+// region is recomputed with a bound a little ahead of the ramp, so the region shrinks
+// continuously and the CoM admittance (target force falling) and the planes bring the CoM back
+// over the remaining contacts before the contact is gone.
+//
+// The push follows the measured palm (encoders): its reference velocity adds a feedback on the
+// palm's measured advance, so that the servo compliance under the box's friction does not
+// shorten the 15 cm. update() allocates nothing.
 #include <array>
 #include <cstdint>
 #include <string_view>
@@ -43,18 +53,19 @@ enum class Phase : uint8_t {
   kLeftDescend,  // towards the box side
   kLeftRampIn,
   kLeftHold,
-  kPush,  // left normal constrained, reference velocity +x
+  kPush,      // left normal constrained, reference velocity +x
+  kRecentre,  // both hands regulated, a CoM task brings the CoM back over the feet
   kLeftRampOut,
   kLeftLeave,  // contact removed, frame task backs off
   kRightRampOut,
   kRightLeave,  // contact removed, frame task lifts the palm
   kDone,
 };
-inline constexpr int kPhaseCount = 16;
+inline constexpr int kPhaseCount = 17;
 inline constexpr std::array<std::string_view, kPhaseCount> kPhaseNames = {
     "stand",        "right_approach", "right_descend", "right_ramp_in",
     "right_hold",   "right_cosine",   "left_approach", "left_descend",
-    "left_ramp_in", "left_hold",      "push",          "left_ramp_out",
+    "left_ramp_in", "left_hold",      "push",          "recentre",      "left_ramp_out",
     "left_leave",   "right_ramp_out", "right_leave",   "done"};
 [[nodiscard]] const char* to_string(Phase phase);
 [[nodiscard]] const char* to_string(ScenarioId id);
@@ -65,8 +76,9 @@ struct ScenarioSettings {
   double right_x_m = 0.40, right_y_m = -0.30;  // palm target on the table
   double box_side_x_m = 0.40, box_y_m = 0.30, box_z_m = 0.85;
   double approach_offset_m = 0.05;   // above the table / before the box side
-  double box_standoff_m = 0.01;      // the left descend stops short of the box side (the
-                                     // admittance closes the gap: no impact on the box)
+  double box_standoff_m = 0.0;  // the left descend ends at the box side with zero velocity
+                                // (the real palm lags the command by ~1 cm under load, so a
+                                // standoff leaves a gap the admittance closes only slowly)
   double table_force_N = 50.0;       // scenario 1
   double push_table_force_N = 37.5;  // scenarios 2 and 3
   double cosine_min_force_N = 17.0;  // scenario 1
@@ -79,6 +91,23 @@ struct ScenarioSettings {
   double foot_friction = 0.7;
   // Admittance of the regulated contacts (see wbc::ForceAdmittanceTask).
   double admittance_mps_per_N = 5e-4;
+  // The paper's CoM admittance task (wbc::ComAdmittanceTask) on the current regulated hand.
+  bool com_admittance = true;
+  double com_admittance_gain = 1.0;  // k_ad
+  // Push: feedback on the measured palm advance (1/s) and its velocity clamp (m/s).
+  double push_feedback_per_s = 2.0;
+  double push_max_velocity_mps = 0.15;
+  // Region of a ramp-out: force bound this far ahead of the ramp (covers the recompute period
+  // and the worker's latency).
+  double ramp_out_region_lead_s = 0.2;
+  // Recentring before the hands leave (box scenarios): the CoM goes from where the push left it
+  // (well ahead of the toes, held by the hands) to above the feet centre, plus this offset
+  // forward, in recentre_duration_s, then stays there.
+  double recentre_duration_s = 2.5;
+  double recentre_forward_offset_m = 0.02;
+  double recentre_stiffness = 10.0, recentre_damping = 6.3, recentre_weight = 1000.0;
+  // Damping-only CoM task when neither the recentring nor the CoM admittance runs.
+  double com_damping_per_s = 10.0, com_damping_weight = 100.0;
   // Frame tasks moving the palms.
   double frame_stiffness = 200.0, frame_damping = 28.3;
   double leave_distance_m = 0.10;
@@ -87,7 +116,7 @@ struct ScenarioSettings {
 // What changed this tick (the loop schedules the region and the logs from it).
 struct ScenarioEvents {
   bool contact_set_changed = false;   // a contact was added or removed (or its axes changed)
-  bool ramping = false;               // a contact's force bound changes this tick
+  bool ramping = false;  // a contact's force bound or position changes: recompute the region
   bool force_task_restarted = false;  // a force task of the same contact frame came back
   bool done = false;
 };
@@ -109,10 +138,27 @@ struct ScenarioState {
   // Per hand (0 right, 1 left): the force target and whether it is in a regulated phase.
   std::array<double, 2> target_force_N{};
   std::array<bool, 2> regulated{};
-  // Frame of the contact ramping out (-1: none). The region of a ramp-out is the one of the
-  // contact set without it (the end of the ramp), so that the CoM is inside the final region
-  // before the contact is gone.
-  int leaving_frame = -1;
+  // The contact ramping out (frame, -1: none) and the max normal-force bound its region uses
+  // (the ramp's bound ramp_out_region_lead_s ahead).
+  int ramp_out_frame = -1;
+  double ramp_out_region_bound_N = 0.0;
+  // Push: the measured palm x at its start.
+  double push_measured_start_x_m = 0.0;
+  // Recentring (box scenarios, from kRecentre to the end): the CoM task's start and goal.
+  bool recentring = false;
+  double recentre_start_s = 0.0;
+  wbc::Vector3 recentre_from_m = wbc::Vector3::Zero();
+  wbc::Vector3 recentre_to_m = wbc::Vector3::Zero();
+};
+
+// What the scenario reads from the sensors (through the estimate), hand order 0 right, 1 left:
+// the measured palm positions and the environment's force on each hand (world axes).
+struct ScenarioMeasurements {
+  std::array<wbc::Vector3, 2> palm_m{wbc::Vector3::Zero(), wbc::Vector3::Zero()};
+  std::array<wbc::Vector3, 2> hand_force_N{wbc::Vector3::Zero(), wbc::Vector3::Zero()};
+  // Not a measurement: the CoM of the command state (the last controller output), where a
+  // recentring CoM task starts from.
+  wbc::Vector3 command_com_m = wbc::Vector3::Zero();
 };
 
 // Surface indices in the SurfaceSet (RightFoot, LeftFoot, RightHand, LeftHand).
@@ -129,10 +175,11 @@ void start_scenario(const wbc::SurfaceSet& surfaces, const ScenarioSurfaces& si,
                     ScenarioState& state, wbc::ControllerInput& input);
 
 // One tick at controller time `t_s`. `data` holds forward_kinematics of the command state
-// (input.q, input.v). Edits input.contacts / force_tasks / frame_tasks.
+// (input.q, input.v). Edits input.contacts / force_tasks / frame_tasks / com_admittance.
 [[nodiscard]] ScenarioEvents update_scenario(const wbc::Model& model, const wbc::Data& data,
                                              const wbc::SurfaceSet& surfaces,
-                                             const ScenarioSurfaces& si, double t_s,
+                                             const ScenarioSurfaces& si,
+                                             const ScenarioMeasurements& measured, double t_s,
                                              ScenarioState& state, wbc::ControllerInput& input);
 
 [[nodiscard]] Phase current_phase(const ScenarioState& state);

@@ -1,0 +1,55 @@
+#pragma once
+// The hrp4-controller command line, parsed into a LoopConfig plus the options only the program
+// uses (plots, summary file). Pure: no printing, no file-system access; the caller reports.
+//
+//   hrp4-controller [--backend sim|can] [--scenario force-regulation|push-box|push-light-box]
+//                   [--log DIR] [--plots] [--summary FILE] [--realtime] [--region worker|inline]
+//                   [--duration-s S] [--servo-kp-per-effort K] [--admittance A]
+//                   [--no-com-admittance] [--help]
+//
+// Values follow the flag as the next argument or after '=' (--scenario=push-box). A flag given
+// twice keeps the last value. Scenario aliases: 1, 2, 3 (the paper's experiment numbers).
+// --log DIR puts the log in DIR/<scenario>.csv (the region snapshots next to it, see
+// log_writer.hpp); a value ending in ".csv" is taken as the log file itself (the old form).
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+#include "firmware/control_loop.hpp"
+
+namespace firmware {
+
+enum class CliStatus : uint8_t {
+  kOk,
+  kHelp,             // --help / -h: print usage_text(), exit 0
+  kUnknownOption,    // not a flag of this program (or a stray positional argument)
+  kMissingValue,     // a flag that needs a value was the last argument, or got "--flag="
+  kBadValue,         // a value that does not parse or is out of range
+  kUnexpectedValue,  // "--plots=yes": a switch takes no value
+};
+[[nodiscard]] const char* to_string(CliStatus status);
+
+struct CliOptions {
+  LoopConfig loop;  // log_path is filled from log_dir and the scenario
+  std::string log_dir = "out";
+  bool plots = false;        // run scripts/plot-log.py into log_dir after the run
+  std::string summary_path;  // empty: no JSON summary
+};
+
+struct CliResult {
+  CliStatus status = CliStatus::kOk;
+  std::string message;  // for anything but kOk / kHelp: names the flag and the value
+};
+
+// options starts at the defaults (push-box, sim, out/) and is updated flag by flag.
+[[nodiscard]] CliResult parse_cli(int argc, const char* const* argv, CliOptions& options);
+
+[[nodiscard]] std::string usage_text();
+
+// "force-regulation", "push-box", "push-light-box".
+[[nodiscard]] const char* scenario_cli_name(ScenarioId id);
+// The names above or the aliases 1, 2, 3; false otherwise.
+[[nodiscard]] bool parse_scenario_name(std::string_view name, ScenarioId* out);
+[[nodiscard]] const char* backend_name(Backend backend);
+
+}  // namespace firmware

@@ -1,0 +1,206 @@
+#include "firmware/cli_options.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+
+namespace firmware {
+namespace {
+
+struct ScenarioName {
+  ScenarioId id;
+  std::string_view name;
+  std::string_view alias;
+};
+constexpr ScenarioName kScenarioNames[] = {
+    {ScenarioId::kHandForce, "force-regulation", "1"},
+    {ScenarioId::kBoxPush, "push-box", "2"},
+    {ScenarioId::kBoxPushLight, "push-light-box", "3"},
+};
+
+// The whole string is one finite number (strtod alone accepts "1x", "nan", "inf").
+bool parse_number(const std::string& s, double* out) {
+  if (s.empty()) return false;
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(s.c_str(), &end);
+  if (end != s.c_str() + s.size() || errno == ERANGE || !std::isfinite(v)) return false;
+  *out = v;
+  return true;
+}
+
+bool ends_with(std::string_view s, std::string_view suffix) {
+  return s.size() >= suffix.size() && s.substr(s.size() - suffix.size()) == suffix;
+}
+
+CliResult error(CliStatus status, std::string message) { return {status, std::move(message)}; }
+
+}  // namespace
+
+const char* to_string(CliStatus status) {
+  switch (status) {
+    case CliStatus::kOk:
+      return "ok";
+    case CliStatus::kHelp:
+      return "help";
+    case CliStatus::kUnknownOption:
+      return "unknown option";
+    case CliStatus::kMissingValue:
+      return "missing value";
+    case CliStatus::kBadValue:
+      return "bad value";
+    case CliStatus::kUnexpectedValue:
+      return "unexpected value";
+  }
+  return "unknown";
+}
+
+const char* scenario_cli_name(ScenarioId id) {
+  for (const ScenarioName& s : kScenarioNames)
+    if (s.id == id) return s.name.data();
+  return "unknown";
+}
+
+bool parse_scenario_name(std::string_view name, ScenarioId* out) {
+  for (const ScenarioName& s : kScenarioNames) {
+    if (name == s.name || name == s.alias) {
+      *out = s.id;
+      return true;
+    }
+  }
+  return false;
+}
+
+const char* backend_name(Backend backend) {
+  switch (backend) {
+    case Backend::kSim:
+      return "sim";
+    case Backend::kCan:
+      return "can";
+  }
+  return "unknown";
+}
+
+std::string usage_text() {
+  return "Usage: hrp4-controller [options]\n"
+         "Runs one of the paper's experiments through the 5 ms control loop and prints a "
+         "summary.\n"
+         "  --backend sim|can        HAL backend (default sim; can is not in this build)\n"
+         "  --scenario NAME          force-regulation (1), push-box (2, default: 12.5 kg box),\n"
+         "                           push-light-box (3: 7.5 kg box)\n"
+         "  --log DIR                log to DIR/<scenario>.csv, region snapshots next to it\n"
+         "                           (default out/; a value ending in .csv is the file itself)\n"
+         "  --plots                  after the run, plot the log into DIR "
+         "(scripts/plot-log.py, matplotlib)\n"
+         "  --summary FILE           write the summary as JSON to FILE\n"
+         "  --realtime               pace the loop to the wall clock (5 ms deadlines)\n"
+         "  --region worker|inline   balance region on a worker thread (default) or in the tick\n"
+         "  --duration-s S           stop after S s of controller time (S > 0)\n"
+         "  --servo-kp-per-effort K  sim servo Kp_j = K x effort_j (K >= 0, 0: rigid; default "
+         "100)\n"
+         "  --admittance A           force admittance in m/s/N (A > 0, default 5e-4)\n"
+         "  --no-com-admittance      without the CoM admittance task (paper, section IV-B)\n"
+         "  --help                   this text\n"
+         "Exit code: 0 completed, 1 fault or failure, 2 bad arguments.\n";
+}
+
+CliResult parse_cli(int argc, const char* const* argv, CliOptions& options) {
+  bool log_is_file = false;
+  std::string log_value;
+  for (int i = 1; i < argc; ++i) {
+    std::string flag = argv[i];
+    std::string value;
+    bool inline_value = false;
+    if (flag.rfind("--", 0) == 0) {
+      if (const std::size_t eq = flag.find('='); eq != std::string::npos) {
+        value = flag.substr(eq + 1);
+        flag.resize(eq);
+        inline_value = true;
+      }
+    }
+
+    if (flag == "--help" || flag == "-h") {
+      if (inline_value) return error(CliStatus::kUnexpectedValue, flag + " takes no value");
+      return {CliStatus::kHelp, {}};
+    }
+    // Switches.
+    if (flag == "--plots" || flag == "--realtime" || flag == "--no-com-admittance") {
+      if (inline_value) return error(CliStatus::kUnexpectedValue, flag + " takes no value");
+      if (flag == "--plots") options.plots = true;
+      if (flag == "--realtime") options.loop.realtime = true;
+      if (flag == "--no-com-admittance") options.loop.com_admittance = false;
+      continue;
+    }
+
+    const bool takes_value = flag == "--backend" || flag == "--scenario" || flag == "--log" ||
+                             flag == "--summary" || flag == "--region" || flag == "--duration-s" ||
+                             flag == "--servo-kp-per-effort" || flag == "--admittance";
+    if (!takes_value) {
+      if (flag.rfind('-', 0) == 0)
+        return error(CliStatus::kUnknownOption, "unknown option " + flag);
+      return error(CliStatus::kUnknownOption, "unexpected argument '" + flag + "'");
+    }
+    if (!inline_value) {
+      if (i + 1 >= argc) return error(CliStatus::kMissingValue, flag + " needs a value");
+      value = argv[++i];
+    }
+    if (value.empty()) return error(CliStatus::kMissingValue, flag + " needs a value");
+    const auto bad = [&](const char* what) {
+      return error(CliStatus::kBadValue, flag + " '" + value + "': " + what);
+    };
+
+    if (flag == "--backend") {
+      if (value == "sim") {
+        options.loop.backend = Backend::kSim;
+      } else if (value == "can") {
+        options.loop.backend = Backend::kCan;
+      } else {
+        return bad("expected sim or can");
+      }
+    } else if (flag == "--scenario") {
+      if (!parse_scenario_name(value, &options.loop.scenario))
+        return bad("expected force-regulation, push-box, push-light-box (or 1, 2, 3)");
+    } else if (flag == "--log") {
+      log_value = value;
+      log_is_file = ends_with(value, ".csv");
+    } else if (flag == "--summary") {
+      options.summary_path = value;
+    } else if (flag == "--region") {
+      if (value == "worker") {
+        options.loop.region_mode = RegionMode::kWorker;
+      } else if (value == "inline") {
+        options.loop.region_mode = RegionMode::kInline;
+      } else {
+        return bad("expected worker or inline");
+      }
+    } else if (flag == "--duration-s") {
+      double v = 0.0;
+      if (!parse_number(value, &v) || !(v > 0.0)) return bad("expected a number of seconds > 0");
+      options.loop.duration_cap_s = v;
+    } else if (flag == "--servo-kp-per-effort") {
+      double v = 0.0;
+      if (!parse_number(value, &v) || !(v >= 0.0)) return bad("expected a number >= 0");
+      options.loop.servo_stiffness_per_effort = v;
+    } else {  // --admittance
+      double v = 0.0;
+      if (!parse_number(value, &v) || !(v > 0.0)) return bad("expected a number > 0 (m/s/N)");
+      options.loop.scenario_settings.admittance_mps_per_N = v;
+    }
+  }
+
+  // The log's name depends on the scenario, which may come after --log.
+  if (log_is_file) {
+    const std::filesystem::path file(log_value);
+    options.log_dir = file.has_parent_path() ? file.parent_path().string() : std::string(".");
+    options.loop.log_path = log_value;
+  } else {
+    if (!log_value.empty()) options.log_dir = log_value;
+    options.loop.log_path = (std::filesystem::path(options.log_dir) /
+                             (std::string(scenario_cli_name(options.loop.scenario)) + ".csv"))
+                                .string();
+  }
+  return {CliStatus::kOk, {}};
+}
+
+}  // namespace firmware

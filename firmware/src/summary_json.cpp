@@ -1,0 +1,248 @@
+#include "firmware/summary_json.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include "firmware/cli_options.hpp"
+
+namespace firmware {
+namespace {
+
+// LoopSummary's "never updated" initial values (control_loop.hpp).
+constexpr double kUnsetMin = 1e9;
+
+class JsonWriter {
+ public:
+  std::string& out() { return out_; }
+
+  void key(const char* k) {
+    separator();
+    quoted(k);
+    out_ += ": ";
+    fresh_ = true;  // the value follows without a separator
+  }
+  void begin_object() {
+    separator();
+    out_ += depth_ == 0 ? "{\n  " : "{";
+    ++depth_;
+    fresh_ = true;
+  }
+  void end_object() {
+    --depth_;
+    out_ += depth_ == 0 ? "\n}" : "}";
+    fresh_ = false;
+  }
+  void string(std::string_view s) {
+    separator();
+    quoted(s);
+  }
+
+  void number(double v) {
+    separator();
+    if (!std::isfinite(v)) {
+      out_ += "null";
+      return;
+    }
+    char buf[32];
+    std::snprintf(buf, sizeof(buf), "%.9g", v);
+    out_ += buf;
+  }
+  void integer(long long v) {
+    separator();
+    out_ += std::to_string(v);
+  }
+  void boolean(bool v) {
+    separator();
+    out_ += v ? "true" : "false";
+  }
+  void null() {
+    separator();
+    out_ += "null";
+  }
+
+  void field(const char* k, double v) {
+    key(k);
+    number(v);
+  }
+  void field_int(const char* k, long long v) {
+    key(k);
+    integer(v);
+  }
+  void field_bool(const char* k, bool v) {
+    key(k);
+    boolean(v);
+  }
+  void field_string(const char* k, std::string_view v) {
+    key(k);
+    string(v);
+  }
+  // v, or null when it is the "not measured" value.
+  void field_measured(const char* k, double v, bool measured) {
+    key(k);
+    if (measured) {
+      number(v);
+    } else {
+      null();
+    }
+  }
+
+ private:
+  void quoted(std::string_view s) {
+    out_ += '"';
+    for (const char c : s) {
+      switch (c) {
+        case '"':
+          out_ += "\\\"";
+          break;
+        case '\\':
+          out_ += "\\\\";
+          break;
+        case '\n':
+          out_ += "\\n";
+          break;
+        case '\t':
+          out_ += "\\t";
+          break;
+        case '\r':
+          out_ += "\\r";
+          break;
+        default:
+          if (static_cast<unsigned char>(c) < 0x20) {
+            char buf[8];
+            std::snprintf(buf, sizeof(buf), "\\u%04x", static_cast<unsigned>(c));
+            out_ += buf;
+          } else {
+            out_ += c;
+          }
+      }
+    }
+    out_ += '"';
+  }
+  // A comma before every value of an object but the first (keys reset fresh_ for theirs);
+  // one top-level field per line.
+  void separator() {
+    if (!fresh_) out_ += depth_ == 1 ? ",\n  " : ", ";
+    fresh_ = false;
+  }
+  std::string out_;
+  int depth_ = 0;
+  bool fresh_ = true;
+};
+
+}  // namespace
+
+const char* outcome_token(LoopStatus status) {
+  switch (status) {
+    case LoopStatus::kOk:
+      return "ok";
+    case LoopStatus::kDone:
+      return "completed";
+    case LoopStatus::kHalFault:
+      return "hal_fault";
+    case LoopStatus::kModelError:
+      return "model_error";
+    case LoopStatus::kSimError:
+      return "sim_error";
+    case LoopStatus::kHalError:
+      return "hal_error";
+    case LoopStatus::kEstimatorError:
+      return "estimator_error";
+    case LoopStatus::kControllerError:
+      return "controller_error";
+    case LoopStatus::kRegionError:
+      return "region_error";
+    case LoopStatus::kLogError:
+      return "log_error";
+    case LoopStatus::kBackendUnavailable:
+      return "backend_unavailable";
+    case LoopStatus::kWrongState:
+      return "wrong_state";
+  }
+  return "unknown";
+}
+
+std::string summary_json(const LoopSummary& s, const LoopConfig& c) {
+  JsonWriter w;
+  w.begin_object();
+  w.field_string("scenario", scenario_cli_name(c.scenario));
+  w.field_string("backend", backend_name(c.backend));
+  w.field_string("outcome", outcome_token(s.outcome));
+  w.field_bool("realtime", c.realtime);
+  w.field_bool("com_admittance", c.com_admittance);
+  w.field_string("region_mode", c.region_mode == RegionMode::kWorker ? "worker" : "inline");
+  w.field_bool("fell", s.fell);
+  w.field("box_start_x_m", s.box_start_x_m);
+  w.field("box_end_x_m", s.box_end_x_m);
+  w.field("box_displacement_m", s.box_end_x_m - s.box_start_x_m);
+
+  const char* hands[2] = {"right_hand", "left_hand"};
+  w.key("force_rms_error_N");
+  w.begin_object();
+  for (std::size_t h = 0; h < 2; ++h)
+    w.field_measured(hands[h], s.force_error[h].rms(), s.force_error[h].samples > 0);
+  w.end_object();
+  w.key("force_max_error_N");
+  w.begin_object();
+  for (std::size_t h = 0; h < 2; ++h)
+    w.field_measured(hands[h], s.force_error[h].max_abs, s.force_error[h].samples > 0);
+  w.end_object();
+  w.key("force_regulated_ticks");
+  w.begin_object();
+  for (std::size_t h = 0; h < 2; ++h) w.field_int(hands[h], s.force_error[h].samples);
+  w.end_object();
+
+  w.field_measured("min_margin_m", s.min_margin_m, s.min_margin_m < kUnsetMin);
+  w.field_int("ticks_without_region", s.ticks_without_region);
+  w.field_int("com_outside_region_ticks", s.com_outside_region_ticks);
+  w.key("tick_us");
+  w.begin_object();
+  w.field("p50", s.tick_p50_us);
+  w.field("p99", s.tick_p99_us);
+  w.field("max", s.tick_max_us);
+  w.end_object();
+  w.field_int("qp_failures", s.qp_failures);
+  w.key("qp_iterations");
+  w.begin_object();
+  w.field("mean", s.qp_iterations_mean);
+  w.field_int("max", s.qp_iterations_max);
+  w.end_object();
+  w.field_int("ticks", static_cast<long long>(s.ticks));
+  w.field_int("overruns", s.overruns);
+  w.field("sim_time_s", s.time_s);
+  w.field("wall_time_s", s.wall_time_s);
+  w.field_measured("realtime_ratio", s.time_s / s.wall_time_s, s.wall_time_s > 0.0);
+  w.field_measured("base_height_min_m", s.base_height_min_m, s.base_height_min_m < kUnsetMin);
+  w.field("foot_slip_max_m", s.foot_slip_max_m);
+  w.field_int("region_computations", s.region_computations);
+  w.field_string("log_path", s.log_path);
+  w.field_int("log_records_dropped", static_cast<long long>(s.log_records_dropped));
+
+  w.key("fault");
+  if (s.outcome == LoopStatus::kHalFault || s.fault.device != hal::Device::kNone ||
+      s.fault.reason != hal::FaultReason::kNone) {
+    w.begin_object();
+    w.field_string("device", hal::to_string(s.fault.device));
+    w.field_int("index", s.fault.index);
+    w.field_string("reason", hal::to_string(s.fault.reason));
+    w.field("time_s", 1e-9 * static_cast<double>(s.fault.time_ns));
+    w.field_int("detail", s.fault.detail);
+    w.end_object();
+  } else {
+    w.null();
+  }
+  w.end_object();
+  w.out() += '\n';
+  return std::move(w.out());
+}
+
+bool write_summary_json(const std::string& path, const LoopSummary& summary,
+                        const LoopConfig& config) {
+  const std::string text = summary_json(summary, config);
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (f == nullptr) return false;
+  const bool written = std::fwrite(text.data(), 1, text.size(), f) == text.size();
+  const bool closed = std::fclose(f) == 0;
+  return written && closed;
+}
+
+}  // namespace firmware

@@ -1,0 +1,222 @@
+// firmware::parse_cli, the hrp4-controller command line: the defaults, every flag and alias
+// against the values written out here, and every kind of bad argument giving its status and a
+// message that names the flag.
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "firmware/cli_options.hpp"
+
+namespace firmware {
+namespace {
+
+struct Parsed {
+  CliResult result;
+  CliOptions options;
+};
+
+Parsed parse(const std::vector<std::string>& args) {
+  std::vector<const char*> argv = {"hrp4-controller"};
+  for (const std::string& a : args) argv.push_back(a.c_str());
+  Parsed p;
+  p.result = parse_cli(static_cast<int>(argv.size()), argv.data(), p.options);
+  return p;
+}
+
+CliOptions parse_ok(const std::vector<std::string>& args) {
+  Parsed p = parse(args);
+  EXPECT_EQ(p.result.status, CliStatus::kOk) << p.result.message;
+  EXPECT_TRUE(p.result.message.empty());
+  return p.options;
+}
+
+TEST(CliOptions, Defaults) {
+  const CliOptions o = parse_ok({});
+  EXPECT_EQ(o.loop.backend, Backend::kSim);
+  EXPECT_EQ(o.loop.scenario, ScenarioId::kBoxPush);
+  EXPECT_FALSE(o.loop.realtime);
+  EXPECT_TRUE(o.loop.com_admittance);
+  EXPECT_EQ(o.loop.region_mode, RegionMode::kWorker);
+  EXPECT_EQ(o.loop.duration_cap_s, 0.0);
+  EXPECT_EQ(o.loop.servo_stiffness_per_effort, 100.0);
+  EXPECT_EQ(o.loop.scenario_settings.admittance_mps_per_N, ScenarioSettings{}.admittance_mps_per_N);
+  EXPECT_EQ(o.log_dir, "out");
+  EXPECT_EQ(o.loop.log_path, "out/push-box.csv");
+  EXPECT_FALSE(o.plots);
+  EXPECT_TRUE(o.summary_path.empty());
+}
+
+TEST(CliOptions, Backend) {
+  EXPECT_EQ(parse_ok({"--backend", "can"}).loop.backend, Backend::kCan);
+  EXPECT_EQ(parse_ok({"--backend", "sim"}).loop.backend, Backend::kSim);
+  EXPECT_EQ(parse_ok({"--backend=can"}).loop.backend, Backend::kCan);
+  EXPECT_EQ(parse_ok({"--backend", "can", "--backend", "sim"}).loop.backend, Backend::kSim);
+}
+
+TEST(CliOptions, ScenarioNamesAndAliases) {
+  const struct {
+    const char* arg;
+    ScenarioId id;
+    const char* log;
+  } cases[] = {
+      {"force-regulation", ScenarioId::kHandForce, "out/force-regulation.csv"},
+      {"1", ScenarioId::kHandForce, "out/force-regulation.csv"},
+      {"push-box", ScenarioId::kBoxPush, "out/push-box.csv"},
+      {"2", ScenarioId::kBoxPush, "out/push-box.csv"},
+      {"push-light-box", ScenarioId::kBoxPushLight, "out/push-light-box.csv"},
+      {"3", ScenarioId::kBoxPushLight, "out/push-light-box.csv"},
+  };
+  for (const auto& c : cases) {
+    const CliOptions o = parse_ok({"--scenario", c.arg});
+    EXPECT_EQ(o.loop.scenario, c.id) << c.arg;
+    EXPECT_EQ(o.loop.log_path, c.log) << c.arg;
+    EXPECT_EQ(parse_ok({std::string("--scenario=") + c.arg}).loop.scenario, c.id) << c.arg;
+  }
+  EXPECT_STREQ(scenario_cli_name(ScenarioId::kHandForce), "force-regulation");
+  EXPECT_STREQ(scenario_cli_name(ScenarioId::kBoxPush), "push-box");
+  EXPECT_STREQ(scenario_cli_name(ScenarioId::kBoxPushLight), "push-light-box");
+  // The last one given wins.
+  EXPECT_EQ(parse_ok({"--scenario", "1", "--scenario", "push-light-box"}).loop.scenario,
+            ScenarioId::kBoxPushLight);
+}
+
+TEST(CliOptions, LogDirectory) {
+  // The file name follows the scenario, whichever order the flags come in.
+  CliOptions o = parse_ok({"--log", "/tmp/runs", "--scenario", "force-regulation"});
+  EXPECT_EQ(o.log_dir, "/tmp/runs");
+  EXPECT_EQ(o.loop.log_path, "/tmp/runs/force-regulation.csv");
+  o = parse_ok({"--scenario", "3", "--log", "rel/dir/"});
+  EXPECT_EQ(o.loop.log_path, "rel/dir/push-light-box.csv");
+  o = parse_ok({"--log=d"});
+  EXPECT_EQ(o.loop.log_path, "d/push-box.csv");
+  // The old form: a .csv file; plots go next to it.
+  o = parse_ok({"--log", "out/scenario1.csv", "--scenario", "1"});
+  EXPECT_EQ(o.loop.log_path, "out/scenario1.csv");
+  EXPECT_EQ(o.log_dir, "out");
+  o = parse_ok({"--log", "here.csv"});
+  EXPECT_EQ(o.loop.log_path, "here.csv");
+  EXPECT_EQ(o.log_dir, ".");
+}
+
+TEST(CliOptions, Switches) {
+  const CliOptions o = parse_ok({"--plots", "--realtime", "--no-com-admittance"});
+  EXPECT_TRUE(o.plots);
+  EXPECT_TRUE(o.loop.realtime);
+  EXPECT_FALSE(o.loop.com_admittance);
+  // Each alone sets only itself.
+  EXPECT_TRUE(parse_ok({"--plots"}).plots);
+  EXPECT_FALSE(parse_ok({"--plots"}).loop.realtime);
+  EXPECT_TRUE(parse_ok({"--realtime"}).loop.realtime);
+  EXPECT_TRUE(parse_ok({"--realtime"}).loop.com_admittance);
+  EXPECT_FALSE(parse_ok({"--no-com-admittance"}).loop.com_admittance);
+  EXPECT_FALSE(parse_ok({"--no-com-admittance"}).plots);
+}
+
+TEST(CliOptions, ValueFlags) {
+  const CliOptions o = parse_ok({"--summary", "s.json", "--region", "inline", "--duration-s", "1.5",
+                                 "--servo-kp-per-effort", "250", "--admittance", "1e-3"});
+  EXPECT_EQ(o.summary_path, "s.json");
+  EXPECT_EQ(o.loop.region_mode, RegionMode::kInline);
+  EXPECT_EQ(o.loop.duration_cap_s, 1.5);
+  EXPECT_EQ(o.loop.servo_stiffness_per_effort, 250.0);
+  EXPECT_EQ(o.loop.scenario_settings.admittance_mps_per_N, 1e-3);
+  EXPECT_EQ(parse_ok({"--region", "worker"}).loop.region_mode, RegionMode::kWorker);
+  EXPECT_EQ(parse_ok({"--servo-kp-per-effort", "0"}).loop.servo_stiffness_per_effort, 0.0);
+  EXPECT_EQ(parse_ok({"--duration-s=0.25"}).loop.duration_cap_s, 0.25);
+  EXPECT_EQ(parse_ok({"--duration-s", "2e-1"}).loop.duration_cap_s, 0.2);
+  EXPECT_EQ(parse_ok({"--summary=a=b.json"}).summary_path, "a=b.json");  // first '=' splits
+}
+
+TEST(CliOptions, Help) {
+  EXPECT_EQ(parse({"--help"}).result.status, CliStatus::kHelp);
+  EXPECT_EQ(parse({"-h"}).result.status, CliStatus::kHelp);
+  EXPECT_EQ(parse({"--scenario", "1", "--help"}).result.status, CliStatus::kHelp);
+  const std::string usage = usage_text();
+  for (const char* flag :
+       {"--backend", "--scenario", "--log", "--plots", "--summary", "--realtime", "--region",
+        "--duration-s", "--servo-kp-per-effort", "--admittance", "--no-com-admittance", "--help",
+        "force-regulation", "push-box", "push-light-box"})
+    EXPECT_NE(usage.find(flag), std::string::npos) << flag;
+}
+
+TEST(CliOptions, MissingValues) {
+  for (const char* flag : {"--backend", "--scenario", "--log", "--summary", "--region",
+                           "--duration-s", "--servo-kp-per-effort", "--admittance"}) {
+    Parsed p = parse({flag});
+    EXPECT_EQ(p.result.status, CliStatus::kMissingValue) << flag;
+    EXPECT_NE(p.result.message.find(flag), std::string::npos) << p.result.message;
+    // "--flag=" and an empty argument are missing values too.
+    EXPECT_EQ(parse({std::string(flag) + "="}).result.status, CliStatus::kMissingValue) << flag;
+    EXPECT_EQ(parse({flag, ""}).result.status, CliStatus::kMissingValue) << flag;
+    // A missing value after valid flags.
+    EXPECT_EQ(parse({"--plots", "--scenario", "1", flag}).result.status, CliStatus::kMissingValue)
+        << flag;
+  }
+}
+
+TEST(CliOptions, UnknownOptions) {
+  for (const char* arg : {"--frobnicate", "-x", "--Backend", "--plot", "--scenario1", "input.json",
+                          "--no-com", "-"}) {
+    Parsed p = parse({"--scenario", "1", arg});
+    EXPECT_EQ(p.result.status, CliStatus::kUnknownOption) << arg;
+    EXPECT_NE(p.result.message.find(arg), std::string::npos) << p.result.message;
+  }
+}
+
+TEST(CliOptions, SwitchesTakeNoValue) {
+  for (const char* arg : {"--plots=yes", "--realtime=1", "--no-com-admittance=true", "--help=x"}) {
+    Parsed p = parse({arg});
+    EXPECT_EQ(p.result.status, CliStatus::kUnexpectedValue) << arg;
+    EXPECT_FALSE(p.result.message.empty());
+  }
+}
+
+TEST(CliOptions, BadValues) {
+  const std::vector<std::vector<std::string>> cases = {
+      {"--backend", "ethercat"},
+      {"--backend", "SIM"},
+      {"--scenario", "0"},
+      {"--scenario", "4"},
+      {"--scenario", "push"},
+      {"--scenario", "Push-Box"},
+      {"--scenario", "1.0"},
+      {"--region", "both"},
+      {"--duration-s", "0"},
+      {"--duration-s", "-1"},
+      {"--duration-s", "abc"},
+      {"--duration-s", "1x"},
+      {"--duration-s", " "},
+      {"--duration-s", "nan"},
+      {"--duration-s", "inf"},
+      {"--duration-s", "1e999"},
+      {"--servo-kp-per-effort", "-1"},
+      {"--servo-kp-per-effort", "nan"},
+      {"--servo-kp-per-effort", "100N"},
+      {"--admittance", "0"},
+      {"--admittance", "-1e-3"},
+      {"--admittance", "fast"},
+      {"--admittance", "infinity"},
+  };
+  for (const auto& c : cases) {
+    Parsed p = parse(c);
+    EXPECT_EQ(p.result.status, CliStatus::kBadValue) << c[0] << " " << c[1];
+    // The message names the flag and the value.
+    EXPECT_NE(p.result.message.find(c[0]), std::string::npos) << p.result.message;
+    EXPECT_NE(p.result.message.find("'" + c[1] + "'"), std::string::npos) << p.result.message;
+  }
+  // The first error wins over later ones.
+  EXPECT_EQ(parse({"--duration-s", "0", "--frobnicate"}).result.status, CliStatus::kBadValue);
+  EXPECT_EQ(parse({"--frobnicate", "--duration-s", "0"}).result.status, CliStatus::kUnknownOption);
+}
+
+TEST(CliOptions, StatusNames) {
+  for (CliStatus s : {CliStatus::kOk, CliStatus::kHelp, CliStatus::kUnknownOption,
+                      CliStatus::kMissingValue, CliStatus::kBadValue, CliStatus::kUnexpectedValue})
+    EXPECT_STRNE(to_string(s), "unknown");
+  EXPECT_STREQ(backend_name(Backend::kSim), "sim");
+  EXPECT_STREQ(backend_name(Backend::kCan), "can");
+}
+
+}  // namespace
+}  // namespace firmware
