@@ -11,6 +11,7 @@ target_include_directories(firmware_log PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inclu
 target_link_libraries(firmware_log PUBLIC Threads::Threads)
 rt_target_options(firmware_log)
 include(${CMAKE_CURRENT_SOURCE_DIR}/estimator.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/monitor.cmake)
 
 # --- Control loop -----------------------------------------------------------------------------
 # firmware_app: the paper's scenarios (FSM) and the 5 ms loop over the simulation HAL backend

@@ -186,13 +186,13 @@ LoopStatus ControlLoop::activate() {
   for (int j = 0; j < model_->n_joints; ++j)
     commands_.position_rad[static_cast<std::size_t>(j)] = input_.q.joint_positions[j];
   // The first region before the first tick (configure-time latency is fine here).
-  if (!update_region(true)) return LoopStatus::kRegionError;
+  tick_ = 0;
   if (worker_) {
-    for (int k = 0; k < 5000 && worker_region_ == nullptr; ++k) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(1));
-      (void)update_region(false);
-    }
-    if (worker_region_ == nullptr) return LoopStatus::kRegionError;
+    pending_ = deferred_ = false;
+    if (!submit_region(0) || !update_region(false) || worker_region_ == nullptr)
+      return LoopStatus::kRegionError;
+  } else if (!update_region(true)) {
+    return LoopStatus::kRegionError;
   }
   for (std::size_t f = 0; f < 2; ++f)
     if (sim_sole_frames_[f] >= 0)
@@ -202,58 +202,93 @@ LoopStatus ControlLoop::activate() {
   deadline_ns_ = hal_->now_ns();
   tick_ = 0;
   wall_start_ = Clock::now();
+  if (config_.realtime && wall_timer_.start(kPeriodNs) != hal::TimerStatus::kOnTime)
+    return LoopStatus::kHalError;
   active_ = true;
   return LoopStatus::kOk;
 }
 
+bool ControlLoop::build_region_problem() {
+  if (wbc::forward_kinematics(*model_, kinematics_, input_.q, input_.v) != wbc::DynamicsStatus::kOk)
+    return false;
+  problem_->com_accelerations_mps2.clear();
+  // A contact ramping out counts with its bound a little ahead of the ramp (the region is
+  // used until the next one arrives, while the bound keeps falling).
+  balance::FixedVector<wbc::ContactConstraint, wbc::kMaxContacts> kept;
+  for (int c = 0; c < input_.contacts.size(); ++c) {
+    (void)kept.push_back(input_.contacts[c]);
+    if (input_.contacts[c].frame == scenario_.ramp_out_frame) {
+      wbc::ContactConstraint& k = kept[kept.size() - 1];
+      k.max_normal_force_N = std::min(k.max_normal_force_N, scenario_.ramp_out_region_bound_N);
+      if (k.max_normal_force_N <= k.min_normal_force_N + 1e-9) kept.pop_back();
+    }
+  }
+  return wbc::make_balance_problem(*model_, kinematics_, kept.data(), kept.size(),
+                                   problem_settings_, *problem_);
+}
+
+bool ControlLoop::submit_region(uint64_t due_tick) {
+  if (!build_region_problem()) return false;
+  worker_->submit(*problem_);
+  pending_ = true;
+  pending_sequence_ = ++submissions_;
+  pending_due_tick_ = due_tick;
+  return true;
+}
+
 bool ControlLoop::update_region(bool due) {
+  if (!worker_) {
+    if (!due) return true;
+    ticks_since_region_ = 0;
+    if (!build_region_problem()) return false;
+    balance::RegionSettings rs;
+    rs.tolerance_m = config_.region_tolerance_m;
+    const auto t0 = Clock::now();
+    const balance::RegionStatus st = balance::compute_region(
+        *problem_, balance::RegionMethod::kExact, rs, *region_data_, *region_);
+    const double us = us_since(t0);
+    ++summary_.region_computations;
+    summary_.region_compute_max_us = std::max(summary_.region_compute_max_us, us);
+    input_.region = st == balance::RegionStatus::kOk ? region_.get() : nullptr;
+    ++region_sequence_;
+    return st == balance::RegionStatus::kOk;
+  }
+  // Worker: one submission in flight, adopted exactly region_latency_ticks after it was
+  // submitted, so that a run does not depend on the thread's timing. A recomputation asked
+  // for while one is in flight is submitted when that one is adopted.
   if (due) {
     ticks_since_region_ = 0;
-    if (wbc::forward_kinematics(*model_, kinematics_, input_.q, input_.v) !=
-        wbc::DynamicsStatus::kOk)
+    if (pending_) {
+      deferred_ = true;
+    } else if (!submit_region(tick_ + static_cast<uint64_t>(config_.region_latency_ticks))) {
       return false;
-    problem_->com_accelerations_mps2.clear();
-    // A contact ramping out counts with its bound a little ahead of the ramp (the region is
-    // used until the next one arrives, while the bound keeps falling).
-    balance::FixedVector<wbc::ContactConstraint, wbc::kMaxContacts> kept;
-    for (int c = 0; c < input_.contacts.size(); ++c) {
-      (void)kept.push_back(input_.contacts[c]);
-      if (input_.contacts[c].frame == scenario_.ramp_out_frame) {
-        wbc::ContactConstraint& k = kept[kept.size() - 1];
-        k.max_normal_force_N = std::min(k.max_normal_force_N, scenario_.ramp_out_region_bound_N);
-        if (k.max_normal_force_N <= k.min_normal_force_N + 1e-9) kept.pop_back();
-      }
-    }
-    if (!wbc::make_balance_problem(*model_, kinematics_, kept.data(), kept.size(),
-                                   problem_settings_, *problem_))
-      return false;
-    if (worker_) {
-      worker_->submit(*problem_);
-    } else {
-      balance::RegionSettings rs;
-      rs.tolerance_m = config_.region_tolerance_m;
-      const auto t0 = Clock::now();
-      const balance::RegionStatus st = balance::compute_region(
-          *problem_, balance::RegionMethod::kExact, rs, *region_data_, *region_);
-      const double us = us_since(t0);
-      ++summary_.region_computations;
-      summary_.region_compute_max_us = std::max(summary_.region_compute_max_us, us);
-      input_.region = st == balance::RegionStatus::kOk ? region_.get() : nullptr;
-      ++region_sequence_;
-      return st == balance::RegionStatus::kOk;
     }
   }
-  if (worker_) {
+  if (pending_ && tick_ >= pending_due_tick_) {
     const balance::Region* r = worker_->acquire_latest();
-    if (r != nullptr) {
-      if (worker_->latest_sequence() != worker_sequence_) {
-        worker_sequence_ = worker_->latest_sequence();
-        ++region_sequence_;
-      }
-      worker_region_ = r->status == balance::RegionStatus::kOk ? r : nullptr;
+    // Lock-step: wait for it (up to 2 s). Paced to the wall clock: never block the tick; keep
+    // the previous region and look again next tick.
+    const bool may_wait = !config_.realtime || !active_;
+    for (int k = 0; may_wait && k < 100000 && worker_->latest_sequence() < pending_sequence_;
+         ++k) {
+      std::this_thread::sleep_for(std::chrono::microseconds(20));
+      r = worker_->acquire_latest();
     }
-    input_.region = worker_region_;
+    if (r != nullptr && worker_->latest_sequence() >= pending_sequence_) {
+      worker_region_ = r->status == balance::RegionStatus::kOk ? r : nullptr;
+      ++region_sequence_;
+      ++summary_.region_computations;
+      pending_ = false;
+      if (deferred_) {
+        deferred_ = false;
+        if (!submit_region(tick_ + static_cast<uint64_t>(config_.region_latency_ticks)))
+          return false;
+      }
+    } else {
+      ++summary_.regions_late;
+    }
   }
+  input_.region = worker_region_;
   return true;
 }
 
@@ -426,6 +461,13 @@ LoopStatus ControlLoop::tick() {
     ++summary_.overruns;
     deadline_ns_ = hal_->now_ns();
   }
+  // Paced to the wall clock: the simulated tick (physics included) must fit in 5 ms.
+  if (config_.realtime && wall_timer_.wait_next() == hal::TimerStatus::kOverrun) {
+    record_.overrun = 1;
+    ++summary_.overruns;
+    summary_.max_lateness_us =
+        std::max(summary_.max_lateness_us, 1e-3 * static_cast<double>(wall_timer_.last_lateness_ns()));
+  }
   if (log_) (void)log_->push(record_);
   ++tick_;
   summary_.ticks = tick_;
@@ -527,6 +569,9 @@ void print_summary(const LoopSummary& s, const LoopConfig& config) {
   if (config.region_mode == RegionMode::kInline)
     std::printf("region inline %d computations, max %.0f us\n", s.region_computations,
                 s.region_compute_max_us);
+  else
+    std::printf("region worker %d regions adopted %d ticks after submission; %d late\n",
+                s.region_computations, config.region_latency_ticks, s.regions_late);
   std::printf("log           %s (%llu records dropped)\n",
               s.log_path.empty() ? "(none)" : s.log_path.c_str(),
               static_cast<unsigned long long>(s.log_records_dropped));

@@ -25,6 +25,7 @@
 #include "firmware/log_writer.hpp"
 #include "firmware/scenario.hpp"
 #include "firmware/state_estimator.hpp"
+#include "hal/deadline_timer.hpp"
 #include "hal/types.hpp"
 #include "sim/physics_world.hpp"
 #include "sim/sim_robot_hal.hpp"
@@ -71,6 +72,10 @@ struct LoopConfig {
   double servo_stiffness_per_effort = 100.0;
   double region_tolerance_m = 1e-3;  // exact method
   int region_every_ticks = 20;       // recomputation period during force ramps
+  // Worker mode: a region is adopted exactly this many ticks after its contact set was
+  // submitted (lock-step: the loop waits for it if the worker is late; realtime: it keeps
+  // the previous region and counts a late one), so runs are reproducible bit for bit.
+  int region_latency_ticks = 4;
 };
 
 struct ContactStats {
@@ -96,8 +101,10 @@ struct LoopSummary {
   double foot_slip_max_m = 0.0;      // horizontal sole displacement since activation
   int com_outside_region_ticks = 0;  // command CoM outside the region in use (margin < 0)
   double wall_time_s = 0.0;          // activate .. finish, wall clock
-  int overruns = 0;
+  int overruns = 0;  // ticks that missed their deadline (realtime: the wall-clock one)
+  double max_lateness_us = 0.0;  // realtime: the worst overrun
   int region_computations = 0;
+  int regions_late = 0;  // worker, realtime: ticks a due region was not ready
   double region_compute_max_us = 0.0;  // inline mode: the loop's region computation
   double tick_p50_us = 0.0, tick_p99_us = 0.0, tick_max_us = 0.0;
   int qp_iterations_max = 0;
@@ -141,6 +148,8 @@ class ControlLoop {
 
  private:
   [[nodiscard]] bool update_region(bool due);
+  [[nodiscard]] bool build_region_problem();
+  [[nodiscard]] bool submit_region(uint64_t due_tick);
   void push_snapshot(bool contact_set_changed);
 
   LoopConfig config_;
@@ -173,7 +182,8 @@ class ControlLoop {
   wbc::BalanceProblemSettings problem_settings_;
   int ticks_since_region_ = 0;
   uint32_t region_sequence_ = 0;
-  uint64_t worker_sequence_ = 0;
+  bool pending_ = false, deferred_ = false;  // worker: a submission in flight / one asked for
+  uint64_t pending_sequence_ = 0, pending_due_tick_ = 0, submissions_ = 0;
   const balance::Region* worker_region_ = nullptr;
   // Log.
   std::unique_ptr<LogWriter> log_;
@@ -182,6 +192,7 @@ class ControlLoop {
   RegionSnapshot snapshot_{};  // ~4 kB: a member, not on the control thread's stack
   // Run.
   int64_t deadline_ns_ = 0;
+  hal::DeadlineTimer wall_timer_;  // --realtime: absolute 5 ms deadlines on CLOCK_MONOTONIC
   uint64_t tick_ = 0;
   int sim_base_frame_ = -1;
   // Ground truth for the fall / slip statistics (never fed to the control).

@@ -1,0 +1,256 @@
+// The paper's box-pushing experiments (scenarios 2 and 3) in closed loop with the ODE
+// simulation, on the product's defaults (balance region on the worker thread, CoM admittance
+// on). Oracles are the simulator's ground truth, never the loop's own numbers: the box pose,
+// the true sole poses (slip), the true base height (fall), the palm-table and palm-box contact
+// forces summed by ODE; the CoM margin is recomputed here from the region the QP used. Also:
+// no allocation in any tick of a whole scenario, bit-identical logs of two worker-mode runs.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "alloc_counter.hpp"
+#include "balance/region_queries.hpp"
+#include "firmware/control_loop.hpp"
+#include "firmware/scenario.hpp"
+#include "hrp4/hrp4.hpp"
+
+namespace {
+
+using firmware::LoopStatus;
+using firmware::Phase;
+
+std::string temp_path(const char* name) {
+  return (std::filesystem::temp_directory_path() / name).string();
+}
+
+// Bounds of the issue and ours (justified where they are ours).
+constexpr double kPushDistance_m = 0.15, kPushTolerance_m = 0.015;  // the issue: 15 +- 1.5 cm
+constexpr double kMaxFootSlip_m = 0.005;                            // the issue: 5 mm
+// Half-sitting puts the base (BODY) at 0.65 m; a fall or a kneel drops it by tens of cm, the
+// scenario's reaches lower it by about 1.5 cm.
+constexpr double kMinBaseHeight_m = 0.60;
+// Steady phases (hand holds, both hands on): the true contact force within this RMS of the
+// target. The force sensor noise is 0.5 N and the admittance settles within 0.5 s; measured
+// 0.2-0.4 N (right hand, 37.5 N) and 0.3-0.6 N (left hand, 26 N) on the estimate.
+constexpr double kSteadyForceRms_N = 2.0;
+
+struct RunStats {
+  int ticks = 0;
+  int qp_failures = 0;
+  int outside_region = 0;
+  int without_region = 0;
+  double worst_margin_m = 1e9;
+  double box_start_x_m = 0.0, box_end_x_m = 0.0;
+  double box_x_before_push_m = 0.0;
+  double max_left_force_before_push_N = 0.0;
+  double min_base_z_m = 1e9;
+  double max_slip_m = 0.0;
+  std::size_t allocations = 0;
+  // Steady-phase true-force errors, right / left hand.
+  double sum_sq[2] = {0, 0};
+  int samples[2] = {0, 0};
+  // CoM admittance on the left hand: |reference velocity| per axis, summed.
+  double left_admittance_abs_v[2] = {0, 0};
+  int left_admittance_ticks = 0;
+  LoopStatus end = LoopStatus::kOk;
+  [[nodiscard]] double rms(int h) const {
+    return samples[h] > 0 ? std::sqrt(sum_sq[h] / samples[h]) : 1e9;
+  }
+};
+
+bool steady(Phase p) { return p == Phase::kRightHold || p == Phase::kLeftHold; }
+
+// Runs a box scenario to its end, collecting the ground-truth statistics; every tick is under
+// an allocation guard (the control thread's allocations; the worker and the log writer
+// allocate nothing either, their own tests check it).
+RunStats run_box(firmware::ScenarioId id, const std::string& log) {
+  RunStats r;
+  auto loop = std::make_unique<firmware::ControlLoop>();
+  firmware::LoopConfig c;
+  c.scenario = id;
+  c.log_path = log;
+  if (loop->configure(c) != LoopStatus::kOk || loop->activate() != LoopStatus::kOk) {
+    r.end = LoopStatus::kWrongState;
+    return r;
+  }
+  const sim::PhysicsWorld& w = loop->world();
+  const int soles[2] = {w.frame_index(hrp4::kRightSole), w.frame_index(hrp4::kLeftSole)};
+  const Eigen::Vector3d sole0[2] = {w.frame_pose(soles[0]).translation(),
+                                    w.frame_pose(soles[1]).translation()};
+  r.box_start_x_m = r.box_x_before_push_m = w.box_pose().translation().x();
+  bool pushed = false;
+  const int left_surface_frame = loop->scenario().surface_frames[3];
+  LoopStatus st = LoopStatus::kOk;
+  while (st == LoopStatus::kOk && r.ticks < 8000) {
+    const Phase phase = firmware::current_phase(loop->scenario());
+    const std::array<bool, 2> regulated = loop->scenario().regulated;
+    const std::array<double, 2> target = loop->scenario().target_force_N;
+    {
+      balance::test::AllocationGuard guard;
+      st = loop->tick();
+      const std::size_t n = guard.count();
+      if (n > 0 && r.allocations == 0)
+        std::printf("first allocation at tick %d (%s): %s\n", r.ticks, firmware::to_string(phase),
+                    guard.report());
+      r.allocations += n;
+    }
+    ++r.ticks;
+    if (loop->output().status != wbc::ControllerStatus::kOk) ++r.qp_failures;
+    const balance::Region* region = loop->region_in_use();
+    if (region == nullptr) {
+      ++r.without_region;
+    } else {
+      const double m = balance::signed_margin_m(*region, loop->output().com_m);
+      r.worst_margin_m = std::min(r.worst_margin_m, m);
+      if (m < -1e-6) ++r.outside_region;
+    }
+    // Ground truth after the tick's physics.
+    r.min_base_z_m = std::min(r.min_base_z_m, w.base_pose().translation().z());
+    for (int f = 0; f < 2; ++f)
+      r.max_slip_m = std::max(
+          r.max_slip_m, (w.frame_pose(soles[f]).translation() - sole0[f]).head<2>().norm());
+    const double table_N = w.contact_force(sim::ContactPair::kRobotTable).z();
+    const double box_N = -w.contact_force(sim::ContactPair::kRobotBox).x();  // normal: -x
+    if (phase == Phase::kPush) pushed = true;
+    if (!pushed) {
+      r.box_x_before_push_m = w.box_pose().translation().x();
+      r.max_left_force_before_push_N = std::max(r.max_left_force_before_push_N, box_N);
+    }
+    if (steady(phase)) {
+      const double truth[2] = {table_N, box_N};
+      for (int h = 0; h < 2; ++h) {
+        if (!regulated[static_cast<std::size_t>(h)]) continue;
+        const double e = target[static_cast<std::size_t>(h)] - truth[h];
+        r.sum_sq[h] += e * e;
+        ++r.samples[h];
+      }
+    }
+    const wbc::ComAdmittanceTask& ca = loop->input().com_admittance;
+    if (ca.enabled && loop->input().contacts[ca.contact].frame == left_surface_frame) {
+      ++r.left_admittance_ticks;
+      for (int k = 0; k < 2; ++k)
+        r.left_admittance_abs_v[k] += std::abs(loop->output().com_admittance_velocity_mps(k));
+    }
+  }
+  r.end = st;
+  r.box_end_x_m = w.box_pose().translation().x();
+  const firmware::LoopSummary& s = loop->finish();
+  std::printf(
+      "[%s] %d ticks: box %.1f mm (%.1f mm before the push, left force before it max %.1f N); "
+      "true steady force RMS right %.2f N left %.2f N; worst margin %.1f mm; base min %.3f m; "
+      "slip %.2f mm; QP failures %d; allocations %zu; tick p50 %.0f p99 %.0f max %.0f us; "
+      "left CoM admittance |vx| %.4f |vy| %.4f m/s summed over %d ticks; realtime %.2fx\n",
+      firmware::to_string(id), r.ticks, 1e3 * (r.box_end_x_m - r.box_start_x_m),
+      1e3 * (r.box_x_before_push_m - r.box_start_x_m), r.max_left_force_before_push_N, r.rms(0),
+      r.rms(1), 1e3 * r.worst_margin_m, r.min_base_z_m, 1e3 * r.max_slip_m, r.qp_failures,
+      r.allocations, s.tick_p50_us, s.tick_p99_us, s.tick_max_us, r.left_admittance_abs_v[0],
+      r.left_admittance_abs_v[1], r.left_admittance_ticks,
+      s.wall_time_s > 0 ? s.time_s / s.wall_time_s : 0.0);
+  return r;
+}
+
+void expect_completed_upright(const RunStats& r) {
+  EXPECT_EQ(r.end, LoopStatus::kDone);
+  EXPECT_EQ(r.qp_failures, 0);
+  EXPECT_EQ(r.without_region, 0);
+  EXPECT_EQ(r.outside_region, 0) << "worst margin " << r.worst_margin_m;
+  EXPECT_GT(r.min_base_z_m, kMinBaseHeight_m);
+  EXPECT_LT(r.max_slip_m, kMaxFootSlip_m);
+  EXPECT_EQ(r.allocations, 0u);
+}
+
+// Scenario 2 (12.5 kg box), the main job's defaults: the box moves 15 cm, the robot stays up,
+// the CoM stays in the region, steady forces track, and the left hand's CoM admittance (normal
+// along x) moves the CoM along x and barely along y (the paper's figure 4).
+TEST(BoxPush, HeavyBoxIsPushed15cm) {
+  const std::string log = temp_path("test_box_push_heavy.csv");
+  const RunStats r = run_box(firmware::ScenarioId::kBoxPush, log);
+  expect_completed_upright(r);
+  EXPECT_NEAR(r.box_end_x_m - r.box_start_x_m, kPushDistance_m, kPushTolerance_m);
+  // Before the push the box holds: 26 N is below the static friction (0.24 x 12.5 x 9.81 N).
+  EXPECT_LT(std::abs(r.box_x_before_push_m - r.box_start_x_m), 0.002);
+  EXPECT_GT(r.samples[0], 300);
+  EXPECT_GT(r.samples[1], 200);
+  EXPECT_LT(r.rms(0), kSteadyForceRms_N);
+  EXPECT_LT(r.rms(1), kSteadyForceRms_N);
+  ASSERT_GT(r.left_admittance_ticks, 200);
+  EXPECT_GT(r.left_admittance_abs_v[0], 0.0);
+  EXPECT_LT(r.left_admittance_abs_v[1], 0.1 * r.left_admittance_abs_v[0]);
+  std::filesystem::remove(log);
+  std::filesystem::remove(firmware::snapshot_path_for(log));
+}
+
+// Scenario 3 (7.5 kg box): the box slides before the 26 N target is reached (kinetic friction
+// 0.24 x 7.5 x 9.81 = 17.7 N), as in the paper's figure 5; the robot still completes upright.
+TEST(BoxPush, LightBoxSlidesBeforeTheTarget) {
+  const std::string log = temp_path("test_box_push_light.csv");
+  const RunStats r = run_box(firmware::ScenarioId::kBoxPushLight, log);
+  expect_completed_upright(r);
+  EXPECT_GT(r.box_x_before_push_m - r.box_start_x_m, 0.005);
+  EXPECT_LT(r.max_left_force_before_push_N, 24.0);
+  std::filesystem::remove(log);
+  std::filesystem::remove(firmware::snapshot_path_for(log));
+}
+
+std::vector<std::string> log_without_timing(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::string> lines;
+  std::string line;
+  std::vector<bool> drop;
+  while (std::getline(in, line)) {
+    if (line.rfind('#', 0) == 0) continue;
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) cells.push_back(cell);
+    if (drop.empty())
+      for (const std::string& c : cells)
+        drop.push_back(c.rfind("t_", 0) == 0 && c.size() > 3 && c.substr(c.size() - 3) == "_us");
+    std::string kept;
+    for (std::size_t i = 0; i < cells.size(); ++i)
+      if (i >= drop.size() || !drop[i]) kept += cells[i] + ",";
+    lines.push_back(kept);
+  }
+  return lines;
+}
+
+// Worker mode (the region computed on its own thread) is reproducible to the last bit: a
+// region is adopted a fixed number of ticks after its submission, whatever the thread's timing.
+// 8 s: the right hand's approach, touch and force ramp (a region every 20 ticks) and the left
+// hand's approach.
+TEST(BoxPush, WorkerRunsAreDeterministic) {
+  const std::string paths[2] = {temp_path("test_box_push_det_a.csv"),
+                                temp_path("test_box_push_det_b.csv")};
+  int regions = 0;
+  for (const std::string& p : paths) {
+    firmware::LoopConfig c;
+    c.scenario = firmware::ScenarioId::kBoxPush;
+    c.duration_cap_s = 8.0;
+    c.log_digits = 17;
+    c.log_path = p;
+    auto loop = std::make_unique<firmware::ControlLoop>();
+    ASSERT_EQ(loop->run(c), LoopStatus::kDone);
+    regions = loop->summary().region_computations;
+  }
+  EXPECT_GT(regions, 5);
+  const std::vector<std::string> a = log_without_timing(paths[0]);
+  const std::vector<std::string> b = log_without_timing(paths[1]);
+  ASSERT_EQ(a.size(), 1u + 1600u);
+  ASSERT_EQ(a.size(), b.size());
+  int differing = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) differing += a[i] == b[i] ? 0 : 1;
+  EXPECT_EQ(differing, 0);
+  for (const std::string& p : paths) {
+    std::filesystem::remove(p);
+    std::filesystem::remove(firmware::snapshot_path_for(p));
+  }
+}
+
+}  // namespace
