@@ -27,8 +27,13 @@ constexpr double kFallHeight_m = 0.45;
 constexpr std::string_view kSnapshotLabels[] = {"contact_change", "ramp_or_move"};
 
 // FSM state of the loop (LogRecord::fsm_state).
-constexpr std::string_view kFsmNames[] = {"active", "hold", "fault"};
-constexpr uint8_t kFsmActive = 0, kFsmHold = 1, kFsmFault = 2;
+constexpr std::string_view kFsmNames[] = {"active", "hold", "fault", "safe"};
+constexpr uint8_t kFsmActive = 0, kFsmHold = 1, kFsmFault = 2, kFsmSafe = 3;
+// A foot in the contact set carries at least this much (the monitor calls it lost below its
+// contact_lost_fraction of it); the lowest seen in the scenarios is about 90 N.
+constexpr double kFootExpected_N = 100.0;
+// A regulated hand is expected to carry its target once the target is at least this much.
+constexpr double kHandExpectedMin_N = 10.0;
 
 }  // namespace
 
@@ -84,6 +89,7 @@ LoopStatus ControlLoop::configure(const LoopConfig& config) {
   scene.box.mass_kg = config.scenario == ScenarioId::kBoxPushLight ? 7.5 : 12.5;
   config_.scenario_settings.com_admittance = config.com_admittance;
   scene.servo.stiffness_per_effort_per_rad = config.servo_stiffness_per_effort;
+  scene.table.top_z += config.table_top_offset_m;
   world_ = std::make_unique<sim::PhysicsWorld>();
   if (const sim::Status ss = world_->create(scene); ss != sim::Status::kOk) {
     std::fprintf(stderr, "physics world: %s\n", sim::to_string(ss));
@@ -117,6 +123,9 @@ LoopStatus ControlLoop::configure(const LoopConfig& config) {
   if (hal_->configure(hal_config_) != hal::HalStatus::kOk) return LoopStatus::kHalError;
 
   if (configure_estimator(model, estimator_settings_, estimator_) != EstimatorStatus::kOk)
+    return LoopStatus::kEstimatorError;
+  monitor_settings_.joint_count = model.n_joints;
+  if (configure_monitor(monitor_settings_, monitor_) != MonitorStatus::kOk)
     return LoopStatus::kEstimatorError;
 
   controller_settings_.dt_s = kPeriodS;
@@ -217,9 +226,10 @@ bool ControlLoop::build_region_problem() {
   balance::FixedVector<wbc::ContactConstraint, wbc::kMaxContacts> kept;
   for (int c = 0; c < input_.contacts.size(); ++c) {
     (void)kept.push_back(input_.contacts[c]);
-    if (input_.contacts[c].frame == scenario_.ramp_out_frame) {
+    for (std::size_t h = 0; h < 2; ++h) {
+      if (input_.contacts[c].frame != scenario_.surface_frames[2 + h]) continue;
       wbc::ContactConstraint& k = kept[kept.size() - 1];
-      k.max_normal_force_N = std::min(k.max_normal_force_N, scenario_.ramp_out_region_bound_N);
+      k.max_normal_force_N = std::min(k.max_normal_force_N, scenario_.hand_region_bound_N[h]);
       if (k.max_normal_force_N <= k.min_normal_force_N + 1e-9) kept.pop_back();
     }
   }
@@ -311,6 +321,10 @@ LoopStatus ControlLoop::tick() {
   };
 
   if (hal_->read(readings_) != hal::HalStatus::kOk) return on_fault();
+  MonitorEvent event;
+  if (const MonitorFault mf = monitor_readings(monitor_settings_, monitor_, readings_, &event);
+      mf != MonitorFault::kNone)
+    latch_fault(mf, event);
   const EstimatorStatus es =
       estimate(model, estimator_settings_, estimator_, readings_, hints_, estimate_);
   (void)es;  // on a rejected reading the previous estimate stays (logged via the error)
@@ -325,8 +339,11 @@ LoopStatus ControlLoop::tick() {
               .translation();
   measured_.hand_force_N = estimate_.hand_contact_force_N;
   measured_.command_com_m = output_.com_m;
-  // Scenario on the kinematics of the command state.
+  // Scenario on the kinematics of the command state; after a detected fault, its safe
+  // behaviour.
   (void)wbc::forward_kinematics(model, kinematics_, input_.q, input_.v);
+  if (summary_.detected.fault != MonitorFault::kNone && !scenario_.safe)
+    enter_safe_mode(model, kinematics_, measured_, time_s, scenario_, input_);
   const ScenarioEvents ev = update_scenario(model, kinematics_, surfaces_, scenario_surfaces_,
                                             measured_, time_s, scenario_, input_);
   if (ev.force_task_restarted)
@@ -343,6 +360,31 @@ LoopStatus ControlLoop::tick() {
     input_.measured_forces_N[static_cast<std::size_t>(c)] = f;
   }
 
+  // Contacts the script expects: feet in the set, regulated hands at their target.
+  if (!scenario_.safe) {
+    std::array<ContactExpectation, kMonitorContactSlots> expected{};
+    std::array<double, kMonitorContactSlots> measured_N{};
+    for (int c = 0; c < input_.contacts.size(); ++c)
+      for (std::size_t slot = 0; slot < 4; ++slot) {
+        if (scenario_.surface_frames[slot] != input_.contacts[c].frame) continue;
+        const wbc::Vector3 n =
+            wbc::frame_placement(model, kinematics_, input_.contacts[c].frame).linear().col(2);
+        measured_N[slot] = n.dot(input_.measured_forces_N[static_cast<std::size_t>(c)]);
+        if (slot < 2) {
+          expected[slot].expected = true;
+          expected[slot].min_normal_force_N = kFootExpected_N;
+        } else if (scenario_.regulated[slot - 2] &&
+                   scenario_.target_force_N[slot - 2] >= kHandExpectedMin_N) {
+          expected[slot].expected = true;
+          expected[slot].min_normal_force_N = scenario_.target_force_N[slot - 2];
+        }
+      }
+    if (const MonitorFault mf = monitor_contacts(monitor_settings_, monitor_, expected, measured_N,
+                                                 readings_.time_ns, &event);
+        mf == MonitorFault::kContactLost)
+      latch_fault(mf, event);
+  }
+
   // Region: recomputed on contact changes and every N ticks while a bound ramps.
   const auto t_region = Clock::now();
   ++ticks_since_region_;
@@ -357,6 +399,11 @@ LoopStatus ControlLoop::tick() {
       wbc::update(model, controller_settings_, *controller_, input_, output_);
   const double qp_us = us_since(t_qp);
   if (cs != wbc::ControllerStatus::kOk) ++summary_.qp_failures;
+  if (const MonitorFault mf =
+          monitor_controller(monitor_settings_, monitor_, cs == wbc::ControllerStatus::kOk,
+                             static_cast<uint8_t>(cs), readings_.time_ns, &event);
+      mf != MonitorFault::kNone)
+    latch_fault(mf, event);
   // On failure output_ is the safe hold (q_next = q, v_next = 0).
   commands_.count = model.n_joints;
   for (int j = 0; j < model.n_joints; ++j)
@@ -368,7 +415,11 @@ LoopStatus ControlLoop::tick() {
   record_.tick = tick_;
   record_.time_s = time_s;
   record_.phase = static_cast<uint8_t>(current_phase(scenario_));
-  record_.fsm_state = cs == wbc::ControllerStatus::kOk ? kFsmActive : kFsmHold;
+  record_.fsm_state = cs != wbc::ControllerStatus::kOk ? kFsmHold
+                      : scenario_.safe                 ? kFsmSafe
+                                                       : kFsmActive;
+  record_.detected_fault = static_cast<uint8_t>(summary_.detected.fault);
+  if (scenario_.safe) ++summary_.safe_mode_ticks;
   for (int c = 0; c < input_.contacts.size(); ++c) {
     const int frame = input_.contacts[c].frame;
     for (std::size_t s = 0; s < 4; ++s) {
@@ -479,6 +530,12 @@ LoopStatus ControlLoop::tick() {
   return LoopStatus::kOk;
 }
 
+void ControlLoop::latch_fault(MonitorFault fault, const MonitorEvent& event) {
+  if (summary_.detected.fault != MonitorFault::kNone) return;  // the first one stays
+  summary_.detected = event;
+  summary_.detected.fault = fault;
+}
+
 void ControlLoop::push_snapshot(bool contact_set_changed) {
   // The region in use at this tick: with the worker it may be a few ticks older than the
   // contact set (its sequence number says which).
@@ -553,6 +610,11 @@ void print_summary(const LoopSummary& s, const LoopConfig& config) {
     std::printf("fault         device %s index %d reason %s at %.3f s (detail %u)\n",
                 hal::to_string(s.fault.device), s.fault.index, hal::to_string(s.fault.reason),
                 1e-9 * static_cast<double>(s.fault.time_ns), s.fault.detail);
+  if (s.detected.fault != MonitorFault::kNone)
+    std::printf("detected      %s on %s %d (value %.4g) at %.3f s: safe behaviour for %d ticks\n",
+                to_string(s.detected.fault), to_string(s.detected.device), s.detected.index,
+                s.detected.value, 1e-9 * static_cast<double>(s.detected.time_ns),
+                s.safe_mode_ticks);
   const char* hands[2] = {"right hand", "left hand"};
   for (std::size_t h = 0; h < 2; ++h)
     if (s.force_error[h].samples > 0)

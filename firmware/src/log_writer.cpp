@@ -136,6 +136,7 @@ void visit_record(const LogRecord& r, V& v) {
   v.d("t", "qp_us", r.qp_us);
   v.d("t", "total_us", r.total_us);
   v.u(nullptr, "overrun", r.overrun);
+  v.u(nullptr, "detected_fault", r.detected_fault);
   v.d(nullptr, "box_x_m", r.box_x_m);
   v.d(nullptr, "base_error_m", r.base_position_error_m);
   v.d(nullptr, "base_z_m", r.base_height_m);

@@ -197,7 +197,8 @@ void start_scenario(const wbc::SurfaceSet& surfaces, const ScenarioSurfaces& si,
   state.target_force_N = {};
   state.regulated = {};
   state.recentring = false;
-  state.ramp_out_frame = -1;
+  state.safe = false;
+  state.hand_region_bound_N = {ScenarioState::kNoBound, ScenarioState::kNoBound};
   input.contacts.clear();
   input.force_tasks.clear();
   input.frame_tasks.clear();
@@ -210,15 +211,121 @@ void start_scenario(const wbc::SurfaceSet& surfaces, const ScenarioSurfaces& si,
 }
 
 Phase current_phase(const ScenarioState& state) {
+  if (state.safe) return state.safe_phase;
   int n = 0;
   const Step* seq = sequence(state.id, &n);
   return seq[std::min(state.step, n - 1)].phase;
 }
 
+void enter_safe_mode(const wbc::Model& model, const wbc::Data& data,
+                     const ScenarioMeasurements& measured, double t_s, ScenarioState& st,
+                     wbc::ControllerInput& in) {
+  if (st.safe) return;
+  st.safe = true;
+  st.safe_phase = Phase::kSafeRecentre;
+  st.safe_start_s = t_s;
+  st.move_frame = -1;
+  in.frame_tasks.clear();
+  in.force_tasks.clear();
+  in.com_admittance.enabled = false;
+  // Hands in contact keep their place: every axis constrained, at rest.
+  for (int h = 0; h < 2; ++h) {
+    const auto hs = static_cast<std::size_t>(h);
+    st.regulated[hs] = false;
+    st.target_force_N[hs] = 0.0;
+    st.safe_bound_N[hs] = 0.0;
+    const int c = find_contact(in, st.surface_frames[2 + hs]);
+    if (c < 0) continue;
+    in.contacts[c].constrained_axes = {true, true, true, true, true, true};
+    in.contacts[c].reference_velocity.setZero();
+    in.contacts[c].reference_acceleration.setZero();
+    st.safe_bound_N[hs] = in.contacts[c].max_normal_force_N;
+  }
+  // The CoM to above the feet, from where it is.
+  st.recentring = true;
+  st.recentre_start_s = t_s;
+  st.recentre_from_m = measured.command_com_m;
+  const wbc::Vector3 feet =
+      0.5 * (wbc::frame_placement(model, data, st.surface_frames[0]).translation() +
+             wbc::frame_placement(model, data, st.surface_frames[1]).translation());
+  st.recentre_to_m = measured.command_com_m;
+  st.recentre_to_m.x() = feet.x() + st.settings.recentre_forward_offset_m;
+  st.recentre_to_m.y() = feet.y();
+}
+
+namespace {
+
+// One tick of the safe behaviour (enter_safe_mode).
+ScenarioEvents update_safe(const wbc::Model& model, const wbc::Data& data, double t_s,
+                           ScenarioState& st, wbc::ControllerInput& in) {
+  ScenarioEvents ev;
+  const ScenarioSettings& s = st.settings;
+  const double tau = t_s - st.safe_start_s;
+  const Phase before = st.safe_phase;
+  if (tau >= s.safe_recentre_s + s.safe_release_s)
+    st.safe_phase = Phase::kSafeHold;
+  else if (tau >= s.safe_recentre_s)
+    st.safe_phase = Phase::kSafeRelease;
+  const bool entering = st.safe_phase != before || tau == 0.0;
+  for (int h = 0; h < 2; ++h) {
+    const auto hs = static_cast<std::size_t>(h);
+    const int frame = st.surface_frames[2 + hs];
+    const int c = find_contact(in, frame);
+    if (c < 0) continue;
+    if (st.safe_phase == Phase::kSafeRelease) {
+      const double T = s.safe_release_s;
+      const double w = std::clamp((tau - s.safe_recentre_s) / T, 0.0, 1.0);
+      const double u = 1.0 - smooth_step(w);
+      // Back off along the normal (world axes) by safe_retreat_m x smooth_step(w)^2: it starts
+      // like w^4, so the first millimetres, where a stiff contact gives up its force, are slow;
+      // it ends at rest.
+      const wbc::Vector3 n = wbc::frame_placement(model, data, frame).linear().col(2);
+      const double sw = smooth_step(w), dsw = 6.0 * w * (1.0 - w), ddsw = 6.0 - 12.0 * w;
+      in.contacts[c].reference_velocity.setZero();
+      in.contacts[c].reference_acceleration.setZero();
+      in.contacts[c].reference_velocity.head<3>() = s.safe_retreat_m * 2.0 * sw * dsw / T * n;
+      in.contacts[c].reference_acceleration.head<3>() =
+          s.safe_retreat_m * 2.0 * (dsw * dsw + sw * ddsw) / (T * T) * n;
+      in.contacts[c].max_normal_force_N = st.safe_bound_N[hs] * u;
+      in.contacts[c].min_normal_force_N = 0.0;
+      st.hand_region_bound_N[hs] =
+          st.safe_bound_N[hs] *
+          (1.0 - smooth_step((tau - s.safe_recentre_s + s.ramp_out_region_lead_s) /
+                             s.safe_release_s));
+      ev.ramping = true;
+    } else if (st.safe_phase == Phase::kSafeHold) {
+      // The palm stays where the command has it.
+      wbc::FrameTask task;
+      task.frame = frame;
+      task.target = wbc::frame_placement(model, data, frame);
+      task.stiffness = s.frame_stiffness;
+      task.damping = s.frame_damping;
+      remove_contact(in, frame);
+      (void)in.frame_tasks.push_back(task);
+      st.hand_region_bound_N[hs] = ScenarioState::kNoBound;
+      ev.contact_set_changed = true;
+    }
+  }
+  if (entering && st.safe_phase == Phase::kSafeRecentre) ev.contact_set_changed = true;
+  const double u = smooth_step(tau / s.recentre_duration_s);
+  in.com.enabled = true;
+  in.com.target_m = (1.0 - u) * st.recentre_from_m + u * st.recentre_to_m;
+  in.com.target_velocity_mps.setZero();
+  in.com.stiffness = s.recentre_stiffness;
+  in.com.damping = s.recentre_damping;
+  in.com.weight = s.recentre_weight;
+  in.com.axis_weights = wbc::Vector3(1.0, 1.0, 0.0);
+  in.com_admittance.enabled = false;
+  return ev;
+}
+
+}  // namespace
+
 ScenarioEvents update_scenario(const wbc::Model& model, const wbc::Data& data,
                                const wbc::SurfaceSet& surfaces, const ScenarioSurfaces& si,
                                const ScenarioMeasurements& measured, double t_s,
                                ScenarioState& st, wbc::ControllerInput& in) {
+  if (st.safe) return update_safe(model, data, t_s, st, in);
   ScenarioEvents ev;
   int n = 0;
   const Step* seq = sequence(st.id, &n);
@@ -263,6 +370,9 @@ ScenarioEvents update_scenario(const wbc::Model& model, const wbc::Data& data,
   switch (phase) {
     case Phase::kStand:
     case Phase::kDone:
+    case Phase::kSafeRecentre:  // not in the script (update_safe)
+    case Phase::kSafeRelease:
+    case Phase::kSafeHold:
       break;
     case Phase::kRightApproach:
       if (entering) start_move(right_on_table(s, s.approach_offset_m), duration - kMoveSettle_s);
@@ -376,8 +486,7 @@ ScenarioEvents update_scenario(const wbc::Model& model, const wbc::Data& data,
       if (c >= 0) in.contacts[c].max_normal_force_N = bound * u;
       st.target_force_N[hs] = force * u;
       st.regulated[hs] = false;
-      st.ramp_out_frame = frame;
-      st.ramp_out_region_bound_N =
+      st.hand_region_bound_N[hs] =
           bound * (1.0 - smooth_step((tau + s.ramp_out_region_lead_s) / duration));
       ev.ramping = true;
       break;
@@ -386,7 +495,7 @@ ScenarioEvents update_scenario(const wbc::Model& model, const wbc::Data& data,
     case Phase::kLeftLeave:
       if (entering) {
         remove_contact(in, frame);
-        st.ramp_out_frame = -1;
+        st.hand_region_bound_N[hs] = ScenarioState::kNoBound;
         st.target_force_N[hs] = 0.0;
         ev.contact_set_changed = true;
         wbc::Isometry3 target = wbc::frame_placement(model, data, frame);

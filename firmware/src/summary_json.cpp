@@ -230,6 +230,21 @@ std::string summary_json(const LoopSummary& s, const LoopConfig& c) {
   } else {
     w.null();
   }
+  // The input monitor's first detection (the loop then ran the safe behaviour).
+  w.key("detected_fault");
+  if (s.detected.fault != MonitorFault::kNone) {
+    w.begin_object();
+    w.field_string("fault", to_string(s.detected.fault));
+    w.field_string("device", to_string(s.detected.device));
+    w.field_int("index", s.detected.index);
+    w.field("value", s.detected.value);
+    w.field("time_s", 1e-9 * static_cast<double>(s.detected.time_ns));
+    w.field_int("safe_mode_ticks", s.safe_mode_ticks);
+    w.end_object();
+  } else {
+    w.null();
+  }
+  w.field_int("regions_late", s.regions_late);
   w.end_object();
   w.out() += '\n';
   return std::move(w.out());

@@ -1,6 +1,7 @@
 #include "sim/sim_robot_hal.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <climits>
 #include <cmath>
 #include <span>
@@ -161,7 +162,67 @@ hal::HalStatus SimRobotHal::read(hal::Readings& r) {
     r.imu.stamp_ns = stamp;
     r.imu.valid = true;
   }
+  if (sensor_fault_ != SensorFault::kNone) apply_sensor_fault(r);
   return hal::HalStatus::kOk;
+}
+
+void SimRobotHal::inject_sensor_fault(SensorTarget target, int index, SensorFault fault,
+                                      double magnitude) {
+  fault_target_ = target;
+  fault_index_ = std::clamp(index, 0, hal::kForceSensorCount - 1);
+  sensor_fault_ = fault;
+  fault_magnitude_ = magnitude;
+  fault_armed_ = true;
+  fault_sample_step_ = -1;
+}
+
+void SimRobotHal::apply_sensor_fault(hal::Readings& r) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  hal::ForceTorqueReading& ft = r.force_torque[idx(fault_index_)];
+  const bool imu = fault_target_ == SensorTarget::kImu;
+  switch (sensor_fault_) {
+    case SensorFault::kNone:
+      return;
+    case SensorFault::kNan:
+      if (imu) {
+        r.imu.angular_velocity_radps.setConstant(nan);
+        r.imu.linear_acceleration_mps2.setConstant(nan);
+        r.imu.orientation.coeffs().setConstant(nan);
+      } else {
+        ft.force_N.setConstant(nan);
+        ft.torque_Nm.setConstant(nan);
+      }
+      return;
+    case SensorFault::kFrozen:
+      if (fault_armed_) {
+        fault_armed_ = false;
+        frozen_ft_ = ft;
+        frozen_imu_ = r.imu;
+      }
+      // The values stop, the stamps go on (a sensor still sending, stuck).
+      if (imu) {
+        const int64_t stamp = r.imu.stamp_ns;
+        r.imu = frozen_imu_;
+        r.imu.stamp_ns = stamp;
+      } else {
+        const int64_t stamp = ft.stamp_ns;
+        ft = frozen_ft_;
+        ft.stamp_ns = stamp;
+      }
+      return;
+    case SensorFault::kSpike:
+      // One sample: the first read at a new instant after the injection, repeated by later
+      // reads at that instant (read()'s contract), gone at the next one.
+      if (fault_armed_) {
+        fault_armed_ = false;
+        fault_sample_step_ = sample_step_;
+      }
+      if (!imu && sample_step_ == fault_sample_step_) ft.force_N.z() += fault_magnitude_;
+      return;
+    case SensorFault::kOffset:
+      if (!imu) ft.force_N.z() += fault_magnitude_;
+      return;
+  }
 }
 
 hal::HalStatus SimRobotHal::write(const hal::Commands& c) {

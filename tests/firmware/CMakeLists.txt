@@ -13,6 +13,7 @@ if(TARGET firmware_app)
   balance_add_test(test_scenario SOURCES test_scenario.cpp LIBS firmware_app LABELS unit slow)
   balance_add_test(test_box_push SOURCES test_box_push.cpp LIBS firmware_app alloc_counter
     LABELS unit slow)
+  balance_add_test(test_faults SOURCES test_faults.cpp LIBS firmware_app LABELS unit slow)
 endif()
 
 # hrp4-controller's command line and JSON summary (firmware_cli).

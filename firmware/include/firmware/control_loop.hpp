@@ -22,6 +22,7 @@
 #include "balance/balance_region.hpp"
 #include "balance/region_worker.hpp"
 #include "firmware/log_record.hpp"
+#include "firmware/input_monitor.hpp"
 #include "firmware/log_writer.hpp"
 #include "firmware/scenario.hpp"
 #include "firmware/state_estimator.hpp"
@@ -71,6 +72,9 @@ struct LoopConfig {
   // 0 gives the rigid ODE motor.
   double servo_stiffness_per_effort = 100.0;
   double region_tolerance_m = 1e-3;  // exact method
+  // Test hook: the simulated table top this much above its scripted height (a contact the
+  // script expects where there is none).
+  double table_top_offset_m = 0.0;
   int region_every_ticks = 20;       // recomputation period during force ramps
   // Worker mode: a region is adopted exactly this many ticks after its contact set was
   // submitted (lock-step: the loop waits for it if the worker is late; realtime: it keeps
@@ -100,6 +104,10 @@ struct LoopSummary {
   double base_height_min_m = 1e9;    // simulator base (BODY) height
   double foot_slip_max_m = 0.0;      // horizontal sole displacement since activation
   int com_outside_region_ticks = 0;  // command CoM outside the region in use (margin < 0)
+  // The first fault the input monitor detected (fault kNone: none); the loop then runs the
+  // scenario's safe behaviour for the rest of the run.
+  MonitorEvent detected;
+  int safe_mode_ticks = 0;
   double wall_time_s = 0.0;          // activate .. finish, wall clock
   int overruns = 0;  // ticks that missed their deadline (realtime: the wall-clock one)
   double max_lateness_us = 0.0;  // realtime: the worst overrun
@@ -141,6 +149,10 @@ class ControlLoop {
   [[nodiscard]] const Estimate& estimate_now() const { return estimate_; }
   [[nodiscard]] const ScenarioState& scenario() const { return scenario_; }
   [[nodiscard]] const wbc::Model& model() const { return *model_; }
+  // Test hooks: the HAL backend's sensor-fault injection, and the controller input the next
+  // tick starts from (e.g. to make the QP infeasible).
+  [[nodiscard]] wbc::ControllerInput& input_for_test() { return input_; }
+  [[nodiscard]] const MonitorSettings& monitor_settings() const { return monitor_settings_; }
   // Region the controller used this tick (nullptr: none).
   [[nodiscard]] const balance::Region* region_in_use() const { return input_.region; }
   // The last command written to the HAL.
@@ -173,6 +185,9 @@ class ControlLoop {
   wbc::Data measured_kinematics_;  // forward kinematics of the estimate (sensors)
   ScenarioMeasurements measured_;
   ScenarioState scenario_;
+  MonitorSettings monitor_settings_;
+  MonitorState monitor_;
+  void latch_fault(MonitorFault fault, const MonitorEvent& event);
   ScenarioSurfaces scenario_surfaces_;
   // Region.
   std::unique_ptr<balance::BalanceProblem> problem_;

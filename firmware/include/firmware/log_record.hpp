@@ -54,6 +54,7 @@ struct LogRecord {
   double qp_us;  // QP build + solve
   double total_us;
   uint8_t overrun;  // 1 when the tick missed its deadline
+  uint8_t detected_fault;  // the latched input-monitor fault (MonitorFault), 0: none
   double box_x_m;   // box position x, simulator ground truth; NaN when unknown (hardware)
   double base_position_error_m;  // |estimated - true base position|; NaN when unknown
   double base_height_m;          // true base (BODY) height, simulator; NaN when unknown

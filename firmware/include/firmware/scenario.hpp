@@ -60,13 +60,18 @@ enum class Phase : uint8_t {
   kRightRampOut,
   kRightLeave,  // contact removed, frame task lifts the palm
   kDone,
+  // Safe behaviour after a detected fault (enter_safe_mode): the script has stopped.
+  kSafeRecentre,  // hands held where they are (normal constrained), CoM over the feet
+  kSafeRelease,   // the hands' force bounds ramp to 0
+  kSafeHold,      // hand contacts removed, palms and posture held
 };
-inline constexpr int kPhaseCount = 17;
+inline constexpr int kPhaseCount = 20;
 inline constexpr std::array<std::string_view, kPhaseCount> kPhaseNames = {
     "stand",        "right_approach", "right_descend", "right_ramp_in",
     "right_hold",   "right_cosine",   "left_approach", "left_descend",
     "left_ramp_in", "left_hold",      "push",          "recentre",      "left_ramp_out",
-    "left_leave",   "right_ramp_out", "right_leave",   "done"};
+    "left_leave",   "right_ramp_out", "right_leave",   "done",
+    "safe_recentre", "safe_release", "safe_hold"};
 [[nodiscard]] const char* to_string(Phase phase);
 [[nodiscard]] const char* to_string(ScenarioId id);
 
@@ -106,6 +111,11 @@ struct ScenarioSettings {
   double recentre_duration_s = 2.5;
   double recentre_forward_offset_m = 0.02;
   double recentre_stiffness = 10.0, recentre_damping = 6.3, recentre_weight = 1000.0;
+  // Safe mode: recentring and release durations.
+  double safe_recentre_s = 2.5, safe_release_s = 3.0;
+  // ... and during the release the palms back off along their normal this far (position only:
+  // the force sensors may be what failed).
+  double safe_retreat_m = 0.02;
   // Damping-only CoM task when neither the recentring nor the CoM admittance runs.
   double com_damping_per_s = 10.0, com_damping_weight = 100.0;
   // Frame tasks moving the palms.
@@ -138,10 +148,15 @@ struct ScenarioState {
   // Per hand (0 right, 1 left): the force target and whether it is in a regulated phase.
   std::array<double, 2> target_force_N{};
   std::array<bool, 2> regulated{};
-  // The contact ramping out (frame, -1: none) and the max normal-force bound its region uses
-  // (the ramp's bound ramp_out_region_lead_s ahead).
-  int ramp_out_frame = -1;
-  double ramp_out_region_bound_N = 0.0;
+  // Hands whose force bound ramps out: the max normal-force bound their region uses (the
+  // ramp's bound ramp_out_region_lead_s ahead); infinity when no ramp-out.
+  std::array<double, 2> hand_region_bound_N{kNoBound, kNoBound};
+  static constexpr double kNoBound = 1e300;
+  // Safe mode (enter_safe_mode): the time it started and the hands' bounds when it did.
+  bool safe = false;
+  Phase safe_phase = Phase::kSafeRecentre;
+  double safe_start_s = 0.0;
+  std::array<double, 2> safe_bound_N{};
   // Push: the measured palm x at its start.
   double push_measured_start_x_m = 0.0;
   // Recentring (box scenarios, from kRecentre to the end): the CoM task's start and goal.
@@ -181,6 +196,14 @@ void start_scenario(const wbc::SurfaceSet& surfaces, const ScenarioSurfaces& si,
                                              const ScenarioSurfaces& si,
                                              const ScenarioMeasurements& measured, double t_s,
                                              ScenarioState& state, wbc::ControllerInput& input);
+
+// After a detected fault: the script stops and the safe behaviour starts at `t_s` (see
+// Phase::kSafe*): regulated hands stop regulating and keep their place, the CoM goes over the
+// feet (safe_recentre_s), then the hands' force bounds ramp to 0 (safe_release_s) and the
+// hand contacts are removed, the palms held by frame tasks. Idempotent.
+void enter_safe_mode(const wbc::Model& model, const wbc::Data& data,
+                     const ScenarioMeasurements& measured, double t_s, ScenarioState& state,
+                     wbc::ControllerInput& input);
 
 [[nodiscard]] Phase current_phase(const ScenarioState& state);
 // Total scripted duration (s).

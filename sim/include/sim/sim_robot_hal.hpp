@@ -39,6 +39,16 @@
 
 namespace sim {
 
+// Sensor faults a test can inject into what read() returns (the physics is untouched).
+enum class SensorFault : uint8_t {
+  kNone,
+  kNan,     // every value of the sensor NaN
+  kFrozen,  // the values of the sample taken when the fault started (stamps still advance)
+  kSpike,   // `magnitude` N added to the force's z for one read at a new instant
+  kOffset,  // `magnitude` N added to the force's z on every read
+};
+enum class SensorTarget : uint8_t { kForceSensor, kImu };
+
 class SimRobotHal final : public hal::RobotHal {
  public:
   explicit SimRobotHal(PhysicsWorld& world) : world_(world) {}
@@ -67,6 +77,10 @@ class SimRobotHal final : public hal::RobotHal {
   // cause_persists, clear_fault() fails (kFault) until remove_injected_cause().
   void inject_fault(const hal::Fault& fault, bool cause_persists = false);
   void remove_injected_cause() { injected_cause_ = false; }
+  // Test hook: corrupts one sensor's readings from the next read() on (kNone clears it).
+  // `index`: hal::ForceSensor order (ignored for the IMU).
+  void inject_sensor_fault(SensorTarget target, int index, SensorFault fault,
+                           double magnitude = 0.0);
 
   [[nodiscard]] int64_t step_ns() const { return step_ns_; }
   [[nodiscard]] int64_t period_ns() const { return period_ns_; }
@@ -99,6 +113,16 @@ class SimRobotHal final : public hal::RobotHal {
   SensorReadings sample_;
   int64_t sample_step_ = -1;
   bool injected_cause_ = false;
+  // Injected sensor fault.
+  SensorTarget fault_target_ = SensorTarget::kImu;
+  int fault_index_ = 0;
+  SensorFault sensor_fault_ = SensorFault::kNone;
+  double fault_magnitude_ = 0.0;
+  bool fault_armed_ = false;  // kFrozen: snapshot not taken yet; kSpike: not applied yet
+  hal::ForceTorqueReading frozen_ft_{};
+  hal::ImuReading frozen_imu_{};
+  int64_t fault_sample_step_ = -1;
+  void apply_sensor_fault(hal::Readings& readings);
 };
 
 }  // namespace sim

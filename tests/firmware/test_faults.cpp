@@ -1,0 +1,176 @@
+// Bad inputs and faults in closed loop (scenario 1, right palm regulated on the table): a NaN
+// IMU, a frozen wrist force sensor, a force spike on an ankle sensor, a missing contact (the
+// table lower than the script expects) and an infeasible QP. Each must be detected within its
+// bound, logged with its reason, and followed by the safe behaviour: the hand's force released
+// smoothly, the robot standing (true base height, true foot slip), no crash, the loop going on.
+// Oracles: the simulator's ground truth (palm-table force, base, soles) and the injection tick.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <memory>
+
+#include "firmware/control_loop.hpp"
+#include "firmware/scenario.hpp"
+#include "hrp4/hrp4.hpp"
+
+namespace {
+
+using firmware::LoopStatus;
+using firmware::MonitorFault;
+using firmware::Phase;
+
+constexpr int kHoldTick = 1300;     // 6.5 s: the palm regulated at 50 N (kRightHold)
+constexpr int kAfterTicks = 1300;  // 6.5 s after the injection: recentre, release, hold
+constexpr double kFallZ_m = 0.60;   // half-sitting base height 0.65 m
+constexpr double kMaxSlip_m = 0.005;
+
+struct FaultRun {
+  MonitorFault detected = MonitorFault::kNone;
+  int detected_tick = -1;
+  int injected_tick = -1;
+  double max_force_step_N = 0.0;  // largest true palm-force change per tick after detection
+  int max_step_tick = -1;
+  Phase max_step_phase = Phase::kStand;
+  double force_at_end_N = 1e9;
+  double min_base_z_m = 1e9;
+  double max_slip_m = 0.0;
+  int not_ok_ticks = 0;
+  Phase last_phase = Phase::kStand;
+};
+
+// Runs scenario 1 to `inject_tick`, calls `inject`, runs kAfterTicks more.
+FaultRun run_with_fault(const firmware::LoopConfig& config, int inject_tick,
+                        const std::function<void(firmware::ControlLoop&)>& inject) {
+  FaultRun r;
+  auto loop = std::make_unique<firmware::ControlLoop>();
+  EXPECT_EQ(loop->configure(config), LoopStatus::kOk);
+  EXPECT_EQ(loop->activate(), LoopStatus::kOk);
+  const sim::PhysicsWorld& w = loop->world();
+  const int soles[2] = {w.frame_index(hrp4::kRightSole), w.frame_index(hrp4::kLeftSole)};
+  const Eigen::Vector3d sole0[2] = {w.frame_pose(soles[0]).translation(),
+                                    w.frame_pose(soles[1]).translation()};
+  double previous_force = w.contact_force(sim::ContactPair::kRobotTable).z();
+  for (int k = 0; k < inject_tick + kAfterTicks; ++k) {
+    if (k == inject_tick) {
+      inject(*loop);
+      r.injected_tick = k;
+    }
+    const LoopStatus st = loop->tick();
+    if (st != LoopStatus::kOk) ++r.not_ok_ticks;
+    const MonitorFault f = loop->summary().detected.fault;
+    if (f != MonitorFault::kNone && r.detected_tick < 0) {
+      r.detected = f;
+      r.detected_tick = k;
+    }
+    const double force = w.contact_force(sim::ContactPair::kRobotTable).z();
+    if (r.detected_tick >= 0 && k > r.detected_tick &&
+        std::abs(force - previous_force) > r.max_force_step_N) {
+      r.max_force_step_N = std::abs(force - previous_force);
+      r.max_step_tick = k;
+      r.max_step_phase = firmware::current_phase(loop->scenario());
+    }
+    previous_force = force;
+    r.min_base_z_m = std::min(r.min_base_z_m, w.base_pose().translation().z());
+    for (int s = 0; s < 2; ++s)
+      r.max_slip_m = std::max(
+          r.max_slip_m, (w.frame_pose(soles[s]).translation() - sole0[s]).head<2>().norm());
+  }
+  r.force_at_end_N = w.contact_force(sim::ContactPair::kRobotTable).z();
+  r.last_phase = firmware::current_phase(loop->scenario());
+  const firmware::LoopSummary& s = loop->finish();
+  std::printf(
+      "[fault] injected at tick %d, detected %s (%s %d, value %.4g) at tick %d; then: max "
+      "palm-force step %.2f N/tick (tick %d, %s), palm force at the end %.2f N, base min %.3f m, slip %.2f "
+      "mm, safe ticks %d, phase %s\n",
+      r.injected_tick, firmware::to_string(r.detected), firmware::to_string(s.detected.device),
+      s.detected.index, s.detected.value, r.detected_tick, r.max_force_step_N, r.max_step_tick,
+      firmware::to_string(r.max_step_phase), r.force_at_end_N,
+      r.min_base_z_m, 1e3 * r.max_slip_m, s.safe_mode_ticks, firmware::to_string(r.last_phase));
+  return r;
+}
+
+firmware::LoopConfig base_config() {
+  firmware::LoopConfig c;
+  c.scenario = firmware::ScenarioId::kHandForce;
+  return c;
+}
+
+// The safe behaviour happened and ended well: the loop kept ticking, the palm's force went
+// to zero without a jump (the palm backs off slowly first; a 50 N force let go in one tick
+// would be a 50 N step; measured 2.4-2.9 N per 5 ms tick, we allow 4 N), the robot stands, the feet
+// did not slide.
+void expect_safe_end(const FaultRun& r) {
+  EXPECT_EQ(r.not_ok_ticks, 0);
+  EXPECT_EQ(r.last_phase, Phase::kSafeHold);
+  EXPECT_LT(std::abs(r.force_at_end_N), 0.5);
+  EXPECT_LT(r.max_force_step_N, 4.0);
+  EXPECT_GT(r.min_base_z_m, kFallZ_m);
+  EXPECT_LT(r.max_slip_m, kMaxSlip_m);
+}
+
+TEST(Faults, NanImuIsDetectedTheSameTick) {
+  const FaultRun r = run_with_fault(base_config(), kHoldTick, [](firmware::ControlLoop& l) {
+    l.hal().inject_sensor_fault(sim::SensorTarget::kImu, 0, sim::SensorFault::kNan);
+  });
+  EXPECT_EQ(r.detected, MonitorFault::kNanReading);
+  EXPECT_EQ(r.detected_tick, r.injected_tick);
+  expect_safe_end(r);
+}
+
+TEST(Faults, FrozenWristSensorIsDetectedWithinItsWindow) {
+  int frozen_ticks = 0;
+  const FaultRun r = run_with_fault(base_config(), kHoldTick, [&](firmware::ControlLoop& l) {
+    frozen_ticks = l.monitor_settings().frozen_ticks;
+    l.hal().inject_sensor_fault(sim::SensorTarget::kForceSensor,
+                                static_cast<int>(hal::ForceSensor::kRightWrist),
+                                sim::SensorFault::kFrozen);
+  });
+  EXPECT_EQ(r.detected, MonitorFault::kFrozenSensor);
+  EXPECT_GE(r.detected_tick - r.injected_tick, frozen_ticks - 1);
+  EXPECT_LE(r.detected_tick - r.injected_tick, frozen_ticks + 1);
+  expect_safe_end(r);
+}
+
+TEST(Faults, AnkleForceSpikeIsDetectedTheSameTick) {
+  const FaultRun r = run_with_fault(base_config(), kHoldTick, [](firmware::ControlLoop& l) {
+    l.hal().inject_sensor_fault(sim::SensorTarget::kForceSensor,
+                                static_cast<int>(hal::ForceSensor::kLeftAnkle),
+                                sim::SensorFault::kSpike, 600.0);
+  });
+  EXPECT_EQ(r.detected, MonitorFault::kForceSpike);
+  EXPECT_EQ(r.detected_tick, r.injected_tick);
+  expect_safe_end(r);
+}
+
+// The table is 3 cm lower than scripted: the palm stops in the air, the admittance cannot find
+// the surface (it leads the palm by 2 cm at most), the regulated force never comes.
+TEST(Faults, MissingContactIsDetectedAfterItsDebounce) {
+  firmware::LoopConfig c = base_config();
+  c.table_top_offset_m = -0.03;
+  const FaultRun r = run_with_fault(c, 1000, [](firmware::ControlLoop&) {});
+  EXPECT_EQ(r.detected, MonitorFault::kContactLost);
+  // Not before the force is regulated (ramp-in start 4.5 s + 1.25 s: tick 1150) plus the
+  // 40-tick debounce, and soon after.
+  EXPECT_GE(r.detected_tick, 1150 + 40 - 1);
+  EXPECT_LT(r.detected_tick, 1150 + 80);
+  EXPECT_EQ(r.not_ok_ticks, 0);
+  EXPECT_GT(r.min_base_z_m, kFallZ_m);
+  EXPECT_LT(r.max_slip_m, kMaxSlip_m);
+}
+
+// An infeasible QP (a foot asked for more than the robot's weight): the controller holds the
+// command (its safe hold), the monitor latches the failure, the loop goes on; the robot holds.
+TEST(Faults, InfeasibleQpHoldsAndIsReported) {
+  const FaultRun r = run_with_fault(base_config(), kHoldTick, [](firmware::ControlLoop& l) {
+    l.input_for_test().contacts[0].min_normal_force_N = 5000.0;
+  });
+  EXPECT_EQ(r.detected, MonitorFault::kQpFailure);
+  EXPECT_EQ(r.detected_tick, r.injected_tick);
+  EXPECT_EQ(r.not_ok_ticks, 0);
+  EXPECT_GT(r.min_base_z_m, kFallZ_m);
+  EXPECT_LT(r.max_slip_m, kMaxSlip_m);
+}
+
+}  // namespace
