@@ -1,20 +1,17 @@
 #!/usr/bin/env bash
-# Builds (Release, embedded defaults) and runs the main job: scenario 1 of the paper (right-hand
-# force regulation on a table) in the ODE simulation through the 5 ms control loop, with its
-# log and plots; then the balance region of the bundled box-pushing stance (two feet, right hand
-# on a table, left hand on a box; 8 CoM accelerations) as JSON and SVG.
+# Builds (Release, embedded defaults) and runs the main job: scenario 2 of the paper (box
+# pushing: right palm regulated on a table, left palm on a 12.5 kg box, the box pushed 15 cm,
+# both contacts removed) in the ODE simulation through the 5 ms control loop and the HAL, with
+# its log, plots and JSON summary in out/; then the balance region of the bundled box-pushing
+# stance (two feet, right hand on a table, left hand on a box; 8 CoM accelerations) as JSON and
+# SVG.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build --target balance-region hrp4-controller
 mkdir -p out
-./build/firmware/hrp4-controller --scenario 1 --log out/scenario1.csv
-# Plots need matplotlib (Debian python3-matplotlib): the first python3 that has it.
-for py in python3 /usr/bin/python3; do
-  if "$py" -c 'import matplotlib' 2>/dev/null; then
-    "$py" scripts/plot-log.py out/scenario1.csv --out out/ && break
-  fi
-done
+# Plots: hrp4-controller runs scripts/plot-log.py with the first python3 that has matplotlib.
+./build/firmware/hrp4-controller --scenario push-box --log out --plots --summary out/summary.json
 ./build/balance/tools/balance-region tests/data/hrp4_box_pushing.json \
   --output out/hrp4_box_pushing_region.json --svg out/hrp4_box_pushing_region.svg
 ./build/balance/tools/balance-region tests/data/hrp4_box_pushing.json --static \

@@ -101,6 +101,7 @@ std::string usage_text() {
          "100)\n"
          "  --admittance A           force admittance in m/s/N (A > 0, default 5e-4)\n"
          "  --no-com-admittance      without the CoM admittance task (paper, section IV-B)\n"
+         "  --com-admittance-gain K  its k_ad (K > 0, default 1)\n"
          "  --help                   this text\n"
          "Exit code: 0 completed, 1 fault or failure, 2 bad arguments.\n";
 }
@@ -135,7 +136,8 @@ CliResult parse_cli(int argc, const char* const* argv, CliOptions& options) {
 
     const bool takes_value = flag == "--backend" || flag == "--scenario" || flag == "--log" ||
                              flag == "--summary" || flag == "--region" || flag == "--duration-s" ||
-                             flag == "--servo-kp-per-effort" || flag == "--admittance";
+                             flag == "--servo-kp-per-effort" || flag == "--admittance" ||
+                             flag == "--com-admittance-gain";
     if (!takes_value) {
       if (flag.rfind('-', 0) == 0)
         return error(CliStatus::kUnknownOption, "unknown option " + flag);
@@ -182,6 +184,10 @@ CliResult parse_cli(int argc, const char* const* argv, CliOptions& options) {
       double v = 0.0;
       if (!parse_number(value, &v) || !(v >= 0.0)) return bad("expected a number >= 0");
       options.loop.servo_stiffness_per_effort = v;
+    } else if (flag == "--com-admittance-gain") {
+      double v = 0.0;
+      if (!parse_number(value, &v) || !(v > 0.0)) return bad("expected a number > 0");
+      options.loop.scenario_settings.com_admittance_gain = v;
     } else {  // --admittance
       double v = 0.0;
       if (!parse_number(value, &v) || !(v > 0.0)) return bad("expected a number > 0 (m/s/N)");

@@ -553,7 +553,42 @@ void ControlLoop::push_snapshot(bool contact_set_changed) {
         s.force_bounds_n[slot][0] = input_.contacts[c].min_normal_force_N;
         s.force_bounds_n[slot][1] = input_.contacts[c].max_normal_force_N;
       }
-  (void)set_polygon(s, input_.region->vertices);
+  // The horizontal cross-section's outline: the convex hull of the vertices' x, y (a 3D region
+  // of zero-acceleration equilibrium is a vertical prism; its vertices are not one loop).
+  const auto& v = input_.region->vertices;
+  int n = 0;
+  for (int i = 0; i < v.size() && n < static_cast<int>(hull_points_.size()); ++i)
+    hull_points_[static_cast<std::size_t>(n++)] = v[i].head<2>();
+  std::sort(hull_points_.begin(), hull_points_.begin() + n,
+            [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+              return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+            });
+  auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+  };
+  int k = 0;  // Andrew's monotone chain, counter-clockwise, into hull_
+  for (int i = 0; i < n; ++i) {
+    while (k >= 2 && cross(hull_[static_cast<std::size_t>(k - 2)],
+                           hull_[static_cast<std::size_t>(k - 1)],
+                           hull_points_[static_cast<std::size_t>(i)]) <= 0.0)
+      --k;
+    hull_[static_cast<std::size_t>(k++)] = hull_points_[static_cast<std::size_t>(i)];
+  }
+  for (int i = n - 2, lower = k + 1; i >= 0; --i) {
+    while (k >= lower && cross(hull_[static_cast<std::size_t>(k - 2)],
+                               hull_[static_cast<std::size_t>(k - 1)],
+                               hull_points_[static_cast<std::size_t>(i)]) <= 0.0)
+      --k;
+    hull_[static_cast<std::size_t>(k++)] = hull_points_[static_cast<std::size_t>(i)];
+  }
+  if (k > 1) --k;  // the last point repeats the first
+  struct HullView {
+    const Eigen::Vector2d* p;
+    int n;
+    [[nodiscard]] std::size_t size() const { return static_cast<std::size_t>(n); }
+    const Eigen::Vector2d& operator[](int i) const { return p[i]; }
+  };
+  (void)set_polygon(s, HullView{hull_.data(), n < 3 ? 0 : k});
   (void)log_->push_snapshot(s);
 }
 

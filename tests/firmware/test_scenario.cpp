@@ -36,9 +36,10 @@ firmware::LoopConfig hand_force_config(const std::string& log) {
   return c;
 }
 
-// Measured on scenario 1 with the default servo (Kp_j = 20 effort_j) and admittance; see
-// firmware/README.md for the numbers.
-constexpr double kForceRmsTolerance_N = 5.0;  // measured 3.6 N (true contact force)
+// Measured on scenario 1 with the default servo (Kp_j = 100 effort_j), admittance and CoM
+// admittance (k_ad = 1): 1.4-1.8 N RMS on the true contact force; the bound leaves room for
+// other machines' floating-point and the worker's region timing.
+constexpr double kForceRmsTolerance_N = 3.0;
 
 bool regulated_phase(Phase p) { return p == Phase::kRightHold || p == Phase::kRightCosine; }
 
@@ -65,6 +66,14 @@ TEST(Scenario, HandForceRegulationCompletes) {
   double worst_margin = 1e9, sum_sq = 0.0, max_err = 0.0;
   int regulated = 0;
   double peak_force = 0.0;
+  const int soles[2] = {w.frame_index(hrp4::kRightSole), w.frame_index(hrp4::kLeftSole)};
+  const Eigen::Vector3d sole0[2] = {w.frame_pose(soles[0]).translation(),
+                                    w.frame_pose(soles[1]).translation()};
+  double min_base_z = 1e9, max_slip = 0.0;
+  // The paper's CoM admittance (its K from the moment balance): a force below the target moves
+  // the CoM towards the hand (forward and right), above it away. Checked on the reference
+  // velocity the loop gives the QP against the true force error and the hand's direction.
+  int admittance_ticks = 0, admittance_agree = 0;
   LoopStatus st = LoopStatus::kOk;
   while (st == LoopStatus::kOk && ticks < 4000) {
     const double target = loop->scenario().target_force_N[0];
@@ -84,6 +93,20 @@ TEST(Scenario, HandForceRegulationCompletes) {
     // Ground truth: the table's force on the robot (vertical), after the tick's physics.
     const double truth_N = w.contact_force(sim::ContactPair::kRobotTable).z();
     peak_force = std::max(peak_force, truth_N);
+    min_base_z = std::min(min_base_z, w.base_pose().translation().z());
+    for (int f = 0; f < 2; ++f)
+      max_slip =
+          std::max(max_slip, (w.frame_pose(soles[f]).translation() - sole0[f]).head<2>().norm());
+    if (regulated_phase(phase) && loop->input().com_admittance.enabled &&
+        std::abs(target - truth_N) > 1.0) {
+      const Eigen::Vector3d hand = w.frame_pose(palm).translation();
+      const Eigen::Vector3d feet =
+          0.5 * (w.frame_pose(soles[0]).translation() + w.frame_pose(soles[1]).translation());
+      const Eigen::Vector2d towards = (hand - feet).head<2>().normalized();
+      const double v = towards.dot(loop->output().com_admittance_velocity_mps.head<2>());
+      ++admittance_ticks;
+      admittance_agree += (v > 0.0) == (target - truth_N > 0.0) ? 1 : 0;
+    }
     if (regulated_phase(phase)) {
       const double e = target - truth_N;
       sum_sq += e * e;
@@ -111,6 +134,14 @@ TEST(Scenario, HandForceRegulationCompletes) {
   EXPECT_LT(std::abs(w.contact_force(sim::ContactPair::kRobotTable).z()), 1e-6);
   EXPECT_GT(w.frame_pose(palm).translation().z(), 0.70 + 0.05);
   EXPECT_EQ(s.log_records_dropped, 0u);
+  EXPECT_FALSE(s.fell);
+  EXPECT_GT(min_base_z, 0.60);
+  EXPECT_LT(max_slip, 0.005);
+  EXPECT_EQ(s.detected.fault, firmware::MonitorFault::kNone);
+  std::printf("[hand force] CoM admittance towards the hand with the force error: %d / %d ticks\n",
+              admittance_agree, admittance_ticks);
+  EXPECT_GT(admittance_ticks, 100);
+  EXPECT_GT(admittance_agree, 0.95 * admittance_ticks);
   std::filesystem::remove(log);
 }
 

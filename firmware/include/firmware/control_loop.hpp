@@ -205,6 +205,9 @@ class ControlLoop {
   LogRecord record_{};
   SnapshotScheduler snapshots_;
   RegionSnapshot snapshot_{};  // ~4 kB: a member, not on the control thread's stack
+  // Outline of the region for the snapshot (convex hull of the vertices' x, y).
+  std::array<Eigen::Vector2d, balance::kMaxRegionVertices> hull_points_{};
+  std::array<Eigen::Vector2d, balance::kMaxRegionVertices + 1> hull_{};
   // Run.
   int64_t deadline_ns_ = 0;
   hal::DeadlineTimer wall_timer_;  // --realtime: absolute 5 ms deadlines on CLOCK_MONOTONIC
