@@ -59,6 +59,8 @@ const char* to_string(LoopStatus s) {
       return "region error";
     case LoopStatus::kLogError:
       return "log error";
+    case LoopStatus::kSafeStop:
+      return "safe stop after a detected fault";
     case LoopStatus::kBackendUnavailable:
       return "backend unavailable (the CAN backend is issue 5: not in this build)";
     case LoopStatus::kWrongState:
@@ -524,9 +526,10 @@ LoopStatus ControlLoop::tick() {
   summary_.ticks = tick_;
   summary_.time_s = static_cast<double>(tick_) * kPeriodS;
   if (wt == hal::HalStatus::kFault) return on_fault();
-  if (ev.done) return LoopStatus::kDone;
+  const LoopStatus end = scenario_.safe ? LoopStatus::kSafeStop : LoopStatus::kDone;
+  if (ev.done) return end;
   if (config_.duration_cap_s > 0.0 && summary_.time_s >= config_.duration_cap_s - 1e-9)
-    return LoopStatus::kDone;
+    return end;
   return LoopStatus::kOk;
 }
 
@@ -602,7 +605,9 @@ const LoopSummary& ControlLoop::finish() {
     (void)hal_->deactivate();
     active_ = false;
   }
-  if (summary_.outcome == LoopStatus::kOk) summary_.outcome = LoopStatus::kDone;
+  if (summary_.outcome == LoopStatus::kOk)
+    summary_.outcome =
+        summary_.detected.fault != MonitorFault::kNone ? LoopStatus::kSafeStop : LoopStatus::kDone;
   if (log_ && log_->running()) {
     (void)log_->stop();
     summary_.log_records_dropped = log_->stats().records_dropped;

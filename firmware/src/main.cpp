@@ -143,7 +143,8 @@ int main(int argc, char** argv) {
   const firmware::LoopStatus st = loop->run(config);
   firmware::LoopSummary summary = loop->summary();
   summary.outcome = st;  // configure / activate failures never reach finish()
-  const bool ran = st == firmware::LoopStatus::kDone || st == firmware::LoopStatus::kHalFault;
+  const bool ran = st == firmware::LoopStatus::kDone || st == firmware::LoopStatus::kHalFault ||
+                   st == firmware::LoopStatus::kSafeStop;
   if (ran) {
     firmware::print_summary(summary, config);
     print_extra(summary);

@@ -316,6 +316,7 @@ ScenarioEvents update_safe(const wbc::Model& model, const wbc::Data& data, doubl
   in.com.weight = s.recentre_weight;
   in.com.axis_weights = wbc::Vector3(1.0, 1.0, 0.0);
   in.com_admittance.enabled = false;
+  ev.done = tau >= s.safe_recentre_s + s.safe_release_s + s.safe_hold_s - 1e-9;
   return ev;
 }
 

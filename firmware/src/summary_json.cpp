@@ -139,6 +139,8 @@ const char* outcome_token(LoopStatus status) {
       return "completed";
     case LoopStatus::kHalFault:
       return "hal_fault";
+    case LoopStatus::kSafeStop:
+      return "safe_stop";
     case LoopStatus::kModelError:
       return "model_error";
     case LoopStatus::kSimError:

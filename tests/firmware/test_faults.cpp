@@ -22,7 +22,8 @@ using firmware::MonitorFault;
 using firmware::Phase;
 
 constexpr int kHoldTick = 1300;     // 6.5 s: the palm regulated at 50 N (kRightHold)
-constexpr int kAfterTicks = 1300;  // 6.5 s after the injection: recentre, release, hold
+// After the injection: detection (<= 0.2 s), recentre 2.5 s, release 3 s, hold 1 s, stop.
+constexpr int kAfterTicks = 1600;
 constexpr double kFallZ_m = 0.60;   // half-sitting base height 0.65 m
 constexpr double kMaxSlip_m = 0.005;
 
@@ -37,7 +38,9 @@ struct FaultRun {
   double min_base_z_m = 1e9;
   double max_slip_m = 0.0;
   int not_ok_ticks = 0;
+  int stop_tick = -1;  // the tick that returned kSafeStop
   Phase last_phase = Phase::kStand;
+  LoopStatus outcome = LoopStatus::kOk;
 };
 
 // Runs scenario 1 to `inject_tick`, calls `inject`, runs kAfterTicks more.
@@ -58,6 +61,10 @@ FaultRun run_with_fault(const firmware::LoopConfig& config, int inject_tick,
       r.injected_tick = k;
     }
     const LoopStatus st = loop->tick();
+    if (st == LoopStatus::kSafeStop) {
+      r.stop_tick = k;
+      break;
+    }
     if (st != LoopStatus::kOk) ++r.not_ok_ticks;
     const MonitorFault f = loop->summary().detected.fault;
     if (f != MonitorFault::kNone && r.detected_tick < 0) {
@@ -78,8 +85,9 @@ FaultRun run_with_fault(const firmware::LoopConfig& config, int inject_tick,
           r.max_slip_m, (w.frame_pose(soles[s]).translation() - sole0[s]).head<2>().norm());
   }
   r.force_at_end_N = w.contact_force(sim::ContactPair::kRobotTable).z();
+  r.outcome = loop->finish().outcome;
   r.last_phase = firmware::current_phase(loop->scenario());
-  const firmware::LoopSummary& s = loop->finish();
+  const firmware::LoopSummary& s = loop->summary();
   std::printf(
       "[fault] injected at tick %d, detected %s (%s %d, value %.4g) at tick %d; then: max "
       "palm-force step %.2f N/tick (tick %d, %s), palm force at the end %.2f N, base min %.3f m, slip %.2f "
@@ -103,6 +111,9 @@ firmware::LoopConfig base_config() {
 // did not slide.
 void expect_safe_end(const FaultRun& r) {
   EXPECT_EQ(r.not_ok_ticks, 0);
+  // The safe behaviour ends the run 6.5 s after the detection, reported as a safe stop.
+  EXPECT_NEAR(r.stop_tick - r.detected_tick, 1300, 1);
+  EXPECT_EQ(r.outcome, LoopStatus::kSafeStop);
   EXPECT_EQ(r.last_phase, Phase::kSafeHold);
   EXPECT_LT(std::abs(r.force_at_end_N), 0.5);
   EXPECT_LT(r.max_force_step_N, 4.0);

@@ -51,6 +51,7 @@ enum class LoopStatus : uint8_t {
   kRegionError,      // the worker did not start / the first region failed
   kLogError,         // the log writer did not start
   kBackendUnavailable,  // the requested backend is not built in this binary
+  kSafeStop,  // the input monitor detected a fault; the safe behaviour ran to its end
   kWrongState,
 };
 [[nodiscard]] const char* to_string(LoopStatus status);

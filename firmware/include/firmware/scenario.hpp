@@ -19,7 +19,8 @@
 // controller) and restarts from rest afterwards (ScenarioEvents::force_task_restarted). The
 // force during the push is whatever the box's friction needs; the right hand stays regulated.
 //
-// The CoM has no position target (a damping-only ComTask): the balance region bounds it and the paper's CoM
+// The CoM has no position target outside the recentring (a damping-only ComTask): the balance
+// region bounds it and the paper's CoM
 // admittance task (section IV-B) moves it where the force of the regulated hand of the current
 // phase needs it (the right hand during the push). While a contact's force bound ramps out the
 // region is recomputed with a bound a little ahead of the ramp, so the region shrinks
@@ -116,6 +117,8 @@ struct ScenarioSettings {
   // ... and during the release the palms back off along their normal this far (position only:
   // the force sensors may be what failed).
   double safe_retreat_m = 0.02;
+  // ... and the hold lasts this long before the scenario reports done (the loop: kSafeStop).
+  double safe_hold_s = 1.0;
   // Damping-only CoM task when neither the recentring nor the CoM admittance runs.
   double com_damping_per_s = 10.0, com_damping_weight = 100.0;
   // Frame tasks moving the palms.
