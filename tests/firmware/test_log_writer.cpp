@@ -80,10 +80,18 @@ std::vector<Column> expected_columns() {
       d(p + "_qp_f" + axes[a] + "_n",
         [k, a](const LogRecord& r) { return r.contacts[k].qp_force_n[a]; });
     }
+    for (int a = 0; a < 3; ++a) {
+      d(p + "_" + axes[a] + "_m",
+        [k, a](const LogRecord& r) { return r.contacts[k].position_m[a]; });
+    }
   }
   const char* axes = "xyz";
   for (int a = 0; a < 3; ++a) {
     d(std::string("com_") + axes[a] + "_m", [a](const LogRecord& r) { return r.com_m[a]; });
+  }
+  for (int a = 0; a < 3; ++a) {
+    d(std::string("com_cmd_") + axes[a] + "_m",
+      [a](const LogRecord& r) { return r.command_com_m[a]; });
   }
   for (int a = 0; a < 3; ++a) {
     d(std::string("com_v") + axes[a] + "_mps",
@@ -106,8 +114,11 @@ std::vector<Column> expected_columns() {
   d("t_qp_us", [](const LogRecord& r) { return r.qp_us; });
   d("t_total_us", [](const LogRecord& r) { return r.total_us; });
   u("overrun", [](const LogRecord& r) { return r.overrun; });
+  u("detected_fault", [](const LogRecord& r) { return r.detected_fault; });
   d("box_x_m", [](const LogRecord& r) { return r.box_x_m; });
   d("base_error_m", [](const LogRecord& r) { return r.base_position_error_m; });
+  d("base_z_m", [](const LogRecord& r) { return r.base_height_m; });
+  d("foot_slip_m", [](const LogRecord& r) { return r.foot_slip_m; });
   return c;
 }
 
@@ -148,7 +159,10 @@ LogRecord random_record(std::mt19937_64& rng, uint64_t tick) {
     for (double& v : c.measured_force_n) v = random_double(rng);
     for (double& v : c.qp_force_n) v = random_double(rng);
   }
+  for (int k = 0; k < 4; ++k)
+    for (int a = 0; a < 3; ++a) r.contacts[k].position_m[a] = random_double(rng);
   for (int a = 0; a < 3; ++a) {
+    r.command_com_m[a] = random_double(rng);
     r.com_m[a] = random_double(rng);
     r.com_velocity_mps[a] = random_double(rng);
     r.com_target_velocity_mps[a] = random_double(rng);
@@ -168,6 +182,9 @@ LogRecord random_record(std::mt19937_64& rng, uint64_t tick) {
   r.overrun = static_cast<uint8_t>(rng() % 2);
   if (rng() % 4 != 0) r.box_x_m = random_double(rng);  // else stays NaN (no ground truth)
   if (rng() % 4 != 0) r.base_position_error_m = random_double(rng);
+  if (rng() % 4 != 0) r.base_height_m = random_double(rng);
+  if (rng() % 4 != 0) r.foot_slip_m = random_double(rng);
+  r.detected_fault = static_cast<uint8_t>(rng() % 13);
   return r;
 }
 
