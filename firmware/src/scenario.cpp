@@ -450,8 +450,11 @@ ScenarioEvents update_scenario(const wbc::Model& model, const wbc::Data& data,
         st.recentre_to_m.x() = feet.x() + s.recentre_forward_offset_m;
         st.recentre_to_m.y() = feet.y();
       }
+      // Both forces stay regulated, but this is a transition (the CoM moves 10 cm): not a
+      // regulated phase for the statistics and the contact monitor (a light box slides away
+      // from the palm while the CoM goes back).
       st.target_force_N[hs] = force;
-      st.regulated[hs] = true;
+      st.regulated = {false, false};
       break;
     case Phase::kPush: {
       const int c = find_contact(in, frame);
@@ -487,6 +490,7 @@ ScenarioEvents update_scenario(const wbc::Model& model, const wbc::Data& data,
       if (c >= 0) in.contacts[c].max_normal_force_N = bound * u;
       st.target_force_N[hs] = force * u;
       st.regulated[hs] = false;
+      if (slot == kLh) st.regulated[0] = true;  // the right hand holds its force meanwhile
       st.hand_region_bound_N[hs] =
           bound * (1.0 - smooth_step((tau + s.ramp_out_region_lead_s) / duration));
       ev.ramping = true;
@@ -494,6 +498,7 @@ ScenarioEvents update_scenario(const wbc::Model& model, const wbc::Data& data,
     }
     case Phase::kRightLeave:
     case Phase::kLeftLeave:
+      if (slot == kLh) st.regulated[0] = true;
       if (entering) {
         remove_contact(in, frame);
         st.hand_region_bound_N[hs] = ScenarioState::kNoBound;
