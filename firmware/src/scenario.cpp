@@ -24,13 +24,12 @@ constexpr Step kBoxPush[] = {
     {Phase::kRightRampIn, 1.5}, {Phase::kRightHold, 0.5},     {Phase::kLeftApproach, 2.5},
     {Phase::kLeftDescend, 1.0}, {Phase::kLeftRampIn, 1.5},    {Phase::kLeftHold, 1.0},
     {Phase::kPush, 3.0},        {Phase::kLeftHold, 1.0},      {Phase::kRecentre, 3.0},
-    {Phase::kLeftRampOut, 1.5},
-    {Phase::kLeftLeave, 1.5},   {Phase::kRightRampOut, 1.5},  {Phase::kRightLeave, 1.5},
-    {Phase::kDone, 0.0},
+    {Phase::kLeftRampOut, 1.5}, {Phase::kLeftLeave, 1.5},     {Phase::kRightRampOut, 1.5},
+    {Phase::kRightLeave, 1.5},  {Phase::kDone, 0.0},
 };
 
-constexpr double kMoveSettle_s = 0.5;  // a move ends this long before its phase
-constexpr double kRampIn_s = 1.0;      // bound and target ramps
+constexpr double kMoveSettle_s = 0.5;      // a move ends this long before its phase
+constexpr double kRampIn_s = 1.0;          // bound and target ramps
 constexpr double kApproachRiseLead = 2.5;  // approaches reach their height at 1/2.5 of the move
 
 const Step* sequence(ScenarioId id, int* count) {
@@ -142,6 +141,35 @@ double hand_force(const ScenarioState& st, int slot) {
                                          : st.settings.push_table_force_N;
 }
 
+// Starts the CoM's recentring (kRecentre, safe mode): from the command CoM to above the feet
+// centre, recentre_forward_offset_m ahead, height unchanged.
+void start_recentring(const wbc::Model& model, const wbc::Data& data,
+                      const ScenarioMeasurements& measured, double t_s, ScenarioState& st) {
+  st.recentring = true;
+  st.recentre_start_s = t_s;
+  st.recentre_from_m = measured.command_com_m;
+  const wbc::Vector3 feet =
+      0.5 * (wbc::frame_placement(model, data, st.surface_frames[0]).translation() +
+             wbc::frame_placement(model, data, st.surface_frames[1]).translation());
+  st.recentre_to_m = measured.command_com_m;
+  st.recentre_to_m.x() = feet.x() + st.settings.recentre_forward_offset_m;
+  st.recentre_to_m.y() = feet.y();
+}
+
+// The recentring's horizontal CoM task at `t_s`: a smooth-step from where the CoM was to above
+// the feet, then held there.
+void set_recentre_task(const ScenarioState& st, double t_s, wbc::ControllerInput& in) {
+  const ScenarioSettings& s = st.settings;
+  const double u = smooth_step((t_s - st.recentre_start_s) / s.recentre_duration_s);
+  in.com.enabled = true;
+  in.com.target_m = (1.0 - u) * st.recentre_from_m + u * st.recentre_to_m;
+  in.com.target_velocity_mps.setZero();
+  in.com.stiffness = s.recentre_stiffness;
+  in.com.damping = s.recentre_damping;
+  in.com.weight = s.recentre_weight;
+  in.com.axis_weights = wbc::Vector3(1.0, 1.0, 0.0);
+}
+
 }  // namespace
 
 double smooth_step(double u) {
@@ -242,15 +270,7 @@ void enter_safe_mode(const wbc::Model& model, const wbc::Data& data,
     st.safe_bound_N[hs] = in.contacts[c].max_normal_force_N;
   }
   // The CoM to above the feet, from where it is.
-  st.recentring = true;
-  st.recentre_start_s = t_s;
-  st.recentre_from_m = measured.command_com_m;
-  const wbc::Vector3 feet =
-      0.5 * (wbc::frame_placement(model, data, st.surface_frames[0]).translation() +
-             wbc::frame_placement(model, data, st.surface_frames[1]).translation());
-  st.recentre_to_m = measured.command_com_m;
-  st.recentre_to_m.x() = feet.x() + st.settings.recentre_forward_offset_m;
-  st.recentre_to_m.y() = feet.y();
+  start_recentring(model, data, measured, t_s, st);
 }
 
 namespace {
@@ -290,8 +310,8 @@ ScenarioEvents update_safe(const wbc::Model& model, const wbc::Data& data, doubl
       in.contacts[c].min_normal_force_N = 0.0;
       st.hand_region_bound_N[hs] =
           st.safe_bound_N[hs] *
-          (1.0 - smooth_step((tau - s.safe_recentre_s + s.ramp_out_region_lead_s) /
-                             s.safe_release_s));
+          (1.0 -
+           smooth_step((tau - s.safe_recentre_s + s.ramp_out_region_lead_s) / s.safe_release_s));
       ev.ramping = true;
     } else if (st.safe_phase == Phase::kSafeHold) {
       // The palm stays where the command has it.
@@ -307,14 +327,7 @@ ScenarioEvents update_safe(const wbc::Model& model, const wbc::Data& data, doubl
     }
   }
   if (entering && st.safe_phase == Phase::kSafeRecentre) ev.contact_set_changed = true;
-  const double u = smooth_step(tau / s.recentre_duration_s);
-  in.com.enabled = true;
-  in.com.target_m = (1.0 - u) * st.recentre_from_m + u * st.recentre_to_m;
-  in.com.target_velocity_mps.setZero();
-  in.com.stiffness = s.recentre_stiffness;
-  in.com.damping = s.recentre_damping;
-  in.com.weight = s.recentre_weight;
-  in.com.axis_weights = wbc::Vector3(1.0, 1.0, 0.0);
+  set_recentre_task(st, t_s, in);  // started at safe_start_s
   in.com_admittance.enabled = false;
   ev.done = tau >= s.safe_recentre_s + s.safe_release_s + s.safe_hold_s - 1e-9;
   return ev;
@@ -324,8 +337,8 @@ ScenarioEvents update_safe(const wbc::Model& model, const wbc::Data& data, doubl
 
 ScenarioEvents update_scenario(const wbc::Model& model, const wbc::Data& data,
                                const wbc::SurfaceSet& surfaces, const ScenarioSurfaces& si,
-                               const ScenarioMeasurements& measured, double t_s,
-                               ScenarioState& st, wbc::ControllerInput& in) {
+                               const ScenarioMeasurements& measured, double t_s, ScenarioState& st,
+                               wbc::ControllerInput& in) {
   if (st.safe) return update_safe(model, data, t_s, st, in);
   ScenarioEvents ev;
   int n = 0;
@@ -439,17 +452,7 @@ ScenarioEvents update_scenario(const wbc::Model& model, const wbc::Data& data,
       break;
     }
     case Phase::kRecentre:
-      if (entering) {
-        st.recentring = true;
-        st.recentre_start_s = t_s;
-        st.recentre_from_m = measured.command_com_m;
-        const wbc::Vector3 feet =
-            0.5 * (wbc::frame_placement(model, data, st.surface_frames[0]).translation() +
-                   wbc::frame_placement(model, data, st.surface_frames[1]).translation());
-        st.recentre_to_m = measured.command_com_m;
-        st.recentre_to_m.x() = feet.x() + s.recentre_forward_offset_m;
-        st.recentre_to_m.y() = feet.y();
-      }
+      if (entering) start_recentring(model, data, measured, t_s, st);
       // Both forces stay regulated, but this is a transition (the CoM moves 10 cm): not a
       // regulated phase for the statistics and the contact monitor (a light box slides away
       // from the palm while the CoM goes back).
@@ -549,16 +552,8 @@ ScenarioEvents update_scenario(const wbc::Model& model, const wbc::Data& data,
   }
   // Recentring: a horizontal CoM task along a smooth-step from where the CoM was to above the
   // feet, then held there (in place of the CoM admittance, which would pull it elsewhere).
-  in.com.enabled = st.recentring;
-  if (st.recentring) {
-    const double u = smooth_step((t_s - st.recentre_start_s) / s.recentre_duration_s);
-    in.com.target_m = (1.0 - u) * st.recentre_from_m + u * st.recentre_to_m;
-    in.com.target_velocity_mps.setZero();
-    in.com.stiffness = s.recentre_stiffness;
-    in.com.damping = s.recentre_damping;
-    in.com.weight = s.recentre_weight;
-    in.com.axis_weights = wbc::Vector3(1.0, 1.0, 0.0);
-  }
+  in.com.enabled = false;
+  if (st.recentring) set_recentre_task(st, t_s, in);
   // The paper's CoM admittance on the regulated hand of this phase (the right one during the
   // push, whose left normal is a motion): only the normal force error moves the CoM.
   in.com_admittance.enabled = false;

@@ -11,7 +11,6 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -20,6 +19,7 @@
 #include "firmware/control_loop.hpp"
 #include "firmware/scenario.hpp"
 #include "hrp4/hrp4.hpp"
+#include "test_log_csv.hpp"
 
 namespace {
 
@@ -114,8 +114,8 @@ RunStats run_box(firmware::ScenarioId id, const std::string& log) {
     // Ground truth after the tick's physics.
     r.min_base_z_m = std::min(r.min_base_z_m, w.base_pose().translation().z());
     for (int f = 0; f < 2; ++f)
-      r.max_slip_m = std::max(
-          r.max_slip_m, (w.frame_pose(soles[f]).translation() - sole0[f]).head<2>().norm());
+      r.max_slip_m = std::max(r.max_slip_m,
+                              (w.frame_pose(soles[f]).translation() - sole0[f]).head<2>().norm());
     const double table_N = w.contact_force(sim::ContactPair::kRobotTable).z();
     const double box_N = -w.contact_force(sim::ContactPair::kRobotBox).x();  // normal: -x
     if (phase == Phase::kPush) pushed = true;
@@ -199,27 +199,7 @@ TEST(BoxPush, LightBoxSlidesBeforeTheTarget) {
   std::filesystem::remove(firmware::snapshot_path_for(log));
 }
 
-std::vector<std::string> log_without_timing(const std::string& path) {
-  std::ifstream in(path);
-  std::vector<std::string> lines;
-  std::string line;
-  std::vector<bool> drop;
-  while (std::getline(in, line)) {
-    if (line.rfind('#', 0) == 0) continue;
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) cells.push_back(cell);
-    if (drop.empty())
-      for (const std::string& c : cells)
-        drop.push_back(c.rfind("t_", 0) == 0 && c.size() > 3 && c.substr(c.size() - 3) == "_us");
-    std::string kept;
-    for (std::size_t i = 0; i < cells.size(); ++i)
-      if (i >= drop.size() || !drop[i]) kept += cells[i] + ",";
-    lines.push_back(kept);
-  }
-  return lines;
-}
+using firmware::test::log_without_timing;
 
 // Worker mode (the region computed on its own thread) is reproducible to the last bit: a
 // region is adopted a fixed number of ticks after its submission, whatever the thread's timing.

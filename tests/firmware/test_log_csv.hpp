@@ -83,4 +83,25 @@ inline bool parse_u64(const std::string& s, unsigned long long& out) {
   return end == s.c_str() + s.size();
 }
 
+// The data lines of a log (header line first), each without its wall-clock timing columns
+// ("t_*_us": not reproducible), cells joined by ','. For run-to-run comparisons.
+inline std::vector<std::string> log_without_timing(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::string> lines;
+  std::string line;
+  std::vector<bool> drop;
+  while (std::getline(in, line)) {
+    if (line.rfind('#', 0) == 0) continue;
+    const std::vector<std::string> cells = split(line, ',');
+    if (drop.empty())
+      for (const std::string& c : cells)
+        drop.push_back(c.rfind("t_", 0) == 0 && c.size() > 3 && c.substr(c.size() - 3) == "_us");
+    std::string kept;
+    for (std::size_t i = 0; i < cells.size(); ++i)
+      if (i >= drop.size() || !drop[i]) kept += cells[i] + ",";
+    lines.push_back(kept);
+  }
+  return lines;
+}
+
 }  // namespace firmware::test

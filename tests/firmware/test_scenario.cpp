@@ -10,7 +10,6 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -18,6 +17,7 @@
 #include "firmware/control_loop.hpp"
 #include "firmware/scenario.hpp"
 #include "hrp4/hrp4.hpp"
+#include "test_log_csv.hpp"
 
 namespace {
 
@@ -174,29 +174,7 @@ TEST(Scenario, SimServoStiffnessIsASaturatedPServo) {
   EXPECT_GE(checked, 6);  // at least the legs' pitch joints carry the weight
 }
 
-// Log lines without the timing columns (wall-clock compute times are not reproducible).
-std::vector<std::string> log_without_timing(const std::string& path) {
-  std::ifstream in(path);
-  std::vector<std::string> lines;
-  std::string line;
-  std::vector<bool> drop;
-  while (std::getline(in, line)) {
-    if (line.rfind('#', 0) == 0) continue;
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) cells.push_back(cell);
-    if (drop.empty()) {
-      for (const std::string& c : cells)
-        drop.push_back(c.rfind("t_", 0) == 0 && c.size() > 3 && c.substr(c.size() - 3) == "_us");
-    }
-    std::string kept;
-    for (std::size_t i = 0; i < cells.size(); ++i)
-      if (i >= drop.size() || !drop[i]) kept += cells[i] + ",";
-    lines.push_back(kept);
-  }
-  return lines;
-}
+using firmware::test::log_without_timing;
 
 // Two runs of the same scenario (inline region: no thread timing involved) log the same
 // numbers to the last bit (17 significant digits).
