@@ -19,9 +19,49 @@ static_assert(sizeof(dReal) == sizeof(double), "ODE dReal must be double");
 
 namespace sim {
 
+namespace {
+
+// Servo state prediction (SceneConfig::predict_servo_states). A servo is posed from the state
+// it has been in for kSettleSteps substeps; closer than these margins to a change of state it
+// stays a bounded row (ODE's pivoting finds the state). The margins only trade redone
+// substeps for bounded rows: the result is checked either way.
+constexpr int kSettleSteps = 10;
+constexpr double kFreeTorqueRatio = 0.9;        // free: |torque| below this x its bound
+constexpr double kSaturatedSlack_rad_s = 1e-2;  // saturated: rate this far from its target
+constexpr double kRelTol = 1e-9;                // rounding in the checks
+constexpr double kRateTol_rad_s = 1e-9;
+
+// How a servo's motor row is posed this substep.
+enum class MotorMode : uint8_t {
+  kBounded,  // the plain row, |torque| <= bound (ODE's LCP pivots on it)
+  kFree,     // unbounded row: the rate target is met
+  kAtUpper,  // no row: +bound as an explicit torque
+  kAtLower,  // no row: -bound
+};
+
+struct BodyState {
+  double p[3], q[4], v[3], w[3];
+};
+
+}  // namespace
+
 struct PhysicsWorld::OdeStorage {
+  // Servos this substep: target rate, torque bound, motor row formulation; the state each one
+  // ended the last substep in and for how many substeps; the motor rows' CFM; hinge axis and
+  // anchor - child CoM at the start of the substep (the geometry of its Jacobian).
+  std::array<double, kMaxJoints> servo_rate{};
+  std::array<double, kMaxJoints> servo_bound{};
+  std::array<MotorMode, kMaxJoints> motor_mode{};
+  std::array<MotorMode, kMaxJoints> motor_state{};
+  std::array<uint16_t, kMaxJoints> motor_settled{};
+  std::array<double, kMaxJoints> motor_cfm{};
+  std::array<Vec3, kMaxJoints> axis_pre{};
+  std::array<Vec3, kMaxJoints> lever_pre{};
+  std::array<BodyState, kMaxBodies + 1> saved{};  // at the start of the substep; then the box
+  bool predict = false;
+  int64_t redo_count = 0;
+  int rows = 0, bounded_rows = 0;  // of the last substep's constraint system (all islands)
   std::vector<dJointFeedback> joint_feedback;
-  std::vector<dJointFeedback> ft_feedback;
   std::array<dJointFeedback, kMaxContacts> contact_feedback{};
   std::array<dContactGeom, kMaxContactsPerPair> contact_geoms{};
 };
@@ -220,6 +260,7 @@ void PhysicsWorld::destroy() {
   if (world_ != nullptr) dWorldDestroy(static_cast<dWorldID>(world_));  // bodies, joints
   contacts_ = floor_geom_ = table_geom_ = box_geom_ = box_body_ = world_ = space_ = nullptr;
   robot_geoms_.clear();
+  robot_geom_ft_part_.clear();
   links_.clear();
   joints_.clear();
   bodies_.clear();
@@ -279,6 +320,7 @@ Status PhysicsWorld::create(const SceneConfig& config) {
   dWorldSetContactSurfaceLayer(world, 0.0);
   if (config.quick_step_iterations < 1) return Status::kBadConfig;
   dWorldSetQuickStepNumIterations(world, config.quick_step_iterations);
+  ode_->predict = config.predict_servo_states && !config.use_quick_step;
   // Reserve the stepping arena once (default policy grows it by 20 % whenever it is short).
   dWorldStepReserveInfo reserve{sizeof(dWorldStepReserveInfo), 1.5f,
                                 config.step_memory_reserve_bytes};
@@ -316,10 +358,12 @@ Status PhysicsWorld::create(const SceneConfig& config) {
     std::vector<int> body_parent;  // parent body (-1: root)
     struct GeomSpec {
       int body;
+      int ft_part;
       Pose in_ref;
       Vec3 size;
     };
     std::vector<GeomSpec> geoms;
+    std::vector<MassAccum> far_mass;  // per sensor (build order): the part beyond it, ref frame
     int movable = 0;
     for (const UrdfJoint& j : urdf.joints)
       if (j.type != UrdfJointType::kFixed) ++movable;
@@ -343,16 +387,18 @@ Status PhysicsWorld::create(const SceneConfig& config) {
       body_parent.push_back(parent);
       return static_cast<int>(bodies_.size()) - 1;
     };
-    auto add_inertial = [&](int body, const Pose& in_ref, const UrdfInertial& in) {
+    auto add_inertial = [&](MassAccum& acc, const Pose& in_ref, const UrdfInertial& in) {
       if (!in.present || in.mass_kg <= 0.0) return;
       const Pose t = in_ref * in.origin;
-      mass[body].add(in.mass_kg, t.translation(), t.linear() * in.inertia * t.linear().transpose());
+      acc.add(in.mass_kg, t.translation(), t.linear() * in.inertia * t.linear().transpose());
     };
     Status build = Status::kOk;
-    // Depth-first over the tree; bodies are created parents first.
-    auto process = [&](auto&& self, int link, int body, const Pose& in_ref) -> void {
+    // Depth-first over the tree; bodies are created parents first. `part`: the sensor whose far
+    // side the link is on (-1: none).
+    auto process = [&](auto&& self, int link, int body, const Pose& in_ref, int part) -> void {
       if (build != Status::kOk) return;
       links_[link].body = body;
+      links_[link].ft_part = part;
       link_in_ref[link] = in_ref;
       const UrdfLink& L = urdf.links[link];
       // An FT sensor on this link?
@@ -366,24 +412,25 @@ Status PhysicsWorld::create(const SceneConfig& config) {
           }
           ft_joint = static_cast<int>(j);
         }
-      int far_body = -1;
+      int far_part = -1;
       Vec3 plane_p = Vec3::Zero(), plane_n = Vec3::UnitZ();
       if (ft_joint >= 0) {
-        if (!in_ref.isApprox(Pose::Identity())) {
+        if (!in_ref.isApprox(Pose::Identity()) || part >= 0) {
           build = Status::kUnsupportedModel;  // the sensor link must carry its own body
           return;
         }
-        far_body = new_body(body);
-        bodies_[far_body].same_ref_as = body;
+        far_part = static_cast<int>(fts_.size());
+        far_mass.emplace_back();
         const Pose s = urdf.joints[ft_joint].origin;
         plane_p = s.translation();
         plane_n = s.linear().col(2);
         FtInfo ft;
         ft.name = urdf.joints[ft_joint].child;
-        ft.parent_body = body;
-        ft.child_body = far_body;
+        ft.body = body;
         ft.in_ref = s;
         fts_.push_back(ft);
+        // The link stays one rigid body; the equivalent uniform box is cut only to know the
+        // mass properties of the part beyond the sensor (its two pieces add up to the link).
         const UrdfInertial& in = L.inertial;
         if (in.present && in.mass_kg > 0.0) {
           Piece near_piece, far_piece;
@@ -395,33 +442,35 @@ Status PhysicsWorld::create(const SceneConfig& config) {
             return;
           }
           mass[body].add(near_piece.m, near_piece.com, near_piece.inertia);
-          mass[far_body].add(far_piece.m, far_piece.com, far_piece.inertia);
+          mass[body].add(far_piece.m, far_piece.com, far_piece.inertia);
+          far_mass[far_part].add(far_piece.m, far_piece.com, far_piece.inertia);
         } else {
           build = Status::kUnsupportedModel;  // nothing to split
           return;
         }
       } else {
-        add_inertial(body, in_ref, L.inertial);
+        add_inertial(mass[body], in_ref, L.inertial);
+        if (part >= 0) add_inertial(far_mass[part], in_ref, L.inertial);
       }
-      // Which body an item at `x` (reference frame) belongs to.
+      // Which side of the sensor plane an item at `x` (reference frame) is on.
       const double origin_side = plane_n.dot(Vec3::Zero() - plane_p);
       auto side = [&](const Vec3& x) {
-        if (far_body < 0) return body;
+        if (far_part < 0) return part;
         const double sx = plane_n.dot(x - plane_p);
-        return (sx * origin_side > 0.0 || (sx == 0.0 && origin_side == 0.0)) ? body : far_body;
+        return (sx * origin_side > 0.0 || (sx == 0.0 && origin_side == 0.0)) ? -1 : far_part;
       };
       for (const UrdfBox& b : L.collision_boxes) {
         const Pose t = in_ref * b.origin;
-        geoms.push_back({side(t.translation()), t, b.size_m});
+        geoms.push_back({body, side(t.translation()), t, b.size_m});
       }
       for (std::size_t j = 0; j < urdf.joints.size(); ++j) {
         const UrdfJoint& uj = urdf.joints[j];
         if (uj.parent != L.name) continue;
         const int child = urdf.link_index(uj.child);
         const Pose t = in_ref * uj.origin;
-        const int target = static_cast<int>(j) == ft_joint ? far_body : side(t.translation());
+        const int child_part = static_cast<int>(j) == ft_joint ? far_part : side(t.translation());
         if (uj.type == UrdfJointType::kFixed) {
-          self(self, child, target, t);
+          self(self, child, body, t, child_part);
           continue;
         }
         if (uj.type != UrdfJointType::kRevolute && uj.type != UrdfJointType::kContinuous) {
@@ -430,7 +479,8 @@ Status PhysicsWorld::create(const SceneConfig& config) {
         }
         JointInfo& ji = joints_[joint_slot[j]];
         ji.name = uj.name;
-        ji.parent_body = target;
+        ji.parent_body = body;
+        ji.parent_ft_part = child_part;
         ji.in_parent_ref = t;
         ji.axis = uj.axis;
         ji.limited = uj.type == UrdfJointType::kRevolute && uj.has_limit && uj.lower < uj.upper;
@@ -438,25 +488,36 @@ Status PhysicsWorld::create(const SceneConfig& config) {
         ji.upper = uj.upper;
         ji.effort = uj.effort * config.servo.effort_scale;
         ji.velocity_limit = uj.velocity;
-        const int nb = new_body(target);
+        const int nb = new_body(body);
         ji.child_body = nb;
         bodies_[nb].parent_joint = joint_slot[j];
-        self(self, child, nb, Pose::Identity());
+        self(self, child, nb, Pose::Identity(), -1);
       }
     };
     const int root_body = new_body(-1);
-    process(process, root, root_body, Pose::Identity());
+    process(process, root, root_body, Pose::Identity(), -1);
     if (build != Status::kOk) return build;
     if (fts_.size() != config.ft_sensor_frames.size()) return Status::kBadConfig;
-    // FT order = configured order.
+    // FT order = configured order (renumber the parts).
     {
       std::vector<FtInfo> ordered;
+      std::vector<MassAccum> ordered_mass;
+      std::vector<int> renumber(fts_.size(), -1);
       for (const std::string& name : config.ft_sensor_frames) {
         const int i = ft_index(name.c_str());
-        if (i < 0) return Status::kBadConfig;
+        if (i < 0 || renumber[i] >= 0) return Status::kBadConfig;
+        renumber[i] = static_cast<int>(ordered.size());
         ordered.push_back(fts_[i]);
+        ordered_mass.push_back(far_mass[i]);
       }
       fts_ = ordered;
+      far_mass = ordered_mass;
+      for (LinkInfo& l : links_)
+        if (l.ft_part >= 0) l.ft_part = renumber[l.ft_part];
+      for (JointInfo& j : joints_)
+        if (j.parent_ft_part >= 0) j.parent_ft_part = renumber[j.parent_ft_part];
+      for (GeomSpec& g : geoms)
+        if (g.ft_part >= 0) g.ft_part = renumber[g.ft_part];
     }
     // Mass properties; every body needs a positive mass for ODE.
     for (std::size_t b = 0; b < bodies_.size(); ++b) {
@@ -469,12 +530,21 @@ Status PhysicsWorld::create(const SceneConfig& config) {
       const int b = links_[l].body;
       links_[l].in_body = Eigen::Translation3d(-bodies_[b].com_in_ref) * link_in_ref[l];
     }
-    for (FtInfo& ft : fts_) {
-      ft.child_mass = 0.0;
+    for (std::size_t i = 0; i < fts_.size(); ++i) {
+      FtInfo& ft = fts_[i];
+      ft.far_mass = far_mass[i].m;
+      ft.far_com_in_body = far_mass[i].com() - bodies_[ft.body].com_in_ref;
+      ft.far_inertia = far_mass[i].inertia_com();
+      // Beyond the sensor: the far part and every body hanging from it (fingers).
+      ft.child_mass = ft.far_mass;
       for (std::size_t b = 0; b < bodies_.size(); ++b) {
-        int a = static_cast<int>(b);
-        while (a >= 0 && a != ft.child_body) a = body_parent[a];
-        if (a == ft.child_body) ft.child_mass += bodies_[b].mass;
+        for (int j = bodies_[b].parent_joint; j >= 0;
+             j = bodies_[joints_[j].parent_body].parent_joint) {
+          if (joints_[j].parent_ft_part == static_cast<int>(i)) {
+            ft.child_mass += bodies_[b].mass;
+            break;
+          }
+        }
       }
     }
     imu_frame_ = frame_index(config.imu_frame.c_str());
@@ -516,20 +586,13 @@ Status PhysicsWorld::create(const SceneConfig& config) {
       dJointSetHingeParam(h, dParamFMax, std::max(0.0, ji.effort));
       dJointSetHingeParam(h, dParamVel, 0.0);
       dJointSetFeedback(h, &ode_->joint_feedback[j]);
-    }
-    ode_->ft_feedback.assign(fts_.size(), dJointFeedback{});
-    for (std::size_t i = 0; i < fts_.size(); ++i) {
-      dJointID f = dJointCreateFixed(world, nullptr);
-      fts_[i].ode_joint = f;
-      dJointAttach(f, B(bodies_[fts_[i].child_body].ode_body),
-                   B(bodies_[fts_[i].parent_body].ode_body));
-      dJointSetFixed(f);
-      dJointSetFeedback(f, &ode_->ft_feedback[i]);
+      ode_->motor_cfm[j] = dJointGetHingeParam(h, dParamCFM);
     }
     for (const GeomSpec& g : geoms) {
       dGeomID geom = dCreateBox(nullptr, g.size.x(), g.size.y(), g.size.z());
       set_tag(geom, kTagRobot);
       dGeomSetBody(geom, B(bodies_[g.body].ode_body));
+      robot_geom_ft_part_.push_back(g.ft_part);
       const Pose in_body = Eigen::Translation3d(-bodies_[g.body].com_in_ref) * g.in_ref;
       dGeomSetOffsetPosition(geom, in_body.translation().x(), in_body.translation().y(),
                              in_body.translation().z());
@@ -565,22 +628,25 @@ Status PhysicsWorld::create(const SceneConfig& config) {
   }
   // Fixed collision pairs (no self-collision of the robot).
   const ContactConfig& cc = config.contact;
-  for (void* g : robot_geoms_) {
+  for (std::size_t gi = 0; gi < robot_geoms_.size(); ++gi) {
+    void* g = robot_geoms_[gi];
+    const auto part = static_cast<int8_t>(robot_geom_ft_part_[gi]);
     collision_pairs_.push_back(
-        {g, floor_geom_, static_cast<uint8_t>(ContactPair::kRobotFloor), cc.mu_robot_floor});
+        {g, floor_geom_, static_cast<uint8_t>(ContactPair::kRobotFloor), part, cc.mu_robot_floor});
     if (table_geom_ != nullptr)
-      collision_pairs_.push_back(
-          {g, table_geom_, static_cast<uint8_t>(ContactPair::kRobotTable), cc.mu_robot_table});
+      collision_pairs_.push_back({g, table_geom_, static_cast<uint8_t>(ContactPair::kRobotTable),
+                                  part, cc.mu_robot_table});
     if (box_geom_ != nullptr)
       collision_pairs_.push_back(
-          {g, box_geom_, static_cast<uint8_t>(ContactPair::kRobotBox), cc.mu_robot_box});
+          {g, box_geom_, static_cast<uint8_t>(ContactPair::kRobotBox), part, cc.mu_robot_box});
   }
   if (box_geom_ != nullptr) {
     if (table_geom_ != nullptr)
-      collision_pairs_.push_back(
-          {box_geom_, table_geom_, static_cast<uint8_t>(ContactPair::kBoxTable), cc.mu_box_table});
-    collision_pairs_.push_back(
-        {box_geom_, floor_geom_, static_cast<uint8_t>(ContactPair::kBoxFloor), cc.mu_box_floor});
+      collision_pairs_.push_back({box_geom_, table_geom_,
+                                  static_cast<uint8_t>(ContactPair::kBoxTable), -1,
+                                  cc.mu_box_table});
+    collision_pairs_.push_back({box_geom_, floor_geom_,
+                                static_cast<uint8_t>(ContactPair::kBoxFloor), -1, cc.mu_box_floor});
   }
 
   // ---- Warm-up (all the allocations ODE makes lazily): the contact joint arena, the
@@ -610,7 +676,6 @@ Pose PhysicsWorld::body_ref_pose(int body) const {
 
 void PhysicsWorld::place_bodies(const Pose& base, std::span<const double> q) {
   // Reference poses in creation order (parents first). Bounded stack buffer: no allocation.
-  constexpr int kMaxBodies = kMaxJoints + kMaxFtSensors + 1;
   std::array<Pose, kMaxBodies> ref;
   for (std::size_t b = 0; b < bodies_.size() && b < ref.size(); ++b) {
     const BodyInfo& bi = bodies_[b];
@@ -618,8 +683,6 @@ void PhysicsWorld::place_bodies(const Pose& base, std::span<const double> q) {
       const JointInfo& ji = joints_[bi.parent_joint];
       ref[b] =
           ref[ji.parent_body] * ji.in_parent_ref * Eigen::AngleAxisd(q[bi.parent_joint], ji.axis);
-    } else if (bi.same_ref_as >= 0) {
-      ref[b] = ref[bi.same_ref_as];
     } else {
       ref[b] = base;
     }
@@ -662,7 +725,11 @@ Status PhysicsWorld::reset(std::span<const double> q_rad) {
     q_cmd_[j] = q_rad[j];
     qd_ff_[j] = 0.0;
     joint_torque_[j] = 0.0;
+    ode_->motor_mode[j] = MotorMode::kBounded;  // the first substep finds the servo states itself
+    ode_->motor_state[j] = MotorMode::kFree;
+    ode_->motor_settled[j] = 0;
   }
+  ode_->redo_count = 0;
   if (box_body_ != nullptr) {
     const Vec3& c = config_.box.center_m;
     dBodySetPosition(B(box_body_), c.x(), c.y(), c.z());
@@ -675,8 +742,13 @@ Status PhysicsWorld::reset(std::span<const double> q_rad) {
   for (ExternalForce& e : external_) e = ExternalForce{};
   box_force_ = Vec3::Zero();
   for (FtReading& f : ft_true_) f = FtReading{};
+  for (FtInfo& ft : fts_) {
+    ft.far_velocity = Vec3::Zero();  // at rest
+    ft.far_angular_momentum = Vec3::Zero();
+  }
   for (Vec3& f : contact_force_) f = Vec3::Zero();
   num_contacts_ = 0;
+  ode_->rows = ode_->bounded_rows = 0;
   time_s_ = 0.0;
   step_count_ = 0;
   imu_velocity_prev_ = has_robot() && imu_frame_ >= 0 ? imu_point_velocity() : Vec3::Zero();
@@ -725,32 +797,155 @@ Status PhysicsWorld::set_box_force(const Vec3& force_world_N) {
   return Status::kOk;
 }
 
-void PhysicsWorld::apply_servos() {
+void PhysicsWorld::compute_servo_targets() {
   const ServoConfig& sc = config_.servo;
   for (std::size_t j = 0; j < joints_.size(); ++j) {
     const JointInfo& ji = joints_[j];
-    dJointID h = J(ji.ode_joint);
     const double target = ji.limited ? std::clamp(q_cmd_[j], ji.lower, ji.upper) : q_cmd_[j];
-    double v = sc.gain_per_s * (target - dJointGetHingeAngle(h)) + qd_ff_[j];
+    const double error = target - dJointGetHingeAngle(J(ji.ode_joint));
+    double v = sc.gain_per_s * error + qd_ff_[j];
     if (sc.clamp_to_velocity_limit && ji.velocity_limit > 0.0)
       v = std::clamp(v, -ji.velocity_limit, ji.velocity_limit);
-    dJointSetHingeParam(h, dParamVel, v);
+    double bound = std::max(0.0, ji.effort);
     if (sc.stiffness_per_effort_per_rad > 0.0) {
       // Saturated P servo: the torque bound grows with the position error (see ServoConfig).
       const double kp = sc.stiffness_per_effort_per_rad * ji.effort;
-      const double bound = kp * std::abs(target - dJointGetHingeAngle(h)) + sc.stiffness_margin_Nm;
-      dJointSetHingeParam(h, dParamFMax, std::clamp(bound, 0.0, std::max(0.0, ji.effort)));
+      bound = std::clamp(kp * std::abs(error) + sc.stiffness_margin_Nm, 0.0, bound);
+    }
+    ode_->servo_rate[j] = v;
+    ode_->servo_bound[j] = bound;
+  }
+}
+
+void PhysicsWorld::set_motor_rows() {
+  for (std::size_t j = 0; j < joints_.size(); ++j) {
+    dJointID h = J(joints_[j].ode_joint);
+    const double bound = ode_->servo_bound[j];
+    dJointSetHingeParam(h, dParamVel, ode_->servo_rate[j]);
+    switch (bound > 0.0 ? ode_->motor_mode[j] : MotorMode::kBounded) {
+      case MotorMode::kBounded:  // the servo as it is: a row bounded by +-bound (none if 0)
+        dJointSetHingeParam(h, dParamFMax, bound);
+        break;
+      case MotorMode::kFree:  // unbounded row: ODE factors it with the joint rows
+        dJointSetHingeParam(h, dParamFMax, dInfinity);
+        break;
+      case MotorMode::kAtUpper:  // no row: the bound as an explicit torque
+      case MotorMode::kAtLower:
+        dJointSetHingeParam(h, dParamFMax, 0.0);
+        dJointAddHingeTorque(h, ode_->motor_mode[j] == MotorMode::kAtUpper ? bound : -bound);
+        break;
     }
   }
-  for (const ExternalForce& e : external_) {
+}
+
+void PhysicsWorld::apply_external_forces() {
+  for (ExternalForce& e : external_) {
     if (!e.active) continue;
     const Pose t = frame_pose(e.frame);
     const Vec3 p = t * e.point;
+    e.applied_point = p;
     dBodyAddForceAtPos(B(bodies_[links_[e.frame].body].ode_body), e.force.x(), e.force.y(),
                        e.force.z(), p.x(), p.y(), p.z());
   }
   if (box_body_ != nullptr)
     dBodyAddForce(B(box_body_), box_force_.x(), box_force_.y(), box_force_.z());
+}
+
+void PhysicsWorld::save_pre_step() {
+  for (std::size_t j = 0; j < joints_.size(); ++j) {
+    dJointID h = J(joints_[j].ode_joint);
+    dVector3 a, ax;
+    dJointGetHingeAnchor(h, a);  // anchor and axis as the child (body1) carries them: the
+    dJointGetHingeAxis(h, ax);   // Jacobian of this substep's rows
+    ode_->axis_pre[j] = to_vec(ax);
+    ode_->lever_pre[j] =
+        to_vec(a) - to_vec(dBodyGetPosition(B(bodies_[joints_[j].child_body].ode_body)));
+  }
+  auto save = [](dBodyID b, BodyState& st) {
+    std::memcpy(st.p, dBodyGetPosition(b), sizeof(st.p));
+    std::memcpy(st.q, dBodyGetQuaternion(b), sizeof(st.q));
+    std::memcpy(st.v, dBodyGetLinearVel(b), sizeof(st.v));
+    std::memcpy(st.w, dBodyGetAngularVel(b), sizeof(st.w));
+  };
+  for (std::size_t b = 0; b < bodies_.size(); ++b) save(B(bodies_[b].ode_body), ode_->saved[b]);
+  if (box_body_ != nullptr) save(B(box_body_), ode_->saved[bodies_.size()]);
+}
+
+void PhysicsWorld::restore_pre_step() {
+  auto restore = [](dBodyID b, const BodyState& st) {
+    dBodySetPosition(b, st.p[0], st.p[1], st.p[2]);
+    dBodySetQuaternion(b, st.q);
+    dBodySetLinearVel(b, st.v[0], st.v[1], st.v[2]);
+    dBodySetAngularVel(b, st.w[0], st.w[1], st.w[2]);
+  };
+  for (std::size_t b = 0; b < bodies_.size(); ++b) restore(B(bodies_[b].ode_body), ode_->saved[b]);
+  if (box_body_ != nullptr) restore(B(box_body_), ode_->saved[bodies_.size()]);
+}
+
+double PhysicsWorld::motor_row_torque(int j) const {
+  // Torque on the child about the axis from the hinge's rows. With this substep's geometry the
+  // three positional rows act at the anchor and the two rotational ones are normal to the
+  // axis, so this is exactly the motor row's multiplier.
+  const dJointFeedback& fb = ode_->joint_feedback[j];
+  return ode_->axis_pre[j].dot(to_vec(fb.t1) - ode_->lever_pre[j].cross(to_vec(fb.f1)));
+}
+
+bool PhysicsWorld::motor_modes_consistent() const {
+  // The LCP conditions of a row bounded by +-b with target rate c and CFM (A x = b + w,
+  // ODE's lcp.h): inside the bounds the row holds (|torque| <= b); at +b the joint does not
+  // reach its rate, J v + cfm b <= c; at -b, J v - cfm b >= c.
+  for (std::size_t j = 0; j < joints_.size(); ++j) {
+    const double bound = ode_->servo_bound[j];
+    const MotorMode mode = ode_->motor_mode[j];
+    if (!(bound > 0.0) || mode == MotorMode::kBounded) continue;
+    if (mode == MotorMode::kFree) {
+      if (std::abs(motor_row_torque(static_cast<int>(j))) > bound * (1.0 + kRelTol)) return false;
+      continue;
+    }
+    const JointInfo& ji = joints_[j];
+    const Vec3 w1 = to_vec(dBodyGetAngularVel(B(bodies_[ji.child_body].ode_body)));
+    const Vec3 w2 = to_vec(dBodyGetAngularVel(B(bodies_[ji.parent_body].ode_body)));
+    const double rate = ode_->axis_pre[j].dot(w1 - w2);
+    const double slack = ode_->motor_cfm[j] * bound;
+    if (mode == MotorMode::kAtUpper && rate + slack > ode_->servo_rate[j] + kRateTol_rad_s)
+      return false;
+    if (mode == MotorMode::kAtLower && rate - slack < ode_->servo_rate[j] - kRateTol_rad_s)
+      return false;
+  }
+  return true;
+}
+
+void PhysicsWorld::update_motor_modes() {
+  // Next substep's formulation of each servo from the state it ended this one in.
+  for (std::size_t j = 0; j < joints_.size(); ++j) {
+    const double bound = ode_->servo_bound[j], tau = joint_torque_[j];
+    MotorMode state = MotorMode::kFree;
+    if (tau >= bound * (1.0 - kRelTol))
+      state = MotorMode::kAtUpper;
+    else if (tau <= -bound * (1.0 - kRelTol))
+      state = MotorMode::kAtLower;
+    if (state != ode_->motor_state[j])
+      ode_->motor_settled[j] = 0;
+    else if (ode_->motor_settled[j] < 0xffff)
+      ++ode_->motor_settled[j];
+    ode_->motor_state[j] = state;
+    MotorMode next = MotorMode::kBounded;
+    if (bound > 0.0 && ode_->predict && ode_->motor_settled[j] >= kSettleSteps) {
+      if (state == MotorMode::kFree) {
+        if (std::abs(tau) < kFreeTorqueRatio * bound) next = MotorMode::kFree;
+      } else {
+        const JointInfo& ji = joints_[j];
+        const Vec3 w1 = to_vec(dBodyGetAngularVel(B(bodies_[ji.child_body].ode_body)));
+        const Vec3 w2 = to_vec(dBodyGetAngularVel(B(bodies_[ji.parent_body].ode_body)));
+        const double rate = ode_->axis_pre[j].dot(w1 - w2);
+        const double cfm_b = ode_->motor_cfm[j] * bound;
+        const double slack = state == MotorMode::kAtUpper ? ode_->servo_rate[j] - rate - cfm_b
+                                                          : rate - cfm_b - ode_->servo_rate[j];
+        if (slack > kSaturatedSlack_rad_s) next = state;
+      }
+    }
+    ode_->motor_mode[j] = next;
+  }
 }
 
 void PhysicsWorld::collide() {
@@ -773,6 +968,7 @@ void PhysicsWorld::collide() {
       dJointSetFeedback(j, &ode_->contact_feedback[num_contacts_]);
       contact_pair_[num_contacts_] = cp.pair;
       contact_first_is_body1_[num_contacts_] = c.geom.g1 == G(cp.a);
+      contact_ft_part_[num_contacts_] = cp.ft_part;
       ++num_contacts_;
     }
   }
@@ -809,14 +1005,29 @@ Status PhysicsWorld::step(int n_substeps) {
       set_fault("non-finite state before the step");
       return Status::kFault;
     }
-    apply_servos();
+    compute_servo_targets();
+    apply_external_forces();
     collide();
-    const bool ok = Impl::guarded_step(*this, dt);
+    save_pre_step();
+    set_motor_rows();
+    bool ok = Impl::guarded_step(*this, dt);
+    if (ok && !motor_modes_consistent()) {
+      // A guessed servo state was wrong: redo the substep with every servo as its plain
+      // bounded row (ODE's LCP finds the states). The contacts stay: same bodies, same poses.
+      ++ode_->redo_count;
+      restore_pre_step();
+      apply_external_forces();
+      for (MotorMode& m : ode_->motor_mode) m = MotorMode::kBounded;
+      set_motor_rows();
+      ok = Impl::guarded_step(*this, dt);
+    }
     if (!ok) {
       status_ = Status::kFault;  // message set by the handler or guarded_step
       return Status::kFault;
     }
     after_step();
+    count_rows();
+    update_motor_modes();
     dJointGroupEmpty(static_cast<dJointGroupID>(contacts_));
     if (!state_finite()) {
       set_fault("non-finite state after the step");
@@ -826,6 +1037,21 @@ Status PhysicsWorld::step(int n_substeps) {
     ++step_count_;
   }
   return Status::kOk;
+}
+
+void PhysicsWorld::count_rows() {
+  int rows = 0, bounded = 0;
+  for (std::size_t j = 0; j < joints_.size(); ++j) {
+    rows += 5;  // hinge
+    const bool has_bound = ode_->servo_bound[j] > 0.0;
+    const MotorMode m = ode_->motor_mode[j];
+    if ((m == MotorMode::kBounded && has_bound) || m == MotorMode::kFree) ++rows;
+    if (m == MotorMode::kBounded && has_bound) ++bounded;
+  }
+  rows += 3 * num_contacts_;  // normal and two dContactApprox1 friction rows, all bounded
+  bounded += 3 * num_contacts_;
+  ode_->rows = rows;
+  ode_->bounded_rows = bounded;
 }
 
 void PhysicsWorld::after_step() {
@@ -845,31 +1071,74 @@ void PhysicsWorld::after_step() {
 
 void PhysicsWorld::compute_joint_torques() {
   for (std::size_t j = 0; j < joints_.size(); ++j) {
-    const JointInfo& ji = joints_[j];
-    dJointID h = J(ji.ode_joint);
-    const dJointFeedback& fb = ode_->joint_feedback[j];
-    dVector3 a, ax;
-    dJointGetHingeAnchor(h, a);
-    dJointGetHingeAxis(h, ax);
-    const Vec3 x1 = to_vec(dBodyGetPosition(B(bodies_[ji.child_body].ode_body)));
-    // Torque on the child (body1) about the anchor; the positional rows act at the anchor and
-    // the rotational rows are normal to the axis, so the axial part is the drive's torque.
-    const Vec3 tau = to_vec(fb.t1) + (x1 - to_vec(a)).cross(to_vec(fb.f1));
-    joint_torque_[j] = to_vec(ax).dot(tau);
+    const double bound = ode_->servo_bound[j];
+    switch (bound > 0.0 ? ode_->motor_mode[j] : MotorMode::kBounded) {
+      case MotorMode::kAtUpper:
+        joint_torque_[j] = bound;
+        break;
+      case MotorMode::kAtLower:
+        joint_torque_[j] = -bound;
+        break;
+      default:
+        joint_torque_[j] = motor_row_torque(static_cast<int>(j));
+        break;
+    }
   }
 }
 
 void PhysicsWorld::compute_ft() {
+  // Newton-Euler of the part beyond each sensor: the wrench across the sensor plane is what the
+  // far part receives (gravity, contacts on its geoms, reactions of the joints hanging from it,
+  // external forces on its frames) minus its rate of change of momentum. The forces act with
+  // this substep's (initial) geometry, the Jacobians' one.
+  const double h = config_.time_step_s;
+  const Vec3 g(0.0, 0.0, -config_.gravity_m_s2);
   for (std::size_t i = 0; i < fts_.size(); ++i) {
-    const FtInfo& ft = fts_[i];
-    const dJointFeedback& fb = ode_->ft_feedback[i];
-    const Pose s = body_ref_pose(ft.parent_body) * ft.in_ref;
-    const Vec3 x2 = to_vec(dBodyGetPosition(B(bodies_[ft.parent_body].ode_body)));
-    // Wrench on the parent side (body2) by the child side, moved to the sensor origin.
-    const Vec3 f = to_vec(fb.f2);
-    const Vec3 tau = to_vec(fb.t2) + (x2 - s.translation()).cross(f);
-    ft_true_[i].force_N = s.linear().transpose() * f;
-    ft_true_[i].torque_Nm = s.linear().transpose() * tau;
+    FtInfo& ft = fts_[i];
+    const BodyState& st = ode_->saved[ft.body];
+    const Mat3 r0 = Quat(st.q[0], st.q[1], st.q[2], st.q[3]).toRotationMatrix();
+    const Vec3 x0(st.p[0], st.p[1], st.p[2]);
+    const Vec3 s0 = x0 + r0 * (ft.in_ref.translation() - bodies_[ft.body].com_in_ref);
+    const Vec3 c0 = x0 + r0 * ft.far_com_in_body;
+    // Momentum of the far part now, and its change over the substep.
+    dBodyID body = B(bodies_[ft.body].ode_body);
+    const Mat3 r1 = to_mat(dBodyGetRotation(body));
+    const Vec3 w1 = to_vec(dBodyGetAngularVel(body));
+    const Vec3 v1 = to_vec(dBodyGetLinearVel(body)) + w1.cross(r1 * ft.far_com_in_body);
+    const Vec3 l1 = r1 * ft.far_inertia * r1.transpose() * w1;
+    const Vec3 f_inertia = ft.far_mass * (v1 - ft.far_velocity) / h;
+    const Vec3 t_inertia = (l1 - ft.far_angular_momentum) / h;
+    ft.far_velocity = v1;
+    ft.far_angular_momentum = l1;
+    Vec3 f = ft.far_mass * g - f_inertia;
+    Vec3 tau = (c0 - s0).cross(f) - t_inertia;
+    const int part = static_cast<int>(i);
+    for (int k = 0; k < num_contacts_; ++k) {
+      if (contact_ft_part_[k] != part) continue;
+      const dJointFeedback& fb = ode_->contact_feedback[k];
+      const bool first = contact_first_is_body1_[k];
+      const Vec3 fc = to_vec(first ? fb.f1 : fb.f2);  // on the robot, torque about its CoM
+      f += fc;
+      tau += to_vec(first ? fb.t1 : fb.t2) + (x0 - s0).cross(fc);
+    }
+    for (std::size_t j = 0; j < joints_.size(); ++j) {
+      if (joints_[j].parent_ft_part != part) continue;
+      const dJointFeedback& fb = ode_->joint_feedback[j];  // body2 = the parent, this body
+      f += to_vec(fb.f2);
+      tau += to_vec(fb.t2) + (x0 - s0).cross(to_vec(fb.f2));
+      const MotorMode m = ode_->motor_mode[j];
+      if (ode_->servo_bound[j] > 0.0 && (m == MotorMode::kAtUpper || m == MotorMode::kAtLower))
+        tau -= joint_torque_[j] * ode_->axis_pre[j];  // a saturated drive's explicit torque
+    }
+    for (const ExternalForce& e : external_) {
+      if (!e.active || links_[e.frame].ft_part != part) continue;
+      f += e.force;
+      tau += (e.applied_point - s0).cross(e.force);
+    }
+    // The reading is that wrench (the far side's on the robot side), in sensor axes now.
+    const Mat3 rs = r1 * ft.in_ref.linear();
+    ft_true_[i].force_N = rs.transpose() * f;
+    ft_true_[i].torque_Nm = rs.transpose() * tau;
   }
 }
 
@@ -916,6 +1185,10 @@ void PhysicsWorld::read_sensors(SensorReadings& out) {
     }
   }
 }
+
+int64_t PhysicsWorld::solver_redo_count() const { return ode_->redo_count; }
+int PhysicsWorld::constraint_rows() const { return ode_->rows; }
+int PhysicsWorld::bounded_constraint_rows() const { return ode_->bounded_rows; }
 
 Pose PhysicsWorld::base_pose() const { return body_ref_pose(0); }
 

@@ -87,8 +87,8 @@ TEST_F(StandingHrp4, ModelMatchesTheUrdf) {
   EXPECT_EQ(world.num_joints(), hrp4::kNumJoints);
   for (int j = 0; j < hrp4::kNumJoints; ++j)
     EXPECT_STREQ(world.joint_name(j), hrp4::kJointNames[j]);
-  // One body per moving link (35) plus the four parts beyond the FT sensors.
-  EXPECT_EQ(world.num_bodies(), 35 + 4);
+  // One body per moving link; the FT sensors are inside bodies (no bodies of their own).
+  EXPECT_EQ(world.num_bodies(), 35);
   ASSERT_EQ(world.num_ft_sensors(), 4);
   EXPECT_NEAR(world.ft_child_mass(world.ft_index("R_ANKLE_FT")),
               foot_far_mass(*m, "R_ANKLE_R_LINK"), 1e-9);
@@ -321,6 +321,142 @@ void scripted_run(sim::PhysicsWorld& w, const std::vector<double>& q0, int steps
   }
 }
 
+// The servo-state shortcut against the plain LCP (every servo a bounded row, ODE's pivoting
+// finds the states): the same scripted runs, compared step by step. Rigid servos standing on
+// flat feet, so the motion is well-posed and the two may differ by rounding only.
+struct Discrepancy {
+  double joint_rad = 0.0, torque_Nm = 0.0, ft_rel = 0.0, base_m = 0.0;  // max differences
+  double min_elbow_torque_Nm = 0.0;                                     // predicted run
+  int plain_bounded_rows = 0, fast_bounded_rows = 0;                    // at the end
+};
+
+// wave: the left shoulder swings; step_at >= 0: the right elbow is commanded 1 rad away then
+// back 1 s later (it saturates at its effort limit).
+Discrepancy run_both(bool wave, int step_at, int steps) {
+  sim::SceneConfig c = hrp4_config();
+  c.predict_servo_states = false;
+  sim::PhysicsWorld plain;
+  EXPECT_EQ(plain.create(c), sim::Status::kOk);
+  c.predict_servo_states = true;
+  sim::PhysicsWorld fast;
+  EXPECT_EQ(fast.create(c), sim::Status::kOk);
+  const std::vector<double> q0 = half_sitting(plain);
+  EXPECT_EQ(plain.reset(q0), sim::Status::kOk);
+  EXPECT_EQ(fast.reset(q0), sim::Status::kOk);
+  std::vector<double> cmd = q0;
+  const int sp = plain.joint_index("L_SHOULDER_P"), elbow = plain.joint_index("R_ELBOW_P");
+  Discrepancy d;
+  sim::SensorReadings ra, rb;
+  for (int k = 0; k < steps; ++k) {
+    if (wave) cmd[sp] = q0[sp] - 0.4 * std::sin(2.0 * M_PI * 0.5 * k * 1e-3);
+    if (k == step_at) cmd[elbow] = q0[elbow] - 1.0;
+    if (k == step_at + 1000) cmd[elbow] = q0[elbow];
+    EXPECT_EQ(plain.set_joint_commands(cmd), sim::Status::kOk);
+    EXPECT_EQ(fast.set_joint_commands(cmd), sim::Status::kOk);
+    EXPECT_EQ(plain.step(1), sim::Status::kOk);
+    EXPECT_EQ(fast.step(1), sim::Status::kOk);
+    plain.read_sensors(ra);
+    fast.read_sensors(rb);
+    for (int j = 0; j < plain.num_joints(); ++j) {
+      d.joint_rad = std::max(d.joint_rad, std::abs(ra.position_rad[j] - rb.position_rad[j]));
+      d.torque_Nm = std::max(d.torque_Nm, std::abs(ra.torque_Nm[j] - rb.torque_Nm[j]));
+    }
+    for (int i = 0; i < ra.num_ft; ++i)
+      d.ft_rel = std::max(d.ft_rel, (ra.ft[i].force_N - rb.ft[i].force_N).norm() /
+                                        std::max(1.0, ra.ft[i].force_N.norm()));
+    d.base_m = std::max(d.base_m,
+                        (plain.base_pose().translation() - fast.base_pose().translation()).norm());
+    d.min_elbow_torque_Nm = std::min(d.min_elbow_torque_Nm, fast.joint_torque(elbow));
+  }
+  d.plain_bounded_rows = plain.bounded_constraint_rows();
+  d.fast_bounded_rows = fast.bounded_constraint_rows();
+  EXPECT_EQ(plain.solver_redo_count(), 0);
+  EXPECT_LT(fast.solver_redo_count(), steps / 20);
+  return d;
+}
+
+TEST(ServoStatePrediction, MatchesThePlainLcpWhileWavingAnArm) {
+  const Discrepancy d = run_both(true, -1, 2000);
+  // Same encoder counts (2^18 per revolution: 2.4e-5 rad); torques and FT readings to
+  // rounding (the feet's load split is only fixed by ODE's tiny global CFM: 0.1 % of it).
+  EXPECT_LT(d.joint_rad, 1e-9);
+  EXPECT_LT(d.base_m, 1e-9);
+  EXPECT_LT(d.torque_Nm, 0.2);
+  EXPECT_LT(d.ft_rel, 2e-3);
+  // The shortcut was taken: the servos' rows left the LCP's pivoting (only contact rows stay).
+  EXPECT_LT(d.fast_bounded_rows, d.plain_bounded_rows);
+  std::printf(
+      "prediction vs plain, arm wave: |dq| %.3g rad, |dtau| %.3g N m, FT rel %.3g; "
+      "bounded rows %d vs %d\n",
+      d.joint_rad, d.torque_Nm, d.ft_rel, d.fast_bounded_rows, d.plain_bounded_rows);
+}
+
+TEST(ServoStatePrediction, MatchesThePlainLcpThroughASaturation) {
+  // The elbow saturates at its effort limit (an explicit torque in the predicted formulation)
+  // while it swings, and comes back inside it.
+  const Discrepancy d = run_both(false, 500, 2000);
+  EXPECT_LE(d.min_elbow_torque_Nm, -40.0 * (1.0 - 1e-9));  // R_ELBOW_P effort
+  EXPECT_LT(d.joint_rad, 1e-9);
+  EXPECT_LT(d.torque_Nm, 0.2);
+  EXPECT_LT(d.ft_rel, 2e-3);
+  std::printf("prediction vs plain, saturation: |dq| %.3g rad, |dtau| %.3g N m, FT rel %.3g\n",
+              d.joint_rad, d.torque_Nm, d.ft_rel);
+}
+
+TEST(ServoStatePrediction, MatchesThePlainLcpWithCompliantServosStanding) {
+  // Finite stiffness (the firmware's K = 100): loaded joints stand at their torque bound.
+  sim::SceneConfig c = hrp4_config();
+  c.servo.stiffness_per_effort_per_rad = 100.0;
+  sim::SceneConfig still = c;
+  sim::PhysicsWorld plain, fast;
+  still.predict_servo_states = false;
+  ASSERT_EQ(plain.create(still), sim::Status::kOk);
+  ASSERT_EQ(fast.create(c), sim::Status::kOk);
+  const std::vector<double> q0 = half_sitting(plain);
+  ASSERT_EQ(plain.reset(q0), sim::Status::kOk);
+  ASSERT_EQ(fast.reset(q0), sim::Status::kOk);
+  ASSERT_EQ(plain.step(2000), sim::Status::kOk);
+  ASSERT_EQ(fast.step(2000), sim::Status::kOk);
+  for (int j = 0; j < plain.num_joints(); ++j) {
+    EXPECT_NEAR(plain.joint_position(j), fast.joint_position(j), 1e-8) << plain.joint_name(j);
+    EXPECT_NEAR(plain.joint_torque(j), fast.joint_torque(j), 0.2) << plain.joint_name(j);
+  }
+  for (int i = 0; i < plain.num_ft_sensors(); ++i) {
+    const sim::FtReading a = plain.ft_true(i), b = fast.ft_true(i);
+    EXPECT_LT((a.force_N - b.force_N).norm(), 2e-3 * std::max(1.0, a.force_N.norm())) << i;
+  }
+  EXPECT_LT(fast.bounded_constraint_rows(), plain.bounded_constraint_rows());
+}
+
+// Newton-Euler of the feet: with the soles flat, the two ankle readings (world axes) add up to
+// the floor's force on the robot minus the feet's weight, also while an arm swings. What is
+// left is the feet's own momentum (they bounce by micrometres on the soft contacts: ~2 N at
+// the worst instant, the same with the former split-body model).
+TEST_F(StandingHrp4, AnkleSensorsCarryTheFloorForceMinusTheFeetWeight) {
+  std::vector<double> cmd = q0;
+  const int sp = world.joint_index("R_SHOULDER_P");
+  const int rf = world.ft_index("R_ANKLE_FT"), lf = world.ft_index("L_ANKLE_FT");
+  const double feet_weight_N = (world.ft_child_mass(rf) + world.ft_child_mass(lf)) * kG;
+  double worst = 0.0;
+  for (int k = 0; k < 2000; ++k) {
+    cmd[sp] = q0[sp] - 0.4 * std::sin(2.0 * M_PI * 0.25 * k * 1e-3);  // feet stay flat
+    ASSERT_EQ(world.set_joint_commands(cmd), sim::Status::kOk);
+    ASSERT_EQ(world.step(1), sim::Status::kOk);
+    if (k < 100) continue;  // settling on the soft contacts
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (int i : {rf, lf}) {
+      const sim::Pose s =
+          world.frame_pose(world.frame_index(i == rf ? "R_ANKLE_FT" : "L_ANKLE_FT"));
+      sum += s.linear() * world.ft_true(i).force_N;
+    }
+    const Eigen::Vector3d expected =
+        world.contact_force(sim::ContactPair::kRobotFloor) - Eigen::Vector3d(0, 0, feet_weight_N);
+    worst = std::max(worst, (sum - expected).norm());
+  }
+  EXPECT_LT(worst, 0.01 * world.robot_mass() * kG);  // the feet weigh 3 % of it
+  std::printf("ankle FT sum vs floor force - feet weight: max |error| %.3g N\n", worst);
+}
+
 TEST(Determinism, SameCommandsGiveBitIdenticalStates) {
   sim::SceneConfig c = hrp4_config();
   c.sensors.encoder_noise_rad = 1e-4;
@@ -385,6 +521,8 @@ TEST_F(StandingHrp4, StepDoesNotAllocate) {
   balance::test::AllocationGuard guard;
   for (int k = 0; k < 2000; ++k) {
     cmd[world.joint_index("R_SHOULDER_P")] = q0[16] - 0.3 * std::sin(k * 1e-3);
+    // A step the elbow servo cannot follow: its state changes, a substep is redone.
+    if (k == 1000) cmd[world.joint_index("R_ELBOW_P")] -= 0.5;
     (void)world.set_joint_commands(cmd);
     (void)world.set_external_force(0, palm, Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, -5));
     (void)world.set_box_force(Eigen::Vector3d(k > 500 ? 40.0 : 0.0, 0, 0));
@@ -394,6 +532,7 @@ TEST_F(StandingHrp4, StepDoesNotAllocate) {
   guard.release();
   EXPECT_EQ(world.status(), sim::Status::kOk);
   EXPECT_EQ(guard.count(), 0u) << guard.report();
+  EXPECT_GT(world.solver_redo_count(), 0);  // the redo path ran inside the guard
   // The hook does see ODE's allocations (libode's malloc / new resolve to the counted ones):
   // building a world allocates.
   if (balance::test::malloc_is_counted()) {

@@ -12,12 +12,15 @@
 // Body model (see sim/README.md): one ODE body per moving link, links on fixed joints merged
 // into their parent's body (mass at the CoM, inertia about it, body position = CoM, body axes =
 // the axes of the link that carries the body). A link that carries a force-torque sensor frame
-// (fixed child named in SceneConfig::ft_sensor_frames) is cut in two at the sensor's xy plane:
-// the link's inertia is taken as that of its equivalent uniform box (principal axes, one of
-// them along the sensor z), and the part on the far side of the plane from the link's own
-// origin (the parent joint) becomes a separate body, with everything attached there (collision
-// box, sole / palm frames, finger joints), joined to the near part by an ODE fixed joint whose
-// dJointFeedback is the FT reading.
+// (fixed child named in SceneConfig::ft_sensor_frames) stays one rigid body (a real FT sensor
+// is far stiffer than anything else here), but is cut in two at the sensor's xy plane for the
+// reading: the link's inertia is taken as that of its equivalent uniform box (principal axes,
+// one of them along the sensor z), and the part on the far side of the plane from the link's
+// own origin (the parent joint), with everything attached there (collision box, sole / palm
+// frames, finger joints), is the part beyond the sensor. The reading is the wrench across the
+// plane from that part's Newton-Euler equations: its weight, the contact forces on its geoms,
+// the reactions of the joints hanging from it, external forces on its frames, minus its rate
+// of change of momentum over the substep.
 //
 // Conventions: SI units; world z up, floor at z = 0; quaternions sensor-to-world.
 // FT sign: the wrench that the side beyond the sensor (the foot / hand side, hence the
@@ -25,7 +28,8 @@
 // standing still reads +z force = the weight above the sensors; the contact force on the robot
 // is the reading plus the weight of the part beyond the sensor (ft_child_mass()).
 // Joint torque: torque the joint drive (motor + limit stop) applies on the child link about the
-// joint axis (the URDF sign of the joint angle).
+// joint axis (the URDF sign of the joint angle): the motor row's multiplier, or the bound of a
+// saturated drive (SceneConfig::predict_servo_states).
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <array>
@@ -48,6 +52,7 @@ inline constexpr int kMaxFtSensors = 8;
 inline constexpr int kMaxContacts = 128;       // contact joints per substep (all pairs)
 inline constexpr int kMaxContactsPerPair = 8;  // dCollide result size for one geom pair
 inline constexpr int kMaxExternalForces = 8;
+inline constexpr int kMaxBodies = kMaxJoints + 1;  // robot bodies: the root, one per joint
 
 // Contact model: every contact is a soft constraint (ERP / CFM from a spring-damper of the
 // given stiffness and damping per contact point at the step size) with a Coulomb friction
@@ -128,10 +133,19 @@ struct SceneConfig {
   ContactConfig contact;
   ServoConfig servo;
   SensorConfig sensors;
-  // Solver: dWorldStep (direct LCP, exact for the stiff servo chains; ~1 ms per substep for
-  // HRP-4) by default, or dWorldQuickStep (projected Gauss-Seidel, much cheaper, approximate).
+  // Solver: dWorldStep (direct LCP, exact for the stiff servo chains) by default, or
+  // dWorldQuickStep (projected Gauss-Seidel, much cheaper, but not accurate enough here: a
+  // standing HRP-4 drifts by mrad and its FT readings are off by several N even at 200
+  // iterations; see sim/README.md).
   bool use_quick_step = false;
   int quick_step_iterations = 50;
+  // dWorldStep only, a shortcut to the same LCP solution: each servo's motor row is posed from
+  // the state the servo has been in for the last substeps (within its torque bound: an
+  // unbounded row, which ODE factors with the joint rows instead of pivoting on it; saturated:
+  // no row, its bound as an explicit torque; near a change: the plain bounded row). The
+  // servos' LCP conditions are checked after the step (torque bounds; saturated ones short of
+  // their rate target) and the substep is redone with the plain rows when one fails.
+  bool predict_servo_states = true;
   // ODE's stepping arena is reserved once at create() (no reallocation while stepping).
   uint32_t step_memory_reserve_bytes = 8u << 20;
 };
@@ -235,6 +249,12 @@ class PhysicsWorld {
     return contact_force_[static_cast<int>(pair)];
   }
   [[nodiscard]] int num_contacts() const { return num_contacts_; }
+  // Solver statistics: substeps since reset() redone with the plain LCP because a guessed servo
+  // state was wrong (SceneConfig::predict_servo_states); rows of the last substep's
+  // constraint system (all islands) and how many of them were bounded (ODE pivots on those).
+  [[nodiscard]] int64_t solver_redo_count() const;
+  [[nodiscard]] int constraint_rows() const;
+  [[nodiscard]] int bounded_constraint_rows() const;
   // The full dynamic state (positions, quaternions, velocities of every body), for
   // bit-for-bit comparisons. Writes 13 values per body into `out` (resized: not for the loop).
   void state_vector(std::vector<double>& out) const;
@@ -251,12 +271,14 @@ class PhysicsWorld {
   struct LinkInfo {
     std::string name;
     int body = -1;
+    int ft_part = -1;                 // sensor whose far side (foot, hand) it is on; -1: none
     Pose in_body = Pose::Identity();  // link frame in the ODE body frame (origin at the CoM)
   };
   struct JointInfo {
     std::string name;
     void* ode_joint = nullptr;  // dJointID
     int parent_body = -1, child_body = -1;
+    int parent_ft_part = -1;                // the parent side is beyond this sensor (fingers)
     Pose in_parent_ref = Pose::Identity();  // joint frame in the parent body's reference frame
     Vec3 axis = Vec3::UnitZ();              // joint frame axes
     double lower = 0.0, upper = 0.0, effort = 0.0, velocity_limit = 0.0;
@@ -264,25 +286,39 @@ class PhysicsWorld {
   };
   struct BodyInfo {
     void* ode_body = nullptr;  // dBodyID
-    int parent_joint = -1;     // movable joint that creates it (-1: root or FT child)
-    int same_ref_as = -1;      // FT child: the body sharing its reference frame
+    int parent_joint = -1;     // movable joint that creates it (-1: root)
     Vec3 com_in_ref = Vec3::Zero();
     double mass = 0.0;
   };
+  // A sensor inside a rigid body: the reading is the wrench across its plane, from the
+  // Newton-Euler equations of the part beyond it (far_*: mass, CoM offset from the body's CoM
+  // and inertia about its own CoM, body axes).
   struct FtInfo {
     std::string name;
-    void* ode_joint = nullptr;  // fixed joint: body1 = child side, body2 = parent side
-    int parent_body = -1, child_body = -1;
-    Pose in_ref = Pose::Identity();  // sensor frame in the (shared) reference frame
+    int body = -1;                   // the body carrying it
+    Pose in_ref = Pose::Identity();  // sensor frame in the body's reference frame
     double child_mass = 0.0;         // mass beyond the sensor (bodies downstream included)
+    double far_mass = 0.0;
+    Vec3 far_com_in_body = Vec3::Zero();
+    Mat3 far_inertia = Mat3::Zero();
+    Vec3 far_velocity = Vec3::Zero();          // of its CoM, end of the last substep (world)
+    Vec3 far_angular_momentum = Vec3::Zero();  // about its CoM, end of the last substep
   };
 
   void destroy();
   [[nodiscard]] Pose body_ref_pose(int body) const;
   void place_bodies(const Pose& base, std::span<const double> q);
-  void apply_servos();
+  void compute_servo_targets();
+  void set_motor_rows();
+  void apply_external_forces();
+  void save_pre_step();
+  void restore_pre_step();
+  [[nodiscard]] double motor_row_torque(int j) const;
+  [[nodiscard]] bool motor_modes_consistent() const;
+  void update_motor_modes();
   void collide();
   void after_step();
+  void count_rows();
   void compute_ft();
   void compute_joint_torques();
   [[nodiscard]] bool state_finite() const;
@@ -303,8 +339,9 @@ class PhysicsWorld {
   void* table_geom_ = nullptr;
   void* box_body_ = nullptr;
   void* box_geom_ = nullptr;
-  std::vector<void*> robot_geoms_;  // dGeomID, each with its link's body
-  struct OdeStorage;                // dJointFeedback blocks (joints, fts, contacts)
+  std::vector<void*> robot_geoms_;       // dGeomID, each with its link's body
+  std::vector<int> robot_geom_ft_part_;  // LinkInfo::ft_part of each
+  struct OdeStorage;                     // feedback blocks, servo and substep solver state
   std::unique_ptr<OdeStorage> ode_;
 
   std::vector<LinkInfo> links_;
@@ -323,6 +360,7 @@ class PhysicsWorld {
     int frame = -1;
     Vec3 point = Vec3::Zero();
     Vec3 force = Vec3::Zero();
+    Vec3 applied_point = Vec3::Zero();  // world, this substep
   };
   std::array<ExternalForce, kMaxExternalForces> external_{};
   Vec3 box_force_ = Vec3::Zero();
@@ -331,10 +369,12 @@ class PhysicsWorld {
   int num_contacts_ = 0;
   std::array<uint8_t, kMaxContacts> contact_pair_{};
   std::array<bool, kMaxContacts> contact_first_is_body1_{};
+  std::array<int8_t, kMaxContacts> contact_ft_part_{};  // of the robot geom (-1: none)
   struct CollisionPair {
     void* a = nullptr;  // dGeomID of the first-named object (robot or box)
     void* b = nullptr;
     uint8_t pair = 0;  // ContactPair
+    int8_t ft_part = -1;
     double mu = 0.0;
   };
   std::vector<CollisionPair> collision_pairs_;  // fixed order: deterministic contacts
