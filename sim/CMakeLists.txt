@@ -27,3 +27,9 @@ add_library(sim_hal src/sim_robot_hal.cpp)
 target_include_directories(sim_hal PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sim_hal PUBLIC hal sim_physics)
 rt_target_options(sim_hal)
+
+# The emulated HRP-4 CAN nodes (issue 5): joint drives, force-torque and IMU nodes on the bus,
+# with this physics behind them. In its own file.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/can_emulator.cmake)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/can_emulator.cmake)
+endif()

@@ -2,3 +2,11 @@
 balance_add_test(test_hal_lifecycle SOURCES test_hal_lifecycle.cpp LIBS hal LABELS unit)
 # The absolute-deadline timer (CLOCK_MONOTONIC): hard properties only, no wall-clock bounds.
 balance_add_test(test_deadline_timer SOURCES test_deadline_timer.cpp LIBS hal LABELS unit)
+
+# The CAN backend's tests, one file per part (the vcan tests that need a CAN kernel are in
+# tests/vcan).
+foreach(_part can_protocol socketcan can_master)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_part}.cmake)
+    include(${CMAKE_CURRENT_SOURCE_DIR}/${_part}.cmake)
+  endif()
+endforeach()

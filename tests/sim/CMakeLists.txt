@@ -27,3 +27,7 @@ if(BALANCE_BUILD_BENCH AND NOT CMAKE_CROSSCOMPILING)
     SIM_HRP4_URDF="${CMAKE_SOURCE_DIR}/models/hrp4/hrp4.urdf")
   tool_target_options(sim_physics_bench)
 endif()
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/can_emulator.cmake)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/can_emulator.cmake)
+endif()
