@@ -11,5 +11,6 @@ apt-get install -y -qq --no-install-recommends \
   nlohmann-json3-dev libtinyxml2-dev \
   libglpk-dev libqhull-dev libmujoco-dev libode-dev liburdfdom-dev \
   g++-aarch64-linux-gnu qemu-user-static \
-  python3 python3-matplotlib clang libclang-rt-14-dev valgrind >/dev/null
+  python3 python3-matplotlib clang libclang-rt-14-dev valgrind \
+  qemu-system-x86 busybox-static xz-utils binutils can-utils iproute2 user-mode-linux >/dev/null
 echo "dependencies installed"
