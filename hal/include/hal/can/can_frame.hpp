@@ -30,8 +30,8 @@ struct CanFrame {
 
 // The CAN FD payload lengths (DLC 9..15 code 12, 16, 20, 24, 32, 48, 64 bytes).
 [[nodiscard]] constexpr bool is_valid_fd_length(int len) {
-  return (len >= 0 && len <= 8) || len == 12 || len == 16 || len == 20 || len == 24 ||
-         len == 32 || len == 48 || len == 64;
+  return (len >= 0 && len <= 8) || len == 12 || len == 16 || len == 20 || len == 24 || len == 32 ||
+         len == 48 || len == 64;
 }
 
 }  // namespace hal::can
