@@ -40,7 +40,7 @@ if(TARGET sim_hal AND TARGET hrp4_description)
   # The command-line program (argument parsing and file-system setup: tool flags). --plots runs
   # scripts/plot-log.py of this source tree.
   add_executable(hrp4-controller src/main.cpp)
-  target_link_libraries(hrp4-controller PRIVATE firmware_cli)
+  target_link_libraries(hrp4-controller PRIVATE firmware_cli hal_can_protocol)
   target_compile_definitions(hrp4-controller PRIVATE HRP4_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   tool_target_options(hrp4-controller)
 endif()

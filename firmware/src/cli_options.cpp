@@ -44,6 +44,8 @@ const char* to_string(CliStatus status) {
       return "ok";
     case CliStatus::kHelp:
       return "help";
+    case CliStatus::kBusBudget:
+      return "bus budget";
     case CliStatus::kUnknownOption:
       return "unknown option";
     case CliStatus::kMissingValue:
@@ -102,6 +104,7 @@ std::string usage_text() {
          "  --admittance A           force admittance in m/s/N (A > 0, default 5e-4)\n"
          "  --no-com-admittance      without the CoM admittance task (paper, section IV-B)\n"
          "  --com-admittance-gain K  its k_ad (K > 0, default 1)\n"
+         "  --bus-budget             print the CAN buses' worst-case load per 5 ms cycle and exit\n"
          "  --help                   this text\n"
          "Exit code: 0 completed, 1 fault or failure, 2 bad arguments.\n";
 }
@@ -124,6 +127,10 @@ CliResult parse_cli(int argc, const char* const* argv, CliOptions& options) {
     if (flag == "--help" || flag == "-h") {
       if (inline_value) return error(CliStatus::kUnexpectedValue, flag + " takes no value");
       return {CliStatus::kHelp, {}};
+    }
+    if (flag == "--bus-budget") {
+      if (inline_value) return error(CliStatus::kUnexpectedValue, flag + " takes no value");
+      return {CliStatus::kBusBudget, {}};
     }
     // Switches.
     if (flag == "--plots" || flag == "--realtime" || flag == "--no-com-admittance") {

@@ -19,6 +19,7 @@
 #include "firmware/cli_options.hpp"
 #include "firmware/control_loop.hpp"
 #include "firmware/summary_json.hpp"
+#include "hal/can/bus_budget.hpp"
 
 extern char** environ;
 
@@ -111,6 +112,17 @@ int main(int argc, char** argv) {
   const firmware::CliResult parsed = firmware::parse_cli(argc, argv, options);
   if (parsed.status == firmware::CliStatus::kHelp) {
     std::fputs(firmware::usage_text().c_str(), stdout);
+    return 0;
+  }
+  if (parsed.status == firmware::CliStatus::kBusBudget) {
+    char table[4096];
+    std::size_t written = 0;
+    if (hal::can::write_bus_budget_table(hal::can::BusTiming{}, table, sizeof table, written) !=
+        hal::can::ProtocolStatus::kOk) {
+      std::fputs("hrp4-controller: the bus budget table does not fit its buffer\n", stderr);
+      return 1;
+    }
+    std::fwrite(table, 1, written, stdout);
     return 0;
   }
   if (parsed.status != firmware::CliStatus::kOk) {

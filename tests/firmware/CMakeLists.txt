@@ -66,6 +66,9 @@ if(TARGET hrp4-controller)
     ARGS --backend can --scenario 1 --duration-s 1 --log ${CTRL_OUT}/can
     STDERR "backend unavailable")
   controller_cli_test(help RC 0 ARGS --help STDOUT "Usage: hrp4-controller.*--no-com-admittance")
+  # The CAN budget table (the numbers are checked against a bit-level oracle in test_can_bus_budget).
+  controller_cli_test(bus_budget RC 0 ARGS --bus-budget
+    STDOUT "bus 0.*SYNC.*drive RPDO1.*drive TPDO1.*FT TPDO1.*load [0-9.]+ % \\(budget 60 %\\).*bus 3.*IMU TPDO1")
   controller_cli_test(unknown_flag RC 2 ARGS --scenario 1 --frobnicate
     STDERR "unknown option --frobnicate")
   controller_cli_test(bad_scenario RC 2 ARGS --scenario 4 STDERR "--scenario '4'")

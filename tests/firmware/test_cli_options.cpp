@@ -210,9 +210,17 @@ TEST(CliOptions, BadValues) {
   EXPECT_EQ(parse({"--frobnicate", "--duration-s", "0"}).result.status, CliStatus::kUnknownOption);
 }
 
+TEST(CliOptions, BusBudgetIsAnAction) {
+  EXPECT_EQ(parse({"--bus-budget"}).result.status, CliStatus::kBusBudget);
+  EXPECT_EQ(parse({"--scenario", "2", "--bus-budget"}).result.status, CliStatus::kBusBudget);
+  EXPECT_EQ(parse({"--bus-budget=yes"}).result.status, CliStatus::kUnexpectedValue);
+  EXPECT_NE(usage_text().find("--bus-budget"), std::string::npos);
+}
+
 TEST(CliOptions, StatusNames) {
-  for (CliStatus s : {CliStatus::kOk, CliStatus::kHelp, CliStatus::kUnknownOption,
-                      CliStatus::kMissingValue, CliStatus::kBadValue, CliStatus::kUnexpectedValue})
+  for (CliStatus s :
+       {CliStatus::kOk, CliStatus::kHelp, CliStatus::kBusBudget, CliStatus::kUnknownOption,
+        CliStatus::kMissingValue, CliStatus::kBadValue, CliStatus::kUnexpectedValue})
     EXPECT_STRNE(to_string(s), "unknown");
   EXPECT_STREQ(backend_name(Backend::kSim), "sim");
   EXPECT_STREQ(backend_name(Backend::kCan), "can");

@@ -5,7 +5,7 @@
 //   hrp4-controller [--backend sim|can] [--scenario force-regulation|push-box|push-light-box]
 //                   [--log DIR] [--plots] [--summary FILE] [--realtime] [--region worker|inline]
 //                   [--duration-s S] [--servo-kp-per-effort K] [--admittance A]
-//                   [--no-com-admittance] [--help]
+//                   [--no-com-admittance] [--bus-budget] [--help]
 //
 // Values follow the flag as the next argument or after '=' (--scenario=push-box). A flag given
 // twice keeps the last value. Scenario aliases: 1, 2, 3 (the paper's experiment numbers).
@@ -22,6 +22,7 @@ namespace firmware {
 enum class CliStatus : uint8_t {
   kOk,
   kHelp,             // --help / -h: print usage_text(), exit 0
+  kBusBudget,        // --bus-budget: print the CAN buses' worst-case load table, exit 0
   kUnknownOption,    // not a flag of this program (or a stray positional argument)
   kMissingValue,     // a flag that needs a value was the last argument, or got "--flag="
   kBadValue,         // a value that does not parse or is out of range
