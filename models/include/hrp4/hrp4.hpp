@@ -5,6 +5,7 @@
 #include <array>
 #include <cstdint>
 
+#include "hrp4/half_sitting.hpp"
 #include "wbc/model.hpp"
 #include "wbc/surfaces.hpp"
 
@@ -43,26 +44,9 @@ inline constexpr const char* kLeftFootSurface = "LeftFoot";
 inline constexpr const char* kRightHandSurface = "RightHand";
 inline constexpr const char* kLeftHandSurface = "LeftHand";
 
-struct JointAngleDeg {
-  const char* joint;
-  double degrees;
-};
-
-// Half-sitting: knees bent, trunk slightly forward, arms relaxed away from the body. Joints not
-// listed are at zero. Hip + knee + ankle pitch = 0, so the soles stay parallel to the waist.
-inline constexpr std::array<JointAngleDeg, 11> kHalfSitting = {{
-    {"R_HIP_P", -22.0},
-    {"R_KNEE_P", 41.0},
-    {"R_ANKLE_P", -19.0},
-    {"L_HIP_P", -22.0},
-    {"L_KNEE_P", 41.0},
-    {"L_ANKLE_P", -19.0},
-    {"CHEST_P", 8.0},
-    {"R_SHOULDER_R", -10.0},
-    {"L_SHOULDER_R", 10.0},
-    {"R_ELBOW_P", -30.0},
-    {"L_ELBOW_P", -30.0},
-}};
+// Half-sitting (hrp4/half_sitting.hpp, a plain table that programs without wbc share).
+using posture::JointAngleDeg;
+using posture::kHalfSitting;
 
 // Sets `q` to the half-sitting posture (size n_joints, unlisted joints zero) and places the base
 // so that the right sole is flat (its frame parallel to the world's) and the midpoint of the

@@ -1,0 +1,111 @@
+#pragma once
+// The emulated HRP-4 node set (issue 5): the 34 CiA 402 joint drives, the four force-torque
+// sensor nodes and the IMU node on the four buses of hal/can/bus_layout.hpp, with a
+// sim::PhysicsWorld behind them, lock-step on SYNC (/tmp/cycle_spec.md):
+//   on_frame() for every received frame (NMT, SDO, RPDO1, heartbeat, SYNC; answers go out at
+//   once), and when SYNC has arrived on all four buses (cycle_due()), run_cycle(): every drive
+//   latches its RPDO1 for the bus's counter k and applies it, the physics advances one period
+//   with the servo set-points, the sensors are sampled, every node sends its TPDO1 carrying k
+//   (through the fault injector), then the heartbeats that are due.
+// No socket here: frames go to caller-owned queues, one per bus. No allocation after
+// configure(), no exceptions.
+#include <array>
+#include <cstdint>
+#include <limits>
+
+#include "hal/can/bus_layout.hpp"
+#include "sim/can_emulator/emulated_drive.hpp"
+#include "sim/can_emulator/emulated_sensor_nodes.hpp"
+#include "sim/can_emulator/fault_injection.hpp"
+#include "sim/physics_world.hpp"
+
+namespace sim::canemu {
+
+using BusQueues = std::array<FrameQueue*, hal::can::kBusCount>;
+
+enum class EmulatorStatus : uint8_t {
+  kOk,
+  kBadConfig,  // the world lacks a joint / sensor frame of the layout, or is not reset
+  kNotConfigured,
+  kPhysicsFault,  // the world faulted: every drive is in Fault (EMCY 0x1000), sensors invalid
+};
+[[nodiscard]] const char* to_string(EmulatorStatus status);
+
+struct EmulatorConfig {
+  int substeps_per_cycle = 5;  // 5 ms at the world's 1 ms step
+  FaultPlan faults;
+};
+
+// Ground truth the controller cannot see, and the emulator's own counters.
+struct EmulatorSummary {
+  int64_t cycles = 0;
+  int64_t missed_commands = 0;  // summed over drives (SYNCs while operational without RPDO1)
+  int64_t corrupt_commands = 0;
+  int64_t faults_raised = 0;  // drive entries into Fault
+  int64_t sync_overruns = 0;  // a second SYNC on a bus before the cycle ran
+  bool box_present = false;
+  double box_start_x_m = 0.0;
+  double box_end_x_m = 0.0;
+  double base_min_height_m = std::numeric_limits<double>::infinity();
+  double foot_slip_max_m = 0.0;
+  bool physics_fault = false;
+  FaultStats injected;
+};
+
+class Emulator {
+ public:
+  // `world` must be created and reset (the posture the drives hold until enabled); the boot-up
+  // messages of every node go to `out`.
+  [[nodiscard]] EmulatorStatus configure(PhysicsWorld& world, const EmulatorConfig& config,
+                                         const BusQueues& out);
+  void on_frame(int bus, const CanFrame& frame, const BusQueues& out);
+  [[nodiscard]] bool cycle_due() const;
+  [[nodiscard]] EmulatorStatus run_cycle(const BusQueues& out);
+  // Every node NMT-stopped (the master's end of the run).
+  [[nodiscard]] bool all_stopped() const;
+  [[nodiscard]] const EmulatorSummary& summary();
+
+  // Inspection (tests, summary). nullptr when no such node.
+  [[nodiscard]] EmulatedDrive* drive(int bus, uint8_t node_id);
+  [[nodiscard]] EmulatedSensorNode* sensor(int bus, uint8_t node_id);
+  [[nodiscard]] int drive_world_joint(int bus, uint8_t node_id) const;
+  [[nodiscard]] const SensorReadings& last_sample() const { return sample_; }
+  [[nodiscard]] int64_t cycle() const { return cycle_; }
+  [[nodiscard]] const FaultInjector& injector() const { return injector_; }
+
+ private:
+  struct DriveSlot {
+    EmulatedDrive node;
+    int bus = 0;
+    int joint = -1;  // world joint
+  };
+  struct SensorSlot {
+    EmulatedSensorNode node;
+    int bus = 0;
+    int ft = -1;  // world FT index; -1: the IMU
+  };
+  static constexpr int kNoNode = -1;
+  static constexpr int kSensorBase = 100;  // route_ values >= this are sensors
+
+  void update_ground_truth();
+
+  PhysicsWorld* world_ = nullptr;
+  EmulatorConfig config_;
+  std::array<DriveSlot, hal::can::kLayoutJointCount> drives_{};
+  std::array<SensorSlot, hal::can::kLayoutForceSensorCount + 1> sensors_{};
+  int drive_count_ = 0;
+  int sensor_count_ = 0;
+  std::array<std::array<int16_t, 128>, hal::can::kBusCount> route_{};
+  std::array<uint8_t, hal::can::kBusCount> pending_sync_{};  // 0: none yet
+  std::array<double, kMaxJoints> q_cmd_{};
+  std::array<double, kMaxJoints> qd_ff_{};
+  SensorReadings sample_;
+  FaultInjector injector_;
+  hal::can::StaticFrameQueue<8> scratch_;
+  int64_t cycle_ = 0;
+  std::array<int, 2> sole_frames_{-1, -1};
+  std::array<Vec3, 2> sole_start_{};
+  EmulatorSummary summary_;
+};
+
+}  // namespace sim::canemu
