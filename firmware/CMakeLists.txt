@@ -23,7 +23,7 @@ if(TARGET sim_hal AND TARGET hrp4_description)
     src/control_loop.cpp
   )
   target_include_directories(firmware_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-  target_link_libraries(firmware_app PUBLIC firmware_estimator firmware_log firmware_monitor sim_hal hrp4_description
+  target_link_libraries(firmware_app PUBLIC firmware_estimator firmware_log firmware_monitor sim_hal hal_can_master hrp4_description
                         wbc balance Threads::Threads)
   rt_target_options(firmware_app)
 

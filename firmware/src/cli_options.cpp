@@ -1,5 +1,6 @@
 #include "firmware/cli_options.hpp"
 
+#include <array>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -88,7 +89,9 @@ std::string usage_text() {
   return "Usage: hrp4-controller [options]\n"
          "Runs one of the paper's experiments through the 5 ms control loop and prints a "
          "summary.\n"
-         "  --backend sim|can        HAL backend (default sim; can is not in this build)\n"
+         "  --backend sim|can        HAL backend: the ODE simulation in this process (default)\n"
+         "                           or the SocketCAN master (hal/can) on four buses\n"
+         "  --can-ifaces \"A B C D\"  the CAN backend's interfaces (default vcan0 .. vcan3)\n"
          "  --scenario NAME          force-regulation (1), push-box (2, default: 12.5 kg box),\n"
          "                           push-light-box (3: 7.5 kg box)\n"
          "  --log DIR                log to DIR/<scenario>.csv, region snapshots next to it\n"
@@ -141,8 +144,9 @@ CliResult parse_cli(int argc, const char* const* argv, CliOptions& options) {
       continue;
     }
 
-    const bool takes_value = flag == "--backend" || flag == "--scenario" || flag == "--log" ||
-                             flag == "--summary" || flag == "--region" || flag == "--duration-s" ||
+    const bool takes_value = flag == "--backend" || flag == "--can-ifaces" ||
+                             flag == "--scenario" || flag == "--log" || flag == "--summary" ||
+                             flag == "--region" || flag == "--duration-s" ||
                              flag == "--servo-kp-per-effort" || flag == "--admittance" ||
                              flag == "--com-admittance-gain";
     if (!takes_value) {
@@ -167,6 +171,21 @@ CliResult parse_cli(int argc, const char* const* argv, CliOptions& options) {
       } else {
         return bad("expected sim or can");
       }
+    } else if (flag == "--can-ifaces") {
+      std::array<std::string, 4> names;
+      std::size_t n = 0, pos = 0;
+      while (pos < value.size()) {
+        const std::size_t start = value.find_first_not_of(" ,", pos);
+        if (start == std::string::npos) break;
+        const std::size_t end = value.find_first_of(" ,", start);
+        if (n == names.size()) return bad("expected four interface names");
+        names[n++] = value.substr(start, end == std::string::npos ? end : end - start);
+        pos = end == std::string::npos ? value.size() : end;
+      }
+      if (n != names.size()) return bad("expected four interface names");
+      for (const std::string& name : names)
+        if (name.size() >= 16) return bad("an interface name is longer than IFNAMSIZ - 1");
+      options.loop.can_interfaces = names;
     } else if (flag == "--scenario") {
       if (!parse_scenario_name(value, &options.loop.scenario))
         return bad("expected force-regulation, push-box, push-light-box (or 1, 2, 3)");

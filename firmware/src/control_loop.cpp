@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <thread>
 
 #include "balance/region_queries.hpp"
@@ -23,6 +24,10 @@ double us_since(Clock::time_point t0) {
 
 // Base (BODY) height below which the robot has fallen (half-sitting: about 0.73 m).
 constexpr double kFallHeight_m = 0.45;
+
+const char* backend_label(firmware::Backend backend) {
+  return backend == firmware::Backend::kSim ? "sim" : "can";
+}
 // Region snapshot labels (RegionSnapshot::label).
 constexpr std::string_view kSnapshotLabels[] = {"contact_change", "ramp_or_move"};
 
@@ -77,19 +82,15 @@ ControlLoop::~ControlLoop() {
   if (log_ && log_->running()) (void)log_->stop();
 }
 
-LoopStatus ControlLoop::configure(const LoopConfig& config) {
-  if (configured_) return LoopStatus::kWrongState;
-  if (config.backend != Backend::kSim) return LoopStatus::kBackendUnavailable;
-  config_ = config;
-  model_ = std::make_unique<wbc::Model>();
-  if (hrp4::load_hrp4(*model_, surfaces_) != hrp4::LoadStatus::kOk) return LoopStatus::kModelError;
+// The ODE simulation in this process: the scene of the scenario, reset to the half-sitting, and
+// sim::SimRobotHal over it; the world also gives the ground truth of the statistics.
+LoopStatus ControlLoop::configure_sim_backend(const LoopConfig& config) {
   const wbc::Model& model = *model_;
 
   // The scene: robot, table, box of the scenario's mass.
   sim::SceneConfig scene;
   scene.urdf_path = hrp4::default_urdf_path();
   scene.box.mass_kg = config.scenario == ScenarioId::kBoxPushLight ? 7.5 : 12.5;
-  config_.scenario_settings.com_admittance = config.com_admittance;
   scene.servo.stiffness_per_effort_per_rad = config.servo_stiffness_per_effort;
   scene.table.top_z += config.table_top_offset_m;
   world_ = std::make_unique<sim::PhysicsWorld>();
@@ -112,8 +113,49 @@ LoopStatus ControlLoop::configure(const LoopConfig& config) {
   sim_base_frame_ = world_->frame_index(hrp4::kBody);
   sim_sole_frames_ = {world_->frame_index(hrp4::kRightSole), world_->frame_index(hrp4::kLeftSole)};
 
+  auto sim_hal = std::make_unique<sim::SimRobotHal>(*world_);
+  sim_hal_ = sim_hal.get();
+  hal_ = std::move(sim_hal);
+  return LoopStatus::kOk;
+}
+
+// The SocketCAN master of hal/can: the drives, FT sensors and IMU on four buses (a robot, or
+// hrp4-joint-emulator with the simulation behind it). Lock-step with the emulator unless
+// --realtime. The drives get the model's joint limits at configuration (SDO).
+LoopStatus ControlLoop::configure_can_backend(const LoopConfig& config) {
+  const wbc::Model& model = *model_;
+  hal::can::CanMasterConfig mc;
+  for (std::size_t b = 0; b < mc.interfaces.size(); ++b)
+    mc.interfaces[b] = config_.can_interfaces[b].c_str();
+  mc.mode = config.realtime ? hal::can::CycleMode::kRealTime : hal::can::CycleMode::kLockStep;
+  for (int j = 0; j < model.n_joints; ++j) {
+    const wbc::JointLimits& l = model.limits[static_cast<std::size_t>(j)];
+    hal::can::CanJointSpec spec;
+    spec.name = model.joint_names[static_cast<std::size_t>(j)].c_str();
+    spec.lower_rad = l.position_min;
+    spec.upper_rad = l.position_max;
+    spec.velocity_max_radps = l.velocity_max;
+    spec.effort_max_Nm = l.effort_max;
+    if (!mc.add_joint(spec)) return LoopStatus::kModelError;
+  }
+  auto can_hal = std::make_unique<hal::can::CanRobotHal>(mc);
+  can_hal_ = can_hal.get();
+  hal_ = std::move(can_hal);
+  return LoopStatus::kOk;
+}
+
+LoopStatus ControlLoop::configure(const LoopConfig& config) {
+  if (configured_) return LoopStatus::kWrongState;
+  config_ = config;
+  model_ = std::make_unique<wbc::Model>();
+  if (hrp4::load_hrp4(*model_, surfaces_) != hrp4::LoadStatus::kOk) return LoopStatus::kModelError;
+  const wbc::Model& model = *model_;
+  config_.scenario_settings.com_admittance = config.com_admittance;
+
   // The HAL backend: firmware alone chooses it.
-  hal_ = std::make_unique<sim::SimRobotHal>(*world_);
+  const LoopStatus bs = config.backend == Backend::kSim ? configure_sim_backend(config)
+                                                        : configure_can_backend(config);
+  if (bs != LoopStatus::kOk) return bs;
   hal_config_.joint_count = model.n_joints;
   for (int j = 0; j < model.n_joints; ++j)
     hal_config_.joint_names[static_cast<std::size_t>(j)] =
@@ -122,7 +164,24 @@ LoopStatus ControlLoop::configure(const LoopConfig& config) {
     hal_config_.force_sensor_frames[i] = estimator_settings_.ft_frames[i];
   hal_config_.imu_frame = estimator_settings_.imu_frame;
   hal_config_.period_ns = kPeriodNs;
-  if (hal_->configure(hal_config_) != hal::HalStatus::kOk) return LoopStatus::kHalError;
+  if (const hal::HalStatus hs = hal_->configure(hal_config_); hs != hal::HalStatus::kOk) {
+    std::fprintf(stderr, "HAL (%s backend) configure: %s", backend_label(config.backend),
+                 hal::to_string(hs));
+    if (can_hal_ != nullptr) {
+      const hal::can::ConfigureError& e = can_hal_->configure_error();
+      std::fprintf(
+          stderr, " at step '%s' (bus %d node 0x%02x joint %d, SDO 0x%04x:%u abort 0x%08x, bus %s)",
+          hal::can::to_string(e.step), e.bus, e.node_id, e.joint_index, e.sdo_index, e.sdo_subindex,
+          e.abort_code, hal::can::to_string(e.bus_status));
+    }
+    if (hal_->state() == hal::LifecycleState::kFault) {
+      const hal::Fault f = hal_->fault();
+      std::fprintf(stderr, " (device %s index %d: %s, detail 0x%x)", hal::to_string(f.device),
+                   f.index, hal::to_string(f.reason), f.detail);
+    }
+    std::fputc('\n', stderr);
+    return LoopStatus::kHalError;
+  }
 
   if (configure_estimator(model, estimator_settings_, estimator_) != EstimatorStatus::kOk)
     return LoopStatus::kEstimatorError;
@@ -156,7 +215,7 @@ LoopStatus ControlLoop::configure(const LoopConfig& config) {
     log_ = std::make_unique<LogWriter>();
     LogHeader header;
     header.scenario = to_string(config.scenario);
-    header.backend = "sim";
+    header.backend = backend_label(config.backend);
     header.period_s = kPeriodS;
     header.phase_names = std::span<const std::string_view>(kPhaseNames.data(), kPhaseNames.size());
     header.fsm_state_names = std::span<const std::string_view>(kFsmNames, std::size(kFsmNames));
@@ -171,7 +230,8 @@ LoopStatus ControlLoop::configure(const LoopConfig& config) {
   tick_us_.reserve(static_cast<std::size_t>(duration / kPeriodS) + 64);
   summary_ = LoopSummary{};
   summary_.log_path = config.log_path;
-  summary_.box_start_x_m = world_->box_pose().translation().x();
+  summary_.ground_truth = world_ != nullptr;
+  if (world_) summary_.box_start_x_m = world_->box_pose().translation().x();
   configured_ = true;
   return LoopStatus::kOk;
 }
@@ -213,7 +273,7 @@ LoopStatus ControlLoop::activate() {
   deadline_ns_ = hal_->now_ns();
   tick_ = 0;
   wall_start_ = Clock::now();
-  if (config_.realtime && wall_timer_.start(kPeriodNs) != hal::TimerStatus::kOnTime)
+  if (pace_to_wall_clock() && wall_timer_.start(kPeriodNs) != hal::TimerStatus::kOnTime)
     return LoopStatus::kHalError;
   active_ = true;
   return LoopStatus::kOk;
@@ -281,8 +341,7 @@ bool ControlLoop::update_region(bool due) {
     // Lock-step: wait for it (up to 2 s). Paced to the wall clock: never block the tick; keep
     // the previous region and look again next tick.
     const bool may_wait = !config_.realtime || !active_;
-    for (int k = 0; may_wait && k < 100000 && worker_->latest_sequence() < pending_sequence_;
-         ++k) {
+    for (int k = 0; may_wait && k < 100000 && worker_->latest_sequence() < pending_sequence_; ++k) {
       std::this_thread::sleep_for(std::chrono::microseconds(20));
       r = worker_->acquire_latest();
     }
@@ -477,20 +536,30 @@ LoopStatus ControlLoop::tick() {
   record_.estimate_us = estimate_us;
   record_.region_us = region_us;
   record_.qp_us = qp_us;
-  record_.box_x_m = world_->box_pose().translation().x();  // ground truth: log only
-  if (sim_base_frame_ >= 0)
-    record_.base_position_error_m =
-        (estimate_.q.base_position_m - world_->base_pose().translation()).norm();
-  // Falls and foot slip: ground truth, statistics only.
-  const double base_z = world_->base_pose().translation().z();
-  record_.base_height_m = base_z;
-  summary_.base_height_min_m = std::min(summary_.base_height_min_m, base_z);
-  if (base_z < kFallHeight_m) summary_.fell = true;
-  for (std::size_t f = 0; f < 2; ++f) {
-    if (sim_sole_frames_[f] < 0) continue;
-    const wbc::Vector3 d =
-        world_->frame_pose(sim_sole_frames_[f]).translation() - sole_start_m_[f];
-    summary_.foot_slip_max_m = std::max(summary_.foot_slip_max_m, d.head<2>().norm());
+  if (world_) {
+    record_.box_x_m = world_->box_pose().translation().x();  // ground truth: log only
+    if (sim_base_frame_ >= 0)
+      record_.base_position_error_m =
+          (estimate_.q.base_position_m - world_->base_pose().translation()).norm();
+    // Falls and foot slip: ground truth, statistics only.
+    const double base_z = world_->base_pose().translation().z();
+    record_.base_height_m = base_z;
+    summary_.base_height_min_m = std::min(summary_.base_height_min_m, base_z);
+    if (base_z < kFallHeight_m) summary_.fell = true;
+    for (std::size_t f = 0; f < 2; ++f) {
+      if (sim_sole_frames_[f] < 0) continue;
+      const wbc::Vector3 d =
+          world_->frame_pose(sim_sole_frames_[f]).translation() - sole_start_m_[f];
+      summary_.foot_slip_max_m = std::max(summary_.foot_slip_max_m, d.head<2>().norm());
+    }
+  } else {
+    // No simulator in this process: the box is unknown, a fall is judged from the estimate.
+    record_.box_x_m = std::numeric_limits<double>::quiet_NaN();
+    record_.base_position_error_m = std::numeric_limits<double>::quiet_NaN();
+    const double base_z = estimate_.q.base_position_m.z();
+    record_.base_height_m = base_z;
+    summary_.base_height_min_m = std::min(summary_.base_height_min_m, base_z);
+    if (base_z < kFallHeight_m) summary_.fell = true;
   }
   record_.foot_slip_m = summary_.foot_slip_max_m;
   if (input_.region != nullptr && record_.region_margin_m < 0.0)
@@ -515,11 +584,11 @@ LoopStatus ControlLoop::tick() {
     deadline_ns_ = hal_->now_ns();
   }
   // Paced to the wall clock: the simulated tick (physics included) must fit in 5 ms.
-  if (config_.realtime && wall_timer_.wait_next() == hal::TimerStatus::kOverrun) {
+  if (pace_to_wall_clock() && wall_timer_.wait_next() == hal::TimerStatus::kOverrun) {
     record_.overrun = 1;
     ++summary_.overruns;
-    summary_.max_lateness_us =
-        std::max(summary_.max_lateness_us, 1e-3 * static_cast<double>(wall_timer_.last_lateness_ns()));
+    summary_.max_lateness_us = std::max(summary_.max_lateness_us,
+                                        1e-3 * static_cast<double>(wall_timer_.last_lateness_ns()));
   }
   if (log_) (void)log_->push(record_);
   ++tick_;
@@ -528,8 +597,7 @@ LoopStatus ControlLoop::tick() {
   if (wt == hal::HalStatus::kFault) return on_fault();
   const LoopStatus end = scenario_.safe ? LoopStatus::kSafeStop : LoopStatus::kDone;
   if (ev.done) return end;
-  if (config_.duration_cap_s > 0.0 && summary_.time_s >= config_.duration_cap_s - 1e-9)
-    return end;
+  if (config_.duration_cap_s > 0.0 && summary_.time_s >= config_.duration_cap_s - 1e-9) return end;
   return LoopStatus::kOk;
 }
 
@@ -571,16 +639,16 @@ void ControlLoop::push_snapshot(bool contact_set_changed) {
   };
   int k = 0;  // Andrew's monotone chain, counter-clockwise, into hull_
   for (int i = 0; i < n; ++i) {
-    while (k >= 2 && cross(hull_[static_cast<std::size_t>(k - 2)],
-                           hull_[static_cast<std::size_t>(k - 1)],
-                           hull_points_[static_cast<std::size_t>(i)]) <= 0.0)
+    while (k >= 2 &&
+           cross(hull_[static_cast<std::size_t>(k - 2)], hull_[static_cast<std::size_t>(k - 1)],
+                 hull_points_[static_cast<std::size_t>(i)]) <= 0.0)
       --k;
     hull_[static_cast<std::size_t>(k++)] = hull_points_[static_cast<std::size_t>(i)];
   }
   for (int i = n - 2, lower = k + 1; i >= 0; --i) {
-    while (k >= lower && cross(hull_[static_cast<std::size_t>(k - 2)],
-                               hull_[static_cast<std::size_t>(k - 1)],
-                               hull_points_[static_cast<std::size_t>(i)]) <= 0.0)
+    while (k >= lower &&
+           cross(hull_[static_cast<std::size_t>(k - 2)], hull_[static_cast<std::size_t>(k - 1)],
+                 hull_points_[static_cast<std::size_t>(i)]) <= 0.0)
       --k;
     hull_[static_cast<std::size_t>(k++)] = hull_points_[static_cast<std::size_t>(i)];
   }
@@ -660,8 +728,11 @@ void print_summary(const LoopSummary& s, const LoopConfig& config) {
     if (s.force_error[h].samples > 0)
       std::printf("force error   %s: RMS %.2f N, max %.2f N over %d regulated ticks\n", hands[h],
                   s.force_error[h].rms(), s.force_error[h].max_abs, s.force_error[h].samples);
-  std::printf("box           x %.4f -> %.4f m (displacement %.1f mm)\n", s.box_start_x_m,
-              s.box_end_x_m, 1e3 * (s.box_end_x_m - s.box_start_x_m));
+  if (s.ground_truth)
+    std::printf("box           x %.4f -> %.4f m (displacement %.1f mm)\n", s.box_start_x_m,
+                s.box_end_x_m, 1e3 * (s.box_end_x_m - s.box_start_x_m));
+  else
+    std::printf("box           not observed by the controller (see the simulator's summary)\n");
   std::printf("balance       min margin %.1f mm (command CoM); %d ticks without region\n",
               1e3 * s.min_margin_m, s.ticks_without_region);
   std::printf("qp            %d failures; iterations mean %.1f max %d\n", s.qp_failures,

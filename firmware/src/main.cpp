@@ -98,11 +98,18 @@ void print_extra(const firmware::LoopSummary& s) {
   if (s.wall_time_s > 0.0)
     std::printf("realtime      %.2f x (%.2f s simulated in %.2f s wall)\n",
                 s.time_s / s.wall_time_s, s.time_s, s.wall_time_s);
-  std::printf(
-      "fell          %s (base min height %.3f m, foot slip max %.1f mm); CoM outside "
-      "region %d ticks\n",
-      s.fell ? "YES" : "no", s.base_height_min_m < 1e9 ? s.base_height_min_m : 0.0,
-      1e3 * s.foot_slip_max_m, s.com_outside_region_ticks);
+  if (s.ground_truth)
+    std::printf(
+        "fell          %s (base min height %.3f m, foot slip max %.1f mm); CoM outside "
+        "region %d ticks\n",
+        s.fell ? "YES" : "no", s.base_height_min_m < 1e9 ? s.base_height_min_m : 0.0,
+        1e3 * s.foot_slip_max_m, s.com_outside_region_ticks);
+  else
+    std::printf(
+        "fell          %s (estimated base min height %.3f m; slip: see the simulator's "
+        "summary); CoM outside region %d ticks\n",
+        s.fell ? "YES" : "no", s.base_height_min_m < 1e9 ? s.base_height_min_m : 0.0,
+        s.com_outside_region_ticks);
 }
 
 }  // namespace

@@ -172,10 +172,13 @@ std::string summary_json(const LoopSummary& s, const LoopConfig& c) {
   w.field_bool("realtime", c.realtime);
   w.field_bool("com_admittance", c.com_admittance);
   w.field_string("region_mode", c.region_mode == RegionMode::kWorker ? "worker" : "inline");
+  // Without the simulator in this process (the CAN backend) the box and the foot slip are not
+  // known here (null; the emulator's own summary has them) and `fell` comes from the estimate.
+  w.field_string("ground_truth", s.ground_truth ? "simulator" : "none");
   w.field_bool("fell", s.fell);
-  w.field("box_start_x_m", s.box_start_x_m);
-  w.field("box_end_x_m", s.box_end_x_m);
-  w.field("box_displacement_m", s.box_end_x_m - s.box_start_x_m);
+  w.field_measured("box_start_x_m", s.box_start_x_m, s.ground_truth);
+  w.field_measured("box_end_x_m", s.box_end_x_m, s.ground_truth);
+  w.field_measured("box_displacement_m", s.box_end_x_m - s.box_start_x_m, s.ground_truth);
 
   const char* hands[2] = {"right_hand", "left_hand"};
   w.key("force_rms_error_N");
@@ -214,7 +217,7 @@ std::string summary_json(const LoopSummary& s, const LoopConfig& c) {
   w.field("wall_time_s", s.wall_time_s);
   w.field_measured("realtime_ratio", s.time_s / s.wall_time_s, s.wall_time_s > 0.0);
   w.field_measured("base_height_min_m", s.base_height_min_m, s.base_height_min_m < kUnsetMin);
-  w.field("foot_slip_max_m", s.foot_slip_max_m);
+  w.field_measured("foot_slip_max_m", s.foot_slip_max_m, s.ground_truth);
   w.field_int("region_computations", s.region_computations);
   w.field_string("log_path", s.log_path);
   w.field_int("log_records_dropped", static_cast<long long>(s.log_records_dropped));

@@ -64,7 +64,7 @@ if(TARGET hrp4-controller)
   endif()
   controller_cli_test(backend_can RC 1 WORK ${CTRL_OUT}/can
     ARGS --backend can --scenario 1 --duration-s 1 --log ${CTRL_OUT}/can
-    STDERR "backend unavailable")
+    STDERR "HAL \\(can backend\\) configure: ")
   controller_cli_test(help RC 0 ARGS --help STDOUT "Usage: hrp4-controller.*--no-com-admittance")
   # The CAN budget table (the numbers are checked against a bit-level oracle in test_can_bus_budget).
   controller_cli_test(bus_budget RC 0 ARGS --bus-budget

@@ -123,7 +123,7 @@ void expect_safe_end(const FaultRun& r) {
 
 TEST(Faults, NanImuIsDetectedTheSameTick) {
   const FaultRun r = run_with_fault(base_config(), kHoldTick, [](firmware::ControlLoop& l) {
-    l.hal().inject_sensor_fault(sim::SensorTarget::kImu, 0, sim::SensorFault::kNan);
+    l.sim_hal().inject_sensor_fault(sim::SensorTarget::kImu, 0, sim::SensorFault::kNan);
   });
   EXPECT_EQ(r.detected, MonitorFault::kNanReading);
   EXPECT_EQ(r.detected_tick, r.injected_tick);
@@ -134,7 +134,7 @@ TEST(Faults, FrozenWristSensorIsDetectedWithinItsWindow) {
   int frozen_ticks = 0;
   const FaultRun r = run_with_fault(base_config(), kHoldTick, [&](firmware::ControlLoop& l) {
     frozen_ticks = l.monitor_settings().frozen_ticks;
-    l.hal().inject_sensor_fault(sim::SensorTarget::kForceSensor,
+    l.sim_hal().inject_sensor_fault(sim::SensorTarget::kForceSensor,
                                 static_cast<int>(hal::ForceSensor::kRightWrist),
                                 sim::SensorFault::kFrozen);
   });
@@ -146,7 +146,7 @@ TEST(Faults, FrozenWristSensorIsDetectedWithinItsWindow) {
 
 TEST(Faults, AnkleForceSpikeIsDetectedTheSameTick) {
   const FaultRun r = run_with_fault(base_config(), kHoldTick, [](firmware::ControlLoop& l) {
-    l.hal().inject_sensor_fault(sim::SensorTarget::kForceSensor,
+    l.sim_hal().inject_sensor_fault(sim::SensorTarget::kForceSensor,
                                 static_cast<int>(hal::ForceSensor::kLeftAnkle),
                                 sim::SensorFault::kSpike, 600.0);
   });

@@ -60,7 +60,7 @@ TEST(InputMonitorSim, HealthyHandForceRunRaisesNoFault) {
   int first_tick = -1;
   LoopStatus st = LoopStatus::kOk;
   while (st == LoopStatus::kOk) {
-    ASSERT_EQ(loop->hal().read(r), hal::HalStatus::kOk);
+    ASSERT_EQ(loop->sim_hal().read(r), hal::HalStatus::kOk);
     st = loop->tick();
     ASSERT_TRUE(st == LoopStatus::kOk || st == LoopStatus::kDone) << firmware::to_string(st);
     const firmware::Phase phase = firmware::current_phase(loop->scenario());

@@ -216,7 +216,7 @@ TEST(Scenario, HalFaultStopsTheLoopAndTheRobotHolds) {
   f.index = 3;
   f.reason = hal::FaultReason::kDriveFault;
   f.detail = 0x2310;
-  loop->hal().inject_fault(f);
+  loop->sim_hal().inject_fault(f);
   EXPECT_EQ(loop->tick(), LoopStatus::kHalFault);
   EXPECT_EQ(loop->tick(), LoopStatus::kWrongState);  // stopped
   const firmware::LoopSummary& s = loop->finish();
@@ -225,11 +225,11 @@ TEST(Scenario, HalFaultStopsTheLoopAndTheRobotHolds) {
   EXPECT_EQ(s.fault.index, 3);
   EXPECT_EQ(s.fault.reason, hal::FaultReason::kDriveFault);
   EXPECT_EQ(s.fault.detail, 0x2310u);
-  EXPECT_EQ(loop->hal().state(), hal::LifecycleState::kFault);
+  EXPECT_EQ(loop->sim_hal().state(), hal::LifecycleState::kFault);
   // The physics goes on (the HAL steps it in kFault) with the drives on the last command.
   const sim::PhysicsWorld& w = loop->world();
   const double base_z0 = w.base_pose().translation().z();
-  sim::SimRobotHal& h = loop->hal();
+  sim::SimRobotHal& h = loop->sim_hal();
   for (int k = 0; k < 100; ++k)
     EXPECT_EQ(h.wait_for_tick(h.now_ns() + 5'000'000), hal::HalStatus::kFault);
   double worst = 0.0;

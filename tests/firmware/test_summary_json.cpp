@@ -83,6 +83,7 @@ LoopSummary known_summary() {
   s.force_error[0].samples = 4;
   s.force_error[0].sum_sq = 36.0;  // RMS 3 N
   s.force_error[0].max_abs = 4.5;
+  s.ground_truth = true;
   s.box_start_x_m = 0.1;
   s.box_end_x_m = 0.25;
   s.min_margin_m = 0.0123456789012;
@@ -195,6 +196,7 @@ TEST(SummaryJson, NineSignificantDigitsAndExtremes) {
   LoopSummary s;
   s.time_s = 123.456789012345;
   s.wall_time_s = 1e-300;  // a ratio of 1.2e302: still a finite number
+  s.ground_truth = true;
   s.foot_slip_max_m = -std::numeric_limits<double>::infinity();
   s.box_end_x_m = 5e-324;  // the smallest denormal
   const json j = parse_strict(summary_json(s, LoopConfig{}));
@@ -231,6 +233,31 @@ TEST(SummaryJson, WritesTheFile) {
   std::filesystem::remove(path);
   // A directory that does not exist: false, no crash.
   EXPECT_FALSE(write_summary_json("/nonexistent-dir/s.json", s, LoopConfig{}));
+}
+
+// The CAN backend: the simulator is another process, so what only it knows is null here (the
+// emulator's summary has it), never a made-up 0.
+TEST(SummaryJson, WithoutGroundTruthTheBoxAndSlipAreNull) {
+  LoopSummary s;
+  s.ground_truth = false;
+  s.box_start_x_m = 0.55;
+  s.box_end_x_m = 0.70;
+  s.foot_slip_max_m = 0.001;
+  s.fell = false;
+  LoopConfig c;
+  c.backend = Backend::kCan;
+  const json j = parse_strict(summary_json(s, c));
+  EXPECT_EQ(j["ground_truth"], "none");
+  EXPECT_EQ(j["backend"], "can");
+  EXPECT_TRUE(j["box_displacement_m"].is_null());
+  EXPECT_TRUE(j["box_start_x_m"].is_null());
+  EXPECT_TRUE(j["box_end_x_m"].is_null());
+  EXPECT_TRUE(j["foot_slip_max_m"].is_null());
+  EXPECT_EQ(j["fell"], false);
+  s.ground_truth = true;
+  const json k = parse_strict(summary_json(s, c));
+  EXPECT_EQ(k["ground_truth"], "simulator");
+  expect_near_rel(k["box_displacement_m"], 0.15, "box_displacement_m");
 }
 
 }  // namespace

@@ -19,3 +19,4 @@ add_test(NAME vcan_socketcan
   COMMAND bash ${BALANCE_VCAN_VM} --ifaces "vcan0 vcan1 vcan2 vcan3" --timeout 240 ${_vcan_tc_args}
           -- $<TARGET_FILE:test_socketcan_vcan> --gtest_color=no)
 set_tests_properties(vcan_socketcan PROPERTIES LABELS vcan TIMEOUT 300)
+include(${CMAKE_CURRENT_SOURCE_DIR}/can_master.cmake)

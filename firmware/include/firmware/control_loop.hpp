@@ -21,12 +21,14 @@
 
 #include "balance/balance_region.hpp"
 #include "balance/region_worker.hpp"
-#include "firmware/log_record.hpp"
 #include "firmware/input_monitor.hpp"
+#include "firmware/log_record.hpp"
 #include "firmware/log_writer.hpp"
 #include "firmware/scenario.hpp"
 #include "firmware/state_estimator.hpp"
+#include "hal/can/can_robot_hal.hpp"
 #include "hal/deadline_timer.hpp"
+#include "hal/robot_hal.hpp"
 #include "hal/types.hpp"
 #include "sim/physics_world.hpp"
 #include "sim/sim_robot_hal.hpp"
@@ -47,11 +49,11 @@ enum class LoopStatus : uint8_t {
   kSimError,    // the physics world could not be created / reset
   kHalError,    // configure / activate / read refused (not a fault)
   kEstimatorError,
-  kControllerError,  // init_controller failed
-  kRegionError,      // the worker did not start / the first region failed
-  kLogError,         // the log writer did not start
+  kControllerError,     // init_controller failed
+  kRegionError,         // the worker did not start / the first region failed
+  kLogError,            // the log writer did not start
   kBackendUnavailable,  // the requested backend is not built in this binary
-  kSafeStop,  // the input monitor detected a fault; the safe behaviour ran to its end
+  kSafeStop,            // the input monitor detected a fault; the safe behaviour ran to its end
   kWrongState,
 };
 [[nodiscard]] const char* to_string(LoopStatus status);
@@ -60,8 +62,11 @@ struct LoopConfig {
   ScenarioId scenario = ScenarioId::kBoxPush;
   Backend backend = Backend::kSim;
   // Pace the loop to the wall clock (absolute 5 ms deadlines, clock_nanosleep); otherwise the
-  // simulation runs as fast as it can, in lock-step.
+  // simulation runs as fast as it can, in lock-step. Over CAN: the master's real-time cycling
+  // (sleep to each deadline) instead of lock-step with the emulated drives.
   bool realtime = false;
+  // CAN backend: the four interfaces (bus 0..3 of hal/can/bus_layout.hpp).
+  std::array<std::string, 4> can_interfaces{"vcan0", "vcan1", "vcan2", "vcan3"};
   // The paper's CoM admittance task (section IV-B) on the regulated hand contacts.
   bool com_admittance = true;
   RegionMode region_mode = RegionMode::kWorker;
@@ -76,7 +81,7 @@ struct LoopConfig {
   // Test hook: the simulated table top this much above its scripted height (a contact the
   // script expects where there is none).
   double table_top_offset_m = 0.0;
-  int region_every_ticks = 20;       // recomputation period during force ramps
+  int region_every_ticks = 20;  // recomputation period during force ramps
   // Worker mode: a region is adopted exactly this many ticks after its contact set was
   // submitted (lock-step: the loop waits for it if the worker is late; realtime: it keeps
   // the previous region and counts a late one), so runs are reproducible bit for bit.
@@ -100,7 +105,10 @@ struct LoopSummary {
   double min_margin_m = 1e9;  // command CoM vs the region in use (ticks with a region)
   int ticks_without_region = 0;
   int qp_failures = 0;
-  // Falls and slips (ground truth of the simulator, for the summary and tests only).
+  // Falls and slips (ground truth of the simulator, for the summary and tests only). Without
+  // it (the CAN backend: the simulator is another process) `fell` is judged from the estimated
+  // base height and the box and the slip are unknown (the emulator reports them).
+  bool ground_truth = false;
   bool fell = false;                 // base below kFallHeight_m or a foot lifted / slid away
   double base_height_min_m = 1e9;    // simulator base (BODY) height
   double foot_slip_max_m = 0.0;      // horizontal sole displacement since activation
@@ -109,11 +117,11 @@ struct LoopSummary {
   // scenario's safe behaviour for the rest of the run.
   MonitorEvent detected;
   int safe_mode_ticks = 0;
-  double wall_time_s = 0.0;          // activate .. finish, wall clock
-  int overruns = 0;  // ticks that missed their deadline (realtime: the wall-clock one)
+  double wall_time_s = 0.0;      // activate .. finish, wall clock
+  int overruns = 0;              // ticks that missed their deadline (realtime: the wall-clock one)
   double max_lateness_us = 0.0;  // realtime: the worst overrun
   int region_computations = 0;
-  int regions_late = 0;  // worker, realtime: ticks a due region was not ready
+  int regions_late = 0;                // worker, realtime: ticks a due region was not ready
   double region_compute_max_us = 0.0;  // inline mode: the loop's region computation
   double tick_p50_us = 0.0, tick_p99_us = 0.0, tick_max_us = 0.0;
   int qp_iterations_max = 0;
@@ -143,8 +151,10 @@ class ControlLoop {
 
   [[nodiscard]] const LogRecord& last_record() const { return record_; }
   [[nodiscard]] const LoopSummary& summary() const { return summary_; }
-  [[nodiscard]] sim::SimRobotHal& hal() { return *hal_; }
+  // The simulation backend and its world (the sim backend only: test hooks and ground truth).
+  [[nodiscard]] sim::SimRobotHal& sim_hal() { return *sim_hal_; }
   [[nodiscard]] const sim::PhysicsWorld& world() const { return *world_; }
+  [[nodiscard]] hal::RobotHal& robot_hal() { return *hal_; }
   [[nodiscard]] const wbc::ControllerInput& input() const { return input_; }
   [[nodiscard]] const wbc::ControllerOutput& output() const { return output_; }
   [[nodiscard]] const Estimate& estimate_now() const { return estimate_; }
@@ -160,6 +170,13 @@ class ControlLoop {
   [[nodiscard]] const hal::Commands& commands() const { return commands_; }
 
  private:
+  [[nodiscard]] LoopStatus configure_sim_backend(const LoopConfig& config);
+  [[nodiscard]] LoopStatus configure_can_backend(const LoopConfig& config);
+  // --realtime on the simulation: the loop sleeps to each deadline itself (over CAN the
+  // master's real-time cycling does).
+  [[nodiscard]] bool pace_to_wall_clock() const {
+    return config_.realtime && config_.backend == Backend::kSim;
+  }
   [[nodiscard]] bool update_region(bool due);
   [[nodiscard]] bool build_region_problem();
   [[nodiscard]] bool submit_region(uint64_t due_tick);
@@ -170,7 +187,9 @@ class ControlLoop {
   std::unique_ptr<wbc::Model> model_;
   wbc::SurfaceSet surfaces_;
   std::unique_ptr<sim::PhysicsWorld> world_;
-  std::unique_ptr<sim::SimRobotHal> hal_;
+  std::unique_ptr<hal::RobotHal> hal_;
+  sim::SimRobotHal* sim_hal_ = nullptr;       // == hal_ on the sim backend
+  hal::can::CanRobotHal* can_hal_ = nullptr;  // == hal_ on the CAN backend
   hal::HalConfig hal_config_;
   hal::Readings readings_;
   hal::Commands commands_;

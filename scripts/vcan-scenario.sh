@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# Runs one scenario over the CAN bus on vcan0..vcan3 that already exist (run it through
+# scripts/run-over-vcan.sh, which provides them, in User-Mode Linux if need be): candump records
+# the four buses, hrp4-joint-emulator plays the robot's nodes with the ODE physics behind them,
+# hrp4-controller --backend can drives them. Writes into OUT: summary.json (the controller's),
+# emulator.json (the simulator's ground truth), candump.log, the controller's log.
+# usage: vcan-scenario.sh BUILD_DIR SCENARIO OUT [controller flags...]
+set -euo pipefail
+build=$1 scenario=$2 out=$3
+shift 3
+case $scenario in
+  force-regulation|1|push-box|2) scene=box-12.5kg ;;
+  push-light-box|3) scene=box-7.5kg ;;
+  *) echo "vcan-scenario: unknown scenario $scenario" >&2; exit 2 ;;
+esac
+mkdir -p "$out"
+ifaces="vcan0 vcan1 vcan2 vcan3"
+pids=()
+cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; }
+trap cleanup EXIT
+
+if command -v candump >/dev/null; then
+  # -L: log format, "(seconds.micros) interface id#data" (id##flags+data for CAN FD), with the
+  # kernel's receive timestamps; every frame of the four buses.
+  candump -L $ifaces > "$out/candump.log" &
+  pids+=($!)
+fi
+"$build/sim/hrp4-joint-emulator" --ifaces "$ifaces" --scene "$scene" \
+  --summary "$out/emulator.json" &
+emu=$!
+pids+=($emu)
+set +e
+"$build/firmware/hrp4-controller" --backend can --can-ifaces "$ifaces" --scenario "$scenario" \
+  --log "$out" --summary "$out/summary.json" "$@"
+rc=$?
+# The controller's finalize stops every node (NMT stop): the emulator then writes its summary
+# and exits.
+for _ in $(seq 100); do kill -0 "$emu" 2>/dev/null || break; sleep 0.1; done
+kill "$emu" 2>/dev/null
+wait "$emu"
+erc=$?
+set -e
+echo "vcan-scenario: controller exit $rc, emulator exit $erc"
+exit $rc
