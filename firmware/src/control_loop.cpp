@@ -15,7 +15,8 @@ namespace {
 
 constexpr int64_t kPeriodNs = 5'000'000;
 constexpr double kPeriodS = 0.005;
-constexpr int kSettleTicks = 20;  // inactive ticks before activation: touchdown of reset()
+constexpr int kSettleTicks = 20;      // inactive ticks before activation: touchdown of reset()
+constexpr int kFaultHoldTicks = 100;  // 0.5 s of supervised stop after a HAL fault
 
 using Clock = std::chrono::steady_clock;
 double us_since(Clock::time_point t0) {
@@ -376,6 +377,10 @@ LoopStatus ControlLoop::tick() {
     active_ = false;
     summary_.outcome = LoopStatus::kHalFault;
     summary_.fault = hal_->fault();
+    if (can_hal_ != nullptr) {
+      summary_.fault_bus = can_hal_->fault_location().bus;
+      summary_.fault_node = can_hal_->fault_location().node_id;
+    }
     record_.fsm_state = kFsmFault;
     if (log_) (void)log_->push(record_);
     return LoopStatus::kHalFault;
@@ -697,6 +702,19 @@ const LoopSummary& ControlLoop::finish() {
   return summary_;
 }
 
+// After a HAL fault the backend keeps cycling for a while with the drives stopped (the CAN
+// master sends quick stop with the last good targets; the simulation holds the last command),
+// so that the stop completes under supervision and the bus stays alive, instead of the process
+// leaving the drives to their own heartbeat-loss reaction at once.
+void ControlLoop::hold_after_fault() {
+  for (int k = 0; k < kFaultHoldTicks; ++k) {
+    deadline_ns_ += kPeriodNs;
+    const hal::HalStatus s = hal_->wait_for_tick(deadline_ns_);
+    if (s != hal::HalStatus::kFault && s != hal::HalStatus::kOk) break;
+    ++summary_.fault_hold_ticks;
+  }
+}
+
 LoopStatus ControlLoop::run(const LoopConfig& config) {
   LoopStatus st = configure(config);
   if (st != LoopStatus::kOk) return st;
@@ -705,6 +723,7 @@ LoopStatus ControlLoop::run(const LoopConfig& config) {
   do {
     st = tick();
   } while (st == LoopStatus::kOk);
+  if (st == LoopStatus::kHalFault) hold_after_fault();
   (void)finish();
   return summary_.outcome;
 }
@@ -715,9 +734,13 @@ void print_summary(const LoopSummary& s, const LoopConfig& config) {
   std::printf("outcome       %s after %llu ticks (%.2f s)\n", to_string(s.outcome),
               static_cast<unsigned long long>(s.ticks), s.time_s);
   if (s.outcome == LoopStatus::kHalFault)
-    std::printf("fault         device %s index %d reason %s at %.3f s (detail %u)\n",
-                hal::to_string(s.fault.device), s.fault.index, hal::to_string(s.fault.reason),
-                1e-9 * static_cast<double>(s.fault.time_ns), s.fault.detail);
+    std::printf(
+        "fault         device %s index %d reason %s at %.3f s (detail 0x%x); drives stopped "
+        "and held for %d ticks\n",
+        hal::to_string(s.fault.device), s.fault.index, hal::to_string(s.fault.reason),
+        1e-9 * static_cast<double>(s.fault.time_ns), s.fault.detail, s.fault_hold_ticks);
+  if (s.outcome == LoopStatus::kHalFault && s.fault_bus >= 0)
+    std::printf("fault at      bus %d node 0x%02x\n", s.fault_bus, s.fault_node);
   if (s.detected.fault != MonitorFault::kNone)
     std::printf("detected      %s on %s %d (value %.4g) at %.3f s: safe behaviour for %d ticks\n",
                 to_string(s.detected.fault), to_string(s.detected.device), s.detected.index,

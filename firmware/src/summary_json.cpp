@@ -231,6 +231,9 @@ std::string summary_json(const LoopSummary& s, const LoopConfig& c) {
     w.field_string("reason", hal::to_string(s.fault.reason));
     w.field("time_s", 1e-9 * static_cast<double>(s.fault.time_ns));
     w.field_int("detail", s.fault.detail);
+    w.field_int("bus", s.fault_bus);
+    w.field_int("node", s.fault_node);
+    w.field_int("hold_ticks", s.fault_hold_ticks);
     w.end_object();
   } else {
     w.null();

@@ -20,3 +20,4 @@ add_test(NAME vcan_socketcan
           -- $<TARGET_FILE:test_socketcan_vcan> --gtest_color=no)
 set_tests_properties(vcan_socketcan PROPERTIES LABELS vcan TIMEOUT 300)
 include(${CMAKE_CURRENT_SOURCE_DIR}/can_master.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/can_scenario.cmake)

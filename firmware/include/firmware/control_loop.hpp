@@ -98,6 +98,9 @@ struct ContactStats {
 struct LoopSummary {
   LoopStatus outcome = LoopStatus::kOk;
   hal::Fault fault;
+  int fault_bus = -1;  // CAN backend: the bus and node of the fault (-1 / 0: none)
+  int fault_node = 0;
+  int fault_hold_ticks = 0;  // run(): ticks the backend cycled with the drives stopped
   uint64_t ticks = 0;
   double time_s = 0.0;
   std::array<ContactStats, 2> force_error{};  // right / left hand, regulated phases
@@ -170,6 +173,7 @@ class ControlLoop {
   [[nodiscard]] const hal::Commands& commands() const { return commands_; }
 
  private:
+  void hold_after_fault();
   [[nodiscard]] LoopStatus configure_sim_backend(const LoopConfig& config);
   [[nodiscard]] LoopStatus configure_can_backend(const LoopConfig& config);
   // --realtime on the simulation: the loop sleeps to each deadline itself (over CAN the
