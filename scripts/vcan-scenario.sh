@@ -4,7 +4,7 @@
 # the four buses, hrp4-joint-emulator plays the robot's nodes with the ODE physics behind them,
 # hrp4-controller --backend can drives them. Writes into OUT: summary.json (the controller's),
 # emulator.json (the simulator's ground truth), candump.log, the controller's log.
-# usage: vcan-scenario.sh BUILD_DIR SCENARIO OUT [controller flags...]
+# usage: [EMULATOR_ARGS="--drop 2:3@300 ..."] vcan-scenario.sh BUILD_DIR SCENARIO OUT [controller flags...]
 set -euo pipefail
 build=$1 scenario=$2 out=$3
 shift 3
@@ -25,8 +25,9 @@ if command -v candump >/dev/null; then
   candump -L $ifaces > "$out/candump.log" &
   pids+=($!)
 fi
+# shellcheck disable=SC2086  # EMULATOR_ARGS: words on purpose (fault injection flags)
 "$build/sim/hrp4-joint-emulator" --ifaces "$ifaces" --scene "$scene" \
-  --summary "$out/emulator.json" &
+  --summary "$out/emulator.json" ${EMULATOR_ARGS:-} &
 emu=$!
 pids+=($emu)
 set +e

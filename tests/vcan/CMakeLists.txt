@@ -21,3 +21,4 @@ add_test(NAME vcan_socketcan
 set_tests_properties(vcan_socketcan PROPERTIES LABELS vcan TIMEOUT 300)
 include(${CMAKE_CURRENT_SOURCE_DIR}/can_master.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/can_scenario.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/can_faults.cmake)

@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# Faults injected by the emulated drives on the real bus, each in a short force-regulation run
+# (hrp4-controller --backend can and hrp4-joint-emulator over vcan0..vcan3): the controller must
+# detect it (the HAL fault names the bus, node and reason), stop the drives (quick stop, held
+# 0.5 s under supervision) and log why; the emulator's ground truth shows the robot standing.
+# Run inside vcan (tests/vcan/can_faults.cmake runs it through toolchain/vcan-uml.sh).
+# usage: run_can_faults.sh SOURCE_DIR BUILD_DIR OUT_DIR
+set -euo pipefail
+src=$1 build=$2 out=$3
+rm -rf "$out"
+mkdir -p "$out"
+fails=0
+# name | emulator flags | expected: reason bus node [detail]   (cycle 300: 1.4 s after activation)
+cases=(
+  "drop|--drop 2:3@300|feedback lost|2|3"
+  "duplicate|--duplicate 2:3@300|duplicated frame|2|3"
+  "corrupt|--corrupt 1:5@300|corrupt frame|1|5"
+  "delay|--delay 0:2@300|feedback lost|0|2"
+  "kill|--kill 3:4@300|feedback lost|3|4"
+  "ft_drop|--drop 0:48@300|feedback lost|0|48"
+  "drive_fault|--drive-fault 2:6@300:2310|drive fault|2|6|0x2310"
+  "flood|--flood 3:40@300+20|none|-1|0"
+)
+for c in "${cases[@]}"; do
+  IFS='|' read -r name flags reason bus node detail <<<"$c"
+  echo "== $name: emulator $flags, expect: $reason (bus $bus node $node ${detail:-})"
+  set +e
+  EMULATOR_ARGS="$flags" bash "$src/scripts/vcan-scenario.sh" "$build" force-regulation \
+    "$out/$name" --duration-s 2.5 > "$out/$name.txt" 2>&1
+  set -e
+  tail -n 14 "$out/$name.txt"
+  args=(--reason "$reason" --bus "$bus" --node "$node")
+  [ -n "${detail:-}" ] && args+=(--detail "$detail")
+  python3 "$src/tests/vcan/check_can_fault.py" "$out/$name/summary.json" \
+    "$out/$name/emulator.json" "${args[@]}" || fails=$((fails + 1))
+done
+echo "run_can_faults: $fails of ${#cases[@]} case(s) failed"
+[ "$fails" = 0 ]
