@@ -6,7 +6,6 @@ add_library(hal_can_master
   ${CMAKE_CURRENT_SOURCE_DIR}/src/can/heartbeat_monitor.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/can/sdo_client.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/can/can_master_codec.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/src/can/batch_io.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/can/can_robot_hal.cpp
 )
 target_include_directories(hal_can_master PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -1,6 +1,9 @@
 # The SocketCAN bus layer (issue 5): one non-blocking CAN_RAW / CAN FD socket per bus, frame
 # conversions, error-frame decoding and the fixed-capacity frame queues. Depends on nothing of
 # ours and links nothing but libc.
-add_library(hal_socketcan ${CMAKE_CURRENT_SOURCE_DIR}/src/can/socketcan_bus.cpp)
+# batch_io: sendmmsg / recvmmsg, one system call per bus and direction (~80 us each under
+# User-Mode Linux), for the master and the emulated drives.
+add_library(hal_socketcan ${CMAKE_CURRENT_SOURCE_DIR}/src/can/socketcan_bus.cpp
+                          ${CMAKE_CURRENT_SOURCE_DIR}/src/can/batch_io.cpp)
 target_include_directories(hal_socketcan PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 rt_target_options(hal_socketcan)

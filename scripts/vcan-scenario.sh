@@ -20,9 +20,17 @@ cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; }
 trap cleanup EXIT
 
 if command -v candump >/dev/null; then
+  # The kernel caps a socket's receive buffer at net.core.rmem_max (208 KiB by default, ~200 FD
+  # frames): raise it when we may (root in the test VM), so candump's -r takes effect.
+  if [ -w /proc/sys/net/core/rmem_max ]; then
+    [ "$(cat /proc/sys/net/core/rmem_max)" -ge 8388608 ] || echo 8388608 > /proc/sys/net/core/rmem_max
+  fi
+  # shellcheck disable=SC2086  # $ifaces: four words
   # -L: log format, "(seconds.micros) interface id#data" (id##flags+data for CAN FD), with the
   # kernel's receive timestamps; every frame of the four buses.
-  candump -L $ifaces > "$out/candump.log" &
+  # -r: a 4 MB receive buffer (candump reads one frame per system call); -d: drops are written
+  # into the log (tests/vcan/check_candump.py fails on them: a lossy capture proves nothing).
+  candump -L -d -r 4194304 $ifaces > "$out/candump.log" &
   pids+=($!)
 fi
 # shellcheck disable=SC2086  # EMULATOR_ARGS: words on purpose (fault injection flags)

@@ -26,10 +26,4 @@ if(NOT CMAKE_CROSSCOMPILING OR BALANCE_BUILD_TOOLS)
   target_compile_definitions(hrp4-joint-emulator PRIVATE
     HRP4_EMULATOR_URDF="${CMAKE_SOURCE_DIR}/models/hrp4/hrp4.urdf")
   rt_target_options(hrp4-joint-emulator)
-  # Batched socket I/O (sendmmsg / recvmmsg; ~80 us per system call under User-Mode Linux). The
-  # source lives with the CAN master; it depends on hal_socketcan only.
-  if(EXISTS ${CMAKE_SOURCE_DIR}/hal/src/can/batch_io.cpp)
-    target_sources(hrp4-joint-emulator PRIVATE ${CMAKE_SOURCE_DIR}/hal/src/can/batch_io.cpp)
-    target_compile_definitions(hrp4-joint-emulator PRIVATE HRP4_EMU_BATCH_IO)
-  endif()
 endif()

@@ -17,10 +17,6 @@ if(TARGET hrp4-joint-emulator AND NOT CMAKE_CROSSCOMPILING)
   target_compile_definitions(test_can_emulator_vcan PRIVATE
     HRP4_JOINT_EMULATOR="$<TARGET_FILE:hrp4-joint-emulator>")
   tool_target_options(test_can_emulator_vcan)
-  if(EXISTS ${CMAKE_SOURCE_DIR}/hal/src/can/batch_io.cpp)  # as the real master: batched I/O
-    target_sources(test_can_emulator_vcan PRIVATE ${CMAKE_SOURCE_DIR}/hal/src/can/batch_io.cpp)
-    target_compile_definitions(test_can_emulator_vcan PRIVATE HRP4_EMU_BATCH_IO)
-  endif()
   add_dependencies(test_can_emulator_vcan hrp4-joint-emulator)
   add_test(NAME vcan_can_emulator
     COMMAND bash ${CMAKE_SOURCE_DIR}/toolchain/vcan-uml.sh --ifaces "vcan0 vcan1 vcan2 vcan3"

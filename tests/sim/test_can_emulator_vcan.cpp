@@ -20,9 +20,7 @@
 #include <string>
 #include <vector>
 
-#ifdef HRP4_EMU_BATCH_IO
 #include "hal/can/batch_io.hpp"
-#endif
 #include "hal/can/bus_layout.hpp"
 #include "hal/can/canopen.hpp"
 #include "hal/can/cia402.hpp"
@@ -49,9 +47,7 @@ struct Master {
   std::array<hc::SocketCanBus, 4> bus;
   std::array<hc::StaticFrameQueue<1024>, 4> rx;
   std::array<std::vector<hc::CanFrame>, 4> pending;  // a cycle's frames per bus
-#ifdef HRP4_EMU_BATCH_IO
   hc::BatchIo batch;
-#endif
 
   bool open(const std::array<std::string, 4>& names) {
     hc::BusConfig c;
@@ -71,7 +67,6 @@ struct Master {
   // Sends the pending frames of every bus, one system call per bus when batching.
   void flush() {
     for (int b = 0; b < 4; ++b) {
-#ifdef HRP4_EMU_BATCH_IO
       const int n = static_cast<int>(pending[b].size());
       int sent = 0;
       for (int attempt = 0; sent < n && attempt < 1000; ++attempt) {
@@ -80,9 +75,6 @@ struct Master {
         if (sent < n) usleep(100);
       }
       EXPECT_EQ(sent, n) << "bus " << b;
-#else
-      for (const hc::CanFrame& f : pending[b]) send(b, f);
-#endif
       pending[b].clear();
     }
   }

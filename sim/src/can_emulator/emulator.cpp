@@ -29,25 +29,67 @@ const char* to_string(EmulatorStatus status) {
   return "unknown";
 }
 
-EmulatorStatus Emulator::configure(PhysicsWorld& world, const EmulatorConfig& config,
-                                   const BusQueues& out) {
-  world_ = nullptr;
-  if (!world.has_robot() || world.status() != Status::kOk || config.substeps_per_cycle < 1)
-    return EmulatorStatus::kBadConfig;
+namespace {
+// The physics world as the node set's plant.
+struct WorldPlant {
+  const PhysicsWorld& w;
+  [[nodiscard]] int joint_index(const std::string& name) const {
+    return w.joint_index(name.c_str());
+  }
+  [[nodiscard]] double lower(int j) const { return w.joint_lower_limit(j); }
+  [[nodiscard]] double upper(int j) const { return w.joint_upper_limit(j); }
+  [[nodiscard]] double effort(int j) const { return w.joint_effort_limit(j); }
+  [[nodiscard]] double position(int j) const { return w.joint_position(j); }
+  [[nodiscard]] int ft_index(const std::string& name) const { return w.ft_index(name.c_str()); }
+  [[nodiscard]] bool has_imu(const std::string& name) const {
+    return w.config().imu_frame == name && w.frame_index(name.c_str()) >= 0;
+  }
+};
+
+// The layout's four FT frames in the HAL's sensor order (hal::ForceSensor); the first two are
+// the ankles.
+constexpr std::array<const char*, 4> kFtFrames = {"R_ANKLE_FT", "L_ANKLE_FT", "R_WRIST_FT",
+                                                  "L_WRIST_FT"};
+
+struct KinematicPlant {
+  const KinematicPlantConfig& c;
+  [[nodiscard]] int joint_index(const std::string& name) const {
+    for (std::size_t j = 0; j < c.joints.size() && j < idx(kMaxJoints); ++j)
+      if (c.joints[j].name == name) return static_cast<int>(j);
+    return -1;
+  }
+  [[nodiscard]] double lower(int j) const { return c.joints[idx(j)].lower_rad; }
+  [[nodiscard]] double upper(int j) const { return c.joints[idx(j)].upper_rad; }
+  [[nodiscard]] double effort(int j) const { return c.joints[idx(j)].effort_Nm; }
+  [[nodiscard]] double position(int j) const { return c.joints[idx(j)].initial_rad; }
+  [[nodiscard]] int ft_index(const std::string& name) const {
+    for (std::size_t f = 0; f < kFtFrames.size(); ++f)
+      if (name == kFtFrames[f]) return static_cast<int>(f);
+    return -1;
+  }
+  [[nodiscard]] bool has_imu(const std::string& name) const { return name == "IMU"; }
+};
+
+// The encoder reading of a position (the physics quantises the same way).
+double encoder_rad(double q_rad) {
+  int32_t counts = 0;
+  if (hc::radians_to_counts(q_rad, counts) != hc::ProtocolStatus::kOk) return q_rad;
+  return hc::counts_to_radians(counts);
+}
+}  // namespace
+
+template <typename Plant>
+EmulatorStatus Emulator::configure_nodes(const Plant& plant, const EmulatorConfig& config,
+                                         const BusQueues& out) {
   for (FrameQueue* q : out)
     if (q == nullptr) return EmulatorStatus::kBadConfig;
   config_ = config;
   for (auto& r : route_) r.fill(kNoNode);
   drive_count_ = sensor_count_ = 0;
-  for (int j = 0; j < world.num_joints(); ++j) {
-    q_cmd_[idx(j)] = world.joint_position(j);
-    qd_ff_[idx(j)] = 0.0;
-  }
-  world.read_sensors(sample_);
   for (const hc::NodeEntry& e : hc::bus_layout()) {
     const std::string name(e.name);
     if (e.kind == hc::NodeKind::kDrive) {
-      const int j = world.joint_index(name.c_str());
+      const int j = plant.joint_index(name);
       if (j < 0 || drive_count_ >= static_cast<int>(drives_.size()))
         return EmulatorStatus::kBadConfig;
       DriveSlot& s = drives_[idx(drive_count_)];
@@ -55,10 +97,10 @@ EmulatorStatus Emulator::configure(PhysicsWorld& world, const EmulatorConfig& co
       s.joint = j;
       DriveConfig dc;
       dc.node_id = e.node_id;
-      dc.lower_rad = world.joint_lower_limit(j);
-      dc.upper_rad = world.joint_upper_limit(j);
-      dc.effort_Nm = world.joint_effort_limit(j);
-      dc.initial_position_rad = world.joint_position(j);
+      dc.lower_rad = plant.lower(j);
+      dc.upper_rad = plant.upper(j);
+      dc.effort_Nm = plant.effort(j);
+      dc.initial_position_rad = plant.position(j);
       s.node.configure(dc, *out[e.bus]);
       route_[e.bus][e.node_id] = static_cast<int16_t>(drive_count_++);
     } else {
@@ -66,12 +108,11 @@ EmulatorStatus Emulator::configure(PhysicsWorld& world, const EmulatorConfig& co
       SensorSlot& s = sensors_[idx(sensor_count_)];
       s.bus = e.bus;
       if (e.kind == hc::NodeKind::kForceTorqueSensor) {
-        s.ft = world.ft_index(name.c_str());
+        s.ft = plant.ft_index(name);
         if (s.ft < 0) return EmulatorStatus::kBadConfig;
         s.node.configure(SensorKind::kForceTorque, e.node_id, *out[e.bus]);
       } else {
-        if (world.config().imu_frame != name || world.frame_index(name.c_str()) < 0)
-          return EmulatorStatus::kBadConfig;
+        if (!plant.has_imu(name)) return EmulatorStatus::kBadConfig;
         s.ft = -1;
         s.node.configure(SensorKind::kImu, e.node_id, *out[e.bus]);
       }
@@ -82,6 +123,23 @@ EmulatorStatus Emulator::configure(PhysicsWorld& world, const EmulatorConfig& co
   pending_sync_.fill(0);
   cycle_ = 0;
   summary_ = EmulatorSummary{};
+  return EmulatorStatus::kOk;
+}
+
+EmulatorStatus Emulator::configure(PhysicsWorld& world, const EmulatorConfig& config,
+                                   const BusQueues& out) {
+  world_ = nullptr;
+  configured_ = kinematic_ = false;
+  if (!world.has_robot() || world.status() != Status::kOk || config.substeps_per_cycle < 1)
+    return EmulatorStatus::kBadConfig;
+  for (int j = 0; j < world.num_joints(); ++j) {
+    q_cmd_[idx(j)] = world.joint_position(j);
+    qd_ff_[idx(j)] = 0.0;
+  }
+  world.read_sensors(sample_);
+  if (const EmulatorStatus s = configure_nodes(WorldPlant{world}, config, out);
+      s != EmulatorStatus::kOk)
+    return s;
   const BoxConfig& box = world.config().box;
   summary_.box_present = box.enabled;
   if (box.enabled)
@@ -92,8 +150,58 @@ EmulatorStatus Emulator::configure(PhysicsWorld& world, const EmulatorConfig& co
     if (sole_frames_[f] >= 0) sole_start_[f] = world.frame_pose(sole_frames_[f]).translation();
   }
   world_ = &world;
+  configured_ = true;
   update_ground_truth();
   return EmulatorStatus::kOk;
+}
+
+EmulatorStatus Emulator::configure(const KinematicPlantConfig& plant, const EmulatorConfig& config,
+                                   const BusQueues& out) {
+  world_ = nullptr;
+  configured_ = kinematic_ = false;
+  const int n = static_cast<int>(plant.joints.size());
+  if (n < 1 || n > kMaxJoints || !(plant.time_constant_s > 0.0) || !(plant.period_s > 0.0) ||
+      !(plant.robot_mass_kg >= 0.0) || !std::isfinite(plant.gravity_m_s2))
+    return EmulatorStatus::kBadConfig;
+  for (const KinematicJoint& j : plant.joints)
+    if (!std::isfinite(j.initial_rad)) return EmulatorStatus::kBadConfig;
+  if (const EmulatorStatus s = configure_nodes(KinematicPlant{plant}, config, out);
+      s != EmulatorStatus::kOk)
+    return s;
+  kin_joint_count_ = n;
+  kin_alpha_ = -std::expm1(-plant.period_s / plant.time_constant_s);
+  kin_period_s_ = plant.period_s;
+  sample_ = SensorReadings{};
+  sample_.num_joints = n;
+  for (int j = 0; j < n; ++j) {
+    kin_q_rad_[idx(j)] = plant.joints[idx(j)].initial_rad;
+    sample_.position_rad[idx(j)] = encoder_rad(kin_q_rad_[idx(j)]);
+  }
+  // A robot standing still on both feet: each ankle sensor carries half the weight (+z).
+  const double half_weight_N = 0.5 * plant.robot_mass_kg * plant.gravity_m_s2;
+  sample_.num_ft = static_cast<int>(kFtFrames.size());
+  sample_.ft[0].force_N = Vec3(0.0, 0.0, half_weight_N);
+  sample_.ft[1].force_N = Vec3(0.0, 0.0, half_weight_N);
+  sample_.imu.orientation = Quat::Identity();
+  sample_.imu.linear_acceleration_m_s2 = Vec3(0.0, 0.0, plant.gravity_m_s2);
+  summary_.base_min_height_m = 0.0;  // no robot: no ground truth
+  kinematic_ = true;
+  configured_ = true;
+  return EmulatorStatus::kOk;
+}
+
+void Emulator::step_kinematic() {
+  for (int i = 0; i < drive_count_; ++i) {
+    const DriveSlot& s = drives_[idx(i)];
+    const auto j = idx(s.joint);
+    const double q0 = kin_q_rad_[j];
+    const double q1 = q0 + kin_alpha_ * (s.node.servo_target_rad() - q0);
+    kin_q_rad_[j] = q1;
+    sample_.position_rad[j] = encoder_rad(q1);
+    sample_.velocity_rad_s[j] = (q1 - q0) / kin_period_s_;
+    sample_.torque_Nm[j] = 0.0;
+  }
+  sample_.time_s += kin_period_s_;
 }
 
 EmulatedDrive* Emulator::drive(int bus, uint8_t node_id) {
@@ -115,7 +223,7 @@ int Emulator::drive_world_joint(int bus, uint8_t node_id) const {
 }
 
 void Emulator::on_frame(int bus, const CanFrame& frame, const BusQueues& out) {
-  if (world_ == nullptr || bus < 0 || bus >= hc::kBusCount || frame.is_error()) return;
+  if (!configured_ || bus < 0 || bus >= hc::kBusCount || frame.is_error()) return;
   if ((frame.flags & (CanFrame::kExtended | CanFrame::kRemote)) != 0) return;
   FrameQueue& q = *out[idx(bus)];
   const hc::CobIdClass c = hc::classify_cob_id(frame.id);
@@ -124,6 +232,12 @@ void Emulator::on_frame(int bus, const CanFrame& frame, const BusQueues& out) {
     case hc::CobIdKind::kNmt: {
       hc::NmtMessage m;
       if (hc::decode_nmt(frame, m) != hc::ProtocolStatus::kOk) return;
+      // A reset of every node restarts the bus's cycle: a SYNC left pending from before (an
+      // overloaded emulator that fell a SYNC behind on this bus) must not answer the next boot's
+      // first cycle with an old counter.
+      if (m.node_id == hc::kNmtAllNodes && (m.command == hc::NmtCommand::kResetCommunication ||
+                                            m.command == hc::NmtCommand::kResetNode))
+        pending_sync_[idx(bus)] = 0;
       for (int i = 0; i < drive_count_; ++i) {
         DriveSlot& s = drives_[idx(i)];
         if (s.bus == bus && hc::nmt_addresses(m, s.node.node_id())) s.node.on_nmt(m.command, q);
@@ -139,6 +253,18 @@ void Emulator::on_frame(int bus, const CanFrame& frame, const BusQueues& out) {
       if (hc::decode_sync(frame, counter) != hc::ProtocolStatus::kOk) return;
       if (pending_sync_[idx(bus)] != 0) ++summary_.sync_overruns;
       pending_sync_[idx(bus)] = counter;
+      // The master sends SYNC(k) on every bus at once. A bus still holding an older counter
+      // (an overloaded emulator read its SYNC(k - 1) only after the others' cycle ran) would
+      // answer every later cycle one SYNC late: drop it, so that bus waits for its SYNC(k) and
+      // the buses are in step again (the skipped cycle is lost feedback for the master).
+      for (int b = 0; b < hc::kBusCount; ++b) {
+        const uint8_t p = pending_sync_[idx(b)];
+        const int age = (counter - p + 240) % 240;  // 1..239: p is older than counter
+        if (b != bus && p != 0 && age >= 1 && age < 120) {
+          pending_sync_[idx(b)] = 0;
+          ++summary_.sync_overruns;
+        }
+      }
       return;
     }
     case hc::CobIdKind::kRpdo1:
@@ -170,7 +296,7 @@ void Emulator::on_frame(int bus, const CanFrame& frame, const BusQueues& out) {
 }
 
 bool Emulator::cycle_due() const {
-  if (world_ == nullptr) return false;
+  if (!configured_) return false;
   for (uint8_t c : pending_sync_)
     if (c == 0) return false;
   return true;
@@ -188,7 +314,7 @@ void Emulator::update_ground_truth() {
 }
 
 EmulatorStatus Emulator::run_cycle(const BusQueues& out) {
-  if (world_ == nullptr) return EmulatorStatus::kNotConfigured;
+  if (!configured_) return EmulatorStatus::kNotConfigured;
   ++cycle_;
   const std::array<uint8_t, hc::kBusCount> counter = pending_sync_;
   pending_sync_.fill(0);
@@ -218,9 +344,11 @@ EmulatorStatus Emulator::run_cycle(const BusQueues& out) {
       d->raise_fault(DriveFaultCause::kInjected, e.code, 0, *out[idx(e.bus)]);
   }
 
-  // The physics period with the servo set-points.
-  bool healthy = world_->status() == Status::kOk;
-  if (healthy) {
+  // The physics period with the servo set-points (or the bench's lag).
+  bool healthy = kinematic_ || world_->status() == Status::kOk;
+  if (kinematic_) {
+    step_kinematic();
+  } else if (healthy) {
     for (int i = 0; i < drive_count_; ++i) {
       const DriveSlot& s = drives_[idx(i)];
       q_cmd_[idx(s.joint)] = s.node.servo_target_rad();
@@ -284,7 +412,7 @@ EmulatorStatus Emulator::run_cycle(const BusQueues& out) {
 }
 
 bool Emulator::all_stopped() const {
-  if (world_ == nullptr) return false;
+  if (!configured_) return false;
   for (int i = 0; i < drive_count_; ++i)
     if (drives_[idx(i)].node.comm().state != hc::NmtState::kStopped) return false;
   for (int i = 0; i < sensor_count_; ++i)

@@ -1,6 +1,7 @@
 // hrp4-joint-emulator: HRP-4's 34 joint drives, four force-torque sensors and the IMU as
 // CANopen / CiA 402 nodes on four SocketCAN buses, with the ODE physics behind them
 // (sim/README.md, "CAN joint-driver emulator"). Lock-step: one physics period per SYNC.
+// --plant kinematic: a bus-timing bench instead (drives on a test stand, no robot, no physics).
 #include <signal.h>
 #include <time.h>
 
@@ -13,12 +14,11 @@
 #include <string>
 #include <vector>
 
-#include "hal/can/socketcan_bus.hpp"
-#ifdef HRP4_EMU_BATCH_IO
 #include "hal/can/batch_io.hpp"  // sendmmsg / recvmmsg: one system call per bus and direction
-#endif
+#include "hal/can/socketcan_bus.hpp"
 #include "hrp4/half_sitting.hpp"
 #include "sim/can_emulator/emulator.hpp"
+#include "sim/urdf_description.hpp"
 
 namespace {
 
@@ -41,6 +41,14 @@ void usage() {
       "usage: hrp4-joint-emulator [options]\n"
       "  --ifaces \"A B C D\"        the four interfaces (default vcan0 vcan1 vcan2 vcan3)\n"
       "  --iface0..--iface3 NAME    one of them\n"
+      "  --plant ode|kinematic      ode (default): the ODE simulation of the robot and its scene.\n"
+      "                             kinematic: a bus-timing bench mode, NOT a simulation: no\n"
+      "                             robot and no physics; the drives are on a test stand, each\n"
+      "                             position follows its servo target with a first-order lag\n"
+      "                             (--lag-ms), velocity its derivative, torque 0; the ankle FT\n"
+      "                             sensors read half the URDF's weight each, the wrists zero,\n"
+      "                             the IMU upright and still (for real-time runs of the bus)\n"
+      "  --lag-ms T                 kinematic plant: the lag's time constant (default 20 ms)\n"
       "  --scene table-only|box-12.5kg|box-7.5kg   (default box-12.5kg)\n"
       "  --urdf FILE                robot description (default the bundled HRP-4)\n"
       "  --servo-stiffness K        servo stiffness per effort, 1/rad (default 100, as the "
@@ -88,14 +96,11 @@ bool write_summary(const char* path, const sim::canemu::EmulatorSummary& s, doub
   return std::fclose(f) == 0 && ok;
 }
 
-#ifdef HRP4_EMU_BATCH_IO
 hc::BatchIo g_batch;
 std::array<hc::CanFrame, hc::BatchIo::kMaxBatch> g_batch_frames;
-#endif
 
 // Sends what is queued; a full socket gets a few short retries (the queue keeps the rest).
 void flush_all(bool insist) {
-#ifdef HRP4_EMU_BATCH_IO
   (void)insist;  // batched: always a few short retries (bounded: 200 x 50 us per bus)
   for (int b = 0; b < hc::kBusCount; ++b) {
     int retries = 0;
@@ -116,24 +121,10 @@ void flush_all(bool insist) {
       }
     }
   }
-#else
-  for (int b = 0; b < hc::kBusCount; ++b) {
-    for (int attempt = 0; !g_tx[b].empty(); ++attempt) {
-      const hc::CanStatus s = g_bus[b].flush_send(g_tx[b]);
-      if (s == hc::CanStatus::kOk) break;
-      if ((s != hc::CanStatus::kWouldBlock && s != hc::CanStatus::kNoBufferSpace) ||
-          (!insist && attempt > 0) || attempt > 200)
-        break;
-      const timespec ts{0, 50'000};
-      nanosleep(&ts, nullptr);
-    }
-  }
-#endif
 }
 
 // Moves what bus b holds into its receive queue (kRxCapacity at most).
 void receive(int b) {
-#ifdef HRP4_EMU_BATCH_IO
   const int64_t now = hc::monotonic_ns();
   bool drained = false;
   while (!drained && g_rx[b].size() + hc::BatchIo::kMaxBatch <= g_rx[b].capacity()) {
@@ -142,9 +133,6 @@ void receive(int b) {
     if (n <= 0) break;
     for (int i = 0; i < n; ++i) (void)g_rx[b].push(g_batch_frames[static_cast<std::size_t>(i)]);
   }
-#else
-  (void)g_bus[b].poll_receive(g_rx[b]);
-#endif
 }
 
 }  // namespace
@@ -157,6 +145,8 @@ int main(int argc, char** argv) {
   double stiffness = 100.0, table_offset_m = 0.0;
   long long response_delay_us = 0, max_cycles = 0;
   bool verbose = false;
+  bool kinematic = false;
+  double lag_ms = 20.0;
   sim::canemu::EmulatorConfig config;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -185,6 +175,13 @@ int main(int argc, char** argv) {
       ok = n == hc::kBusCount;
     } else if (a.rfind("--iface", 0) == 0 && a.size() == 8 && a[7] >= '0' && a[7] <= '3') {
       ifaces[static_cast<std::size_t>(a[7] - '0')] = v;
+    } else if (a == "--plant") {
+      const std::string p = v;
+      ok = p == "ode" || p == "kinematic";
+      kinematic = p == "kinematic";
+    } else if (a == "--lag-ms") {
+      lag_ms = std::strtod(v, nullptr);
+      ok = lag_ms > 0.0 && lag_ms < 10'000.0;
     } else if (a == "--scene") {
       scene_name = v;
       ok = scene_name == "table-only" || scene_name == "box-12.5kg" || scene_name == "box-7.5kg";
@@ -224,33 +221,81 @@ int main(int argc, char** argv) {
     }
   }
 
-  // The scene as the firmware builds it (firmware/src/control_loop.cpp): table 70 cm, the box
-  // of the scenario's mass, compliant servos.
-  sim::SceneConfig scene;
-  scene.urdf_path = urdf;
-  scene.box.enabled = scene_name != "table-only";
-  scene.box.mass_kg = scene_name == "box-7.5kg" ? 7.5 : 12.5;
-  scene.servo.stiffness_per_effort_per_rad = stiffness;
-  scene.table.top_z += table_offset_m;
+  // Half-sitting angles by joint name (the rest 0).
+  auto half_sitting_rad = [](const char* joint, bool& known) {
+    known = false;
+    for (const auto& e : hrp4::posture::kHalfSitting) {
+      if (std::strcmp(e.joint, joint) == 0) {
+        known = true;
+        return e.degrees * 3.14159265358979323846 / 180.0;
+      }
+    }
+    return 0.0;
+  };
   static sim::PhysicsWorld world;
-  if (const sim::Status s = world.create(scene); s != sim::Status::kOk) {
-    std::fprintf(stderr, "hrp4-joint-emulator: physics world: %s\n", sim::to_string(s));
-    return 3;
-  }
-  // Half-sitting; reset() puts the soles flat with their midpoint at the origin, as the
-  // firmware's hrp4::set_half_sitting() places the base.
-  std::vector<double> q(static_cast<std::size_t>(world.num_joints()), 0.0);
-  for (const auto& e : hrp4::posture::kHalfSitting) {
-    const int j = world.joint_index(e.joint);
-    if (j < 0) {
-      std::fprintf(stderr, "hrp4-joint-emulator: the URDF has no joint %s\n", e.joint);
+  sim::canemu::KinematicPlantConfig bench;
+  if (kinematic) {
+    // The bench: the URDF's movable joints (limits, efforts) and mass, no world.
+    sim::UrdfDescription d;
+    if (const sim::Status s = sim::parse_urdf_file(urdf.c_str(), d); s != sim::Status::kOk) {
+      std::fprintf(stderr, "hrp4-joint-emulator: %s: %s\n", urdf.c_str(), sim::to_string(s));
       return 3;
     }
-    q[static_cast<std::size_t>(j)] = e.degrees * 3.14159265358979323846 / 180.0;
-  }
-  if (const sim::Status s = world.reset(q); s != sim::Status::kOk) {
-    std::fprintf(stderr, "hrp4-joint-emulator: physics reset: %s\n", sim::to_string(s));
-    return 3;
+    for (const sim::UrdfLink& l : d.links)
+      if (l.inertial.present) bench.robot_mass_kg += l.inertial.mass_kg;
+    for (const sim::UrdfJoint& j : d.joints) {
+      if (j.type != sim::UrdfJointType::kRevolute && j.type != sim::UrdfJointType::kPrismatic &&
+          j.type != sim::UrdfJointType::kContinuous)
+        continue;
+      sim::canemu::KinematicJoint k;
+      k.name = j.name;
+      if (j.has_limit && j.type != sim::UrdfJointType::kContinuous && j.lower <= j.upper) {
+        k.lower_rad = j.lower;
+        k.upper_rad = j.upper;
+      }
+      k.effort_Nm = j.has_limit ? j.effort : 0.0;
+      bool known = false;
+      k.initial_rad = half_sitting_rad(j.name.c_str(), known);
+      bench.joints.push_back(k);
+    }
+    for (const auto& e : hrp4::posture::kHalfSitting) {
+      bool found = false;
+      for (const auto& k : bench.joints) found = found || k.name == e.joint;
+      if (!found) {
+        std::fprintf(stderr, "hrp4-joint-emulator: the URDF has no joint %s\n", e.joint);
+        return 3;
+      }
+    }
+    bench.time_constant_s = 1e-3 * lag_ms;
+    bench.period_s = 0.005;
+  } else {
+    // The scene as the firmware builds it (firmware/src/control_loop.cpp): table 70 cm, the box
+    // of the scenario's mass, compliant servos.
+    sim::SceneConfig scene;
+    scene.urdf_path = urdf;
+    scene.box.enabled = scene_name != "table-only";
+    scene.box.mass_kg = scene_name == "box-7.5kg" ? 7.5 : 12.5;
+    scene.servo.stiffness_per_effort_per_rad = stiffness;
+    scene.table.top_z += table_offset_m;
+    if (const sim::Status s = world.create(scene); s != sim::Status::kOk) {
+      std::fprintf(stderr, "hrp4-joint-emulator: physics world: %s\n", sim::to_string(s));
+      return 3;
+    }
+    // Half-sitting; reset() puts the soles flat with their midpoint at the origin, as the
+    // firmware's hrp4::set_half_sitting() places the base.
+    std::vector<double> q(static_cast<std::size_t>(world.num_joints()), 0.0);
+    for (const auto& e : hrp4::posture::kHalfSitting) {
+      const int j = world.joint_index(e.joint);
+      if (j < 0) {
+        std::fprintf(stderr, "hrp4-joint-emulator: the URDF has no joint %s\n", e.joint);
+        return 3;
+      }
+      q[static_cast<std::size_t>(j)] = e.degrees * 3.14159265358979323846 / 180.0;
+    }
+    if (const sim::Status s = world.reset(q); s != sim::Status::kOk) {
+      std::fprintf(stderr, "hrp4-joint-emulator: physics reset: %s\n", sim::to_string(s));
+      return 3;
+    }
   }
 
   hc::BusConfig bus_config;
@@ -264,7 +309,8 @@ int main(int argc, char** argv) {
     }
   }
   sim::canemu::BusQueues out{&g_tx[0], &g_tx[1], &g_tx[2], &g_tx[3]};
-  if (const auto s = g_emulator.configure(world, config, out);
+  if (const auto s = kinematic ? g_emulator.configure(bench, config, out)
+                               : g_emulator.configure(world, config, out);
       s != sim::canemu::EmulatorStatus::kOk) {
     std::fprintf(stderr, "hrp4-joint-emulator: %s\n", sim::canemu::to_string(s));
     return 3;
@@ -276,7 +322,8 @@ int main(int argc, char** argv) {
   flush_all(true);  // boot-up messages
   if (verbose)
     std::fprintf(stderr, "hrp4-joint-emulator: up on %s %s %s %s (%s)\n", ifaces[0].c_str(),
-                 ifaces[1].c_str(), ifaces[2].c_str(), ifaces[3].c_str(), scene_name.c_str());
+                 ifaces[1].c_str(), ifaces[2].c_str(), ifaces[3].c_str(),
+                 kinematic ? "kinematic bench plant, no physics" : scene_name.c_str());
 
   hc::SocketCanBus* buses[hc::kBusCount] = {&g_bus[0], &g_bus[1], &g_bus[2], &g_bus[3]};
   int64_t cost_sum_ns = 0, cost_max_ns = 0, wakeups = 0, send_sum_ns = 0;

@@ -7,11 +7,15 @@
 //   latches its RPDO1 for the bus's counter k and applies it, the physics advances one period
 //   with the servo set-points, the sensors are sampled, every node sends its TPDO1 carrying k
 //   (through the fault injector), then the heartbeats that are due.
+// Or, instead of the physics, a bus-timing bench plant (KinematicPlantConfig: drives on a test
+// stand, no robot), for real-time runs of the bus alone.
 // No socket here: frames go to caller-owned queues, one per bus. No allocation after
 // configure(), no exceptions.
 #include <array>
 #include <cstdint>
 #include <limits>
+#include <string>
+#include <vector>
 
 #include "hal/can/bus_layout.hpp"
 #include "sim/can_emulator/emulated_drive.hpp"
@@ -36,6 +40,27 @@ struct EmulatorConfig {
   FaultPlan faults;
 };
 
+// The bus-timing bench plant (hrp4-joint-emulator --plant kinematic): no physics world. Each
+// drive is on a test stand: its position follows its servo target with a first-order lag
+// (time constant), velocity = the derivative of that position, torque 0; the ankle FT sensors
+// report half the robot's weight each (+z, the HAL's sign for a robot standing still), the
+// wrist ones zero; the IMU is upright and still (specific force +g along z). Positions are
+// quantised to the encoder like the physics' (2^18 counts per revolution). Configure time only.
+struct KinematicJoint {
+  std::string name;
+  double lower_rad = -std::numeric_limits<double>::infinity();
+  double upper_rad = std::numeric_limits<double>::infinity();
+  double effort_Nm = 0.0;
+  double initial_rad = 0.0;
+};
+struct KinematicPlantConfig {
+  std::vector<KinematicJoint> joints;  // every drive of the layout must be here (by name)
+  double time_constant_s = 0.020;
+  double period_s = 0.005;  // one SYNC cycle
+  double robot_mass_kg = 0.0;
+  double gravity_m_s2 = 9.81;
+};
+
 // Ground truth the controller cannot see, and the emulator's own counters.
 struct EmulatorSummary {
   int64_t cycles = 0;
@@ -58,6 +83,9 @@ class Emulator {
   // messages of every node go to `out`.
   [[nodiscard]] EmulatorStatus configure(PhysicsWorld& world, const EmulatorConfig& config,
                                          const BusQueues& out);
+  // The bus-timing bench: no world (see KinematicPlantConfig).
+  [[nodiscard]] EmulatorStatus configure(const KinematicPlantConfig& plant,
+                                         const EmulatorConfig& config, const BusQueues& out);
   void on_frame(int bus, const CanFrame& frame, const BusQueues& out);
   [[nodiscard]] bool cycle_due() const;
   [[nodiscard]] EmulatorStatus run_cycle(const BusQueues& out);
@@ -87,9 +115,22 @@ class Emulator {
   static constexpr int kNoNode = -1;
   static constexpr int kSensorBase = 100;  // route_ values >= this are sensors
 
+  // The node set on the layout; `plant` answers joint_index / joint limits / ft_index / is_imu.
+  template <typename Plant>
+  EmulatorStatus configure_nodes(const Plant& plant, const EmulatorConfig& config,
+                                 const BusQueues& out);
   void update_ground_truth();
+  void step_kinematic();
 
   PhysicsWorld* world_ = nullptr;
+  bool configured_ = false;
+  bool kinematic_ = false;
+  // Kinematic plant: the continuous positions (the sample is their encoder reading), the lag's
+  // per-cycle factor 1 - exp(-period / tau), the period and the constant sensor values.
+  int kin_joint_count_ = 0;
+  std::array<double, kMaxJoints> kin_q_rad_{};
+  double kin_alpha_ = 0.0;
+  double kin_period_s_ = 0.005;
   EmulatorConfig config_;
   std::array<DriveSlot, hal::can::kLayoutJointCount> drives_{};
   std::array<SensorSlot, hal::can::kLayoutForceSensorCount + 1> sensors_{};
