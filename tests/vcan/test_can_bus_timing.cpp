@@ -37,6 +37,7 @@
 #include "hal/can/socketcan_bus.hpp"
 #include "hal/deadline_timer.hpp"
 #include "sim/urdf_description.hpp"
+#include "vcan_interfaces.hpp"
 
 namespace {
 
@@ -57,22 +58,6 @@ int wait_child(pid_t pid, int timeout_ms) {
     sleep_ms(10);
   }
   return -1;
-}
-
-std::array<std::string, hc::kBusCount> iface_names() {
-  std::array<std::string, hc::kBusCount> names{"vcan0", "vcan1", "vcan2", "vcan3"};
-  if (const char* env = std::getenv("VCAN_IFACES")) {
-    std::string s(env);
-    std::size_t pos = 0;
-    for (auto& n : names) {
-      const std::size_t b = s.find_first_not_of(' ', pos);
-      if (b == std::string::npos) break;
-      const std::size_t e = s.find(' ', b);
-      n = s.substr(b, e == std::string::npos ? std::string::npos : e - b);
-      pos = e == std::string::npos ? s.size() : e;
-    }
-  }
-  return names;
 }
 
 // The NMT stop to every node on every bus (the master's end of the run: the emulator exits).
@@ -155,7 +140,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "bus-timing: bad --cycles / --drain-slack-us\n");
     return 2;
   }
-  const auto ifaces = iface_names();
+  const auto ifaces = vcan_test::interface_names();
   // The 5 ms; --period-ms measures what a slower host holds.
   const auto kPeriodNs = static_cast<int64_t>(period_ms * 1e6 + 0.5);
 

@@ -29,6 +29,7 @@
 #include "hal/can/pdo.hpp"
 #include "hal/can/socketcan_bus.hpp"
 #include "test_can_master_util.hpp"
+#include "vcan_interfaces.hpp"
 
 namespace hal::can {
 namespace {
@@ -36,23 +37,8 @@ namespace {
 constexpr double kRadPerCount = 6.283185307179586476925 / 262144.0;
 constexpr int64_t kPeriod = 5'000'000;
 
-std::array<std::string, 4> iface_names() {
-  std::array<std::string, 4> names{"vcan0", "vcan1", "vcan2", "vcan3"};
-  if (const char* env = std::getenv("VCAN_IFACES")) {
-    std::string s(env);
-    std::size_t pos = 0;
-    for (auto& n : names) {
-      const std::size_t b = s.find_first_not_of(' ', pos);
-      if (b == std::string::npos) break;
-      const std::size_t e = s.find(' ', b);
-      n = s.substr(b, e == std::string::npos ? std::string::npos : e - b);
-      pos = e == std::string::npos ? s.size() : e;
-    }
-  }
-  return names;
-}
 const std::array<std::string, 4>& ifaces() {
-  static const auto names = iface_names();
+  static const auto names = vcan_test::interface_names();
   return names;
 }
 

@@ -18,29 +18,15 @@
 #include "alloc_counter.hpp"
 #include "hal/can/frame_queue.hpp"
 #include "hal/can/socketcan_bus.hpp"
+#include "vcan_interfaces.hpp"
 
 namespace hal::can {
 namespace {
 
 constexpr int64_t kWaitNs = 1'000'000'000;  // generous: frames arrive in microseconds
 
-std::array<std::string, 4> iface_names() {
-  std::array<std::string, 4> names{"vcan0", "vcan1", "vcan2", "vcan3"};
-  if (const char* env = std::getenv("VCAN_IFACES")) {
-    std::string s(env);
-    std::size_t pos = 0;
-    for (auto& n : names) {
-      const std::size_t b = s.find_first_not_of(' ', pos);
-      if (b == std::string::npos) break;
-      const std::size_t e = s.find(' ', b);
-      n = s.substr(b, e == std::string::npos ? std::string::npos : e - b);
-      pos = e == std::string::npos ? s.size() : e;
-    }
-  }
-  return names;
-}
 const std::string& bus_name(int i) {
-  static const auto names = iface_names();
+  static const auto names = vcan_test::interface_names();
   return names[static_cast<std::size_t>(i)];
 }
 
