@@ -30,7 +30,9 @@ if command -v candump >/dev/null; then
   # kernel's receive timestamps; every frame of the four buses.
   # -r: a 4 MB receive buffer (candump reads one frame per system call); -d: drops are written
   # into the log (tests/vcan/check_candump.py fails on them: a lossy capture proves nothing).
-  candump -L -d -r 4194304 $ifaces > "$out/candump.log" &
+  # nice -15: candump reads one frame per system call and must drain the sockets as the frames
+  # come, also on a single loaded CPU (User-Mode Linux), or the buffers overflow over minutes.
+  nice -n -15 candump -L -d -r 4194304 $ifaces > "$out/candump.log" &
   pids+=($!)
 fi
 # shellcheck disable=SC2086  # EMULATOR_ARGS: words on purpose (fault injection flags)
