@@ -16,7 +16,8 @@ add_library(balance
   src/contact_transition.cpp
   src/region_worker.cpp
 )
-target_include_directories(balance PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(balance PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(balance PUBLIC Eigen3::Eigen Threads::Threads)
 rt_target_options(balance)
 

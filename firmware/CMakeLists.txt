@@ -38,9 +38,8 @@ if(TARGET sim_hal AND TARGET hrp4_description)
   tool_target_options(firmware_cli)
 
   # The command-line program (argument parsing and file-system setup: tool flags). --plots runs
-  # scripts/plot-log.py of this source tree.
+  # the installed share/hrp4_balance/scripts/plot-log.py (hrp4/data_dir.hpp).
   add_executable(hrp4-controller src/main.cpp)
-  target_link_libraries(hrp4-controller PRIVATE firmware_cli hal_can_protocol)
-  target_compile_definitions(hrp4-controller PRIVATE HRP4_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  target_link_libraries(hrp4-controller PRIVATE firmware_cli hal_can_protocol hrp4_data_path)
   tool_target_options(hrp4-controller)
 endif()

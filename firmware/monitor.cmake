@@ -2,8 +2,8 @@
 # the first fault of the tick, see input_monitor.hpp). Called by the control thread every tick:
 # real-time flags, no allocation.
 add_library(firmware_monitor
-  ${CMAKE_CURRENT_LIST_DIR}/src/input_monitor.cpp
+  src/input_monitor.cpp
 )
-target_include_directories(firmware_monitor PUBLIC ${CMAKE_CURRENT_LIST_DIR}/include)
+target_include_directories(firmware_monitor PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(firmware_monitor PUBLIC hal)
 rt_target_options(firmware_monitor)

@@ -6,14 +6,13 @@ add_library(hal
   src/lifecycle.cpp
   src/deadline_timer.cpp
 )
-target_include_directories(hal PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(hal PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                      $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(hal PUBLIC Eigen3::Eigen)
 rt_target_options(hal)
 
 # The CAN backend (issue 5): the CANopen / CiA 402 protocol (pure encode / decode, state
 # machines, bus layout and budget) and the SocketCAN bus and master. Each part in its own file.
-foreach(_part can_protocol socketcan can_master)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_part}.cmake)
-    include(${CMAKE_CURRENT_SOURCE_DIR}/${_part}.cmake)
-  endif()
-endforeach()
+include(${CMAKE_CURRENT_SOURCE_DIR}/can_protocol.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/socketcan.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/can_master.cmake)

@@ -3,7 +3,8 @@
 # ours and links nothing but libc.
 # batch_io: sendmmsg / recvmmsg, one system call per bus and direction (~80 us each under
 # User-Mode Linux), for the master and the emulated drives.
-add_library(hal_socketcan ${CMAKE_CURRENT_SOURCE_DIR}/src/can/socketcan_bus.cpp
-                          ${CMAKE_CURRENT_SOURCE_DIR}/src/can/batch_io.cpp)
-target_include_directories(hal_socketcan PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+add_library(hal_socketcan src/can/socketcan_bus.cpp
+                          src/can/batch_io.cpp)
+target_include_directories(hal_socketcan PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                                $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 rt_target_options(hal_socketcan)

@@ -1,9 +1,13 @@
 # Robot descriptions shipped with the product (ours) and their C++ helpers.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/hrp4.cpp)
+
+# hrp4_data_path: finds the installed data (share/hrp4_balance) from the running program's
+# location (hrp4/data_dir.hpp). Also the include path of the header-only hrp4/half_sitting.hpp.
+add_library(hrp4_data_path src/data_dir.cpp)
+target_include_directories(hrp4_data_path PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+rt_target_options(hrp4_data_path)
+
+if(WBC_BUILD_LOADERS)
   add_library(hrp4_description src/hrp4.cpp)
-  target_include_directories(hrp4_description PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-  target_link_libraries(hrp4_description PUBLIC wbc wbc_loaders)
-  target_compile_definitions(hrp4_description PRIVATE
-    HRP4_DESCRIPTION_DIR="${CMAKE_CURRENT_SOURCE_DIR}/hrp4")
+  target_link_libraries(hrp4_description PUBLIC hrp4_data_path wbc wbc_loaders)
   rt_target_options(hrp4_description)
 endif()

@@ -6,16 +6,17 @@ if(PkgConfig_FOUND)
   pkg_check_modules(ODE QUIET IMPORTED_TARGET ode)
 endif()
 if(NOT TARGET PkgConfig::ODE)
-  message(WARNING "ODE (libode-dev) not found: sim_physics is not built (SIM_BUILD_PHYSICS=OFF to silence)")
-  return()
+  message(FATAL_ERROR "ODE (libode-dev) not found: install it, or configure with "
+                      "-DSIM_BUILD_PHYSICS=OFF for a build without the simulation")
 endif()
-include(${CMAKE_SOURCE_DIR}/toolchain/tinyxml2.cmake)
+include(${PROJECT_SOURCE_DIR}/toolchain/tinyxml2.cmake)
 
 add_library(sim_physics
   src/physics_world.cpp
   src/urdf_description.cpp
 )
-target_include_directories(sim_physics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(sim_physics PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(sim_physics PUBLIC Eigen3::Eigen PRIVATE PkgConfig::ODE tinyxml2::tinyxml2)
 # Debian's libode is the double-precision build; the headers default to dDOUBLE, say it anyway.
 target_compile_definitions(sim_physics PRIVATE dIDEDOUBLE)
@@ -24,12 +25,11 @@ rt_target_options(sim_physics)
 # sim_hal: the simulation backend of the HAL (sim::SimRobotHal, hal::RobotHal over a
 # PhysicsWorld). Kept out of sim_physics so that the physics stays HAL-agnostic.
 add_library(sim_hal src/sim_robot_hal.cpp)
-target_include_directories(sim_hal PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(sim_hal PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(sim_hal PUBLIC hal sim_physics)
 rt_target_options(sim_hal)
 
 # The emulated HRP-4 CAN nodes (issue 5): joint drives, force-torque and IMU nodes on the bus,
 # with this physics behind them. In its own file.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/can_emulator.cmake)
-  include(${CMAKE_CURRENT_SOURCE_DIR}/can_emulator.cmake)
-endif()
+include(${CMAKE_CURRENT_SOURCE_DIR}/can_emulator.cmake)

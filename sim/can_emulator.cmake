@@ -2,11 +2,6 @@
 # FT / IMU nodes, the node set on the four buses with the physics behind it, fault injection),
 # frames in / frames out, no sockets. hrp4-joint-emulator: the executable that runs it on four
 # SocketCAN interfaces.
-if(NOT TARGET hal_can_protocol OR NOT TARGET hal_socketcan)
-  message(WARNING "hal_can_protocol / hal_socketcan missing: the CAN emulator is not built")
-  return()
-endif()
-
 add_library(sim_can_emulator
   src/can_emulator/node_comm.cpp
   src/can_emulator/emulated_drive.cpp
@@ -14,16 +9,15 @@ add_library(sim_can_emulator
   src/can_emulator/fault_injection.cpp
   src/can_emulator/emulator.cpp
 )
-target_include_directories(sim_can_emulator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(sim_can_emulator PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                                   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(sim_can_emulator PUBLIC sim_physics hal_can_protocol)
 rt_target_options(sim_can_emulator)
 
 if(NOT CMAKE_CROSSCOMPILING OR BALANCE_BUILD_TOOLS)
   add_executable(hrp4-joint-emulator src/can_emulator/main.cpp)
-  target_link_libraries(hrp4-joint-emulator PRIVATE sim_can_emulator hal_socketcan)
-  # Only the half-sitting table (header-only, no wbc): models/include/hrp4/half_sitting.hpp.
-  target_include_directories(hrp4-joint-emulator PRIVATE ${CMAKE_SOURCE_DIR}/models/include)
-  target_compile_definitions(hrp4-joint-emulator PRIVATE
-    HRP4_EMULATOR_URDF="${CMAKE_SOURCE_DIR}/models/hrp4/hrp4.urdf")
+  # hrp4_data_path: the robot description found at run time (models/include/hrp4/data_dir.hpp);
+  # it also carries the half-sitting table (header-only, no wbc): hrp4/half_sitting.hpp.
+  target_link_libraries(hrp4-joint-emulator PRIVATE sim_can_emulator hal_socketcan hrp4_data_path)
   rt_target_options(hrp4-joint-emulator)
 endif()

@@ -3,7 +3,7 @@
 if(BALANCE_GTEST_FROM_SOURCE)
   set(INSTALL_GTEST OFF CACHE BOOL "" FORCE)
   set(BUILD_GMOCK OFF CACHE BOOL "" FORCE)
-  add_subdirectory(${BALANCE_GTEST_FROM_SOURCE} ${CMAKE_BINARY_DIR}/googletest EXCLUDE_FROM_ALL)
+  add_subdirectory(${BALANCE_GTEST_FROM_SOURCE} ${PROJECT_BINARY_DIR}/googletest EXCLUDE_FROM_ALL)
   if(NOT TARGET GTest::gtest_main)
     add_library(GTest::gtest_main ALIAS gtest_main)
   endif()
@@ -13,16 +13,18 @@ endif()
 include(GoogleTest)
 
 # Where the shared reference data lives (absent in a user's clone: those tests skip).
-get_filename_component(BALANCE_SHARED_DIR ${CMAKE_SOURCE_DIR}/../shared ABSOLUTE)
+get_filename_component(BALANCE_SHARED_DIR ${PROJECT_SOURCE_DIR}/../shared ABSOLUTE)
 
 function(balance_add_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE balance GTest::gtest_main ${T_LIBS})
   tool_target_options(${name})
-  target_compile_definitions(${name} PRIVATE
+  # EIGEN_NO_AUTOMATIC_RESIZING: as the real-time libraries (toolchain/flags.cmake), which no
+  # longer pass it on to their consumers.
+  target_compile_definitions(${name} PRIVATE EIGEN_NO_AUTOMATIC_RESIZING
     BALANCE_SHARED_DIR="${BALANCE_SHARED_DIR}"
-    BALANCE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+    BALANCE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   # One label joining all of them ("unit:oracle"): CMake 3.25's gtest_discover_tests cannot
   # pass a list-valued property, and ctest -L / -LE take regular expressions, so
   # `ctest -L oracle` and `-LE slow` still select by any part.
@@ -34,16 +36,12 @@ add_subdirectory(support)
 add_subdirectory(unit)
 add_subdirectory(wbc)
 add_subdirectory(hal)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/CMakeLists.txt)
-  add_subdirectory(fuzz)  # libFuzzer targets (clang), after hal/ (its protocol sources)
-endif()
+add_subdirectory(fuzz)  # libFuzzer targets (clang), after hal/ (its protocol sources)
 if(TARGET sim_physics)
   add_subdirectory(sim)
 endif()
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/firmware/CMakeLists.txt)
-  add_subdirectory(firmware)
-endif()
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/vcan/CMakeLists.txt AND NOT CMAKE_CROSSCOMPILING)
+add_subdirectory(firmware)
+if(NOT CMAKE_CROSSCOMPILING)
   add_subdirectory(vcan)
 endif()
 if(BALANCE_BUILD_TOOLS)

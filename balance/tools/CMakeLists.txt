@@ -2,7 +2,7 @@
 # command-line program. Not real-time: exceptions allowed, same warnings.
 find_package(nlohmann_json 3.2 REQUIRED)
 
-include(${CMAKE_SOURCE_DIR}/toolchain/tinyxml2.cmake)
+include(${PROJECT_SOURCE_DIR}/toolchain/tinyxml2.cmake)
 
 add_library(balance_io STATIC
   contact_set_io.cpp

@@ -20,6 +20,7 @@
 #include "firmware/control_loop.hpp"
 #include "firmware/summary_json.hpp"
 #include "hal/can/bus_budget.hpp"
+#include "hrp4/data_dir.hpp"
 
 extern char** environ;
 
@@ -64,10 +65,10 @@ std::string python_with_matplotlib() {
   return {};
 }
 
-// Plots the log into dir with scripts/plot-log.py of this source tree; false (with a message
-// on stderr) when it could not.
+// Plots the log into dir with the installed scripts/plot-log.py (hrp4/data_dir.hpp); false (with a
+// message on stderr) when it could not.
 bool plot_log(const std::string& log_path, const std::string& dir) {
-  const std::string script = std::string(HRP4_SOURCE_DIR) + "/scripts/plot-log.py";
+  const std::string script = hrp4::data_path("scripts/plot-log.py");
   std::error_code ec;
   if (!fs::exists(script, ec)) {
     std::fprintf(stderr, "hrp4-controller: plots: %s not found\n", script.c_str());

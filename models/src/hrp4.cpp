@@ -1,7 +1,9 @@
 #include "hrp4/hrp4.hpp"
 
 #include <cmath>
+#include <string>
 
+#include "hrp4/data_dir.hpp"
 #include "wbc/urdf_loader.hpp"
 
 namespace hrp4 {
@@ -35,8 +37,14 @@ wbc::Isometry3 frame_in_base(const wbc::Model& model, const wbc::VectorJ& joints
 
 }  // namespace
 
-const char* default_urdf_path() { return HRP4_DESCRIPTION_DIR "/hrp4.urdf"; }
-const char* default_rsdf_path() { return HRP4_DESCRIPTION_DIR "/hrp4.rsdf"; }
+const char* default_urdf_path() {
+  static const std::string path = data_path("models/hrp4/hrp4.urdf");
+  return path.c_str();
+}
+const char* default_rsdf_path() {
+  static const std::string path = data_path("models/hrp4/hrp4.rsdf");
+  return path.c_str();
+}
 
 bool set_half_sitting(const wbc::Model& model, wbc::Configuration& q) {
   const int right = model.find_frame(kRightSole);

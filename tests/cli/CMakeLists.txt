@@ -1,7 +1,7 @@
 # Command-line tests of balance-region: exit codes, error messages naming the file and the
 # field, empty stdout on error, the JSON output's shape. Driver: run_cli.cmake.
 set(CLI_IN ${CMAKE_CURRENT_SOURCE_DIR}/inputs)
-set(CLI_DATA ${CMAKE_SOURCE_DIR}/tests/data)
+set(CLI_DATA ${PROJECT_SOURCE_DIR}/tests/data)
 set(CLI_OUT ${CMAKE_CURRENT_BINARY_DIR})
 
 # balance_cli_test(name RC code [ARGS a b ...] [STDERR regex] [STDOUT regex] [STATUS s]

@@ -6,5 +6,5 @@ if(TARGET firmware_estimator AND TARGET sim_physics AND TARGET hrp4_description)
     LIBS firmware_estimator hrp4_description sim_physics alloc_counter
     LABELS unit)
   target_compile_definitions(test_state_estimator PRIVATE
-    SIM_HRP4_URDF="${CMAKE_SOURCE_DIR}/models/hrp4/hrp4.urdf")
+    SIM_HRP4_URDF="${PROJECT_SOURCE_DIR}/models/hrp4/hrp4.urdf")
 endif()

@@ -5,8 +5,6 @@ balance_add_test(test_deadline_timer SOURCES test_deadline_timer.cpp LIBS hal LA
 
 # The CAN backend's tests, one file per part (the vcan tests that need a CAN kernel are in
 # tests/vcan).
-foreach(_part can_protocol socketcan can_master)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_part}.cmake)
-    include(${CMAKE_CURRENT_SOURCE_DIR}/${_part}.cmake)
-  endif()
-endforeach()
+include(${CMAKE_CURRENT_SOURCE_DIR}/can_protocol.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/socketcan.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/can_master.cmake)

@@ -3,10 +3,10 @@
 function(sim_add_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   balance_add_test(${name} SOURCES ${T_SOURCES} LIBS sim_physics ${T_LIBS} LABELS ${T_LABELS})
-  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/models/include
-                                             ${CMAKE_SOURCE_DIR}/wbc/include)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/models/include
+                                             ${PROJECT_SOURCE_DIR}/wbc/include)
   target_compile_definitions(${name} PRIVATE
-    SIM_HRP4_URDF="${CMAKE_SOURCE_DIR}/models/hrp4/hrp4.urdf")
+    SIM_HRP4_URDF="${PROJECT_SOURCE_DIR}/models/hrp4/hrp4.urdf")
 endfunction()
 
 if(TARGET wbc_loaders)  # the controller's URDF loader is the mass / kinematics oracle
@@ -24,10 +24,8 @@ if(BALANCE_BUILD_BENCH AND NOT CMAKE_CROSSCOMPILING)
   add_executable(sim_physics_bench physics_world_bench.cpp)
   target_link_libraries(sim_physics_bench PRIVATE sim_physics benchmark::benchmark)
   target_compile_definitions(sim_physics_bench PRIVATE
-    SIM_HRP4_URDF="${CMAKE_SOURCE_DIR}/models/hrp4/hrp4.urdf")
+    SIM_HRP4_URDF="${PROJECT_SOURCE_DIR}/models/hrp4/hrp4.urdf")
   tool_target_options(sim_physics_bench)
 endif()
 
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/can_emulator.cmake)
-  include(${CMAKE_CURRENT_SOURCE_DIR}/can_emulator.cmake)
-endif()
+include(${CMAKE_CURRENT_SOURCE_DIR}/can_emulator.cmake)

@@ -39,16 +39,16 @@ if(BALANCE_NO_MALLOC_CHECK AND TARGET alloc_counter)
   # Built from the library's own sources with EIGEN_RUNTIME_NO_MALLOC force-included, so that
   # Eigen's run-time check covers the library's code, not only the test's.
   get_target_property(_balance_sources balance SOURCES)
-  list(TRANSFORM _balance_sources PREPEND ${CMAKE_SOURCE_DIR}/balance/)
+  list(TRANSFORM _balance_sources PREPEND ${PROJECT_SOURCE_DIR}/balance/)
   add_executable(test_region_no_alloc test_region_no_alloc.cpp ${_balance_sources})
-  target_include_directories(test_region_no_alloc PRIVATE ${CMAKE_SOURCE_DIR}/balance/include)
+  target_include_directories(test_region_no_alloc PRIVATE ${PROJECT_SOURCE_DIR}/balance/include)
   target_link_libraries(test_region_no_alloc PRIVATE Eigen3::Eigen Threads::Threads alloc_counter
                         GTest::gtest_main)
   tool_target_options(test_region_no_alloc)
   target_compile_options(test_region_no_alloc PRIVATE
-    -include ${CMAKE_SOURCE_DIR}/tests/support/eigen_no_malloc.hpp)
+    -include ${PROJECT_SOURCE_DIR}/tests/support/eigen_no_malloc.hpp)
   target_compile_definitions(test_region_no_alloc PRIVATE
-    BALANCE_SHARED_DIR="${BALANCE_SHARED_DIR}" BALANCE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+    BALANCE_SHARED_DIR="${BALANCE_SHARED_DIR}" BALANCE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(test_region_no_alloc DISCOVERY_TIMEOUT 120
                        PROPERTIES LABELS "unit:noalloc")
 endif()

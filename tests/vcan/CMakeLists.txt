@@ -2,7 +2,7 @@
 # host kernel has vcan, else inside a qemu VM booted from Debian's kernel (label `vcan`; the
 # first run downloads the kernel once into $VCAN_VM_WORK, default ~/.cache/hrp4-vcan-vm).
 # One add_test per binary: gtest discovery would run the binary on the host, which cannot.
-set(BALANCE_VCAN_VM ${CMAKE_SOURCE_DIR}/toolchain/vcan-vm.sh)
+set(BALANCE_VCAN_VM ${PROJECT_SOURCE_DIR}/toolchain/vcan-vm.sh)
 
 # tc (iproute2) and sch_tbf let the bus-layer test build a slow transmit queue (EAGAIN /
 # ENOBUFS); without tc that test case skips.

@@ -27,7 +27,7 @@ if(TARGET hrp4-joint-emulator AND TARGET hal_can_master AND NOT CMAKE_CROSSCOMPI
   target_link_libraries(test_can_bus_timing PRIVATE hal_can_master sim_physics)
   target_compile_definitions(test_can_bus_timing PRIVATE
     HRP4_JOINT_EMULATOR="$<TARGET_FILE:hrp4-joint-emulator>"
-    HRP4_URDF="${CMAKE_SOURCE_DIR}/models/hrp4/hrp4.urdf")
+    HRP4_URDF="${PROJECT_SOURCE_DIR}/models/hrp4/hrp4.urdf")
   tool_target_options(test_can_bus_timing)
   add_dependencies(test_can_bus_timing hrp4-joint-emulator)
   find_program(BALANCE_CANDUMP candump)
@@ -42,7 +42,7 @@ if(TARGET hrp4-joint-emulator AND TARGET hal_can_master AND NOT CMAKE_CROSSCOMPI
     add_test(NAME vcan_bus_timing
       COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/bus_timing.sh
               ${CMAKE_CURRENT_BINARY_DIR}/bus_timing $<TARGET_FILE:test_can_bus_timing>
-              $<TARGET_FILE:hrp4-joint-emulator> ${CMAKE_SOURCE_DIR}/models/hrp4/hrp4.urdf
+              $<TARGET_FILE:hrp4-joint-emulator> ${PROJECT_SOURCE_DIR}/models/hrp4/hrp4.urdf
               ${BALANCE_CANDUMP})
     set_tests_properties(vcan_bus_timing PROPERTIES LABELS "vcan:realtime" TIMEOUT 300)
   endif()

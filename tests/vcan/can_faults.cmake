@@ -3,8 +3,8 @@
 find_package(Python3 COMPONENTS Interpreter)
 if(TARGET hrp4-controller AND TARGET hrp4-joint-emulator AND Python3_Interpreter_FOUND)
   add_test(NAME vcan_controller_faults
-    COMMAND bash ${CMAKE_SOURCE_DIR}/toolchain/vcan-uml.sh --ifaces "vcan0 vcan1 vcan2 vcan3"
+    COMMAND bash ${PROJECT_SOURCE_DIR}/toolchain/vcan-uml.sh --ifaces "vcan0 vcan1 vcan2 vcan3"
             --timeout 1500 -- bash ${CMAKE_CURRENT_SOURCE_DIR}/run_can_faults.sh
-            ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/faults)
+            ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/faults)
   set_tests_properties(vcan_controller_faults PROPERTIES LABELS vcan TIMEOUT 1800)
 endif()

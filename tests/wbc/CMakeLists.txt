@@ -2,11 +2,9 @@
 function(wbc_add_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   balance_add_test(${name} SOURCES ${T_SOURCES} LIBS wbc ${T_LIBS} LABELS ${T_LABELS})
-  target_compile_definitions(${name} PRIVATE WBC_MODELS_DIR="${CMAKE_SOURCE_DIR}/models")
+  target_compile_definitions(${name} PRIVATE WBC_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 endfunction()
 
 foreach(part qp model hrp4 dynamics oracle controller)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
-    add_subdirectory(${part})
-  endif()
+  add_subdirectory(${part})
 endforeach()

@@ -11,7 +11,7 @@
 
 namespace hrp4 {
 
-// Absolute paths of the bundled files (fixed at build time).
+// Paths of the bundled files, under the data directory found at run time (hrp4/data_dir.hpp).
 [[nodiscard]] const char* default_urdf_path();
 [[nodiscard]] const char* default_rsdf_path();
 

@@ -16,6 +16,7 @@
 
 #include "hal/can/batch_io.hpp"  // sendmmsg / recvmmsg: one system call per bus and direction
 #include "hal/can/socketcan_bus.hpp"
+#include "hrp4/data_dir.hpp"
 #include "hrp4/half_sitting.hpp"
 #include "sim/can_emulator/emulator.hpp"
 #include "sim/urdf_description.hpp"
@@ -140,7 +141,7 @@ void receive(int b) {
 int main(int argc, char** argv) {
   std::array<std::string, hc::kBusCount> ifaces = {"vcan0", "vcan1", "vcan2", "vcan3"};
   std::string scene_name = "box-12.5kg";
-  std::string urdf = HRP4_EMULATOR_URDF;
+  std::string urdf = hrp4::data_path("models/hrp4/hrp4.urdf");
   std::string summary_path;
   double stiffness = 100.0, table_offset_m = 0.0;
   long long response_delay_us = 0, max_cycles = 0;

@@ -19,5 +19,5 @@ if(BALANCE_BUILD_BENCH AND NOT CMAKE_CROSSCOMPILING)
   target_link_libraries(bench_wbc_dynamics PRIVATE wbc ${_dyn_libs} benchmark::benchmark)
   tool_target_options(bench_wbc_dynamics)
   target_compile_definitions(bench_wbc_dynamics PRIVATE
-    WBC_MODELS_DIR="${CMAKE_SOURCE_DIR}/models" BALANCE_SHARED_DIR="${BALANCE_SHARED_DIR}")
+    WBC_MODELS_DIR="${PROJECT_SOURCE_DIR}/models" BALANCE_SHARED_DIR="${BALANCE_SHARED_DIR}")
 endif()

@@ -2,7 +2,7 @@
 # MuJoCo and ODE; the product never links them). The tests convert each URDF themselves
 # (urdf_tree.cpp, tinyxml2), independently of wbc::load_urdf_file.
 if(BALANCE_ORACLE_TESTS)
-  include(${CMAKE_SOURCE_DIR}/toolchain/tinyxml2.cmake)
+  include(${PROJECT_SOURCE_DIR}/toolchain/tinyxml2.cmake)
   find_library(MUJOCO_LIB mujoco REQUIRED)
   find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)
   find_library(ODE_LIB ode REQUIRED)
