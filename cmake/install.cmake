@@ -95,3 +95,12 @@ configure_file(${PROJECT_SOURCE_DIR}/cmake/hrp4_balance.pc.in
                ${PROJECT_BINARY_DIR}/hrp4_balance.pc @ONLY)
 install(FILES ${PROJECT_BINARY_DIR}/hrp4_balance.pc
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
+# Everything `cmake --install` copies (scripts/test-package.sh builds just this).
+set(_installable ${_targets})
+foreach(_target balance-region hrp4-controller hrp4-joint-emulator _hrp4_balance)
+  if(TARGET ${_target})
+    list(APPEND _installable ${_target})
+  endif()
+endforeach()
+add_custom_target(hrp4_balance_installable DEPENDS ${_installable})

@@ -9,6 +9,7 @@ echo "== host Release build"
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j "$jobs"
 ctest --test-dir build --output-on-failure -j "$jobs"
+bash scripts/test-package.sh build  # install, outside project, moved prefix, Python
 
 echo "== AddressSanitizer + UndefinedBehaviorSanitizer build (unit and CLI tests)"
 cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
