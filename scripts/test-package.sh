@@ -3,7 +3,8 @@
 # configured by scripts/test.sh) into a temporary prefix, checks that no installed file names
 # the source or build tree, builds and runs the outside project examples/consumer (CMake
 # find_package) and the same program through pkg-config, compiles every installed header on
-# its own, then MOVES the prefix and runs from there the installed balance-region,
+# its own, builds the same program in a parent project that add_subdirectory()s this one, then
+# MOVES the prefix and runs from there the installed balance-region,
 # hrp4-controller (a 1 s force-regulation run with plots) and the Python module (a region and
 # the plotting example), and re-configures the outside project against the moved prefix.
 set -euo pipefail
@@ -54,6 +55,12 @@ step "every installed header compiles on its own"
   xargs -P "$jobs" -I{} sh -c 'echo "#include \"{}\"" | g++ -std=c++20 -fsyntax-only \
     -I"$1/include" -I/usr/include/eigen3 -x c++ - || { echo "header {}" >&2; exit 255; }' \
     _ "$prefix" || fail "an installed header does not compile alone"
+
+step "parent project with add_subdirectory() (no install; only balance is built)"
+cmake -S examples/subproject -B "$work/subproject" -G Ninja -DCMAKE_BUILD_TYPE=Release \
+  -DHRP4_BALANCE_SOURCE_DIR="$src" >/dev/null
+cmake --build "$work/subproject" -j "$jobs" --target two_feet_region >/dev/null
+"$work/subproject/two_feet_region" >/dev/null
 
 step "move the prefix to $work/moved"
 mv "$prefix" "$work/moved"
