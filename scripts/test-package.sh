@@ -43,6 +43,7 @@ cmake -S examples/consumer -B "$work/consumer" -G Ninja -DCMAKE_BUILD_TYPE=Relea
   -DCMAKE_PREFIX_PATH="$prefix" >/dev/null
 cmake --build "$work/consumer" >/dev/null
 "$work/consumer/two_feet_region"
+"$work/consumer/robot_model" "$prefix/share/hrp4_balance/models/hrp4/hrp4.urdf"
 
 step "the same program through pkg-config"
 # shellcheck disable=SC2046
@@ -102,4 +103,5 @@ cmake -S examples/consumer -B "$work/consumer-moved" -G Ninja -DCMAKE_BUILD_TYPE
   -DCMAKE_PREFIX_PATH="$prefix" >/dev/null
 cmake --build "$work/consumer-moved" >/dev/null
 "$work/consumer-moved/two_feet_region" >/dev/null
+"$work/consumer-moved/robot_model" "$prefix/share/hrp4_balance/models/hrp4/hrp4.urdf" >/dev/null
 echo "test-package.sh: all package checks passed"

@@ -2,7 +2,7 @@
 # bundled HRP-4 model (hrp4_description).
 if(TARGET firmware_estimator AND TARGET sim_physics AND TARGET hrp4_description)
   balance_add_test(test_state_estimator
-    SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_state_estimator.cpp
+    SOURCES test_state_estimator.cpp
     LIBS firmware_estimator hrp4_description sim_physics alloc_counter
     LABELS unit)
   target_compile_definitions(test_state_estimator PRIVATE

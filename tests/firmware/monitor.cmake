@@ -2,7 +2,7 @@
 # faults, and no allocation per tick.
 if(TARGET firmware_monitor)
   balance_add_test(test_input_monitor
-    SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_input_monitor.cpp
+    SOURCES test_input_monitor.cpp
     LIBS firmware_monitor alloc_counter
     LABELS unit)
 endif()
@@ -10,7 +10,7 @@ endif()
 # ~30 s wall): label slow, as test_scenario.
 if(TARGET firmware_monitor AND TARGET firmware_app)
   balance_add_test(test_input_monitor_sim
-    SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_input_monitor_sim.cpp
+    SOURCES test_input_monitor_sim.cpp
     LIBS firmware_monitor firmware_app
     LABELS unit slow)
 endif()

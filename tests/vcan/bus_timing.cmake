@@ -10,20 +10,20 @@ if(BALANCE_PYTHON3)
   # The checker's own test: parser, ISO 11898-1 bit lengths and the completeness check on a
   # hand-written log (no VM, no vcan).
   add_test(NAME candump_checker
-    COMMAND ${BALANCE_PYTHON3} ${CMAKE_CURRENT_LIST_DIR}/check_candump.py --self-test
-            ${CMAKE_CURRENT_LIST_DIR}/data/candump_sample.log)
+    COMMAND ${BALANCE_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_candump.py --self-test
+            ${CMAKE_CURRENT_SOURCE_DIR}/data/candump_sample.log)
   set_tests_properties(candump_checker PROPERTIES LABELS unit TIMEOUT 60)
 endif()
 
 # The emulator's bench plant (--plant kinematic) without sockets: lag, sensors, configuration.
 if(TARGET sim_can_emulator)
   balance_add_test(sim_can_emulator_kinematic_test
-    SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_can_emulator_kinematic.cpp
+    SOURCES test_can_emulator_kinematic.cpp
     LIBS sim_can_emulator LABELS unit)
 endif()
 
 if(TARGET hrp4-joint-emulator AND TARGET hal_can_master AND NOT CMAKE_CROSSCOMPILING)
-  add_executable(test_can_bus_timing ${CMAKE_CURRENT_LIST_DIR}/test_can_bus_timing.cpp)
+  add_executable(test_can_bus_timing test_can_bus_timing.cpp)
   target_link_libraries(test_can_bus_timing PRIVATE hal_can_master sim_physics)
   target_compile_definitions(test_can_bus_timing PRIVATE
     HRP4_JOINT_EMULATOR="$<TARGET_FILE:hrp4-joint-emulator>"
@@ -40,7 +40,7 @@ if(TARGET hrp4-joint-emulator AND TARGET hal_can_master AND NOT CMAKE_CROSSCOMPI
   option(BALANCE_VCAN_REALTIME_TESTS "Run the 5 ms real-time bus test (needs KVM or native vcan)" OFF)
   if(BALANCE_PYTHON3 AND BALANCE_CANDUMP AND BALANCE_VCAN_REALTIME_TESTS)
     add_test(NAME vcan_bus_timing
-      COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/bus_timing.sh
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bus_timing.sh
               ${CMAKE_CURRENT_BINARY_DIR}/bus_timing $<TARGET_FILE:test_can_bus_timing>
               $<TARGET_FILE:hrp4-joint-emulator> ${PROJECT_SOURCE_DIR}/models/hrp4/hrp4.urdf
               ${BALANCE_CANDUMP})
