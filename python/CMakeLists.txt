@@ -5,8 +5,13 @@
 if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The python3 the module is built for")
 endif()
-find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
-find_package(pybind11 2.6 CONFIG REQUIRED)
+find_package(Python3 COMPONENTS Interpreter Development.Module)
+find_package(pybind11 2.6 CONFIG QUIET)
+if(NOT Python3_Development.Module_FOUND OR NOT pybind11_FOUND)
+  message(FATAL_ERROR "The Python module needs python3-dev and pybind11-dev (for "
+                      "${Python3_EXECUTABLE}): install them (scripts/install-deps.sh) or "
+                      "configure with -DBALANCE_BUILD_PYTHON=OFF")
+endif()
 
 # The module is a shared object: the static libraries it links must be position-independent.
 set_target_properties(balance balance_io PROPERTIES POSITION_INDEPENDENT_CODE ON)

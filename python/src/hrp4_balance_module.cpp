@@ -161,8 +161,15 @@ balance::io::ContactSet parse_contact_set(const py::object& contact_set, std::st
   balance::io::IoResult r;
   if (py::isinstance<py::dict>(contact_set)) {
     *source = "contact_set";
-    const std::string text =
-        py::module_::import("json").attr("dumps")(contact_set).cast<std::string>();
+    // numpy arrays and scalars (positions, normals) as JSON lists and numbers.
+    const py::cpp_function to_list([](const py::object& o) -> py::object {
+      if (py::hasattr(o, "tolist")) return o.attr("tolist")();
+      throw py::type_error("contact_set: " + py::repr(o).cast<std::string>() +
+                           " is not a JSON value");
+    });
+    const std::string text = py::module_::import("json")
+                                 .attr("dumps")(contact_set, py::arg("default") = to_list)
+                                 .cast<std::string>();
     py::gil_scoped_release release;
     r = balance::io::parse_json_contact_set(text, *source, set);
   } else if (py::isinstance<py::str>(contact_set) ||

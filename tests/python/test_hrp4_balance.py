@@ -71,6 +71,17 @@ class AgreesWithCommandLine(unittest.TestCase):
                 self.check_same(hrp4_balance.compute_region(path, **kwargs), cli)
                 self.check_same(hrp4_balance.compute_region(load(name), **kwargs), cli)
 
+    def test_numpy_values_in_the_dict(self):
+        stance = load("hrp4_two_feet.json")
+        for c in stance["contacts"]:
+            c["position"] = np.array(c["position"])
+            c["friction"] = np.float64(c["friction"])
+        path = os.path.join(DATA, "hrp4_two_feet.json")
+        self.check_same(hrp4_balance.compute_region(stance), cli_region(path))
+        stance["contacts"][0]["position"] = object()
+        with self.assertRaisesRegex(TypeError, "contact_set: .* not a JSON value"):
+            hrp4_balance.compute_region(stance)
+
     def test_stabiliplus_xml(self):
         path = os.path.join(INPUTS, "tripod.xml")
         for kwargs, flags in [({}, []), ({"static": True}, ["--static"])]:
