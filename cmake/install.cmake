@@ -91,6 +91,7 @@ install(FILES ${PROJECT_SOURCE_DIR}/toolchain/tinyxml2.cmake
 # --- pkg-config (balance only) ------------------------------------------------------------------
 # prefix relative to the .pc file, so that a moved prefix still works.
 file(RELATIVE_PATH HRP4_BALANCE_PC_TO_PREFIX /prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig /prefix)
+string(REGEX REPLACE "/$" "" HRP4_BALANCE_PC_TO_PREFIX "${HRP4_BALANCE_PC_TO_PREFIX}")
 configure_file(${PROJECT_SOURCE_DIR}/cmake/hrp4_balance.pc.in
                ${PROJECT_BINARY_DIR}/hrp4_balance.pc @ONLY)
 install(FILES ${PROJECT_BINARY_DIR}/hrp4_balance.pc
