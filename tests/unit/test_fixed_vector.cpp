@@ -1,6 +1,8 @@
-#include "balance/fixed_vector.hpp"
-
 #include <gtest/gtest.h>
+
+#include <vector>
+
+#include "balance/fixed_vector.hpp"
 
 namespace {
 
@@ -30,6 +32,27 @@ TEST(FixedVector, ResizeRejectsBeyondCapacity) {
   v.clear();
   v.pop_back();  // harmless on empty
   EXPECT_EQ(v.size(), 0);
+}
+
+// Oracle: std::vector::erase on the same sequence, for every index of every size up to the
+// capacity, plus the out-of-range indices that must change nothing.
+TEST(FixedVector, EraseKeepsOrderLikeStdVector) {
+  constexpr int kCap = 5;
+  for (int n = 0; n <= kCap; ++n) {
+    for (int i = -1; i <= n; ++i) {
+      balance::FixedVector<int, kCap> v;
+      std::vector<int> oracle;
+      for (int k = 0; k < n; ++k) {
+        ASSERT_TRUE(v.push_back(10 * k + 1));
+        oracle.push_back(10 * k + 1);
+      }
+      const bool in_range = i >= 0 && i < n;
+      EXPECT_EQ(v.erase(i), in_range) << "n=" << n << " i=" << i;
+      if (in_range) oracle.erase(oracle.begin() + i);
+      ASSERT_EQ(v.size(), static_cast<int>(oracle.size()));
+      for (int k = 0; k < v.size(); ++k) EXPECT_EQ(v[k], oracle[static_cast<std::size_t>(k)]);
+    }
+  }
 }
 
 }  // namespace

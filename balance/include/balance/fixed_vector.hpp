@@ -20,7 +20,16 @@ class FixedVector {
     if (size_ > 0) --size_;
   }
   void clear() { size_ = 0; }
-  // Grows or shrinks to n (n is clamped to the capacity); returns false if n > capacity.
+  // Removes the item at i, keeping the order of the others (they move down one place);
+  // returns false (nothing changed) when i is not an index of an item.
+  [[nodiscard]] bool erase(int i) {
+    if (i < 0 || i >= size_) return false;
+    for (int k = i; k + 1 < size_; ++k)
+      items_[static_cast<std::size_t>(k)] = items_[static_cast<std::size_t>(k + 1)];
+    --size_;
+    return true;
+  }
+  // Grows or shrinks to n; returns false (size unchanged) when n < 0 or n > capacity.
   [[nodiscard]] bool resize(int n) {
     if (n < 0 || n > Capacity) return false;
     size_ = n;
