@@ -55,8 +55,8 @@ struct PhysicsWorld::OdeStorage {
   std::array<MotorMode, kMaxJoints> motor_state{};
   std::array<uint16_t, kMaxJoints> motor_settled{};
   std::array<double, kMaxJoints> motor_cfm{};
-  std::array<Vec3, kMaxJoints> axis_pre{};
-  std::array<Vec3, kMaxJoints> lever_pre{};
+  std::array<Vector3, kMaxJoints> axis_pre{};
+  std::array<Vector3, kMaxJoints> lever_pre{};
   std::array<BodyState, kMaxBodies + 1> saved{};  // at the start of the substep; then the box
   bool predict = false;
   int64_t redo_count = 0;
@@ -76,15 +76,15 @@ dGeomID G(void* p) { return static_cast<dGeomID>(p); }
 
 void set_tag(dGeomID g, GeomTag tag) { dGeomSetData(g, reinterpret_cast<void*>(tag)); }
 
-Vec3 to_vec(const dReal* v) { return Vec3(v[0], v[1], v[2]); }
+Vector3 to_vec(const dReal* v) { return Vector3(v[0], v[1], v[2]); }
 
-Mat3 to_mat(const dReal* r) {  // ODE dMatrix3: 3 x 4 row-major
-  Mat3 m;
+Matrix3 to_mat(const dReal* r) {  // ODE dMatrix3: 3 x 4 row-major
+  Matrix3 m;
   m << r[0], r[1], r[2], r[4], r[5], r[6], r[8], r[9], r[10];
   return m;
 }
 
-void from_mat(const Mat3& m, dMatrix3 r) {
+void from_mat(const Matrix3& m, dMatrix3 r) {
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) r[4 * i + j] = m(i, j);
     r[4 * i + 3] = 0.0;
@@ -168,48 +168,49 @@ bool ode_ready() {
 // Mass properties accumulated in a body's reference frame.
 struct MassAccum {
   double m = 0.0;
-  Vec3 first = Vec3::Zero();
-  Mat3 inertia_origin = Mat3::Zero();  // about the reference origin
-  void add(double mass, const Vec3& com, const Mat3& inertia_com) {
+  Vector3 first = Vector3::Zero();
+  Matrix3 inertia_origin = Matrix3::Zero();  // about the reference origin
+  void add(double mass, const Vector3& com, const Matrix3& inertia_com) {
     m += mass;
     first += mass * com;
     inertia_origin +=
-        inertia_com + mass * (com.squaredNorm() * Mat3::Identity() - com * com.transpose());
+        inertia_com + mass * (com.squaredNorm() * Matrix3::Identity() - com * com.transpose());
   }
-  [[nodiscard]] Vec3 com() const { return m > 0.0 ? Vec3(first / m) : Vec3::Zero(); }
-  [[nodiscard]] Mat3 inertia_com() const {
-    const Vec3 c = com();
-    return inertia_origin - m * (c.squaredNorm() * Mat3::Identity() - c * c.transpose());
+  [[nodiscard]] Vector3 com() const { return m > 0.0 ? Vector3(first / m) : Vector3::Zero(); }
+  [[nodiscard]] Matrix3 inertia_com() const {
+    const Vector3 c = com();
+    return inertia_origin - m * (c.squaredNorm() * Matrix3::Identity() - c * c.transpose());
   }
 };
 
 struct Piece {
   double m = 0.0;
-  Vec3 com = Vec3::Zero();
-  Mat3 inertia = Mat3::Zero();
+  Vector3 com = Vector3::Zero();
+  Matrix3 inertia = Matrix3::Zero();
 };
 
 // Cuts a link's equivalent uniform box (principal axes of `inertia`, one along `n`) by the plane
 // through `p` with normal `n`; `near` gets the part on the side of `origin`. Fractions are
 // clamped to [2 %, 98 %] so that both ODE bodies keep a mass.
-bool split_box(double m, const Vec3& com, const Mat3& inertia, const Vec3& p, const Vec3& n,
-               const Vec3& origin, Piece& near, Piece& far) {
+bool split_box(double m, const Vector3& com, const Matrix3& inertia, const Vector3& p,
+               const Vector3& n, const Vector3& origin, Piece& near, Piece& far) {
   if (m <= 0.0) return false;
-  Eigen::SelfAdjointEigenSolver<Mat3> es(inertia);
-  const Mat3 V = es.eigenvectors();
-  const Vec3 lam = es.eigenvalues();
+  Eigen::SelfAdjointEigenSolver<Matrix3> es(inertia);
+  const Matrix3 V = es.eigenvectors();
+  const Vector3 lam = es.eigenvalues();
   int k = 0;
   for (int i = 1; i < 3; ++i)
     if (std::abs(V.col(i).dot(n)) > std::abs(V.col(k).dot(n))) k = i;
   if (std::abs(V.col(k).dot(n)) < 0.999) return false;
-  Vec3 d2;  // squared box edge lengths along the principal axes
+  Vector3 d2;  // squared box edge lengths along the principal axes
   for (int i = 0; i < 3; ++i) {
     const int a = (i + 1) % 3, b = (i + 2) % 3;
     d2[i] = std::max(0.0, 6.0 / m * (lam[a] + lam[b] - lam[i]));
   }
   const double h = 0.5 * std::sqrt(d2[k]);
   if (h <= 0.0) return false;
-  const Vec3 u = V.col(k).dot(n) > 0.0 ? Vec3(V.col(k)) : Vec3(-V.col(k));  // = n, principal
+  const Vector3 u =
+      V.col(k).dot(n) > 0.0 ? Vector3(V.col(k)) : Vector3(-V.col(k));  // = n, principal
   const double s_raw = u.dot(p - com);  // plane coordinate from the CoM along u
   const double sigma = u.dot(origin - p) >= 0.0 ? 1.0 : -1.0;
   const double s = std::clamp(s_raw, -h + 0.04 * h, h - 0.04 * h);
@@ -218,9 +219,9 @@ bool split_box(double m, const Vec3& com, const Mat3& inertia, const Vec3& p, co
     const double len = b - a;
     piece.m = m * len / (2.0 * h);
     piece.com = com + u * (0.5 * (a + b));
-    Vec3 e = d2;
+    Vector3 e = d2;
     e[k] = len * len;
-    Vec3 diag;
+    Vector3 diag;
     for (int i = 0; i < 3; ++i) {
       const int a2 = (i + 1) % 3, b2 = (i + 2) % 3;
       diag[i] = piece.m / 12.0 * (e[a2] + e[b2]);
@@ -238,8 +239,8 @@ bool split_box(double m, const Vec3& com, const Mat3& inertia, const Vec3& p, co
   return true;
 }
 
-Pose make_pose(const Mat3& r, const Vec3& p) {
-  Pose t = Pose::Identity();
+Isometry3 make_pose(const Matrix3& r, const Vector3& p) {
+  Isometry3 t = Isometry3::Identity();
   t.linear() = r;
   t.translation() = p;
   return t;
@@ -354,13 +355,13 @@ Status PhysicsWorld::create(const SceneConfig& config) {
     links_.resize(n_links);
     for (int l = 0; l < n_links; ++l) links_[l].name = urdf.links[l].name;
     std::vector<MassAccum> mass;
-    std::vector<Pose> link_in_ref(n_links, Pose::Identity());
+    std::vector<Isometry3> link_in_ref(n_links, Isometry3::Identity());
     std::vector<int> body_parent;  // parent body (-1: root)
     struct GeomSpec {
       int body;
       int ft_part;
-      Pose in_ref;
-      Vec3 size;
+      Isometry3 in_ref;
+      Vector3 size;
     };
     std::vector<GeomSpec> geoms;
     std::vector<MassAccum> far_mass;  // per sensor (build order): the part beyond it, ref frame
@@ -387,15 +388,15 @@ Status PhysicsWorld::create(const SceneConfig& config) {
       body_parent.push_back(parent);
       return static_cast<int>(bodies_.size()) - 1;
     };
-    auto add_inertial = [&](MassAccum& acc, const Pose& in_ref, const UrdfInertial& in) {
+    auto add_inertial = [&](MassAccum& acc, const Isometry3& in_ref, const UrdfInertial& in) {
       if (!in.present || in.mass_kg <= 0.0) return;
-      const Pose t = in_ref * in.origin;
+      const Isometry3 t = in_ref * in.origin;
       acc.add(in.mass_kg, t.translation(), t.linear() * in.inertia * t.linear().transpose());
     };
     Status build = Status::kOk;
     // Depth-first over the tree; bodies are created parents first. `part`: the sensor whose far
     // side the link is on (-1: none).
-    auto process = [&](auto&& self, int link, int body, const Pose& in_ref, int part) -> void {
+    auto process = [&](auto&& self, int link, int body, const Isometry3& in_ref, int part) -> void {
       if (build != Status::kOk) return;
       links_[link].body = body;
       links_[link].ft_part = part;
@@ -413,15 +414,15 @@ Status PhysicsWorld::create(const SceneConfig& config) {
           ft_joint = static_cast<int>(j);
         }
       int far_part = -1;
-      Vec3 plane_p = Vec3::Zero(), plane_n = Vec3::UnitZ();
+      Vector3 plane_p = Vector3::Zero(), plane_n = Vector3::UnitZ();
       if (ft_joint >= 0) {
-        if (!in_ref.isApprox(Pose::Identity()) || part >= 0) {
+        if (!in_ref.isApprox(Isometry3::Identity()) || part >= 0) {
           build = Status::kUnsupportedModel;  // the sensor link must carry its own body
           return;
         }
         far_part = static_cast<int>(fts_.size());
         far_mass.emplace_back();
-        const Pose s = urdf.joints[ft_joint].origin;
+        const Isometry3 s = urdf.joints[ft_joint].origin;
         plane_p = s.translation();
         plane_n = s.linear().col(2);
         FtInfo ft;
@@ -434,9 +435,9 @@ Status PhysicsWorld::create(const SceneConfig& config) {
         const UrdfInertial& in = L.inertial;
         if (in.present && in.mass_kg > 0.0) {
           Piece near_piece, far_piece;
-          const Vec3 com = in.origin.translation();
-          const Mat3 inertia = in.origin.linear() * in.inertia * in.origin.linear().transpose();
-          if (!split_box(in.mass_kg, com, inertia, plane_p, plane_n, Vec3::Zero(), near_piece,
+          const Vector3 com = in.origin.translation();
+          const Matrix3 inertia = in.origin.linear() * in.inertia * in.origin.linear().transpose();
+          if (!split_box(in.mass_kg, com, inertia, plane_p, plane_n, Vector3::Zero(), near_piece,
                          far_piece)) {
             build = Status::kUnsupportedModel;
             return;
@@ -453,21 +454,21 @@ Status PhysicsWorld::create(const SceneConfig& config) {
         if (part >= 0) add_inertial(far_mass[part], in_ref, L.inertial);
       }
       // Which side of the sensor plane an item at `x` (reference frame) is on.
-      const double origin_side = plane_n.dot(Vec3::Zero() - plane_p);
-      auto side = [&](const Vec3& x) {
+      const double origin_side = plane_n.dot(Vector3::Zero() - plane_p);
+      auto side = [&](const Vector3& x) {
         if (far_part < 0) return part;
         const double sx = plane_n.dot(x - plane_p);
         return (sx * origin_side > 0.0 || (sx == 0.0 && origin_side == 0.0)) ? -1 : far_part;
       };
       for (const UrdfBox& b : L.collision_boxes) {
-        const Pose t = in_ref * b.origin;
+        const Isometry3 t = in_ref * b.origin;
         geoms.push_back({body, side(t.translation()), t, b.size_m});
       }
       for (std::size_t j = 0; j < urdf.joints.size(); ++j) {
         const UrdfJoint& uj = urdf.joints[j];
         if (uj.parent != L.name) continue;
         const int child = urdf.link_index(uj.child);
-        const Pose t = in_ref * uj.origin;
+        const Isometry3 t = in_ref * uj.origin;
         const int child_part = static_cast<int>(j) == ft_joint ? far_part : side(t.translation());
         if (uj.type == UrdfJointType::kFixed) {
           self(self, child, body, t, child_part);
@@ -491,11 +492,11 @@ Status PhysicsWorld::create(const SceneConfig& config) {
         const int nb = new_body(body);
         ji.child_body = nb;
         bodies_[nb].parent_joint = joint_slot[j];
-        self(self, child, nb, Pose::Identity(), -1);
+        self(self, child, nb, Isometry3::Identity(), -1);
       }
     };
     const int root_body = new_body(-1);
-    process(process, root, root_body, Pose::Identity(), -1);
+    process(process, root, root_body, Isometry3::Identity(), -1);
     if (build != Status::kOk) return build;
     if (fts_.size() != config.ft_sensor_frames.size()) return Status::kBadConfig;
     // FT order = configured order (renumber the parts).
@@ -560,7 +561,7 @@ Status PhysicsWorld::create(const SceneConfig& config) {
     for (std::size_t b = 0; b < bodies_.size(); ++b) {
       dBodyID body = dBodyCreate(world);
       bodies_[b].ode_body = body;
-      const Mat3 I = mass[b].inertia_com();
+      const Matrix3 I = mass[b].inertia_com();
       dMass m;
       dMassSetParameters(&m, mass[b].m, 0.0, 0.0, 0.0, I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2),
                          I(1, 2));
@@ -568,7 +569,7 @@ Status PhysicsWorld::create(const SceneConfig& config) {
       dBodySetMass(body, &m);
     }
     std::array<double, kMaxJoints> zero{};
-    place_bodies(Pose::Identity(), std::span<const double>(zero.data(), joints_.size()));
+    place_bodies(Isometry3::Identity(), std::span<const double>(zero.data(), joints_.size()));
     ode_->joint_feedback.assign(joints_.size(), dJointFeedback{});
     for (std::size_t j = 0; j < joints_.size(); ++j) {
       JointInfo& ji = joints_[j];
@@ -576,8 +577,8 @@ Status PhysicsWorld::create(const SceneConfig& config) {
       ji.ode_joint = h;
       // body1 = child: ODE's hinge angle is body1 relative to body2, the URDF sign.
       dJointAttach(h, B(bodies_[ji.child_body].ode_body), B(bodies_[ji.parent_body].ode_body));
-      const Pose t = body_ref_pose(ji.parent_body) * ji.in_parent_ref;
-      const Vec3 a = t.translation(), ax = t.linear() * ji.axis;
+      const Isometry3 t = body_ref_pose(ji.parent_body) * ji.in_parent_ref;
+      const Vector3 a = t.translation(), ax = t.linear() * ji.axis;
       dJointSetHingeAnchor(h, a.x(), a.y(), a.z());
       dJointSetHingeAxis(h, ax.x(), ax.y(), ax.z());
       // No ODE stops: at a stop ODE applies the motor's full FMax explicitly, which kicks a
@@ -593,7 +594,7 @@ Status PhysicsWorld::create(const SceneConfig& config) {
       set_tag(geom, kTagRobot);
       dGeomSetBody(geom, B(bodies_[g.body].ode_body));
       robot_geom_ft_part_.push_back(g.ft_part);
-      const Pose in_body = Eigen::Translation3d(-bodies_[g.body].com_in_ref) * g.in_ref;
+      const Isometry3 in_body = Eigen::Translation3d(-bodies_[g.body].com_in_ref) * g.in_ref;
       dGeomSetOffsetPosition(geom, in_body.translation().x(), in_body.translation().y(),
                              in_body.translation().z());
       dMatrix3 r;
@@ -667,16 +668,16 @@ Status PhysicsWorld::create(const SceneConfig& config) {
   return Status::kOk;
 }
 
-Pose PhysicsWorld::body_ref_pose(int body) const {
+Isometry3 PhysicsWorld::body_ref_pose(int body) const {
   const BodyInfo& b = bodies_[body];
   dBodyID id = B(b.ode_body);
-  const Mat3 r = to_mat(dBodyGetRotation(id));
+  const Matrix3 r = to_mat(dBodyGetRotation(id));
   return make_pose(r, to_vec(dBodyGetPosition(id)) - r * b.com_in_ref);
 }
 
-void PhysicsWorld::place_bodies(const Pose& base, std::span<const double> q) {
+void PhysicsWorld::place_bodies(const Isometry3& base, std::span<const double> q) {
   // Reference poses in creation order (parents first). Bounded stack buffer: no allocation.
-  std::array<Pose, kMaxBodies> ref;
+  std::array<Isometry3, kMaxBodies> ref;
   for (std::size_t b = 0; b < bodies_.size() && b < ref.size(); ++b) {
     const BodyInfo& bi = bodies_[b];
     if (bi.parent_joint >= 0) {
@@ -687,7 +688,7 @@ void PhysicsWorld::place_bodies(const Pose& base, std::span<const double> q) {
       ref[b] = base;
     }
     dBodyID id = B(bi.ode_body);
-    const Vec3 p = ref[b] * bi.com_in_ref;
+    const Vector3 p = ref[b] * bi.com_in_ref;
     dBodySetPosition(id, p.x(), p.y(), p.z());
     dMatrix3 r;
     from_mat(ref[b].linear(), r);
@@ -710,13 +711,13 @@ Status PhysicsWorld::reset(std::span<const double> q_rad) {
   if (has_robot()) {
     // Base such that the first sole frame is parallel to the world and the sole midpoint is at
     // the origin.
-    place_bodies(Pose::Identity(), q_rad);
-    Pose base = Pose::Identity();
+    place_bodies(Isometry3::Identity(), q_rad);
+    Isometry3 base = Isometry3::Identity();
     if (!sole_frames_.empty()) {
-      Vec3 mid = Vec3::Zero();
+      Vector3 mid = Vector3::Zero();
       for (int f : sole_frames_) mid += frame_pose(f).translation();
       mid /= static_cast<double>(sole_frames_.size());
-      const Mat3 r = frame_pose(sole_frames_[0]).linear().transpose();
+      const Matrix3 r = frame_pose(sole_frames_[0]).linear().transpose();
       base = make_pose(r, -(r * mid));
     }
     place_bodies(base, q_rad);
@@ -731,28 +732,28 @@ Status PhysicsWorld::reset(std::span<const double> q_rad) {
   }
   ode_->redo_count = 0;
   if (box_body_ != nullptr) {
-    const Vec3& c = config_.box.center_m;
+    const Vector3& c = config_.box.center_m;
     dBodySetPosition(B(box_body_), c.x(), c.y(), c.z());
     dMatrix3 r;
-    from_mat(Mat3::Identity(), r);
+    from_mat(Matrix3::Identity(), r);
     dBodySetRotation(B(box_body_), r);
     dBodySetLinearVel(B(box_body_), 0.0, 0.0, 0.0);
     dBodySetAngularVel(B(box_body_), 0.0, 0.0, 0.0);
   }
   for (ExternalForce& e : external_) e = ExternalForce{};
-  box_force_ = Vec3::Zero();
+  box_force_ = Vector3::Zero();
   for (FtReading& f : ft_true_) f = FtReading{};
   for (FtInfo& ft : fts_) {
-    ft.far_velocity = Vec3::Zero();  // at rest
-    ft.far_angular_momentum = Vec3::Zero();
+    ft.far_velocity = Vector3::Zero();  // at rest
+    ft.far_angular_momentum = Vector3::Zero();
   }
-  for (Vec3& f : contact_force_) f = Vec3::Zero();
+  for (Vector3& f : contact_force_) f = Vector3::Zero();
   num_contacts_ = 0;
   ode_->rows = ode_->bounded_rows = 0;
   time_s_ = 0.0;
   step_count_ = 0;
-  imu_velocity_prev_ = has_robot() && imu_frame_ >= 0 ? imu_point_velocity() : Vec3::Zero();
-  imu_acceleration_ = Vec3::Zero();
+  imu_velocity_prev_ = has_robot() && imu_frame_ >= 0 ? imu_point_velocity() : Vector3::Zero();
+  imu_acceleration_ = Vector3::Zero();
   rng_.seed(config_.sensors.seed);
   normal_.reset();
   fault_message_[0] = '\0';
@@ -776,8 +777,8 @@ Status PhysicsWorld::set_joint_commands(std::span<const double> q_cmd_rad,
   return Status::kOk;
 }
 
-Status PhysicsWorld::set_external_force(int slot, int frame, const Vec3& point_in_frame_m,
-                                        const Vec3& force_world_N) {
+Status PhysicsWorld::set_external_force(int slot, int frame, const Vector3& point_in_frame_m,
+                                        const Vector3& force_world_N) {
   if (slot < 0 || slot >= kMaxExternalForces || frame < 0 ||
       frame >= static_cast<int>(links_.size()) || !point_in_frame_m.allFinite() ||
       !force_world_N.allFinite())
@@ -790,7 +791,7 @@ void PhysicsWorld::clear_external_forces() {
   for (ExternalForce& e : external_) e = ExternalForce{};
 }
 
-Status PhysicsWorld::set_box_force(const Vec3& force_world_N) {
+Status PhysicsWorld::set_box_force(const Vector3& force_world_N) {
   if (box_body_ == nullptr) return Status::kBadConfig;
   if (!force_world_N.allFinite()) return Status::kInvalidArgument;
   box_force_ = force_world_N;
@@ -841,8 +842,8 @@ void PhysicsWorld::set_motor_rows() {
 void PhysicsWorld::apply_external_forces() {
   for (ExternalForce& e : external_) {
     if (!e.active) continue;
-    const Pose t = frame_pose(e.frame);
-    const Vec3 p = t * e.point;
+    const Isometry3 t = frame_pose(e.frame);
+    const Vector3 p = t * e.point;
     e.applied_point = p;
     dBodyAddForceAtPos(B(bodies_[links_[e.frame].body].ode_body), e.force.x(), e.force.y(),
                        e.force.z(), p.x(), p.y(), p.z());
@@ -903,8 +904,8 @@ bool PhysicsWorld::motor_modes_consistent() const {
       continue;
     }
     const JointInfo& ji = joints_[j];
-    const Vec3 w1 = to_vec(dBodyGetAngularVel(B(bodies_[ji.child_body].ode_body)));
-    const Vec3 w2 = to_vec(dBodyGetAngularVel(B(bodies_[ji.parent_body].ode_body)));
+    const Vector3 w1 = to_vec(dBodyGetAngularVel(B(bodies_[ji.child_body].ode_body)));
+    const Vector3 w2 = to_vec(dBodyGetAngularVel(B(bodies_[ji.parent_body].ode_body)));
     const double rate = ode_->axis_pre[j].dot(w1 - w2);
     const double slack = ode_->motor_cfm[j] * bound;
     if (mode == MotorMode::kAtUpper && rate + slack > ode_->servo_rate[j] + kRateTol_rad_s)
@@ -935,8 +936,8 @@ void PhysicsWorld::update_motor_modes() {
         if (std::abs(tau) < kFreeTorqueRatio * bound) next = MotorMode::kFree;
       } else {
         const JointInfo& ji = joints_[j];
-        const Vec3 w1 = to_vec(dBodyGetAngularVel(B(bodies_[ji.child_body].ode_body)));
-        const Vec3 w2 = to_vec(dBodyGetAngularVel(B(bodies_[ji.parent_body].ode_body)));
+        const Vector3 w1 = to_vec(dBodyGetAngularVel(B(bodies_[ji.child_body].ode_body)));
+        const Vector3 w2 = to_vec(dBodyGetAngularVel(B(bodies_[ji.parent_body].ode_body)));
         const double rate = ode_->axis_pre[j].dot(w1 - w2);
         const double cfm_b = ode_->motor_cfm[j] * bound;
         const double slack = state == MotorMode::kAtUpper ? ode_->servo_rate[j] - rate - cfm_b
@@ -1055,7 +1056,7 @@ void PhysicsWorld::count_rows() {
 }
 
 void PhysicsWorld::after_step() {
-  for (Vec3& f : contact_force_) f = Vec3::Zero();
+  for (Vector3& f : contact_force_) f = Vector3::Zero();
   for (int i = 0; i < num_contacts_; ++i) {
     const dJointFeedback& fb = ode_->contact_feedback[i];
     contact_force_[contact_pair_[i]] += contact_first_is_body1_[i] ? to_vec(fb.f1) : to_vec(fb.f2);
@@ -1063,7 +1064,7 @@ void PhysicsWorld::after_step() {
   compute_joint_torques();
   compute_ft();
   if (has_robot() && imu_frame_ >= 0) {
-    const Vec3 v = imu_point_velocity();
+    const Vector3 v = imu_point_velocity();
     imu_acceleration_ = (v - imu_velocity_prev_) / config_.time_step_s;
     imu_velocity_prev_ = v;
   }
@@ -1092,32 +1093,32 @@ void PhysicsWorld::compute_ft() {
   // external forces on its frames) minus its rate of change of momentum. The forces act with
   // this substep's (initial) geometry, the Jacobians' one.
   const double h = config_.time_step_s;
-  const Vec3 g(0.0, 0.0, -config_.gravity_m_s2);
+  const Vector3 g(0.0, 0.0, -config_.gravity_m_s2);
   for (std::size_t i = 0; i < fts_.size(); ++i) {
     FtInfo& ft = fts_[i];
     const BodyState& st = ode_->saved[ft.body];
-    const Mat3 r0 = Quat(st.q[0], st.q[1], st.q[2], st.q[3]).toRotationMatrix();
-    const Vec3 x0(st.p[0], st.p[1], st.p[2]);
-    const Vec3 s0 = x0 + r0 * (ft.in_ref.translation() - bodies_[ft.body].com_in_ref);
-    const Vec3 c0 = x0 + r0 * ft.far_com_in_body;
+    const Matrix3 r0 = Quaternion(st.q[0], st.q[1], st.q[2], st.q[3]).toRotationMatrix();
+    const Vector3 x0(st.p[0], st.p[1], st.p[2]);
+    const Vector3 s0 = x0 + r0 * (ft.in_ref.translation() - bodies_[ft.body].com_in_ref);
+    const Vector3 c0 = x0 + r0 * ft.far_com_in_body;
     // Momentum of the far part now, and its change over the substep.
     dBodyID body = B(bodies_[ft.body].ode_body);
-    const Mat3 r1 = to_mat(dBodyGetRotation(body));
-    const Vec3 w1 = to_vec(dBodyGetAngularVel(body));
-    const Vec3 v1 = to_vec(dBodyGetLinearVel(body)) + w1.cross(r1 * ft.far_com_in_body);
-    const Vec3 l1 = r1 * ft.far_inertia * r1.transpose() * w1;
-    const Vec3 f_inertia = ft.far_mass * (v1 - ft.far_velocity) / h;
-    const Vec3 t_inertia = (l1 - ft.far_angular_momentum) / h;
+    const Matrix3 r1 = to_mat(dBodyGetRotation(body));
+    const Vector3 w1 = to_vec(dBodyGetAngularVel(body));
+    const Vector3 v1 = to_vec(dBodyGetLinearVel(body)) + w1.cross(r1 * ft.far_com_in_body);
+    const Vector3 l1 = r1 * ft.far_inertia * r1.transpose() * w1;
+    const Vector3 f_inertia = ft.far_mass * (v1 - ft.far_velocity) / h;
+    const Vector3 t_inertia = (l1 - ft.far_angular_momentum) / h;
     ft.far_velocity = v1;
     ft.far_angular_momentum = l1;
-    Vec3 f = ft.far_mass * g - f_inertia;
-    Vec3 tau = (c0 - s0).cross(f) - t_inertia;
+    Vector3 f = ft.far_mass * g - f_inertia;
+    Vector3 tau = (c0 - s0).cross(f) - t_inertia;
     const int part = static_cast<int>(i);
     for (int k = 0; k < num_contacts_; ++k) {
       if (contact_ft_part_[k] != part) continue;
       const dJointFeedback& fb = ode_->contact_feedback[k];
       const bool first = contact_first_is_body1_[k];
-      const Vec3 fc = to_vec(first ? fb.f1 : fb.f2);  // on the robot, torque about its CoM
+      const Vector3 fc = to_vec(first ? fb.f1 : fb.f2);  // on the robot, torque about its CoM
       f += fc;
       tau += to_vec(first ? fb.t1 : fb.t2) + (x0 - s0).cross(fc);
     }
@@ -1136,14 +1137,14 @@ void PhysicsWorld::compute_ft() {
       tau += (e.applied_point - s0).cross(e.force);
     }
     // The reading is that wrench (the far side's on the robot side), in sensor axes now.
-    const Mat3 rs = r1 * ft.in_ref.linear();
+    const Matrix3 rs = r1 * ft.in_ref.linear();
     ft_true_[i].force_N = rs.transpose() * f;
     ft_true_[i].torque_Nm = rs.transpose() * tau;
   }
 }
 
-Vec3 PhysicsWorld::imu_point_velocity() const {
-  const Vec3 p = frame_pose(imu_frame_).translation();
+Vector3 PhysicsWorld::imu_point_velocity() const {
+  const Vector3 p = frame_pose(imu_frame_).translation();
   dVector3 v;
   dBodyGetPointVel(B(bodies_[links_[imu_frame_].body].ode_body), p.x(), p.y(), p.z(), v);
   return to_vec(v);
@@ -1172,11 +1173,11 @@ void PhysicsWorld::read_sensors(SensorReadings& out) {
     }
   }
   if (has_robot() && imu_frame_ >= 0) {
-    const Pose t = frame_pose(imu_frame_);
-    const Mat3 rt = t.linear().transpose();
-    const Vec3 w = to_vec(dBodyGetAngularVel(B(bodies_[links_[imu_frame_].body].ode_body)));
-    const Vec3 g(0.0, 0.0, -config_.gravity_m_s2);
-    out.imu.orientation = Quat(t.linear());
+    const Isometry3 t = frame_pose(imu_frame_);
+    const Matrix3 rt = t.linear().transpose();
+    const Vector3 w = to_vec(dBodyGetAngularVel(B(bodies_[links_[imu_frame_].body].ode_body)));
+    const Vector3 g(0.0, 0.0, -config_.gravity_m_s2);
+    out.imu.orientation = Quaternion(t.linear());
     out.imu.angular_velocity_rad_s = rt * w;
     out.imu.linear_acceleration_m_s2 = rt * (imu_acceleration_ - g);
     for (int k = 0; k < 3; ++k) {
@@ -1190,29 +1191,29 @@ int64_t PhysicsWorld::solver_redo_count() const { return ode_->redo_count; }
 int PhysicsWorld::constraint_rows() const { return ode_->rows; }
 int PhysicsWorld::bounded_constraint_rows() const { return ode_->bounded_rows; }
 
-Pose PhysicsWorld::base_pose() const { return body_ref_pose(0); }
+Isometry3 PhysicsWorld::base_pose() const { return body_ref_pose(0); }
 
-Vec3 PhysicsWorld::base_linear_velocity() const {
-  const Vec3 p = base_pose().translation();
+Vector3 PhysicsWorld::base_linear_velocity() const {
+  const Vector3 p = base_pose().translation();
   dVector3 v;
   dBodyGetPointVel(B(bodies_[0].ode_body), p.x(), p.y(), p.z(), v);
   return to_vec(v);
 }
 
-Vec3 PhysicsWorld::base_angular_velocity() const {
+Vector3 PhysicsWorld::base_angular_velocity() const {
   return to_vec(dBodyGetAngularVel(B(bodies_[0].ode_body)));
 }
 
-Pose PhysicsWorld::frame_pose(int frame) const {
+Isometry3 PhysicsWorld::frame_pose(int frame) const {
   const LinkInfo& l = links_[frame];
   dBodyID id = B(bodies_[l.body].ode_body);
   return make_pose(to_mat(dBodyGetRotation(id)), to_vec(dBodyGetPosition(id))) * l.in_body;
 }
 
-Vec3 PhysicsWorld::robot_com() const {
-  Vec3 c = Vec3::Zero();
+Vector3 PhysicsWorld::robot_com() const {
+  Vector3 c = Vector3::Zero();
   for (const BodyInfo& b : bodies_) c += b.mass * to_vec(dBodyGetPosition(B(b.ode_body)));
-  return robot_mass_ > 0.0 ? Vec3(c / robot_mass_) : c;
+  return robot_mass_ > 0.0 ? Vector3(c / robot_mass_) : c;
 }
 
 double PhysicsWorld::joint_position(int i) const {
@@ -1223,13 +1224,13 @@ double PhysicsWorld::joint_velocity(int i) const {
   return dJointGetHingeAngleRate(J(joints_[i].ode_joint));
 }
 
-Pose PhysicsWorld::box_pose() const {
-  if (box_body_ == nullptr) return Pose::Identity();
+Isometry3 PhysicsWorld::box_pose() const {
+  if (box_body_ == nullptr) return Isometry3::Identity();
   return make_pose(to_mat(dBodyGetRotation(B(box_body_))), to_vec(dBodyGetPosition(B(box_body_))));
 }
 
-Vec3 PhysicsWorld::box_linear_velocity() const {
-  return box_body_ == nullptr ? Vec3::Zero() : to_vec(dBodyGetLinearVel(B(box_body_)));
+Vector3 PhysicsWorld::box_linear_velocity() const {
+  return box_body_ == nullptr ? Vector3::Zero() : to_vec(dBodyGetLinearVel(B(box_body_)));
 }
 
 void PhysicsWorld::state_vector(std::vector<double>& out) const {

@@ -22,19 +22,19 @@ bool parse_numbers(const char* text, double* values, int n) {
   return *p == '\0';
 }
 
-bool parse_vec3(const char* text, Vec3& v) {
+bool parse_vec3(const char* text, Vector3& v) {
   double x[3];
   if (!parse_numbers(text, x, 3)) return false;
-  v = Vec3(x[0], x[1], x[2]);
+  v = Vector3(x[0], x[1], x[2]);
   return true;
 }
 
 // <origin xyz rpy>; absent element or attribute: identity / zero.
-bool parse_origin(const tinyxml2::XMLElement* parent, Pose& pose) {
-  pose = Pose::Identity();
+bool parse_origin(const tinyxml2::XMLElement* parent, Isometry3& pose) {
+  pose = Isometry3::Identity();
   const tinyxml2::XMLElement* origin = parent->FirstChildElement("origin");
   if (origin == nullptr) return true;
-  Vec3 xyz = Vec3::Zero(), rpy = Vec3::Zero();
+  Vector3 xyz = Vector3::Zero(), rpy = Vector3::Zero();
   if (const char* t = origin->Attribute("xyz"); t != nullptr && !parse_vec3(t, xyz)) return false;
   if (const char* t = origin->Attribute("rpy"); t != nullptr && !parse_vec3(t, rpy)) return false;
   pose.linear() = rpy_to_matrix(rpy.x(), rpy.y(), rpy.z());
@@ -110,7 +110,7 @@ Status parse_joint(const tinyxml2::XMLElement* e, UrdfJoint& joint) {
   else
     joint.type = UrdfJointType::kOther;
   if (!parse_origin(e, joint.origin)) return Status::kParseError;
-  joint.axis = Vec3::UnitX();  // URDF default
+  joint.axis = Vector3::UnitX();  // URDF default
   if (const tinyxml2::XMLElement* axis = e->FirstChildElement("axis")) {
     if (!parse_vec3(axis->Attribute("xyz"), joint.axis)) return Status::kParseError;
   }
@@ -159,9 +159,9 @@ int UrdfDescription::link_index(const std::string& link_name) const {
   return -1;
 }
 
-Mat3 rpy_to_matrix(double roll, double pitch, double yaw) {
-  return (Eigen::AngleAxisd(yaw, Vec3::UnitZ()) * Eigen::AngleAxisd(pitch, Vec3::UnitY()) *
-          Eigen::AngleAxisd(roll, Vec3::UnitX()))
+Matrix3 rpy_to_matrix(double roll, double pitch, double yaw) {
+  return (Eigen::AngleAxisd(yaw, Vector3::UnitZ()) * Eigen::AngleAxisd(pitch, Vector3::UnitY()) *
+          Eigen::AngleAxisd(roll, Vector3::UnitX()))
       .toRotationMatrix();
 }
 

@@ -97,13 +97,13 @@ TEST_F(StandingHrp4, ModelMatchesTheUrdf) {
   EXPECT_NEAR(world.ft_child_mass(world.ft_index("R_WRIST_FT")), hand_far_mass(*m, 'R'), 1e-9);
   EXPECT_NEAR(world.ft_child_mass(world.ft_index("L_WRIST_FT")), hand_far_mass(*m, 'L'), 1e-9);
   // Half-sitting placement (models/hrp4/README.md): BODY at x = -0.030, z = 0.652, level.
-  const sim::Pose base = world.base_pose();
+  const sim::Isometry3 base = world.base_pose();
   EXPECT_NEAR(base.translation().x(), -0.030, 1e-3);
   EXPECT_NEAR(base.translation().y(), 0.0, 1e-9);
   EXPECT_NEAR(base.translation().z(), 0.652, 1e-3);
   EXPECT_TRUE(base.linear().isApprox(Eigen::Matrix3d::Identity(), 1e-9));
   for (const char* sole : {"R_SOLE", "L_SOLE"}) {
-    const sim::Pose s = world.frame_pose(world.frame_index(sole));
+    const sim::Isometry3 s = world.frame_pose(world.frame_index(sole));
     EXPECT_NEAR(s.translation().z(), 0.0, 1e-9) << sole;
     EXPECT_NEAR(std::abs(s.translation().y()), 0.09, 1e-9) << sole;
   }
@@ -144,7 +144,7 @@ TEST_F(StandingHrp4, StandsStillForFiveSecondsWithStaticSensorReadings) {
   // Symmetric posture: the two feet share the load.
   EXPECT_NEAR(r.ft[rf].force_N.z(), r.ft[lf].force_N.z(), 0.02 * above);
   // IMU: specific force = +g up, rotated into the sensor frame; orientation = ground truth.
-  const sim::Pose imu = world.frame_pose(world.frame_index("IMU"));
+  const sim::Isometry3 imu = world.frame_pose(world.frame_index("IMU"));
   const Eigen::Vector3d expected = imu.linear().transpose() * Eigen::Vector3d(0, 0, kG);
   EXPECT_LT((r.imu.linear_acceleration_m_s2 - expected).norm(), 1e-3)
       << r.imu.linear_acceleration_m_s2.transpose();
@@ -220,7 +220,7 @@ TEST_F(StandingHrp4, WristSensorMeasuresAKnownForceOnThePalm) {
   ASSERT_EQ(world.set_external_force(0, palm, Eigen::Vector3d::Zero(), f_ext), sim::Status::kOk);
   ASSERT_EQ(world.step(1000), sim::Status::kOk);
   world.read_sensors(after);
-  const sim::Pose s = world.frame_pose(sensor);
+  const sim::Isometry3 s = world.frame_pose(sensor);
   const Eigen::Vector3d lever = world.frame_pose(palm).translation() - s.translation();
   const Eigen::Matrix3d rt = s.linear().transpose();
   // The change of the reading is the external force and its moment about the sensor.
@@ -445,7 +445,7 @@ TEST_F(StandingHrp4, AnkleSensorsCarryTheFloorForceMinusTheFeetWeight) {
     if (k < 100) continue;  // settling on the soft contacts
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
     for (int i : {rf, lf}) {
-      const sim::Pose s =
+      const sim::Isometry3 s =
           world.frame_pose(world.frame_index(i == rf ? "R_ANKLE_FT" : "L_ANKLE_FT"));
       sum += s.linear() * world.ft_true(i).force_N;
     }

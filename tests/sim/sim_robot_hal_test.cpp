@@ -252,7 +252,7 @@ TEST_F(SimHal, PermutedJointOrderMapsByNameToTheWorldsGroundTruth) {
     EXPECT_EQ(ft.force_N, truth.force_N) << frames[s];
     EXPECT_EQ(ft.torque_Nm, truth.torque_Nm) << frames[s];
   }
-  const sim::Pose imu = world.frame_pose(world.frame_index(hrp4::kImu));
+  const sim::Isometry3 imu = world.frame_pose(world.frame_index(hrp4::kImu));
   EXPECT_TRUE(r.imu.valid);
   EXPECT_LT(r.imu.orientation.angularDistance(Eigen::Quaterniond(imu.linear())), 1e-12);
 
@@ -333,7 +333,7 @@ TEST_F(SimHal, HalfSittingHoldsForFiveSecondsInLockStep) {
   EXPECT_NEAR(fz, above, 0.01 * above);
   EXPECT_GT(r.force_torque[rf].force_N.z(), 0.3 * above);  // +z: the weight above, each foot
   EXPECT_GT(r.force_torque[lf].force_N.z(), 0.3 * above);
-  const sim::Pose imu = world.frame_pose(world.frame_index(hrp4::kImu));
+  const sim::Isometry3 imu = world.frame_pose(world.frame_index(hrp4::kImu));
   EXPECT_LT((r.imu.linear_acceleration_mps2 - imu.linear().transpose() * Eigen::Vector3d(0, 0, kG))
                 .norm(),
             1e-3);

@@ -10,6 +10,10 @@
 
 namespace hal {
 
+// The same names as wbc:: and sim:: (one spelling of the Eigen types across the project).
+using Vector3 = Eigen::Vector3d;
+using Quaternion = Eigen::Quaterniond;
+
 inline constexpr int kMaxJoints = 48;
 inline constexpr int kForceSensorCount = 4;
 
@@ -68,17 +72,16 @@ struct JointFeedback {
 // The wrench the environment side of the sensor applies on the robot side, about the sensor
 // origin, in sensor axes (a standing robot's ankle sensors read +z, the weight above them).
 struct ForceTorqueReading {
-  Eigen::Vector3d force_N = Eigen::Vector3d::Zero();
-  Eigen::Vector3d torque_Nm = Eigen::Vector3d::Zero();
+  Vector3 force_N = Vector3::Zero();
+  Vector3 torque_Nm = Vector3::Zero();
   int64_t stamp_ns = 0;
   bool valid = false;
 };
 
 struct ImuReading {
-  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();   // sensor -> world
-  Eigen::Vector3d angular_velocity_radps = Eigen::Vector3d::Zero();  // sensor axes
-  Eigen::Vector3d linear_acceleration_mps2 =
-      Eigen::Vector3d::Zero();  // specific force, sensor axes
+  Quaternion orientation = Quaternion::Identity();     // sensor -> world
+  Vector3 angular_velocity_radps = Vector3::Zero();    // sensor axes
+  Vector3 linear_acceleration_mps2 = Vector3::Zero();  // specific force, sensor axes
   int64_t stamp_ns = 0;
   bool valid = false;
 };

@@ -712,8 +712,8 @@ hal::HalStatus CanRobotHal::read(hal::Readings& r) {
     std::array<double, 3> force{};
     std::array<double, 3> torque{};
     get_ft_si(n.ft, force, torque);
-    out.force_N = Eigen::Vector3d(force[0], force[1], force[2]);
-    out.torque_Nm = Eigen::Vector3d(torque[0], torque[1], torque[2]);
+    out.force_N = Vector3(force[0], force[1], force[2]);
+    out.torque_Nm = Vector3(torque[0], torque[1], torque[2]);
   }
   r.imu = hal::ImuReading{};
   if (imu_slot_ >= 0 && have_sample_) {
@@ -726,9 +726,9 @@ hal::HalStatus CanRobotHal::read(hal::Readings& r) {
       std::array<double, 3> a{};
       get_imu_si(n.imu, q, w, a);
       // The wire's 2^-30 quantisation leaves |q| within 1e-9 of 1: renormalise for the user.
-      r.imu.orientation = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized();
-      r.imu.angular_velocity_radps = Eigen::Vector3d(w[0], w[1], w[2]);
-      r.imu.linear_acceleration_mps2 = Eigen::Vector3d(a[0], a[1], a[2]);
+      r.imu.orientation = Quaternion(q[0], q[1], q[2], q[3]).normalized();
+      r.imu.angular_velocity_radps = Vector3(w[0], w[1], w[2]);
+      r.imu.linear_acceleration_mps2 = Vector3(a[0], a[1], a[2]);
     }
   }
   return hal::HalStatus::kOk;

@@ -45,8 +45,6 @@
 
 namespace sim {
 
-using Quat = Eigen::Quaterniond;
-
 inline constexpr int kMaxJoints = 64;
 inline constexpr int kMaxFtSensors = 8;
 inline constexpr int kMaxContacts = 128;       // contact joints per substep (all pairs)
@@ -83,8 +81,8 @@ struct TableConfig {
 struct BoxConfig {
   bool enabled = true;
   double mass_kg = 12.5;
-  Vec3 size_m = Vec3(0.30, 0.30, 0.30);
-  Vec3 center_m = Vec3(0.55, 0.30, 0.85);
+  Vector3 size_m = Vector3(0.30, 0.30, 0.30);
+  Vector3 center_m = Vector3(0.55, 0.30, 0.85);
 };
 
 // Position servo: ODE's hinge motor as an implicit velocity servo,
@@ -151,14 +149,15 @@ struct SceneConfig {
 };
 
 struct FtReading {
-  Vec3 force_N = Vec3::Zero();    // sensor axes
-  Vec3 torque_Nm = Vec3::Zero();  // about the sensor origin, sensor axes
+  Vector3 force_N = Vector3::Zero();    // sensor axes
+  Vector3 torque_Nm = Vector3::Zero();  // about the sensor origin, sensor axes
 };
 
 struct ImuReading {
-  Quat orientation = Quat::Identity();           // sensor -> world
-  Vec3 angular_velocity_rad_s = Vec3::Zero();    // sensor axes
-  Vec3 linear_acceleration_m_s2 = Vec3::Zero();  // specific force, sensor axes (+g up at rest)
+  Quaternion orientation = Quaternion::Identity();   // sensor -> world
+  Vector3 angular_velocity_rad_s = Vector3::Zero();  // sensor axes
+  Vector3 linear_acceleration_m_s2 =
+      Vector3::Zero();  // specific force, sensor axes (+g up at rest)
 };
 
 // One sample of every sensor, all at the same simulated time.
@@ -196,11 +195,11 @@ class PhysicsWorld {
   [[nodiscard]] Status set_joint_commands(std::span<const double> q_cmd_rad,
                                           std::span<const double> qd_ff_rad_s = {});
   // A force (world axes) applied at a point fixed in a frame, every substep until cleared.
-  [[nodiscard]] Status set_external_force(int slot, int frame, const Vec3& point_in_frame_m,
-                                          const Vec3& force_world_N);
+  [[nodiscard]] Status set_external_force(int slot, int frame, const Vector3& point_in_frame_m,
+                                          const Vector3& force_world_N);
   void clear_external_forces();
   // A force (world axes) at the box centre, every substep until changed.
-  [[nodiscard]] Status set_box_force(const Vec3& force_world_N);
+  [[nodiscard]] Status set_box_force(const Vector3& force_world_N);
 
   // Advances n substeps of time_step_s. kFault once ODE failed (state no longer meaningful).
   [[nodiscard]] Status step(int n_substeps = 1);
@@ -234,18 +233,18 @@ class PhysicsWorld {
   [[nodiscard]] const SceneConfig& config() const { return config_; }
 
   // Ground truth (world axes).
-  [[nodiscard]] Pose base_pose() const;             // root link frame
-  [[nodiscard]] Vec3 base_linear_velocity() const;  // of the root link origin
-  [[nodiscard]] Vec3 base_angular_velocity() const;
-  [[nodiscard]] Pose frame_pose(int frame) const;
-  [[nodiscard]] Vec3 robot_com() const;
+  [[nodiscard]] Isometry3 base_pose() const;           // root link frame
+  [[nodiscard]] Vector3 base_linear_velocity() const;  // of the root link origin
+  [[nodiscard]] Vector3 base_angular_velocity() const;
+  [[nodiscard]] Isometry3 frame_pose(int frame) const;
+  [[nodiscard]] Vector3 robot_com() const;
   [[nodiscard]] double joint_position(int i) const;
   [[nodiscard]] double joint_velocity(int i) const;
   [[nodiscard]] double joint_torque(int i) const { return joint_torque_[i]; }
   [[nodiscard]] FtReading ft_true(int i) const { return ft_true_[i]; }
-  [[nodiscard]] Pose box_pose() const;
-  [[nodiscard]] Vec3 box_linear_velocity() const;
-  [[nodiscard]] Vec3 contact_force(ContactPair pair) const {
+  [[nodiscard]] Isometry3 box_pose() const;
+  [[nodiscard]] Vector3 box_linear_velocity() const;
+  [[nodiscard]] Vector3 contact_force(ContactPair pair) const {
     return contact_force_[static_cast<int>(pair)];
   }
   [[nodiscard]] int num_contacts() const { return num_contacts_; }
@@ -271,23 +270,25 @@ class PhysicsWorld {
   struct LinkInfo {
     std::string name;
     int body = -1;
-    int ft_part = -1;                 // sensor whose far side (foot, hand) it is on; -1: none
-    Pose in_body = Pose::Identity();  // link frame in the ODE body frame (origin at the CoM)
+    int ft_part = -1;  // sensor whose far side (foot, hand) it is on; -1: none
+    Isometry3 in_body =
+        Isometry3::Identity();  // link frame in the ODE body frame (origin at the CoM)
   };
   struct JointInfo {
     std::string name;
     void* ode_joint = nullptr;  // dJointID
     int parent_body = -1, child_body = -1;
-    int parent_ft_part = -1;                // the parent side is beyond this sensor (fingers)
-    Pose in_parent_ref = Pose::Identity();  // joint frame in the parent body's reference frame
-    Vec3 axis = Vec3::UnitZ();              // joint frame axes
+    int parent_ft_part = -1;  // the parent side is beyond this sensor (fingers)
+    Isometry3 in_parent_ref =
+        Isometry3::Identity();        // joint frame in the parent body's reference frame
+    Vector3 axis = Vector3::UnitZ();  // joint frame axes
     double lower = 0.0, upper = 0.0, effort = 0.0, velocity_limit = 0.0;
     bool limited = false;
   };
   struct BodyInfo {
     void* ode_body = nullptr;  // dBodyID
     int parent_joint = -1;     // movable joint that creates it (-1: root)
-    Vec3 com_in_ref = Vec3::Zero();
+    Vector3 com_in_ref = Vector3::Zero();
     double mass = 0.0;
   };
   // A sensor inside a rigid body: the reading is the wrench across its plane, from the
@@ -295,19 +296,19 @@ class PhysicsWorld {
   // and inertia about its own CoM, body axes).
   struct FtInfo {
     std::string name;
-    int body = -1;                   // the body carrying it
-    Pose in_ref = Pose::Identity();  // sensor frame in the body's reference frame
-    double child_mass = 0.0;         // mass beyond the sensor (bodies downstream included)
+    int body = -1;                             // the body carrying it
+    Isometry3 in_ref = Isometry3::Identity();  // sensor frame in the body's reference frame
+    double child_mass = 0.0;  // mass beyond the sensor (bodies downstream included)
     double far_mass = 0.0;
-    Vec3 far_com_in_body = Vec3::Zero();
-    Mat3 far_inertia = Mat3::Zero();
-    Vec3 far_velocity = Vec3::Zero();          // of its CoM, end of the last substep (world)
-    Vec3 far_angular_momentum = Vec3::Zero();  // about its CoM, end of the last substep
+    Vector3 far_com_in_body = Vector3::Zero();
+    Matrix3 far_inertia = Matrix3::Zero();
+    Vector3 far_velocity = Vector3::Zero();          // of its CoM, end of the last substep (world)
+    Vector3 far_angular_momentum = Vector3::Zero();  // about its CoM, end of the last substep
   };
 
   void destroy();
-  [[nodiscard]] Pose body_ref_pose(int body) const;
-  void place_bodies(const Pose& base, std::span<const double> q);
+  [[nodiscard]] Isometry3 body_ref_pose(int body) const;
+  void place_bodies(const Isometry3& base, std::span<const double> q);
   void compute_servo_targets();
   void set_motor_rows();
   void apply_external_forces();
@@ -322,7 +323,7 @@ class PhysicsWorld {
   void compute_ft();
   void compute_joint_torques();
   [[nodiscard]] bool state_finite() const;
-  [[nodiscard]] Vec3 imu_point_velocity() const;
+  [[nodiscard]] Vector3 imu_point_velocity() const;
   void set_fault(const char* message);
 
   SceneConfig config_;
@@ -358,12 +359,12 @@ class PhysicsWorld {
   struct ExternalForce {
     bool active = false;
     int frame = -1;
-    Vec3 point = Vec3::Zero();
-    Vec3 force = Vec3::Zero();
-    Vec3 applied_point = Vec3::Zero();  // world, this substep
+    Vector3 point = Vector3::Zero();
+    Vector3 force = Vector3::Zero();
+    Vector3 applied_point = Vector3::Zero();  // world, this substep
   };
   std::array<ExternalForce, kMaxExternalForces> external_{};
-  Vec3 box_force_ = Vec3::Zero();
+  Vector3 box_force_ = Vector3::Zero();
 
   // Contacts of the current substep.
   int num_contacts_ = 0;
@@ -378,11 +379,11 @@ class PhysicsWorld {
     double mu = 0.0;
   };
   std::vector<CollisionPair> collision_pairs_;  // fixed order: deterministic contacts
-  std::array<Vec3, kNumContactPairs> contact_force_{};
+  std::array<Vector3, kNumContactPairs> contact_force_{};
   double soft_erp_ = 0.2, soft_cfm_ = 1e-5;
 
-  Vec3 imu_velocity_prev_ = Vec3::Zero();
-  Vec3 imu_acceleration_ = Vec3::Zero();  // world, from the last substep
+  Vector3 imu_velocity_prev_ = Vector3::Zero();
+  Vector3 imu_acceleration_ = Vector3::Zero();  // world, from the last substep
 
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};

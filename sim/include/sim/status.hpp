@@ -6,9 +6,11 @@
 
 namespace sim {
 
-using Vec3 = Eigen::Vector3d;
-using Mat3 = Eigen::Matrix3d;
-using Pose = Eigen::Isometry3d;
+// The same names as wbc:: and hal:: (one spelling of the Eigen types across the project).
+using Vector3 = Eigen::Vector3d;
+using Matrix3 = Eigen::Matrix3d;
+using Isometry3 = Eigen::Isometry3d;
+using Quaternion = Eigen::Quaterniond;
 
 enum class Status : uint8_t {
   kOk,

@@ -11,13 +11,13 @@ namespace sim {
 struct UrdfInertial {
   bool present = false;
   double mass_kg = 0.0;
-  Pose origin = Pose::Identity();  // inertial frame in the link frame
-  Mat3 inertia = Mat3::Zero();     // about the CoM, inertial-frame axes (kg m^2)
+  Isometry3 origin = Isometry3::Identity();  // inertial frame in the link frame
+  Matrix3 inertia = Matrix3::Zero();         // about the CoM, inertial-frame axes (kg m^2)
 };
 
 struct UrdfBox {
-  Pose origin = Pose::Identity();  // box centre and axes in the link frame
-  Vec3 size_m = Vec3::Zero();
+  Isometry3 origin = Isometry3::Identity();  // box centre and axes in the link frame
+  Vector3 size_m = Vector3::Zero();
 };
 
 struct UrdfLink {
@@ -32,9 +32,9 @@ struct UrdfJoint {
   std::string name;
   UrdfJointType type = UrdfJointType::kFixed;
   std::string parent, child;
-  Pose origin =
-      Pose::Identity();       // joint frame in the parent link frame (= child link frame at q = 0)
-  Vec3 axis = Vec3::UnitX();  // unit, joint-frame axes
+  Isometry3 origin =
+      Isometry3::Identity();  // joint frame in the parent link frame (= child link frame at q = 0)
+  Vector3 axis = Vector3::UnitX();  // unit, joint-frame axes
   bool has_limit = false;
   double lower = 0.0, upper = 0.0, effort = 0.0, velocity = 0.0;
 };
@@ -47,7 +47,7 @@ struct UrdfDescription {
 };
 
 // URDF rpy (fixed axes x, y, z: R = Rz(yaw) Ry(pitch) Rx(roll)) to a rotation matrix.
-[[nodiscard]] Mat3 rpy_to_matrix(double roll, double pitch, double yaw);
+[[nodiscard]] Matrix3 rpy_to_matrix(double roll, double pitch, double yaw);
 
 [[nodiscard]] Status parse_urdf_file(const char* path, UrdfDescription& out);
 [[nodiscard]] Status parse_urdf_string(const char* xml, UrdfDescription& out);

@@ -180,10 +180,10 @@ EmulatorStatus Emulator::configure(const KinematicPlantConfig& plant, const Emul
   // A robot standing still on both feet: each ankle sensor carries half the weight (+z).
   const double half_weight_N = 0.5 * plant.robot_mass_kg * plant.gravity_m_s2;
   sample_.num_ft = static_cast<int>(kFtFrames.size());
-  sample_.ft[0].force_N = Vec3(0.0, 0.0, half_weight_N);
-  sample_.ft[1].force_N = Vec3(0.0, 0.0, half_weight_N);
-  sample_.imu.orientation = Quat::Identity();
-  sample_.imu.linear_acceleration_m_s2 = Vec3(0.0, 0.0, plant.gravity_m_s2);
+  sample_.ft[0].force_N = Vector3(0.0, 0.0, half_weight_N);
+  sample_.ft[1].force_N = Vector3(0.0, 0.0, half_weight_N);
+  sample_.imu.orientation = Quaternion::Identity();
+  sample_.imu.linear_acceleration_m_s2 = Vector3(0.0, 0.0, plant.gravity_m_s2);
   summary_.base_min_height_m = 0.0;  // no robot: no ground truth
   kinematic_ = true;
   configured_ = true;
@@ -307,7 +307,7 @@ void Emulator::update_ground_truth() {
   summary_.base_min_height_m = std::min(summary_.base_min_height_m, z);
   for (std::size_t f = 0; f < 2; ++f) {
     if (sole_frames_[f] < 0) continue;
-    const Vec3 d = world_->frame_pose(sole_frames_[f]).translation() - sole_start_[f];
+    const Vector3 d = world_->frame_pose(sole_frames_[f]).translation() - sole_start_[f];
     summary_.foot_slip_max_m = std::max(summary_.foot_slip_max_m, d.head<2>().norm());
   }
   if (summary_.box_present) summary_.box_end_x_m = world_->box_pose().translation().x();

@@ -145,7 +145,7 @@ class Emulator {
   hal::can::StaticFrameQueue<8> scratch_;
   int64_t cycle_ = 0;
   std::array<int, 2> sole_frames_{-1, -1};
-  std::array<Vec3, 2> sole_start_{};
+  std::array<Vector3, 2> sole_start_{};
   EmulatorSummary summary_;
 };
 
