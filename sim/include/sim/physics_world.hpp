@@ -306,6 +306,12 @@ class PhysicsWorld {
     Vector3 far_angular_momentum = Vector3::Zero();  // about its CoM, end of the last substep
   };
 
+  // create() in steps (physics_world_build.cpp).
+  struct RobotBuilder;
+  [[nodiscard]] Status create_world();
+  [[nodiscard]] Status build_robot();
+  [[nodiscard]] Status build_environment();
+  [[nodiscard]] Status warm_up();
   void destroy();
   [[nodiscard]] Isometry3 body_ref_pose(int body) const;
   void place_bodies(const Isometry3& base, std::span<const double> q);
