@@ -7,6 +7,7 @@ add_library(hal_can_master
   ${CMAKE_CURRENT_SOURCE_DIR}/src/can/sdo_client.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/can/can_master_codec.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/can/can_robot_hal.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/can/can_robot_hal_configure.cpp
 )
 target_include_directories(hal_can_master PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(hal_can_master PUBLIC hal hal_can_protocol hal_socketcan)

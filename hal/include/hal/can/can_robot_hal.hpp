@@ -166,7 +166,16 @@ class CanRobotHal final : public hal::RobotHal {
     FaultLocation where{};
   };
 
+  // configure() in steps (can_robot_hal_configure.cpp); each sets configure_error_ on failure.
   hal::HalStatus configure_impl(const hal::HalConfig& config);
+  hal::HalStatus map_joint_names(const hal::HalConfig& config,
+                                 std::array<int, kLayoutNodeCount>& controller_of_layout);
+  hal::HalStatus build_node_slots(const hal::HalConfig& config,
+                                  const std::array<int, kLayoutNodeCount>& controller_of_layout);
+  hal::HalStatus open_buses();
+  hal::HalStatus boot_nodes();
+  hal::HalStatus configure_nodes();
+  hal::HalStatus start_nodes();
   hal::HalStatus fail_configure(hal::HalStatus status);
   void close_buses();
   [[nodiscard]] bool send_on(int bus, const CanFrame* frames, int count);
