@@ -14,6 +14,7 @@ include(${CMAKE_SOURCE_DIR}/toolchain/tinyxml2.cmake)
 add_library(sim_physics
   src/physics_world.cpp
   src/physics_world_build.cpp
+  src/physics_world_sensors.cpp
   src/urdf_description.cpp
 )
 target_include_directories(sim_physics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
