@@ -135,9 +135,7 @@ void receive(int b) {
   }
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+struct Options {
   std::array<std::string, hc::kBusCount> ifaces = {"vcan0", "vcan1", "vcan2", "vcan3"};
   std::string scene_name = "box-12.5kg";
   std::string urdf = HRP4_EMULATOR_URDF;
@@ -148,16 +146,80 @@ int main(int argc, char** argv) {
   bool kinematic = false;
   double lag_ms = 20.0;
   sim::canemu::EmulatorConfig config;
+};
+
+// One option with its value `v`; false on a bad value. `known` false: not an option of ours.
+bool parse_value(const std::string& a, const char* v, Options& o, bool& known) {
+  known = true;
+  if (a == "--ifaces") {
+    char tmp[256];
+    std::snprintf(tmp, sizeof tmp, "%s", v);
+    int n = 0;
+    for (char* t = std::strtok(tmp, " ,"); t != nullptr && n < hc::kBusCount;
+         t = std::strtok(nullptr, " ,"))
+      o.ifaces[static_cast<std::size_t>(n++)] = t;
+    return n == hc::kBusCount;
+  }
+  if (a.rfind("--iface", 0) == 0 && a.size() == 8 && a[7] >= '0' && a[7] <= '3') {
+    o.ifaces[static_cast<std::size_t>(a[7] - '0')] = v;
+    return true;
+  }
+  if (a == "--plant") {
+    const std::string p = v;
+    o.kinematic = p == "kinematic";
+    return p == "ode" || p == "kinematic";
+  }
+  if (a == "--lag-ms") {
+    o.lag_ms = std::strtod(v, nullptr);
+    return o.lag_ms > 0.0 && o.lag_ms < 10'000.0;
+  }
+  if (a == "--scene") {
+    o.scene_name = v;
+    return o.scene_name == "table-only" || o.scene_name == "box-12.5kg" ||
+           o.scene_name == "box-7.5kg";
+  }
+  if (a == "--urdf") {
+    o.urdf = v;
+  } else if (a == "--servo-stiffness") {
+    o.stiffness = std::strtod(v, nullptr);
+  } else if (a == "--table-top-offset") {
+    o.table_offset_m = std::strtod(v, nullptr);
+  } else if (a == "--response-delay-us") {
+    o.response_delay_us = std::strtoll(v, nullptr, 10);
+    return o.response_delay_us >= 0 && o.response_delay_us < 1'000'000;
+  } else if (a == "--cycles") {
+    o.max_cycles = std::strtoll(v, nullptr, 10);
+    return o.max_cycles >= 0;
+  } else if (a == "--summary") {
+    o.summary_path = v;
+  } else if (a == "--seed") {
+    o.config.faults.seed = std::strtoull(v, nullptr, 0);
+  } else if (a == "--drop" || a == "--duplicate" || a == "--corrupt" || a == "--delay") {
+    const std::string spec = a.substr(2) + ":" + v;
+    return sim::canemu::parse_frame_rule(spec.c_str(), o.config.faults);
+  } else if (a == "--kill") {
+    return sim::canemu::parse_kill(v, o.config.faults);
+  } else if (a == "--drive-fault") {
+    return sim::canemu::parse_drive_fault(v, o.config.faults);
+  } else if (a == "--flood") {
+    return sim::canemu::parse_flood(v, o.config.faults);
+  } else {
+    known = false;
+  }
+  return true;
+}
+
+// The command line into `o`; -1 to run, else the exit code (0 after --help, 2 bad arguments).
+int parse_options(int argc, char** argv, Options& o) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const bool has_value = i + 1 < argc;
     const char* v = has_value ? argv[i + 1] : "";
-    bool ok = true;
     if (a == "--help" || a == "-h") {
       usage();
       return 0;
     } else if (a == "--verbose") {
-      verbose = true;
+      o.verbose = true;
       continue;
     }
     if (!has_value) {
@@ -165,52 +227,9 @@ int main(int argc, char** argv) {
       return 2;
     }
     ++i;
-    if (a == "--ifaces") {
-      char tmp[256];
-      std::snprintf(tmp, sizeof tmp, "%s", v);
-      int n = 0;
-      for (char* t = std::strtok(tmp, " ,"); t != nullptr && n < hc::kBusCount;
-           t = std::strtok(nullptr, " ,"))
-        ifaces[static_cast<std::size_t>(n++)] = t;
-      ok = n == hc::kBusCount;
-    } else if (a.rfind("--iface", 0) == 0 && a.size() == 8 && a[7] >= '0' && a[7] <= '3') {
-      ifaces[static_cast<std::size_t>(a[7] - '0')] = v;
-    } else if (a == "--plant") {
-      const std::string p = v;
-      ok = p == "ode" || p == "kinematic";
-      kinematic = p == "kinematic";
-    } else if (a == "--lag-ms") {
-      lag_ms = std::strtod(v, nullptr);
-      ok = lag_ms > 0.0 && lag_ms < 10'000.0;
-    } else if (a == "--scene") {
-      scene_name = v;
-      ok = scene_name == "table-only" || scene_name == "box-12.5kg" || scene_name == "box-7.5kg";
-    } else if (a == "--urdf") {
-      urdf = v;
-    } else if (a == "--servo-stiffness") {
-      stiffness = std::strtod(v, nullptr);
-    } else if (a == "--table-top-offset") {
-      table_offset_m = std::strtod(v, nullptr);
-    } else if (a == "--response-delay-us") {
-      response_delay_us = std::strtoll(v, nullptr, 10);
-      ok = response_delay_us >= 0 && response_delay_us < 1'000'000;
-    } else if (a == "--cycles") {
-      max_cycles = std::strtoll(v, nullptr, 10);
-      ok = max_cycles >= 0;
-    } else if (a == "--summary") {
-      summary_path = v;
-    } else if (a == "--seed") {
-      config.faults.seed = std::strtoull(v, nullptr, 0);
-    } else if (a == "--drop" || a == "--duplicate" || a == "--corrupt" || a == "--delay") {
-      const std::string spec = a.substr(2) + ":" + v;
-      ok = sim::canemu::parse_frame_rule(spec.c_str(), config.faults);
-    } else if (a == "--kill") {
-      ok = sim::canemu::parse_kill(v, config.faults);
-    } else if (a == "--drive-fault") {
-      ok = sim::canemu::parse_drive_fault(v, config.faults);
-    } else if (a == "--flood") {
-      ok = sim::canemu::parse_flood(v, config.faults);
-    } else {
+    bool known = true;
+    const bool ok = parse_value(a, v, o, known);
+    if (!known) {
       std::fprintf(stderr, "hrp4-joint-emulator: unknown option %s\n", a.c_str());
       usage();
       return 2;
@@ -220,124 +239,116 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  return -1;
+}
 
-  // Half-sitting angles by joint name (the rest 0).
-  auto half_sitting_rad = [](const char* joint, bool& known) {
-    known = false;
-    for (const auto& e : hrp4::posture::kHalfSitting) {
-      if (std::strcmp(e.joint, joint) == 0) {
-        known = true;
-        return e.degrees * 3.14159265358979323846 / 180.0;
-      }
+// Half-sitting angle of a joint by name (0 when the posture does not name it).
+double half_sitting_rad(const char* joint) {
+  for (const auto& e : hrp4::posture::kHalfSitting) {
+    if (std::strcmp(e.joint, joint) == 0) return e.degrees * 3.14159265358979323846 / 180.0;
+  }
+  return 0.0;
+}
+
+// The bench: the URDF's movable joints (limits, efforts) and mass, no world. 0 or exit code 3.
+int build_bench(const Options& o, sim::canemu::KinematicPlantConfig& bench) {
+  sim::UrdfDescription d;
+  if (const sim::Status s = sim::parse_urdf_file(o.urdf.c_str(), d); s != sim::Status::kOk) {
+    std::fprintf(stderr, "hrp4-joint-emulator: %s: %s\n", o.urdf.c_str(), sim::to_string(s));
+    return 3;
+  }
+  for (const sim::UrdfLink& l : d.links)
+    if (l.inertial.present) bench.robot_mass_kg += l.inertial.mass_kg;
+  for (const sim::UrdfJoint& j : d.joints) {
+    if (j.type != sim::UrdfJointType::kRevolute && j.type != sim::UrdfJointType::kPrismatic &&
+        j.type != sim::UrdfJointType::kContinuous)
+      continue;
+    sim::canemu::KinematicJoint k;
+    k.name = j.name;
+    if (j.has_limit && j.type != sim::UrdfJointType::kContinuous && j.lower <= j.upper) {
+      k.lower_rad = j.lower;
+      k.upper_rad = j.upper;
     }
-    return 0.0;
-  };
-  static sim::PhysicsWorld world;
-  sim::canemu::KinematicPlantConfig bench;
-  if (kinematic) {
-    // The bench: the URDF's movable joints (limits, efforts) and mass, no world.
-    sim::UrdfDescription d;
-    if (const sim::Status s = sim::parse_urdf_file(urdf.c_str(), d); s != sim::Status::kOk) {
-      std::fprintf(stderr, "hrp4-joint-emulator: %s: %s\n", urdf.c_str(), sim::to_string(s));
-      return 3;
-    }
-    for (const sim::UrdfLink& l : d.links)
-      if (l.inertial.present) bench.robot_mass_kg += l.inertial.mass_kg;
-    for (const sim::UrdfJoint& j : d.joints) {
-      if (j.type != sim::UrdfJointType::kRevolute && j.type != sim::UrdfJointType::kPrismatic &&
-          j.type != sim::UrdfJointType::kContinuous)
-        continue;
-      sim::canemu::KinematicJoint k;
-      k.name = j.name;
-      if (j.has_limit && j.type != sim::UrdfJointType::kContinuous && j.lower <= j.upper) {
-        k.lower_rad = j.lower;
-        k.upper_rad = j.upper;
-      }
-      k.effort_Nm = j.has_limit ? j.effort : 0.0;
-      bool known = false;
-      k.initial_rad = half_sitting_rad(j.name.c_str(), known);
-      bench.joints.push_back(k);
-    }
-    for (const auto& e : hrp4::posture::kHalfSitting) {
-      bool found = false;
-      for (const auto& k : bench.joints) found = found || k.name == e.joint;
-      if (!found) {
-        std::fprintf(stderr, "hrp4-joint-emulator: the URDF has no joint %s\n", e.joint);
-        return 3;
-      }
-    }
-    bench.time_constant_s = 1e-3 * lag_ms;
-    bench.period_s = 0.005;
-  } else {
-    // The scene as the firmware builds it (firmware/src/control_loop.cpp): table 70 cm, the box
-    // of the scenario's mass, compliant servos.
-    sim::SceneConfig scene;
-    scene.urdf_path = urdf;
-    scene.box.enabled = scene_name != "table-only";
-    scene.box.mass_kg = scene_name == "box-7.5kg" ? 7.5 : 12.5;
-    scene.servo.stiffness_per_effort_per_rad = stiffness;
-    scene.table.top_z += table_offset_m;
-    if (const sim::Status s = world.create(scene); s != sim::Status::kOk) {
-      std::fprintf(stderr, "hrp4-joint-emulator: physics world: %s\n", sim::to_string(s));
-      return 3;
-    }
-    // Half-sitting; reset() puts the soles flat with their midpoint at the origin, as the
-    // firmware's hrp4::set_half_sitting() places the base.
-    std::vector<double> q(static_cast<std::size_t>(world.num_joints()), 0.0);
-    for (const auto& e : hrp4::posture::kHalfSitting) {
-      const int j = world.joint_index(e.joint);
-      if (j < 0) {
-        std::fprintf(stderr, "hrp4-joint-emulator: the URDF has no joint %s\n", e.joint);
-        return 3;
-      }
-      q[static_cast<std::size_t>(j)] = e.degrees * 3.14159265358979323846 / 180.0;
-    }
-    if (const sim::Status s = world.reset(q); s != sim::Status::kOk) {
-      std::fprintf(stderr, "hrp4-joint-emulator: physics reset: %s\n", sim::to_string(s));
+    k.effort_Nm = j.has_limit ? j.effort : 0.0;
+    k.initial_rad = half_sitting_rad(j.name.c_str());
+    bench.joints.push_back(k);
+  }
+  for (const auto& e : hrp4::posture::kHalfSitting) {
+    bool found = false;
+    for (const auto& k : bench.joints) found = found || k.name == e.joint;
+    if (!found) {
+      std::fprintf(stderr, "hrp4-joint-emulator: the URDF has no joint %s\n", e.joint);
       return 3;
     }
   }
+  bench.time_constant_s = 1e-3 * o.lag_ms;
+  bench.period_s = 0.005;
+  return 0;
+}
 
+// The scene as the firmware builds it (firmware/src/control_loop.cpp): table 70 cm, the box of
+// the scenario's mass, compliant servos; the robot in half-sitting. 0 or exit code 3.
+int build_world(const Options& o, sim::PhysicsWorld& world) {
+  sim::SceneConfig scene;
+  scene.urdf_path = o.urdf;
+  scene.box.enabled = o.scene_name != "table-only";
+  scene.box.mass_kg = o.scene_name == "box-7.5kg" ? 7.5 : 12.5;
+  scene.servo.stiffness_per_effort_per_rad = o.stiffness;
+  scene.table.top_z += o.table_offset_m;
+  if (const sim::Status s = world.create(scene); s != sim::Status::kOk) {
+    std::fprintf(stderr, "hrp4-joint-emulator: physics world: %s\n", sim::to_string(s));
+    return 3;
+  }
+  // reset() puts the soles flat with their midpoint at the origin, as the firmware's
+  // hrp4::set_half_sitting() places the base.
+  std::vector<double> q(static_cast<std::size_t>(world.num_joints()), 0.0);
+  for (const auto& e : hrp4::posture::kHalfSitting) {
+    const int j = world.joint_index(e.joint);
+    if (j < 0) {
+      std::fprintf(stderr, "hrp4-joint-emulator: the URDF has no joint %s\n", e.joint);
+      return 3;
+    }
+    q[static_cast<std::size_t>(j)] = e.degrees * 3.14159265358979323846 / 180.0;
+  }
+  if (const sim::Status s = world.reset(q); s != sim::Status::kOk) {
+    std::fprintf(stderr, "hrp4-joint-emulator: physics reset: %s\n", sim::to_string(s));
+    return 3;
+  }
+  return 0;
+}
+
+// 0 or exit code 4.
+int open_buses(const Options& o) {
   hc::BusConfig bus_config;
   bus_config.error_mask = 0;  // the emulated nodes do not act on error frames
   for (int b = 0; b < hc::kBusCount; ++b) {
-    const hc::CanStatus s = g_bus[b].open(ifaces[static_cast<std::size_t>(b)].c_str(), bus_config);
+    const char* name = o.ifaces[static_cast<std::size_t>(b)].c_str();
+    const hc::CanStatus s = g_bus[b].open(name, bus_config);
     if (s != hc::CanStatus::kOk) {
-      std::fprintf(stderr, "hrp4-joint-emulator: cannot open %s: %s\n",
-                   ifaces[static_cast<std::size_t>(b)].c_str(), hc::to_string(s));
+      std::fprintf(stderr, "hrp4-joint-emulator: cannot open %s: %s\n", name, hc::to_string(s));
       return 4;
     }
   }
-  sim::canemu::BusQueues out{&g_tx[0], &g_tx[1], &g_tx[2], &g_tx[3]};
-  if (const auto s = kinematic ? g_emulator.configure(bench, config, out)
-                               : g_emulator.configure(world, config, out);
-      s != sim::canemu::EmulatorStatus::kOk) {
-    std::fprintf(stderr, "hrp4-joint-emulator: %s\n", sim::canemu::to_string(s));
-    return 3;
-  }
-  struct sigaction sa {};
-  sa.sa_handler = on_signal;
-  sigaction(SIGTERM, &sa, nullptr);
-  sigaction(SIGINT, &sa, nullptr);
-  flush_all(true);  // boot-up messages
-  if (verbose)
-    std::fprintf(stderr, "hrp4-joint-emulator: up on %s %s %s %s (%s)\n", ifaces[0].c_str(),
-                 ifaces[1].c_str(), ifaces[2].c_str(), ifaces[3].c_str(),
-                 kinematic ? "kinematic bench plant, no physics" : scene_name.c_str());
+  return 0;
+}
 
-  hc::SocketCanBus* buses[hc::kBusCount] = {&g_bus[0], &g_bus[1], &g_bus[2], &g_bus[3]};
+struct RunCost {
   int64_t cost_sum_ns = 0, cost_max_ns = 0, wakeups = 0, send_sum_ns = 0;
-  int exit_code = 0;
+};
+
+// Serves the buses until every node is stopped, --cycles, or a signal; 0 or exit code 5.
+int serve(const Options& o, const sim::PhysicsWorld& world, sim::canemu::BusQueues& out,
+          RunCost& cost) {
+  hc::SocketCanBus* buses[hc::kBusCount] = {&g_bus[0], &g_bus[1], &g_bus[2], &g_bus[3]};
   while (!g_stop) {
     bool ready[hc::kBusCount] = {};
     const hc::CanStatus w = hc::wait_any_readable(buses, hc::kBusCount, 100'000'000, ready);
     if (w == hc::CanStatus::kTimeout) continue;
-    ++wakeups;
+    ++cost.wakeups;
     if (w != hc::CanStatus::kOk) {
       if (g_stop) break;
       std::fprintf(stderr, "hrp4-joint-emulator: wait: %s\n", hc::to_string(w));
-      exit_code = 5;
-      break;
+      return 5;
     }
     bool done = false;
     for (int b = 0; b < hc::kBusCount && !done; ++b) {
@@ -351,20 +362,20 @@ int main(int argc, char** argv) {
         const int64_t t0 = hc::monotonic_ns();
         const sim::canemu::EmulatorStatus s = g_emulator.run_cycle(out);
         const int64_t dt = hc::monotonic_ns() - t0;
-        cost_sum_ns += dt;
-        if (dt > cost_max_ns) cost_max_ns = dt;
-        if (s == sim::canemu::EmulatorStatus::kPhysicsFault && verbose)
+        cost.cost_sum_ns += dt;
+        if (dt > cost.cost_max_ns) cost.cost_max_ns = dt;
+        if (s == sim::canemu::EmulatorStatus::kPhysicsFault && o.verbose)
           std::fprintf(stderr, "hrp4-joint-emulator: physics fault at cycle %lld: %s\n",
                        static_cast<long long>(g_emulator.cycle()), world.fault_message());
-        if (response_delay_us > 0) {
-          const timespec ts{static_cast<time_t>(response_delay_us / 1'000'000),
-                            static_cast<long>(response_delay_us % 1'000'000) * 1000};
+        if (o.response_delay_us > 0) {
+          const timespec ts{static_cast<time_t>(o.response_delay_us / 1'000'000),
+                            static_cast<long>(o.response_delay_us % 1'000'000) * 1000};
           nanosleep(&ts, nullptr);
         }
         const int64_t t1 = hc::monotonic_ns();
         flush_all(true);
-        send_sum_ns += hc::monotonic_ns() - t1;
-        if (max_cycles > 0 && g_emulator.cycle() >= max_cycles) {
+        cost.send_sum_ns += hc::monotonic_ns() - t1;
+        if (o.max_cycles > 0 && g_emulator.cycle() >= o.max_cycles) {
           done = true;
           break;
         }
@@ -373,16 +384,20 @@ int main(int argc, char** argv) {
     flush_all(false);  // SDO answers, boot-ups
     if (done || g_emulator.all_stopped()) break;
   }
-  flush_all(true);
+  return 0;
+}
+
+// The statistics on stderr (--verbose) and the summary file; 0 or exit code 6.
+int report(const Options& o, const RunCost& cost) {
   const sim::canemu::EmulatorSummary& s = g_emulator.summary();
   const double n = s.cycles > 0 ? static_cast<double>(s.cycles) : 1.0;
-  const double mean_us = 1e-3 * static_cast<double>(cost_sum_ns) / n;
-  const double max_us = 1e-3 * static_cast<double>(cost_max_ns);
-  if (verbose)
-    std::fprintf(stderr,
-                 "hrp4-joint-emulator: %.1f wake-ups per cycle, TPDO send %.0f us per cycle\n",
-                 static_cast<double>(wakeups) / n, 1e-3 * static_cast<double>(send_sum_ns) / n);
-  if (verbose)
+  const double mean_us = 1e-3 * static_cast<double>(cost.cost_sum_ns) / n;
+  const double max_us = 1e-3 * static_cast<double>(cost.cost_max_ns);
+  if (o.verbose)
+    std::fprintf(
+        stderr, "hrp4-joint-emulator: %.1f wake-ups per cycle, TPDO send %.0f us per cycle\n",
+        static_cast<double>(cost.wakeups) / n, 1e-3 * static_cast<double>(cost.send_sum_ns) / n);
+  if (o.verbose)
     std::fprintf(stderr,
                  "hrp4-joint-emulator: %lld cycles, cycle cost mean %.0f us max %.0f us, missed "
                  "commands %lld, faults %lld, box %.4f m, base min %.4f m, slip %.4f m\n",
@@ -390,9 +405,42 @@ int main(int argc, char** argv) {
                  static_cast<long long>(s.missed_commands), static_cast<long long>(s.faults_raised),
                  s.box_present ? s.box_end_x_m - s.box_start_x_m : 0.0, s.base_min_height_m,
                  s.foot_slip_max_m);
-  if (!summary_path.empty() && !write_summary(summary_path.c_str(), s, mean_us, max_us)) {
-    std::fprintf(stderr, "hrp4-joint-emulator: cannot write %s\n", summary_path.c_str());
+  if (!o.summary_path.empty() && !write_summary(o.summary_path.c_str(), s, mean_us, max_us)) {
+    std::fprintf(stderr, "hrp4-joint-emulator: cannot write %s\n", o.summary_path.c_str());
     return 6;
   }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  if (const int code = parse_options(argc, argv, o); code >= 0) return code;
+  static sim::PhysicsWorld world;
+  sim::canemu::KinematicPlantConfig bench;
+  if (const int code = o.kinematic ? build_bench(o, bench) : build_world(o, world); code != 0)
+    return code;
+  if (const int code = open_buses(o); code != 0) return code;
+  sim::canemu::BusQueues out{&g_tx[0], &g_tx[1], &g_tx[2], &g_tx[3]};
+  if (const auto s = o.kinematic ? g_emulator.configure(bench, o.config, out)
+                                 : g_emulator.configure(world, o.config, out);
+      s != sim::canemu::EmulatorStatus::kOk) {
+    std::fprintf(stderr, "hrp4-joint-emulator: %s\n", sim::canemu::to_string(s));
+    return 3;
+  }
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigaction(SIGTERM, &sa, nullptr);
+  sigaction(SIGINT, &sa, nullptr);
+  flush_all(true);  // boot-up messages
+  if (o.verbose)
+    std::fprintf(stderr, "hrp4-joint-emulator: up on %s %s %s %s (%s)\n", o.ifaces[0].c_str(),
+                 o.ifaces[1].c_str(), o.ifaces[2].c_str(), o.ifaces[3].c_str(),
+                 o.kinematic ? "kinematic bench plant, no physics" : o.scene_name.c_str());
+  RunCost cost;
+  const int exit_code = serve(o, world, out, cost);
+  flush_all(true);
+  if (const int code = report(o, cost); code != 0) return code;
   return exit_code;
 }
