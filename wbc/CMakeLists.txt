@@ -5,6 +5,7 @@ add_library(wbc
   src/dynamics.cpp
   src/qp_solver.cpp
   src/controller.cpp
+  src/controller_build_qp.cpp
   src/balance_problem.cpp
 )
 target_include_directories(wbc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

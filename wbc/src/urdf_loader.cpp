@@ -16,13 +16,13 @@
 #include <memory>
 #include <vector>
 
+#include "balance/problem.hpp"  // balance::kInfinity
+
 namespace wbc {
 namespace {
 
 using tinyxml2::XMLDocument;
 using tinyxml2::XMLElement;
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Tolerance on the principal moments (sign and triangle inequality): relative to their sum,
 // plus an absolute floor of 1e-6 kg m^2 (1 kg at 1 mm, negligible for a humanoid). Exported
@@ -232,10 +232,10 @@ UrdfStatus Loader::parse_link(const XMLElement* el) {
 
 UrdfStatus Loader::parse_limits(const XMLElement* el, JointRec& j) {
   const XMLElement* lim = el->FirstChildElement("limit");
-  j.limits.position_min = -kInf;
-  j.limits.position_max = kInf;
-  j.limits.velocity_max = kInf;
-  j.limits.effort_max = kInf;
+  j.limits.position_min = -balance::kInfinity;
+  j.limits.position_max = balance::kInfinity;
+  j.limits.velocity_max = balance::kInfinity;
+  j.limits.effort_max = balance::kInfinity;
   // A revolute or prismatic joint without <limit> is invalid URDF; we accept it as unlimited
   // rather than reject a file other tools load.
   if (lim == nullptr) return UrdfStatus::kOk;
@@ -263,8 +263,8 @@ UrdfStatus Loader::parse_limits(const XMLElement* el, JointRec& j) {
                 value[2] < 0.0 ? "velocity" : "effort");
   }
   // Many files write 0 (or nothing) for "unknown": treat both as unlimited.
-  j.limits.velocity_max = value[2] > 0.0 ? value[2] : kInf;
-  j.limits.effort_max = value[3] > 0.0 ? value[3] : kInf;
+  j.limits.velocity_max = value[2] > 0.0 ? value[2] : balance::kInfinity;
+  j.limits.effort_max = value[3] > 0.0 ? value[3] : balance::kInfinity;
   return UrdfStatus::kOk;
 }
 

@@ -26,6 +26,7 @@
 #include <limits>
 
 #include "balance/fixed_vector.hpp"
+#include "balance/problem.hpp"  // balance::kInfinity
 #include "balance/region.hpp"
 #include "wbc/dynamics.hpp"
 #include "wbc/model.hpp"
@@ -39,7 +40,6 @@ inline constexpr int kEdgesPerPoint = 4;
 inline constexpr int kMaxFrameTasks = 6;
 inline constexpr int kMaxForceTasks = kMaxContacts;
 inline constexpr int kMaxBalancePlanes = 24;
-inline constexpr double kInf = std::numeric_limits<double>::infinity();
 
 enum class ControllerStatus : uint8_t {
   kOk,
@@ -61,7 +61,8 @@ struct ContactConstraint {
   balance::FixedVector<Eigen::Vector2d, kMaxPointsPerContact> points_m;  // polygon, surface xy
   double friction = 0.7;
   double min_normal_force_N = 0.0;
-  double max_normal_force_N = kInf;  // ramp 0 -> max when adding, max -> 0 when removing
+  // ramp 0 -> max when adding, max -> 0 when removing
+  double max_normal_force_N = balance::kInfinity;
   // Surface-frame axes [x y z rx ry rz] whose acceleration is constrained to the reference;
   // a free axis (e.g. z of a force-regulated hand) is left to the tasks.
   std::array<bool, 6> constrained_axes{true, true, true, true, true, true};
@@ -174,10 +175,10 @@ struct ControllerOutput {
   int qp_iterations = 0;
   int qp_active_set = 0;
   int qp_variables = 0, qp_equalities = 0, qp_inequalities = 0;
-  int balance_rows = 0;            // region planes that became rows
-  double balance_margin_m = kInf;  // signed distance of the CoM to the nearest plane
-  VectorV qdd;                     // generalized accelerations
-  VectorJ torques_Nm;              // joint torques from the dynamics rows
+  int balance_rows = 0;                          // region planes that became rows
+  double balance_margin_m = balance::kInfinity;  // signed distance of the CoM to the nearest plane
+  VectorV qdd;                                   // generalized accelerations
+  VectorJ torques_Nm;                            // joint torques from the dynamics rows
   std::array<Vector3, kMaxContacts> contact_forces_N{};    // total per contact, on the robot, world
   std::array<Vector3, kMaxContacts> contact_moments_Nm{};  // about the surface frame origin, world
   Vector3 com_m = Vector3::Zero(), com_velocity_mps = Vector3::Zero();
