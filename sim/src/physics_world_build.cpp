@@ -432,7 +432,7 @@ Status PhysicsWorld::RobotBuilder::create_ode_bodies_and_joints() {
     dJointSetHingeAxis(h, ax.x(), ax.y(), ax.z());
     // No ODE stops: at a stop ODE applies the motor's full FMax explicitly, which kicks a
     // light link commanded to its limit (e.g. a thumb at 0). The servo target is clamped to
-    // the URDF range instead (apply_servos).
+    // the URDF range instead (compute_servo_targets).
     dJointSetHingeParam(h, dParamFMax, std::max(0.0, ji.effort));
     dJointSetHingeParam(h, dParamVel, 0.0);
     dJointSetFeedback(h, &w.ode_->joint_feedback[j]);

@@ -11,6 +11,8 @@
 #include <cstring>
 #include <memory>
 
+#include "xml_numbers.hpp"
+
 namespace wbc {
 namespace {
 
@@ -30,18 +32,8 @@ __attribute__((format(printf, 4, 5))) SurfaceStatus report(char* message, int me
   return s;
 }
 
-bool parse_numbers(const char* text, double* out, int n) {
-  if (text == nullptr) return false;
-  const char* p = text;
-  for (int i = 0; i < n; ++i) {
-    char* end = nullptr;
-    out[i] = std::strtod(p, &end);
-    if (end == p || !std::isfinite(out[i])) return false;
-    p = end;
-  }
-  while (*p == ' ' || *p == '\t' || *p == '\n' || *p == '\r') ++p;
-  return *p == '\0';
-}
+using detail::parse_numbers;
+using detail::rpy_to_matrix;
 
 }  // namespace
 
@@ -147,10 +139,7 @@ SurfaceStatus load_rsdf_file(const char* path, Model& model, SurfaceSet& set, ch
     }
     Isometry3 link_to_surface = Isometry3::Identity();
     // Same roll-pitch-yaw convention as URDF.
-    link_to_surface.linear() =
-        (Eigen::AngleAxisd(rpy[2], Vector3::UnitZ()) * Eigen::AngleAxisd(rpy[1], Vector3::UnitY()) *
-         Eigen::AngleAxisd(rpy[0], Vector3::UnitX()))
-            .toRotationMatrix();
+    link_to_surface.linear() = rpy_to_matrix(rpy[0], rpy[1], rpy[2]);
     link_to_surface.translation() = Vector3(xyz[0], xyz[1], xyz[2]);
     const Frame& f = model.frames[link_frame];
     p.body = f.body;

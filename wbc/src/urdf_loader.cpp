@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "balance/problem.hpp"  // balance::kInfinity
+#include "xml_numbers.hpp"
 
 namespace wbc {
 namespace {
@@ -99,26 +100,8 @@ class Loader {
   int n_movable_ = 0;
 };
 
-// Parses exactly `n` whitespace-separated finite numbers.
-bool parse_numbers(const char* text, double* out, int n) {
-  if (text == nullptr) return false;
-  const char* p = text;
-  for (int i = 0; i < n; ++i) {
-    char* end = nullptr;
-    out[i] = std::strtod(p, &end);
-    if (end == p || !std::isfinite(out[i])) return false;
-    p = end;
-  }
-  while (*p == ' ' || *p == '\t' || *p == '\n' || *p == '\r') ++p;
-  return *p == '\0';
-}
-
-// URDF roll-pitch-yaw: fixed axes x, then y, then z (R = Rz(yaw) Ry(pitch) Rx(roll)).
-Matrix3 rpy_to_matrix(double roll, double pitch, double yaw) {
-  return (Eigen::AngleAxisd(yaw, Vector3::UnitZ()) * Eigen::AngleAxisd(pitch, Vector3::UnitY()) *
-          Eigen::AngleAxisd(roll, Vector3::UnitX()))
-      .toRotationMatrix();
-}
+using detail::parse_numbers;
+using detail::rpy_to_matrix;
 
 const char* attr(const XMLElement* el, const char* name) { return el->Attribute(name); }
 
