@@ -7,6 +7,7 @@ add_library(hal_can_master
   src/can/sdo_client.cpp
   src/can/can_master_codec.cpp
   src/can/can_robot_hal.cpp
+  src/can/can_robot_hal_configure.cpp
 )
 target_include_directories(hal_can_master PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                                  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

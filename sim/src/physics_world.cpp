@@ -1,8 +1,10 @@
+// Stepping of the ODE world: reset, commands, servos, contacts, the substep and its checks.
+// Construction (create(): the URDF tree into ODE bodies) is physics_world_build.cpp; the
+// sensors and the ground truth are physics_world_sensors.cpp.
 #include "sim/physics_world.hpp"
 
 #include <ode/ode.h>
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <cstdarg>
@@ -10,14 +12,11 @@
 #include <cstring>
 #include <limits>
 
-#include "sim/urdf_description.hpp"
-
-#ifndef dDOUBLE
-#error "sim_physics needs ODE built in double precision (dDOUBLE)"
-#endif
-static_assert(sizeof(dReal) == sizeof(double), "ODE dReal must be double");
+#include "physics_world_ode.hpp"
 
 namespace sim {
+
+using namespace detail;
 
 namespace {
 
@@ -31,245 +30,67 @@ constexpr double kSaturatedSlack_rad_s = 1e-2;  // saturated: rate this far from
 constexpr double kRelTol = 1e-9;                // rounding in the checks
 constexpr double kRateTol_rad_s = 1e-9;
 
-// How a servo's motor row is posed this substep.
-enum class MotorMode : uint8_t {
-  kBounded,  // the plain row, |torque| <= bound (ODE's LCP pivots on it)
-  kFree,     // unbounded row: the rate target is met
-  kAtUpper,  // no row: +bound as an explicit torque
-  kAtLower,  // no row: -bound
-};
-
-struct BodyState {
-  double p[3], q[4], v[3], w[3];
-};
-
-}  // namespace
-
-struct PhysicsWorld::OdeStorage {
-  // Servos this substep: target rate, torque bound, motor row formulation; the state each one
-  // ended the last substep in and for how many substeps; the motor rows' CFM; hinge axis and
-  // anchor - child CoM at the start of the substep (the geometry of its Jacobian).
-  std::array<double, kMaxJoints> servo_rate{};
-  std::array<double, kMaxJoints> servo_bound{};
-  std::array<MotorMode, kMaxJoints> motor_mode{};
-  std::array<MotorMode, kMaxJoints> motor_state{};
-  std::array<uint16_t, kMaxJoints> motor_settled{};
-  std::array<double, kMaxJoints> motor_cfm{};
-  std::array<Vec3, kMaxJoints> axis_pre{};
-  std::array<Vec3, kMaxJoints> lever_pre{};
-  std::array<BodyState, kMaxBodies + 1> saved{};  // at the start of the substep; then the box
-  bool predict = false;
-  int64_t redo_count = 0;
-  int rows = 0, bounded_rows = 0;  // of the last substep's constraint system (all islands)
-  std::vector<dJointFeedback> joint_feedback;
-  std::array<dJointFeedback, kMaxContacts> contact_feedback{};
-  std::array<dContactGeom, kMaxContactsPerPair> contact_geoms{};
-};
-
-namespace {
-
-enum GeomTag : uintptr_t { kTagRobot = 1, kTagFloor = 2, kTagTable = 3, kTagBox = 4 };
-
-dBodyID B(void* p) { return static_cast<dBodyID>(p); }
-dJointID J(void* p) { return static_cast<dJointID>(p); }
-dGeomID G(void* p) { return static_cast<dGeomID>(p); }
-
-void set_tag(dGeomID g, GeomTag tag) { dGeomSetData(g, reinterpret_cast<void*>(tag)); }
-
-Vec3 to_vec(const dReal* v) { return Vec3(v[0], v[1], v[2]); }
-
-Mat3 to_mat(const dReal* r) {  // ODE dMatrix3: 3 x 4 row-major
-  Mat3 m;
-  m << r[0], r[1], r[2], r[4], r[5], r[6], r[8], r[9], r[10];
-  return m;
-}
-
-void from_mat(const Mat3& m, dMatrix3 r) {
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) r[4 * i + j] = m(i, j);
-    r[4 * i + 3] = 0.0;
-  }
-}
-
-// ---- ODE error routing: the handlers never return into ODE (ODE exits / aborts after them).
+// ODE error routing: the handlers never return into ODE (ODE exits / aborts after them).
 thread_local PhysicsWorld* t_active_world = nullptr;  // world whose ODE call is running
 thread_local char t_last_message[256] = {};
 
 }  // namespace
 
-struct PhysicsWorld::Impl {
-  static void handle(const char* kind, int num, const char* msg, va_list ap) {
-    PhysicsWorld* w = t_active_world;
-    char text[200];
-    std::vsnprintf(text, sizeof(text), msg, ap);
-    if (w != nullptr && w->jump_ != nullptr) {
-      std::snprintf(w->fault_message_, sizeof(w->fault_message_), "ODE %s %d: %s", kind, num, text);
-      std::longjmp(*w->jump_, 1);
-    }
-    // Outside a guarded call there is nothing to unwind to: report and let ODE end the process.
-    std::fprintf(stderr, "sim: unguarded ODE %s %d: %s\n", kind, num, text);
+void PhysicsWorld::Impl::handle(const char* kind, int num, const char* msg, va_list ap) {
+  PhysicsWorld* w = t_active_world;
+  char text[200];
+  std::vsnprintf(text, sizeof(text), msg, ap);
+  if (w != nullptr && w->jump_ != nullptr) {
+    std::snprintf(w->fault_message_, sizeof(w->fault_message_), "ODE %s %d: %s", kind, num, text);
+    std::longjmp(*w->jump_, 1);
   }
-  static void on_error(int num, const char* msg, va_list ap) { handle("error", num, msg, ap); }
-  static void on_debug(int num, const char* msg, va_list ap) { handle("debug", num, msg, ap); }
-  static void on_message(int num, const char* msg, va_list ap) {
-    // Warnings only: keep the last one, carry on.
-    char text[200];
-    std::vsnprintf(text, sizeof(text), msg, ap);
-    std::snprintf(t_last_message, sizeof(t_last_message), "ODE message %d: %s", num, text);
-  }
-
-  // Runs dWorldStep with the handlers able to jump back here. Only trivially destructible
-  // objects live in this frame (longjmp skips destructors).
-  static bool guarded_step(PhysicsWorld& w, dReal dt) {
-    std::jmp_buf buf;
-    w.jump_ = &buf;
-    t_active_world = &w;
-    volatile bool ok = false;  // written between setjmp and a possible longjmp
-    if (setjmp(buf) == 0) {
-      dWorldID world = static_cast<dWorldID>(w.world_);
-      ok = (w.config_.use_quick_step ? dWorldQuickStep(world, dt) : dWorldStep(world, dt)) != 0;
-      if (!ok) std::snprintf(w.fault_message_, sizeof(w.fault_message_), "dWorldStep failed");
-    }
-    w.jump_ = nullptr;
-    t_active_world = nullptr;
-    return ok;
-  }
-
-  static bool guarded_error(PhysicsWorld& w) {
-    std::jmp_buf buf;
-    w.jump_ = &buf;
-    t_active_world = &w;
-    volatile bool ok = false;
-    if (setjmp(buf) == 0) {
-      dError(d_ERR_UASSERT, "test: raised on purpose (%d)", 42);
-      ok = true;  // not reached: dError never returns
-    }
-    w.jump_ = nullptr;
-    t_active_world = nullptr;
-    return ok;
-  }
-};
-
-namespace {
-
-bool ode_ready() {
-  static const bool ok = [] {
-    if (dInitODE2(0) == 0) return false;
-    dSetErrorHandler(&PhysicsWorld::Impl::on_error);
-    dSetDebugHandler(&PhysicsWorld::Impl::on_debug);
-    dSetMessageHandler(&PhysicsWorld::Impl::on_message);
-    return dCheckConfiguration("ODE_double_precision") != 0;
-  }();
-  if (!ok) return false;
-  thread_local const bool thread_ok = dAllocateODEDataForThread(dAllocateMaskAll) != 0;
-  return thread_ok;
+  // Outside a guarded call there is nothing to unwind to: report and let ODE end the process.
+  std::fprintf(stderr, "sim: unguarded ODE %s %d: %s\n", kind, num, text);
 }
 
-// Mass properties accumulated in a body's reference frame.
-struct MassAccum {
-  double m = 0.0;
-  Vec3 first = Vec3::Zero();
-  Mat3 inertia_origin = Mat3::Zero();  // about the reference origin
-  void add(double mass, const Vec3& com, const Mat3& inertia_com) {
-    m += mass;
-    first += mass * com;
-    inertia_origin +=
-        inertia_com + mass * (com.squaredNorm() * Mat3::Identity() - com * com.transpose());
-  }
-  [[nodiscard]] Vec3 com() const { return m > 0.0 ? Vec3(first / m) : Vec3::Zero(); }
-  [[nodiscard]] Mat3 inertia_com() const {
-    const Vec3 c = com();
-    return inertia_origin - m * (c.squaredNorm() * Mat3::Identity() - c * c.transpose());
-  }
-};
-
-struct Piece {
-  double m = 0.0;
-  Vec3 com = Vec3::Zero();
-  Mat3 inertia = Mat3::Zero();
-};
-
-// Cuts a link's equivalent uniform box (principal axes of `inertia`, one along `n`) by the plane
-// through `p` with normal `n`; `near` gets the part on the side of `origin`. Fractions are
-// clamped to [2 %, 98 %] so that both ODE bodies keep a mass.
-bool split_box(double m, const Vec3& com, const Mat3& inertia, const Vec3& p, const Vec3& n,
-               const Vec3& origin, Piece& near, Piece& far) {
-  if (m <= 0.0) return false;
-  Eigen::SelfAdjointEigenSolver<Mat3> es(inertia);
-  const Mat3 V = es.eigenvectors();
-  const Vec3 lam = es.eigenvalues();
-  int k = 0;
-  for (int i = 1; i < 3; ++i)
-    if (std::abs(V.col(i).dot(n)) > std::abs(V.col(k).dot(n))) k = i;
-  if (std::abs(V.col(k).dot(n)) < 0.999) return false;
-  Vec3 d2;  // squared box edge lengths along the principal axes
-  for (int i = 0; i < 3; ++i) {
-    const int a = (i + 1) % 3, b = (i + 2) % 3;
-    d2[i] = std::max(0.0, 6.0 / m * (lam[a] + lam[b] - lam[i]));
-  }
-  const double h = 0.5 * std::sqrt(d2[k]);
-  if (h <= 0.0) return false;
-  const Vec3 u = V.col(k).dot(n) > 0.0 ? Vec3(V.col(k)) : Vec3(-V.col(k));  // = n, principal
-  const double s_raw = u.dot(p - com);  // plane coordinate from the CoM along u
-  const double sigma = u.dot(origin - p) >= 0.0 ? 1.0 : -1.0;
-  const double s = std::clamp(s_raw, -h + 0.04 * h, h - 0.04 * h);
-  auto make = [&](double a, double b) {
-    Piece piece;
-    const double len = b - a;
-    piece.m = m * len / (2.0 * h);
-    piece.com = com + u * (0.5 * (a + b));
-    Vec3 e = d2;
-    e[k] = len * len;
-    Vec3 diag;
-    for (int i = 0; i < 3; ++i) {
-      const int a2 = (i + 1) % 3, b2 = (i + 2) % 3;
-      diag[i] = piece.m / 12.0 * (e[a2] + e[b2]);
-    }
-    piece.inertia = V * diag.asDiagonal() * V.transpose();
-    return piece;
-  };
-  if (sigma > 0.0) {
-    near = make(s, h);
-    far = make(-h, s);
-  } else {
-    near = make(-h, s);
-    far = make(s, h);
-  }
-  return true;
+void PhysicsWorld::Impl::on_error(int num, const char* msg, va_list ap) {
+  handle("error", num, msg, ap);
 }
 
-Pose make_pose(const Mat3& r, const Vec3& p) {
-  Pose t = Pose::Identity();
-  t.linear() = r;
-  t.translation() = p;
-  return t;
+void PhysicsWorld::Impl::on_debug(int num, const char* msg, va_list ap) {
+  handle("debug", num, msg, ap);
 }
 
-}  // namespace
+void PhysicsWorld::Impl::on_message(int num, const char* msg, va_list ap) {
+  // Warnings only: keep the last one, carry on.
+  char text[200];
+  std::vsnprintf(text, sizeof(text), msg, ap);
+  std::snprintf(t_last_message, sizeof(t_last_message), "ODE message %d: %s", num, text);
+}
 
-PhysicsWorld::PhysicsWorld() : ode_(std::make_unique<OdeStorage>()) {}
+// Only trivially destructible objects live in this frame (longjmp skips destructors).
+bool PhysicsWorld::Impl::guarded_step(PhysicsWorld& w, dReal dt) {
+  std::jmp_buf buf;
+  w.jump_ = &buf;
+  t_active_world = &w;
+  volatile bool ok = false;  // written between setjmp and a possible longjmp
+  if (setjmp(buf) == 0) {
+    dWorldID world = static_cast<dWorldID>(w.world_);
+    ok = (w.config_.use_quick_step ? dWorldQuickStep(world, dt) : dWorldStep(world, dt)) != 0;
+    if (!ok) std::snprintf(w.fault_message_, sizeof(w.fault_message_), "dWorldStep failed");
+  }
+  w.jump_ = nullptr;
+  t_active_world = nullptr;
+  return ok;
+}
 
-PhysicsWorld::~PhysicsWorld() { destroy(); }
-
-void PhysicsWorld::destroy() {
-  if (contacts_ != nullptr) dJointGroupDestroy(static_cast<dJointGroupID>(contacts_));
-  for (void* g : robot_geoms_) dGeomDestroy(G(g));
-  if (floor_geom_ != nullptr) dGeomDestroy(G(floor_geom_));
-  if (table_geom_ != nullptr) dGeomDestroy(G(table_geom_));
-  if (box_geom_ != nullptr) dGeomDestroy(G(box_geom_));
-  if (world_ != nullptr) dWorldDestroy(static_cast<dWorldID>(world_));  // bodies, joints
-  contacts_ = floor_geom_ = table_geom_ = box_geom_ = box_body_ = world_ = space_ = nullptr;
-  robot_geoms_.clear();
-  robot_geom_ft_part_.clear();
-  links_.clear();
-  joints_.clear();
-  bodies_.clear();
-  fts_.clear();
-  collision_pairs_.clear();
-  sole_frames_.clear();
-  imu_frame_ = -1;
-  robot_mass_ = 0.0;
-  status_ = Status::kNotReady;
+bool PhysicsWorld::Impl::guarded_error(PhysicsWorld& w) {
+  std::jmp_buf buf;
+  w.jump_ = &buf;
+  t_active_world = &w;
+  volatile bool ok = false;
+  if (setjmp(buf) == 0) {
+    dError(d_ERR_UASSERT, "test: raised on purpose (%d)", 42);
+    ok = true;  // not reached: dError never returns
+  }
+  w.jump_ = nullptr;
+  t_active_world = nullptr;
+  return ok;
 }
 
 int PhysicsWorld::joint_index(const char* name) const {
@@ -302,381 +123,16 @@ double PhysicsWorld::ft_child_mass(int i) const {
   return (i >= 0 && i < num_ft_sensors()) ? fts_[i].child_mass : 0.0;
 }
 
-Status PhysicsWorld::create(const SceneConfig& config) {
-  destroy();
-  config_ = config;
-  if (!ode_ready()) return Status::kOdeUnavailable;
-  const double dt = config.time_step_s;
-  if (!(dt > 0.0) || !(config.contact.stiffness_N_per_m > 0.0) ||
-      !(config.contact.damping_N_s_per_m >= 0.0) || !(config.servo.gain_per_s >= 0.0) ||
-      config.servo.gain_per_s * dt >= 2.0 || !(config.box.mass_kg > 0.0) ||
-      config.box.size_m.minCoeff() <= 0.0)
-    return Status::kBadConfig;
-
-  dWorldID world = dWorldCreate();
-  world_ = world;
-  dWorldSetGravity(world, 0.0, 0.0, -config.gravity_m_s2);
-  dWorldSetAutoDisableFlag(world, 0);
-  dWorldSetContactSurfaceLayer(world, 0.0);
-  if (config.quick_step_iterations < 1) return Status::kBadConfig;
-  dWorldSetQuickStepNumIterations(world, config.quick_step_iterations);
-  ode_->predict = config.predict_servo_states && !config.use_quick_step;
-  // Reserve the stepping arena once (default policy grows it by 20 % whenever it is short).
-  dWorldStepReserveInfo reserve{sizeof(dWorldStepReserveInfo), 1.5f,
-                                config.step_memory_reserve_bytes};
-  if (dWorldSetStepMemoryReservationPolicy(world, &reserve) == 0) return Status::kOdeUnavailable;
-  contacts_ = dJointGroupCreate(0);
-
-  const double k = config.contact.stiffness_N_per_m, c = config.contact.damping_N_s_per_m;
-  soft_erp_ = dt * k / (dt * k + c);
-  soft_cfm_ = 1.0 / (dt * k + c);
-
-  // ---- Robot.
-  if (!config.urdf_path.empty()) {
-    UrdfDescription urdf;
-    if (const Status s = parse_urdf_file(config.urdf_path.c_str(), urdf); s != Status::kOk)
-      return s;
-    const int n_links = static_cast<int>(urdf.links.size());
-    std::vector<int> parent_joint(n_links, -1);
-    for (std::size_t j = 0; j < urdf.joints.size(); ++j) {
-      const int child = urdf.link_index(urdf.joints[j].child);
-      if (parent_joint[child] >= 0) return Status::kParseError;  // two parents
-      parent_joint[child] = static_cast<int>(j);
-    }
-    int root = -1;
-    for (int l = 0; l < n_links; ++l)
-      if (parent_joint[l] < 0) {
-        if (root >= 0) return Status::kParseError;  // two roots
-        root = l;
-      }
-    if (root < 0) return Status::kParseError;
-
-    links_.resize(n_links);
-    for (int l = 0; l < n_links; ++l) links_[l].name = urdf.links[l].name;
-    std::vector<MassAccum> mass;
-    std::vector<Pose> link_in_ref(n_links, Pose::Identity());
-    std::vector<int> body_parent;  // parent body (-1: root)
-    struct GeomSpec {
-      int body;
-      int ft_part;
-      Pose in_ref;
-      Vec3 size;
-    };
-    std::vector<GeomSpec> geoms;
-    std::vector<MassAccum> far_mass;  // per sensor (build order): the part beyond it, ref frame
-    int movable = 0;
-    for (const UrdfJoint& j : urdf.joints)
-      if (j.type != UrdfJointType::kFixed) ++movable;
-    if (movable > kMaxJoints) return Status::kCapacityExceeded;
-    if (config.ft_sensor_frames.size() > static_cast<std::size_t>(kMaxFtSensors))
-      return Status::kCapacityExceeded;
-    std::vector<int> joint_slot(urdf.joints.size(), -1);  // movable joint index (file order)
-    {
-      int next = 0;
-      for (std::size_t j = 0; j < urdf.joints.size(); ++j)
-        if (urdf.joints[j].type != UrdfJointType::kFixed) joint_slot[j] = next++;
-    }
-    joints_.resize(movable);
-    auto is_ft = [&](const std::string& name) {
-      return std::find(config.ft_sensor_frames.begin(), config.ft_sensor_frames.end(), name) !=
-             config.ft_sensor_frames.end();
-    };
-    auto new_body = [&](int parent) {
-      bodies_.emplace_back();
-      mass.emplace_back();
-      body_parent.push_back(parent);
-      return static_cast<int>(bodies_.size()) - 1;
-    };
-    auto add_inertial = [&](MassAccum& acc, const Pose& in_ref, const UrdfInertial& in) {
-      if (!in.present || in.mass_kg <= 0.0) return;
-      const Pose t = in_ref * in.origin;
-      acc.add(in.mass_kg, t.translation(), t.linear() * in.inertia * t.linear().transpose());
-    };
-    Status build = Status::kOk;
-    // Depth-first over the tree; bodies are created parents first. `part`: the sensor whose far
-    // side the link is on (-1: none).
-    auto process = [&](auto&& self, int link, int body, const Pose& in_ref, int part) -> void {
-      if (build != Status::kOk) return;
-      links_[link].body = body;
-      links_[link].ft_part = part;
-      link_in_ref[link] = in_ref;
-      const UrdfLink& L = urdf.links[link];
-      // An FT sensor on this link?
-      int ft_joint = -1;
-      for (std::size_t j = 0; j < urdf.joints.size(); ++j)
-        if (urdf.joints[j].parent == L.name && urdf.joints[j].type == UrdfJointType::kFixed &&
-            is_ft(urdf.joints[j].child)) {
-          if (ft_joint >= 0) {
-            build = Status::kUnsupportedModel;  // two sensors on one link
-            return;
-          }
-          ft_joint = static_cast<int>(j);
-        }
-      int far_part = -1;
-      Vec3 plane_p = Vec3::Zero(), plane_n = Vec3::UnitZ();
-      if (ft_joint >= 0) {
-        if (!in_ref.isApprox(Pose::Identity()) || part >= 0) {
-          build = Status::kUnsupportedModel;  // the sensor link must carry its own body
-          return;
-        }
-        far_part = static_cast<int>(fts_.size());
-        far_mass.emplace_back();
-        const Pose s = urdf.joints[ft_joint].origin;
-        plane_p = s.translation();
-        plane_n = s.linear().col(2);
-        FtInfo ft;
-        ft.name = urdf.joints[ft_joint].child;
-        ft.body = body;
-        ft.in_ref = s;
-        fts_.push_back(ft);
-        // The link stays one rigid body; the equivalent uniform box is cut only to know the
-        // mass properties of the part beyond the sensor (its two pieces add up to the link).
-        const UrdfInertial& in = L.inertial;
-        if (in.present && in.mass_kg > 0.0) {
-          Piece near_piece, far_piece;
-          const Vec3 com = in.origin.translation();
-          const Mat3 inertia = in.origin.linear() * in.inertia * in.origin.linear().transpose();
-          if (!split_box(in.mass_kg, com, inertia, plane_p, plane_n, Vec3::Zero(), near_piece,
-                         far_piece)) {
-            build = Status::kUnsupportedModel;
-            return;
-          }
-          mass[body].add(near_piece.m, near_piece.com, near_piece.inertia);
-          mass[body].add(far_piece.m, far_piece.com, far_piece.inertia);
-          far_mass[far_part].add(far_piece.m, far_piece.com, far_piece.inertia);
-        } else {
-          build = Status::kUnsupportedModel;  // nothing to split
-          return;
-        }
-      } else {
-        add_inertial(mass[body], in_ref, L.inertial);
-        if (part >= 0) add_inertial(far_mass[part], in_ref, L.inertial);
-      }
-      // Which side of the sensor plane an item at `x` (reference frame) is on.
-      const double origin_side = plane_n.dot(Vec3::Zero() - plane_p);
-      auto side = [&](const Vec3& x) {
-        if (far_part < 0) return part;
-        const double sx = plane_n.dot(x - plane_p);
-        return (sx * origin_side > 0.0 || (sx == 0.0 && origin_side == 0.0)) ? -1 : far_part;
-      };
-      for (const UrdfBox& b : L.collision_boxes) {
-        const Pose t = in_ref * b.origin;
-        geoms.push_back({body, side(t.translation()), t, b.size_m});
-      }
-      for (std::size_t j = 0; j < urdf.joints.size(); ++j) {
-        const UrdfJoint& uj = urdf.joints[j];
-        if (uj.parent != L.name) continue;
-        const int child = urdf.link_index(uj.child);
-        const Pose t = in_ref * uj.origin;
-        const int child_part = static_cast<int>(j) == ft_joint ? far_part : side(t.translation());
-        if (uj.type == UrdfJointType::kFixed) {
-          self(self, child, body, t, child_part);
-          continue;
-        }
-        if (uj.type != UrdfJointType::kRevolute && uj.type != UrdfJointType::kContinuous) {
-          build = Status::kUnsupportedModel;
-          return;
-        }
-        JointInfo& ji = joints_[joint_slot[j]];
-        ji.name = uj.name;
-        ji.parent_body = body;
-        ji.parent_ft_part = child_part;
-        ji.in_parent_ref = t;
-        ji.axis = uj.axis;
-        ji.limited = uj.type == UrdfJointType::kRevolute && uj.has_limit && uj.lower < uj.upper;
-        ji.lower = uj.lower;
-        ji.upper = uj.upper;
-        ji.effort = uj.effort * config.servo.effort_scale;
-        ji.velocity_limit = uj.velocity;
-        const int nb = new_body(body);
-        ji.child_body = nb;
-        bodies_[nb].parent_joint = joint_slot[j];
-        self(self, child, nb, Pose::Identity(), -1);
-      }
-    };
-    const int root_body = new_body(-1);
-    process(process, root, root_body, Pose::Identity(), -1);
-    if (build != Status::kOk) return build;
-    if (fts_.size() != config.ft_sensor_frames.size()) return Status::kBadConfig;
-    // FT order = configured order (renumber the parts).
-    {
-      std::vector<FtInfo> ordered;
-      std::vector<MassAccum> ordered_mass;
-      std::vector<int> renumber(fts_.size(), -1);
-      for (const std::string& name : config.ft_sensor_frames) {
-        const int i = ft_index(name.c_str());
-        if (i < 0 || renumber[i] >= 0) return Status::kBadConfig;
-        renumber[i] = static_cast<int>(ordered.size());
-        ordered.push_back(fts_[i]);
-        ordered_mass.push_back(far_mass[i]);
-      }
-      fts_ = ordered;
-      far_mass = ordered_mass;
-      for (LinkInfo& l : links_)
-        if (l.ft_part >= 0) l.ft_part = renumber[l.ft_part];
-      for (JointInfo& j : joints_)
-        if (j.parent_ft_part >= 0) j.parent_ft_part = renumber[j.parent_ft_part];
-      for (GeomSpec& g : geoms)
-        if (g.ft_part >= 0) g.ft_part = renumber[g.ft_part];
-    }
-    // Mass properties; every body needs a positive mass for ODE.
-    for (std::size_t b = 0; b < bodies_.size(); ++b) {
-      if (!(mass[b].m > 0.0)) return Status::kUnsupportedModel;
-      bodies_[b].mass = mass[b].m;
-      bodies_[b].com_in_ref = mass[b].com();
-      robot_mass_ += mass[b].m;
-    }
-    for (int l = 0; l < n_links; ++l) {
-      const int b = links_[l].body;
-      links_[l].in_body = Eigen::Translation3d(-bodies_[b].com_in_ref) * link_in_ref[l];
-    }
-    for (std::size_t i = 0; i < fts_.size(); ++i) {
-      FtInfo& ft = fts_[i];
-      ft.far_mass = far_mass[i].m;
-      ft.far_com_in_body = far_mass[i].com() - bodies_[ft.body].com_in_ref;
-      ft.far_inertia = far_mass[i].inertia_com();
-      // Beyond the sensor: the far part and every body hanging from it (fingers).
-      ft.child_mass = ft.far_mass;
-      for (std::size_t b = 0; b < bodies_.size(); ++b) {
-        for (int j = bodies_[b].parent_joint; j >= 0;
-             j = bodies_[joints_[j].parent_body].parent_joint) {
-          if (joints_[j].parent_ft_part == static_cast<int>(i)) {
-            ft.child_mass += bodies_[b].mass;
-            break;
-          }
-        }
-      }
-    }
-    imu_frame_ = frame_index(config.imu_frame.c_str());
-    if (!config.imu_frame.empty() && imu_frame_ < 0) return Status::kBadConfig;
-    for (const std::string& s : config.sole_frames) {
-      const int f = frame_index(s.c_str());
-      if (f < 0) return Status::kBadConfig;
-      sole_frames_.push_back(f);
-    }
-
-    // ODE bodies at the zero posture (base at the origin), then the joints (their zero angle
-    // is the posture at creation), then the geoms.
-    for (std::size_t b = 0; b < bodies_.size(); ++b) {
-      dBodyID body = dBodyCreate(world);
-      bodies_[b].ode_body = body;
-      const Mat3 I = mass[b].inertia_com();
-      dMass m;
-      dMassSetParameters(&m, mass[b].m, 0.0, 0.0, 0.0, I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2),
-                         I(1, 2));
-      if (dMassCheck(&m) == 0) return Status::kUnsupportedModel;
-      dBodySetMass(body, &m);
-    }
-    std::array<double, kMaxJoints> zero{};
-    place_bodies(Pose::Identity(), std::span<const double>(zero.data(), joints_.size()));
-    ode_->joint_feedback.assign(joints_.size(), dJointFeedback{});
-    for (std::size_t j = 0; j < joints_.size(); ++j) {
-      JointInfo& ji = joints_[j];
-      dJointID h = dJointCreateHinge(world, nullptr);
-      ji.ode_joint = h;
-      // body1 = child: ODE's hinge angle is body1 relative to body2, the URDF sign.
-      dJointAttach(h, B(bodies_[ji.child_body].ode_body), B(bodies_[ji.parent_body].ode_body));
-      const Pose t = body_ref_pose(ji.parent_body) * ji.in_parent_ref;
-      const Vec3 a = t.translation(), ax = t.linear() * ji.axis;
-      dJointSetHingeAnchor(h, a.x(), a.y(), a.z());
-      dJointSetHingeAxis(h, ax.x(), ax.y(), ax.z());
-      // No ODE stops: at a stop ODE applies the motor's full FMax explicitly, which kicks a
-      // light link commanded to its limit (e.g. a thumb at 0). The servo target is clamped to
-      // the URDF range instead (apply_servos).
-      dJointSetHingeParam(h, dParamFMax, std::max(0.0, ji.effort));
-      dJointSetHingeParam(h, dParamVel, 0.0);
-      dJointSetFeedback(h, &ode_->joint_feedback[j]);
-      ode_->motor_cfm[j] = dJointGetHingeParam(h, dParamCFM);
-    }
-    for (const GeomSpec& g : geoms) {
-      dGeomID geom = dCreateBox(nullptr, g.size.x(), g.size.y(), g.size.z());
-      set_tag(geom, kTagRobot);
-      dGeomSetBody(geom, B(bodies_[g.body].ode_body));
-      robot_geom_ft_part_.push_back(g.ft_part);
-      const Pose in_body = Eigen::Translation3d(-bodies_[g.body].com_in_ref) * g.in_ref;
-      dGeomSetOffsetPosition(geom, in_body.translation().x(), in_body.translation().y(),
-                             in_body.translation().z());
-      dMatrix3 r;
-      from_mat(in_body.linear(), r);
-      dGeomSetOffsetRotation(geom, r);
-      robot_geoms_.push_back(geom);
-    }
-  }
-
-  // ---- Environment.
-  floor_geom_ = dCreatePlane(nullptr, 0.0, 0.0, 1.0, 0.0);
-  set_tag(G(floor_geom_), kTagFloor);
-  const TableConfig& tc = config.table;
-  if (tc.enabled) {
-    if (!(tc.x_max > tc.x_min && tc.y_max > tc.y_min && tc.top_z > 0.0)) return Status::kBadConfig;
-    table_geom_ = dCreateBox(nullptr, tc.x_max - tc.x_min, tc.y_max - tc.y_min, tc.top_z);
-    dGeomSetPosition(G(table_geom_), 0.5 * (tc.x_min + tc.x_max), 0.5 * (tc.y_min + tc.y_max),
-                     0.5 * tc.top_z);
-    set_tag(G(table_geom_), kTagTable);
-  }
-  if (config.box.enabled) {
-    dBodyID box = dBodyCreate(world);
-    box_body_ = box;
-    dMass m;
-    dMassSetBoxTotal(&m, config.box.mass_kg, config.box.size_m.x(), config.box.size_m.y(),
-                     config.box.size_m.z());
-    dBodySetMass(box, &m);
-    box_geom_ =
-        dCreateBox(nullptr, config.box.size_m.x(), config.box.size_m.y(), config.box.size_m.z());
-    set_tag(G(box_geom_), kTagBox);
-    dGeomSetBody(G(box_geom_), box);
-  }
-  // Fixed collision pairs (no self-collision of the robot).
-  const ContactConfig& cc = config.contact;
-  for (std::size_t gi = 0; gi < robot_geoms_.size(); ++gi) {
-    void* g = robot_geoms_[gi];
-    const auto part = static_cast<int8_t>(robot_geom_ft_part_[gi]);
-    collision_pairs_.push_back(
-        {g, floor_geom_, static_cast<uint8_t>(ContactPair::kRobotFloor), part, cc.mu_robot_floor});
-    if (table_geom_ != nullptr)
-      collision_pairs_.push_back({g, table_geom_, static_cast<uint8_t>(ContactPair::kRobotTable),
-                                  part, cc.mu_robot_table});
-    if (box_geom_ != nullptr)
-      collision_pairs_.push_back(
-          {g, box_geom_, static_cast<uint8_t>(ContactPair::kRobotBox), part, cc.mu_robot_box});
-  }
-  if (box_geom_ != nullptr) {
-    if (table_geom_ != nullptr)
-      collision_pairs_.push_back({box_geom_, table_geom_,
-                                  static_cast<uint8_t>(ContactPair::kBoxTable), -1,
-                                  cc.mu_box_table});
-    collision_pairs_.push_back({box_geom_, floor_geom_,
-                                static_cast<uint8_t>(ContactPair::kBoxFloor), -1, cc.mu_box_floor});
-  }
-
-  // ---- Warm-up (all the allocations ODE makes lazily): the contact joint arena, the
-  // per-thread collision data and the stepping arena. reset() overwrites the state.
-  {
-    dContact dummy{};
-    for (int i = 0; i < kMaxContacts; ++i)
-      dJointCreateContact(world, static_cast<dJointGroupID>(contacts_), &dummy);
-    dJointGroupEmpty(static_cast<dJointGroupID>(contacts_));
-  }
-  status_ = Status::kOk;
-  std::array<double, kMaxJoints> zero{};
-  if (const Status s = reset(std::span<const double>(zero.data(), joints_.size()));
-      s != Status::kOk)
-    return s;
-  if (const Status s = step(1); s != Status::kOk) return s;
-  status_ = Status::kNotReady;  // the user's reset() starts the run
-  return Status::kOk;
-}
-
-Pose PhysicsWorld::body_ref_pose(int body) const {
+Isometry3 PhysicsWorld::body_ref_pose(int body) const {
   const BodyInfo& b = bodies_[body];
   dBodyID id = B(b.ode_body);
-  const Mat3 r = to_mat(dBodyGetRotation(id));
+  const Matrix3 r = to_mat(dBodyGetRotation(id));
   return make_pose(r, to_vec(dBodyGetPosition(id)) - r * b.com_in_ref);
 }
 
-void PhysicsWorld::place_bodies(const Pose& base, std::span<const double> q) {
+void PhysicsWorld::place_bodies(const Isometry3& base, std::span<const double> q) {
   // Reference poses in creation order (parents first). Bounded stack buffer: no allocation.
-  std::array<Pose, kMaxBodies> ref;
+  std::array<Isometry3, kMaxBodies> ref;
   for (std::size_t b = 0; b < bodies_.size() && b < ref.size(); ++b) {
     const BodyInfo& bi = bodies_[b];
     if (bi.parent_joint >= 0) {
@@ -687,7 +143,7 @@ void PhysicsWorld::place_bodies(const Pose& base, std::span<const double> q) {
       ref[b] = base;
     }
     dBodyID id = B(bi.ode_body);
-    const Vec3 p = ref[b] * bi.com_in_ref;
+    const Vector3 p = ref[b] * bi.com_in_ref;
     dBodySetPosition(id, p.x(), p.y(), p.z());
     dMatrix3 r;
     from_mat(ref[b].linear(), r);
@@ -710,13 +166,13 @@ Status PhysicsWorld::reset(std::span<const double> q_rad) {
   if (has_robot()) {
     // Base such that the first sole frame is parallel to the world and the sole midpoint is at
     // the origin.
-    place_bodies(Pose::Identity(), q_rad);
-    Pose base = Pose::Identity();
+    place_bodies(Isometry3::Identity(), q_rad);
+    Isometry3 base = Isometry3::Identity();
     if (!sole_frames_.empty()) {
-      Vec3 mid = Vec3::Zero();
+      Vector3 mid = Vector3::Zero();
       for (int f : sole_frames_) mid += frame_pose(f).translation();
       mid /= static_cast<double>(sole_frames_.size());
-      const Mat3 r = frame_pose(sole_frames_[0]).linear().transpose();
+      const Matrix3 r = frame_pose(sole_frames_[0]).linear().transpose();
       base = make_pose(r, -(r * mid));
     }
     place_bodies(base, q_rad);
@@ -731,28 +187,28 @@ Status PhysicsWorld::reset(std::span<const double> q_rad) {
   }
   ode_->redo_count = 0;
   if (box_body_ != nullptr) {
-    const Vec3& c = config_.box.center_m;
+    const Vector3& c = config_.box.center_m;
     dBodySetPosition(B(box_body_), c.x(), c.y(), c.z());
     dMatrix3 r;
-    from_mat(Mat3::Identity(), r);
+    from_mat(Matrix3::Identity(), r);
     dBodySetRotation(B(box_body_), r);
     dBodySetLinearVel(B(box_body_), 0.0, 0.0, 0.0);
     dBodySetAngularVel(B(box_body_), 0.0, 0.0, 0.0);
   }
   for (ExternalForce& e : external_) e = ExternalForce{};
-  box_force_ = Vec3::Zero();
+  box_force_ = Vector3::Zero();
   for (FtReading& f : ft_true_) f = FtReading{};
   for (FtInfo& ft : fts_) {
-    ft.far_velocity = Vec3::Zero();  // at rest
-    ft.far_angular_momentum = Vec3::Zero();
+    ft.far_velocity = Vector3::Zero();  // at rest
+    ft.far_angular_momentum = Vector3::Zero();
   }
-  for (Vec3& f : contact_force_) f = Vec3::Zero();
+  for (Vector3& f : contact_force_) f = Vector3::Zero();
   num_contacts_ = 0;
   ode_->rows = ode_->bounded_rows = 0;
   time_s_ = 0.0;
   step_count_ = 0;
-  imu_velocity_prev_ = has_robot() && imu_frame_ >= 0 ? imu_point_velocity() : Vec3::Zero();
-  imu_acceleration_ = Vec3::Zero();
+  imu_velocity_prev_ = has_robot() && imu_frame_ >= 0 ? imu_point_velocity() : Vector3::Zero();
+  imu_acceleration_ = Vector3::Zero();
   rng_.seed(config_.sensors.seed);
   normal_.reset();
   fault_message_[0] = '\0';
@@ -776,8 +232,8 @@ Status PhysicsWorld::set_joint_commands(std::span<const double> q_cmd_rad,
   return Status::kOk;
 }
 
-Status PhysicsWorld::set_external_force(int slot, int frame, const Vec3& point_in_frame_m,
-                                        const Vec3& force_world_N) {
+Status PhysicsWorld::set_external_force(int slot, int frame, const Vector3& point_in_frame_m,
+                                        const Vector3& force_world_N) {
   if (slot < 0 || slot >= kMaxExternalForces || frame < 0 ||
       frame >= static_cast<int>(links_.size()) || !point_in_frame_m.allFinite() ||
       !force_world_N.allFinite())
@@ -790,7 +246,7 @@ void PhysicsWorld::clear_external_forces() {
   for (ExternalForce& e : external_) e = ExternalForce{};
 }
 
-Status PhysicsWorld::set_box_force(const Vec3& force_world_N) {
+Status PhysicsWorld::set_box_force(const Vector3& force_world_N) {
   if (box_body_ == nullptr) return Status::kBadConfig;
   if (!force_world_N.allFinite()) return Status::kInvalidArgument;
   box_force_ = force_world_N;
@@ -841,8 +297,8 @@ void PhysicsWorld::set_motor_rows() {
 void PhysicsWorld::apply_external_forces() {
   for (ExternalForce& e : external_) {
     if (!e.active) continue;
-    const Pose t = frame_pose(e.frame);
-    const Vec3 p = t * e.point;
+    const Isometry3 t = frame_pose(e.frame);
+    const Vector3 p = t * e.point;
     e.applied_point = p;
     dBodyAddForceAtPos(B(bodies_[links_[e.frame].body].ode_body), e.force.x(), e.force.y(),
                        e.force.z(), p.x(), p.y(), p.z());
@@ -903,8 +359,8 @@ bool PhysicsWorld::motor_modes_consistent() const {
       continue;
     }
     const JointInfo& ji = joints_[j];
-    const Vec3 w1 = to_vec(dBodyGetAngularVel(B(bodies_[ji.child_body].ode_body)));
-    const Vec3 w2 = to_vec(dBodyGetAngularVel(B(bodies_[ji.parent_body].ode_body)));
+    const Vector3 w1 = to_vec(dBodyGetAngularVel(B(bodies_[ji.child_body].ode_body)));
+    const Vector3 w2 = to_vec(dBodyGetAngularVel(B(bodies_[ji.parent_body].ode_body)));
     const double rate = ode_->axis_pre[j].dot(w1 - w2);
     const double slack = ode_->motor_cfm[j] * bound;
     if (mode == MotorMode::kAtUpper && rate + slack > ode_->servo_rate[j] + kRateTol_rad_s)
@@ -935,8 +391,8 @@ void PhysicsWorld::update_motor_modes() {
         if (std::abs(tau) < kFreeTorqueRatio * bound) next = MotorMode::kFree;
       } else {
         const JointInfo& ji = joints_[j];
-        const Vec3 w1 = to_vec(dBodyGetAngularVel(B(bodies_[ji.child_body].ode_body)));
-        const Vec3 w2 = to_vec(dBodyGetAngularVel(B(bodies_[ji.parent_body].ode_body)));
+        const Vector3 w1 = to_vec(dBodyGetAngularVel(B(bodies_[ji.child_body].ode_body)));
+        const Vector3 w2 = to_vec(dBodyGetAngularVel(B(bodies_[ji.parent_body].ode_body)));
         const double rate = ode_->axis_pre[j].dot(w1 - w2);
         const double cfm_b = ode_->motor_cfm[j] * bound;
         const double slack = state == MotorMode::kAtUpper ? ode_->servo_rate[j] - rate - cfm_b
@@ -1055,7 +511,7 @@ void PhysicsWorld::count_rows() {
 }
 
 void PhysicsWorld::after_step() {
-  for (Vec3& f : contact_force_) f = Vec3::Zero();
+  for (Vector3& f : contact_force_) f = Vector3::Zero();
   for (int i = 0; i < num_contacts_; ++i) {
     const dJointFeedback& fb = ode_->contact_feedback[i];
     contact_force_[contact_pair_[i]] += contact_first_is_body1_[i] ? to_vec(fb.f1) : to_vec(fb.f2);
@@ -1063,185 +519,10 @@ void PhysicsWorld::after_step() {
   compute_joint_torques();
   compute_ft();
   if (has_robot() && imu_frame_ >= 0) {
-    const Vec3 v = imu_point_velocity();
+    const Vector3 v = imu_point_velocity();
     imu_acceleration_ = (v - imu_velocity_prev_) / config_.time_step_s;
     imu_velocity_prev_ = v;
   }
-}
-
-void PhysicsWorld::compute_joint_torques() {
-  for (std::size_t j = 0; j < joints_.size(); ++j) {
-    const double bound = ode_->servo_bound[j];
-    switch (bound > 0.0 ? ode_->motor_mode[j] : MotorMode::kBounded) {
-      case MotorMode::kAtUpper:
-        joint_torque_[j] = bound;
-        break;
-      case MotorMode::kAtLower:
-        joint_torque_[j] = -bound;
-        break;
-      default:
-        joint_torque_[j] = motor_row_torque(static_cast<int>(j));
-        break;
-    }
-  }
-}
-
-void PhysicsWorld::compute_ft() {
-  // Newton-Euler of the part beyond each sensor: the wrench across the sensor plane is what the
-  // far part receives (gravity, contacts on its geoms, reactions of the joints hanging from it,
-  // external forces on its frames) minus its rate of change of momentum. The forces act with
-  // this substep's (initial) geometry, the Jacobians' one.
-  const double h = config_.time_step_s;
-  const Vec3 g(0.0, 0.0, -config_.gravity_m_s2);
-  for (std::size_t i = 0; i < fts_.size(); ++i) {
-    FtInfo& ft = fts_[i];
-    const BodyState& st = ode_->saved[ft.body];
-    const Mat3 r0 = Quat(st.q[0], st.q[1], st.q[2], st.q[3]).toRotationMatrix();
-    const Vec3 x0(st.p[0], st.p[1], st.p[2]);
-    const Vec3 s0 = x0 + r0 * (ft.in_ref.translation() - bodies_[ft.body].com_in_ref);
-    const Vec3 c0 = x0 + r0 * ft.far_com_in_body;
-    // Momentum of the far part now, and its change over the substep.
-    dBodyID body = B(bodies_[ft.body].ode_body);
-    const Mat3 r1 = to_mat(dBodyGetRotation(body));
-    const Vec3 w1 = to_vec(dBodyGetAngularVel(body));
-    const Vec3 v1 = to_vec(dBodyGetLinearVel(body)) + w1.cross(r1 * ft.far_com_in_body);
-    const Vec3 l1 = r1 * ft.far_inertia * r1.transpose() * w1;
-    const Vec3 f_inertia = ft.far_mass * (v1 - ft.far_velocity) / h;
-    const Vec3 t_inertia = (l1 - ft.far_angular_momentum) / h;
-    ft.far_velocity = v1;
-    ft.far_angular_momentum = l1;
-    Vec3 f = ft.far_mass * g - f_inertia;
-    Vec3 tau = (c0 - s0).cross(f) - t_inertia;
-    const int part = static_cast<int>(i);
-    for (int k = 0; k < num_contacts_; ++k) {
-      if (contact_ft_part_[k] != part) continue;
-      const dJointFeedback& fb = ode_->contact_feedback[k];
-      const bool first = contact_first_is_body1_[k];
-      const Vec3 fc = to_vec(first ? fb.f1 : fb.f2);  // on the robot, torque about its CoM
-      f += fc;
-      tau += to_vec(first ? fb.t1 : fb.t2) + (x0 - s0).cross(fc);
-    }
-    for (std::size_t j = 0; j < joints_.size(); ++j) {
-      if (joints_[j].parent_ft_part != part) continue;
-      const dJointFeedback& fb = ode_->joint_feedback[j];  // body2 = the parent, this body
-      f += to_vec(fb.f2);
-      tau += to_vec(fb.t2) + (x0 - s0).cross(to_vec(fb.f2));
-      const MotorMode m = ode_->motor_mode[j];
-      if (ode_->servo_bound[j] > 0.0 && (m == MotorMode::kAtUpper || m == MotorMode::kAtLower))
-        tau -= joint_torque_[j] * ode_->axis_pre[j];  // a saturated drive's explicit torque
-    }
-    for (const ExternalForce& e : external_) {
-      if (!e.active || links_[e.frame].ft_part != part) continue;
-      f += e.force;
-      tau += (e.applied_point - s0).cross(e.force);
-    }
-    // The reading is that wrench (the far side's on the robot side), in sensor axes now.
-    const Mat3 rs = r1 * ft.in_ref.linear();
-    ft_true_[i].force_N = rs.transpose() * f;
-    ft_true_[i].torque_Nm = rs.transpose() * tau;
-  }
-}
-
-Vec3 PhysicsWorld::imu_point_velocity() const {
-  const Vec3 p = frame_pose(imu_frame_).translation();
-  dVector3 v;
-  dBodyGetPointVel(B(bodies_[links_[imu_frame_].body].ode_body), p.x(), p.y(), p.z(), v);
-  return to_vec(v);
-}
-
-void PhysicsWorld::read_sensors(SensorReadings& out) {
-  const SensorConfig& sc = config_.sensors;
-  auto noise = [&](double std_dev) { return std_dev > 0.0 ? std_dev * normal_(rng_) : 0.0; };
-  out.time_s = time_s_;
-  out.num_joints = num_joints();
-  const double res = sc.encoder_counts_per_rev > 0
-                         ? 2.0 * M_PI / static_cast<double>(sc.encoder_counts_per_rev)
-                         : 0.0;
-  for (int j = 0; j < num_joints(); ++j) {
-    const double q = joint_position(j) + noise(sc.encoder_noise_rad);
-    out.position_rad[j] = res > 0.0 ? std::nearbyint(q / res) * res : q;
-    out.velocity_rad_s[j] = joint_velocity(j) + noise(sc.velocity_noise_rad_s);
-    out.torque_Nm[j] = joint_torque_[j] + noise(sc.torque_noise_Nm);
-  }
-  out.num_ft = num_ft_sensors();
-  for (int i = 0; i < out.num_ft; ++i) {
-    out.ft[i] = ft_true_[i];
-    for (int k = 0; k < 3; ++k) {
-      out.ft[i].force_N[k] += noise(sc.ft_force_noise_N);
-      out.ft[i].torque_Nm[k] += noise(sc.ft_torque_noise_Nm);
-    }
-  }
-  if (has_robot() && imu_frame_ >= 0) {
-    const Pose t = frame_pose(imu_frame_);
-    const Mat3 rt = t.linear().transpose();
-    const Vec3 w = to_vec(dBodyGetAngularVel(B(bodies_[links_[imu_frame_].body].ode_body)));
-    const Vec3 g(0.0, 0.0, -config_.gravity_m_s2);
-    out.imu.orientation = Quat(t.linear());
-    out.imu.angular_velocity_rad_s = rt * w;
-    out.imu.linear_acceleration_m_s2 = rt * (imu_acceleration_ - g);
-    for (int k = 0; k < 3; ++k) {
-      out.imu.angular_velocity_rad_s[k] += noise(sc.gyro_noise_rad_s);
-      out.imu.linear_acceleration_m_s2[k] += noise(sc.accel_noise_m_s2);
-    }
-  }
-}
-
-int64_t PhysicsWorld::solver_redo_count() const { return ode_->redo_count; }
-int PhysicsWorld::constraint_rows() const { return ode_->rows; }
-int PhysicsWorld::bounded_constraint_rows() const { return ode_->bounded_rows; }
-
-Pose PhysicsWorld::base_pose() const { return body_ref_pose(0); }
-
-Vec3 PhysicsWorld::base_linear_velocity() const {
-  const Vec3 p = base_pose().translation();
-  dVector3 v;
-  dBodyGetPointVel(B(bodies_[0].ode_body), p.x(), p.y(), p.z(), v);
-  return to_vec(v);
-}
-
-Vec3 PhysicsWorld::base_angular_velocity() const {
-  return to_vec(dBodyGetAngularVel(B(bodies_[0].ode_body)));
-}
-
-Pose PhysicsWorld::frame_pose(int frame) const {
-  const LinkInfo& l = links_[frame];
-  dBodyID id = B(bodies_[l.body].ode_body);
-  return make_pose(to_mat(dBodyGetRotation(id)), to_vec(dBodyGetPosition(id))) * l.in_body;
-}
-
-Vec3 PhysicsWorld::robot_com() const {
-  Vec3 c = Vec3::Zero();
-  for (const BodyInfo& b : bodies_) c += b.mass * to_vec(dBodyGetPosition(B(b.ode_body)));
-  return robot_mass_ > 0.0 ? Vec3(c / robot_mass_) : c;
-}
-
-double PhysicsWorld::joint_position(int i) const {
-  return dJointGetHingeAngle(J(joints_[i].ode_joint));
-}
-
-double PhysicsWorld::joint_velocity(int i) const {
-  return dJointGetHingeAngleRate(J(joints_[i].ode_joint));
-}
-
-Pose PhysicsWorld::box_pose() const {
-  if (box_body_ == nullptr) return Pose::Identity();
-  return make_pose(to_mat(dBodyGetRotation(B(box_body_))), to_vec(dBodyGetPosition(B(box_body_))));
-}
-
-Vec3 PhysicsWorld::box_linear_velocity() const {
-  return box_body_ == nullptr ? Vec3::Zero() : to_vec(dBodyGetLinearVel(B(box_body_)));
-}
-
-void PhysicsWorld::state_vector(std::vector<double>& out) const {
-  out.clear();
-  auto push = [&](dBodyID b) {
-    for (const dReal* v : {dBodyGetPosition(b), dBodyGetLinearVel(b), dBodyGetAngularVel(b)})
-      out.insert(out.end(), v, v + 3);
-    const dReal* q = dBodyGetQuaternion(b);
-    out.insert(out.end(), q, q + 4);
-  };
-  for (const BodyInfo& b : bodies_) push(B(b.ode_body));
-  if (box_body_ != nullptr) push(B(box_body_));
 }
 
 void PhysicsWorld::debug_raise_ode_error() {
