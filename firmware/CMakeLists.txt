@@ -14,18 +14,34 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/estimator.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/monitor.cmake)
 
 # --- Control loop -----------------------------------------------------------------------------
-# firmware_app: the paper's scenarios (FSM) and the 5 ms loop over the simulation HAL backend
-# (firmware alone chooses the backend). Real-time flags: the loop's tick runs in the control
+# firmware_app: the paper's scenarios (FSM), the control step (read -> estimate -> scenario ->
+# region -> QP -> write), its log record and summary, and the 5 ms loop over any hal::RobotHal
+# (BackendPorts: it links no concrete backend). Real-time flags: the step runs in the control
 # thread (configure/activate/finish allocate, tick() does not).
 if(TARGET sim_hal AND TARGET hrp4_description)
   add_library(firmware_app
     src/scenario.cpp
+    src/robot_model.cpp
+    src/region_updater.cpp
+    src/control_step.cpp
+    src/tick_record.cpp
+    src/loop_summary.cpp
+    src/ground_truth.cpp
     src/control_loop.cpp
   )
   target_include_directories(firmware_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-  target_link_libraries(firmware_app PUBLIC firmware_estimator firmware_log firmware_monitor sim_hal hal_can_master hrp4_description
-                        wbc balance Threads::Threads)
+  target_link_libraries(firmware_app PUBLIC firmware_estimator firmware_log firmware_monitor hal
+                        hrp4_description wbc balance Threads::Threads)
   rt_target_options(firmware_app)
+
+  # firmware_backend: the backend factory (backend_factory.hpp), the one firmware library that
+  # names the concrete backends: the ODE simulation (sim_hal) and the CAN master
+  # (hal_can_master). Linked by the program and the closed-loop tests only.
+  add_library(firmware_backend src/backend_factory.cpp)
+  target_include_directories(firmware_backend PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(firmware_backend PUBLIC firmware_app sim_hal hal_can_master
+                        hrp4_description)
+  rt_target_options(firmware_backend)
 
   # firmware_cli: the program's command line (parsed into a LoopConfig) and its JSON summary.
   # Not control-path code (run before / after the loop): tool flags.
@@ -40,7 +56,7 @@ if(TARGET sim_hal AND TARGET hrp4_description)
   # The command-line program (argument parsing and file-system setup: tool flags). --plots runs
   # scripts/plot-log.py of this source tree.
   add_executable(hrp4-controller src/main.cpp)
-  target_link_libraries(hrp4-controller PRIVATE firmware_cli hal_can_protocol)
+  target_link_libraries(hrp4-controller PRIVATE firmware_cli firmware_backend hal_can_protocol)
   target_compile_definitions(hrp4-controller PRIVATE HRP4_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   tool_target_options(hrp4-controller)
 endif()

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "firmware/backend_factory.hpp"
 #include "firmware/cli_options.hpp"
 #include "firmware/control_loop.hpp"
 #include "firmware/summary_json.hpp"
@@ -157,9 +158,14 @@ int main(int argc, char** argv) {
     std::fclose(f);
   }
 
-  // The loop's workspace is large (controller, regions): on the heap.
+  // The model, the backend it chose, and the loop over that backend. The loop's workspace is
+  // large (controller, regions): on the heap.
+  auto robot = std::make_unique<firmware::RobotModel>();
+  firmware::BackendInstance backend;
   auto loop = std::make_unique<firmware::ControlLoop>();
-  const firmware::LoopStatus st = loop->run(config);
+  firmware::LoopStatus st = firmware::load_robot_model(*robot);
+  if (st == firmware::LoopStatus::kOk) st = firmware::make_backend(config, robot->model, backend);
+  if (st == firmware::LoopStatus::kOk) st = loop->run(config, *robot, backend.ports());
   firmware::LoopSummary summary = loop->summary();
   summary.outcome = st;  // configure / activate failures never reach finish()
   const bool ran = st == firmware::LoopStatus::kDone || st == firmware::LoopStatus::kHalFault ||

@@ -8,7 +8,7 @@
 namespace firmware {
 namespace {
 
-// LoopSummary's "never updated" initial values (control_loop.hpp).
+// LoopSummary's "never updated" initial values (loop_summary.hpp).
 constexpr double kUnsetMin = 1e9;
 
 class JsonWriter {
@@ -155,8 +155,6 @@ const char* outcome_token(LoopStatus status) {
       return "region_error";
     case LoopStatus::kLogError:
       return "log_error";
-    case LoopStatus::kBackendUnavailable:
-      return "backend_unavailable";
     case LoopStatus::kWrongState:
       return "wrong_state";
   }

@@ -6,14 +6,14 @@ balance_add_test(test_log_writer SOURCES test_log_writer.cpp
 balance_add_test(test_log_plot SOURCES test_log_plot.cpp LIBS firmware_log LABELS unit)
 include(${CMAKE_CURRENT_SOURCE_DIR}/estimator.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/monitor.cmake)
-# The control loop (firmware_app) running scenario 1 on the simulation.
+# The control loop (firmware_app) on the simulation backend (firmware_backend).
 if(TARGET firmware_app)
   # Whole scenarios in closed loop with the simulator (tens of seconds each): not in the
   # sanitizer and cross stages of scripts/test.sh (label slow).
-  balance_add_test(test_scenario SOURCES test_scenario.cpp LIBS firmware_app LABELS unit slow)
-  balance_add_test(test_box_push SOURCES test_box_push.cpp LIBS firmware_app alloc_counter
+  balance_add_test(test_scenario SOURCES test_scenario.cpp LIBS firmware_backend LABELS unit slow)
+  balance_add_test(test_box_push SOURCES test_box_push.cpp LIBS firmware_backend alloc_counter
     LABELS unit slow)
-  balance_add_test(test_faults SOURCES test_faults.cpp LIBS firmware_app LABELS unit slow)
+  balance_add_test(test_faults SOURCES test_faults.cpp LIBS firmware_backend LABELS unit slow)
 endif()
 
 # hrp4-controller's command line and JSON summary (firmware_cli).

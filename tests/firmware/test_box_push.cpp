@@ -20,6 +20,7 @@
 #include "firmware/scenario.hpp"
 #include "hrp4/hrp4.hpp"
 #include "test_log_csv.hpp"
+#include "test_loop_setup.hpp"
 
 namespace {
 
@@ -72,15 +73,15 @@ bool steady(Phase p) { return p == Phase::kRightHold || p == Phase::kLeftHold; }
 // allocate nothing either, their own tests check it).
 RunStats run_box(firmware::ScenarioId id, const std::string& log) {
   RunStats r;
-  auto loop = std::make_unique<firmware::ControlLoop>();
+  firmware::test::LoopUnderTest loop;
   firmware::LoopConfig c;
   c.scenario = id;
   c.log_path = log;
-  if (loop->configure(c) != LoopStatus::kOk || loop->activate() != LoopStatus::kOk) {
+  if (loop.configure(c) != LoopStatus::kOk || loop->activate() != LoopStatus::kOk) {
     r.end = LoopStatus::kWrongState;
     return r;
   }
-  const sim::PhysicsWorld& w = loop->world();
+  const sim::PhysicsWorld& w = loop.world();
   const int soles[2] = {w.frame_index(hrp4::kRightSole), w.frame_index(hrp4::kLeftSole)};
   const Eigen::Vector3d sole0[2] = {w.frame_pose(soles[0]).translation(),
                                     w.frame_pose(soles[1]).translation()};
@@ -215,8 +216,8 @@ TEST(BoxPush, WorkerRunsAreDeterministic) {
     c.duration_cap_s = 8.0;
     c.log_digits = 17;
     c.log_path = p;
-    auto loop = std::make_unique<firmware::ControlLoop>();
-    ASSERT_EQ(loop->run(c), LoopStatus::kDone);
+    firmware::test::LoopUnderTest loop;
+    ASSERT_EQ(loop.run(c), LoopStatus::kDone);
     regions = loop->summary().region_computations;
   }
   EXPECT_GT(regions, 5);

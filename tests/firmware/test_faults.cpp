@@ -14,6 +14,7 @@
 #include "firmware/control_loop.hpp"
 #include "firmware/scenario.hpp"
 #include "hrp4/hrp4.hpp"
+#include "test_loop_setup.hpp"
 
 namespace {
 
@@ -21,10 +22,10 @@ using firmware::LoopStatus;
 using firmware::MonitorFault;
 using firmware::Phase;
 
-constexpr int kHoldTick = 1300;     // 6.5 s: the palm regulated at 50 N (kRightHold)
+constexpr int kHoldTick = 1300;  // 6.5 s: the palm regulated at 50 N (kRightHold)
 // After the injection: detection (<= 0.2 s), recentre 2.5 s, release 3 s, hold 1 s, stop.
 constexpr int kAfterTicks = 1600;
-constexpr double kFallZ_m = 0.60;   // half-sitting base height 0.65 m
+constexpr double kFallZ_m = 0.60;  // half-sitting base height 0.65 m
 constexpr double kMaxSlip_m = 0.005;
 
 struct FaultRun {
@@ -45,19 +46,19 @@ struct FaultRun {
 
 // Runs scenario 1 to `inject_tick`, calls `inject`, runs kAfterTicks more.
 FaultRun run_with_fault(const firmware::LoopConfig& config, int inject_tick,
-                        const std::function<void(firmware::ControlLoop&)>& inject) {
+                        const std::function<void(firmware::test::LoopUnderTest&)>& inject) {
   FaultRun r;
-  auto loop = std::make_unique<firmware::ControlLoop>();
-  EXPECT_EQ(loop->configure(config), LoopStatus::kOk);
+  firmware::test::LoopUnderTest loop;
+  EXPECT_EQ(loop.configure(config), LoopStatus::kOk);
   EXPECT_EQ(loop->activate(), LoopStatus::kOk);
-  const sim::PhysicsWorld& w = loop->world();
+  const sim::PhysicsWorld& w = loop.world();
   const int soles[2] = {w.frame_index(hrp4::kRightSole), w.frame_index(hrp4::kLeftSole)};
   const Eigen::Vector3d sole0[2] = {w.frame_pose(soles[0]).translation(),
                                     w.frame_pose(soles[1]).translation()};
   double previous_force = w.contact_force(sim::ContactPair::kRobotTable).z();
   for (int k = 0; k < inject_tick + kAfterTicks; ++k) {
     if (k == inject_tick) {
-      inject(*loop);
+      inject(loop);
       r.injected_tick = k;
     }
     const LoopStatus st = loop->tick();
@@ -81,8 +82,8 @@ FaultRun run_with_fault(const firmware::LoopConfig& config, int inject_tick,
     previous_force = force;
     r.min_base_z_m = std::min(r.min_base_z_m, w.base_pose().translation().z());
     for (int s = 0; s < 2; ++s)
-      r.max_slip_m = std::max(
-          r.max_slip_m, (w.frame_pose(soles[s]).translation() - sole0[s]).head<2>().norm());
+      r.max_slip_m = std::max(r.max_slip_m,
+                              (w.frame_pose(soles[s]).translation() - sole0[s]).head<2>().norm());
   }
   r.force_at_end_N = w.contact_force(sim::ContactPair::kRobotTable).z();
   r.outcome = loop->finish().outcome;
@@ -90,12 +91,13 @@ FaultRun run_with_fault(const firmware::LoopConfig& config, int inject_tick,
   const firmware::LoopSummary& s = loop->summary();
   std::printf(
       "[fault] injected at tick %d, detected %s (%s %d, value %.4g) at tick %d; then: max "
-      "palm-force step %.2f N/tick (tick %d, %s), palm force at the end %.2f N, base min %.3f m, slip %.2f "
+      "palm-force step %.2f N/tick (tick %d, %s), palm force at the end %.2f N, base min %.3f m, "
+      "slip %.2f "
       "mm, safe ticks %d, phase %s\n",
       r.injected_tick, firmware::to_string(r.detected), firmware::to_string(s.detected.device),
       s.detected.index, s.detected.value, r.detected_tick, r.max_force_step_N, r.max_step_tick,
-      firmware::to_string(r.max_step_phase), r.force_at_end_N,
-      r.min_base_z_m, 1e3 * r.max_slip_m, s.safe_mode_ticks, firmware::to_string(r.last_phase));
+      firmware::to_string(r.max_step_phase), r.force_at_end_N, r.min_base_z_m, 1e3 * r.max_slip_m,
+      s.safe_mode_ticks, firmware::to_string(r.last_phase));
   return r;
 }
 
@@ -122,7 +124,7 @@ void expect_safe_end(const FaultRun& r) {
 }
 
 TEST(Faults, NanImuIsDetectedTheSameTick) {
-  const FaultRun r = run_with_fault(base_config(), kHoldTick, [](firmware::ControlLoop& l) {
+  const FaultRun r = run_with_fault(base_config(), kHoldTick, [](firmware::test::LoopUnderTest& l) {
     l.sim_hal().inject_sensor_fault(sim::SensorTarget::kImu, 0, sim::SensorFault::kNan);
   });
   EXPECT_EQ(r.detected, MonitorFault::kNanReading);
@@ -132,12 +134,13 @@ TEST(Faults, NanImuIsDetectedTheSameTick) {
 
 TEST(Faults, FrozenWristSensorIsDetectedWithinItsWindow) {
   int frozen_ticks = 0;
-  const FaultRun r = run_with_fault(base_config(), kHoldTick, [&](firmware::ControlLoop& l) {
-    frozen_ticks = l.monitor_settings().frozen_ticks;
-    l.sim_hal().inject_sensor_fault(sim::SensorTarget::kForceSensor,
-                                static_cast<int>(hal::ForceSensor::kRightWrist),
-                                sim::SensorFault::kFrozen);
-  });
+  const FaultRun r =
+      run_with_fault(base_config(), kHoldTick, [&](firmware::test::LoopUnderTest& l) {
+        frozen_ticks = l->monitor_settings().frozen_ticks;
+        l.sim_hal().inject_sensor_fault(sim::SensorTarget::kForceSensor,
+                                        static_cast<int>(hal::ForceSensor::kRightWrist),
+                                        sim::SensorFault::kFrozen);
+      });
   EXPECT_EQ(r.detected, MonitorFault::kFrozenSensor);
   EXPECT_GE(r.detected_tick - r.injected_tick, frozen_ticks - 1);
   EXPECT_LE(r.detected_tick - r.injected_tick, frozen_ticks + 1);
@@ -145,10 +148,10 @@ TEST(Faults, FrozenWristSensorIsDetectedWithinItsWindow) {
 }
 
 TEST(Faults, AnkleForceSpikeIsDetectedTheSameTick) {
-  const FaultRun r = run_with_fault(base_config(), kHoldTick, [](firmware::ControlLoop& l) {
+  const FaultRun r = run_with_fault(base_config(), kHoldTick, [](firmware::test::LoopUnderTest& l) {
     l.sim_hal().inject_sensor_fault(sim::SensorTarget::kForceSensor,
-                                static_cast<int>(hal::ForceSensor::kLeftAnkle),
-                                sim::SensorFault::kSpike, 600.0);
+                                    static_cast<int>(hal::ForceSensor::kLeftAnkle),
+                                    sim::SensorFault::kSpike, 600.0);
   });
   EXPECT_EQ(r.detected, MonitorFault::kForceSpike);
   EXPECT_EQ(r.detected_tick, r.injected_tick);
@@ -160,7 +163,7 @@ TEST(Faults, AnkleForceSpikeIsDetectedTheSameTick) {
 TEST(Faults, MissingContactIsDetectedAfterItsDebounce) {
   firmware::LoopConfig c = base_config();
   c.table_top_offset_m = -0.03;
-  const FaultRun r = run_with_fault(c, 1000, [](firmware::ControlLoop&) {});
+  const FaultRun r = run_with_fault(c, 1000, [](firmware::test::LoopUnderTest&) {});
   EXPECT_EQ(r.detected, MonitorFault::kContactLost);
   // Not before the force is regulated (ramp-in start 4.5 s + 1.25 s: tick 1150) plus the
   // 40-tick debounce, and soon after.
@@ -174,8 +177,8 @@ TEST(Faults, MissingContactIsDetectedAfterItsDebounce) {
 // An infeasible QP (a foot asked for more than the robot's weight): the controller holds the
 // command (its safe hold), the monitor latches the failure, the loop goes on; the robot holds.
 TEST(Faults, InfeasibleQpHoldsAndIsReported) {
-  const FaultRun r = run_with_fault(base_config(), kHoldTick, [](firmware::ControlLoop& l) {
-    l.input_for_test().contacts[0].min_normal_force_N = 5000.0;
+  const FaultRun r = run_with_fault(base_config(), kHoldTick, [](firmware::test::LoopUnderTest& l) {
+    l->input_for_test().contacts[0].min_normal_force_N = 5000.0;
   });
   EXPECT_EQ(r.detected, MonitorFault::kQpFailure);
   EXPECT_EQ(r.detected_tick, r.injected_tick);

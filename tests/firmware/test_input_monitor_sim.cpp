@@ -17,6 +17,7 @@
 #include "firmware/control_loop.hpp"
 #include "firmware/input_monitor.hpp"
 #include "firmware/scenario.hpp"
+#include "test_loop_setup.hpp"
 
 namespace {
 
@@ -29,12 +30,12 @@ constexpr const char* kSensorNames[4] = {"right ankle", "left ankle", "right wri
 constexpr const char* kSlotNames[4] = {"rf", "lf", "rh", "lh"};
 
 TEST(InputMonitorSim, HealthyHandForceRunRaisesNoFault) {
-  auto loop = std::make_unique<firmware::ControlLoop>();
+  firmware::test::LoopUnderTest loop;
   firmware::LoopConfig config;
   config.scenario = firmware::ScenarioId::kHandForce;
   config.duration_cap_s = 8.0;
   config.region_mode = firmware::RegionMode::kInline;
-  ASSERT_EQ(loop->configure(config), LoopStatus::kOk);
+  ASSERT_EQ(loop.configure(config), LoopStatus::kOk);
   ASSERT_EQ(loop->activate(), LoopStatus::kOk);
 
   firmware::MonitorSettings settings;
@@ -60,7 +61,7 @@ TEST(InputMonitorSim, HealthyHandForceRunRaisesNoFault) {
   int first_tick = -1;
   LoopStatus st = LoopStatus::kOk;
   while (st == LoopStatus::kOk) {
-    ASSERT_EQ(loop->sim_hal().read(r), hal::HalStatus::kOk);
+    ASSERT_EQ(loop.sim_hal().read(r), hal::HalStatus::kOk);
     st = loop->tick();
     ASSERT_TRUE(st == LoopStatus::kOk || st == LoopStatus::kDone) << firmware::to_string(st);
     const firmware::Phase phase = firmware::current_phase(loop->scenario());

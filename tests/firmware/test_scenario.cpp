@@ -18,6 +18,7 @@
 #include "firmware/scenario.hpp"
 #include "hrp4/hrp4.hpp"
 #include "test_log_csv.hpp"
+#include "test_loop_setup.hpp"
 
 namespace {
 
@@ -55,11 +56,11 @@ TEST(Scenario, DurationsAndPhases) {
 // The whole scenario 1, inline region: no QP failure, the command CoM inside the region the
 // QP used on every tick, the true table force tracks the target, the hand leaves.
 TEST(Scenario, HandForceRegulationCompletes) {
-  auto loop = std::make_unique<firmware::ControlLoop>();
+  firmware::test::LoopUnderTest loop;
   const std::string log = temp_path("test_scenario_hand.csv");
-  ASSERT_EQ(loop->configure(hand_force_config(log)), LoopStatus::kOk);
+  ASSERT_EQ(loop.configure(hand_force_config(log)), LoopStatus::kOk);
   ASSERT_EQ(loop->activate(), LoopStatus::kOk);
-  const sim::PhysicsWorld& w = loop->world();
+  const sim::PhysicsWorld& w = loop.world();
   const int palm = w.frame_index(hrp4::kRightPalm);
   ASSERT_GE(palm, 0);
   int ticks = 0, without_region = 0, outside = 0, failures = 0;
@@ -185,8 +186,8 @@ TEST(Scenario, InlineRunsAreDeterministic) {
     firmware::LoopConfig c = hand_force_config(p);
     c.duration_cap_s = 6.0;  // through the approach, the touch and the force ramp
     c.log_digits = 17;
-    auto loop = std::make_unique<firmware::ControlLoop>();
-    ASSERT_EQ(loop->run(c), LoopStatus::kDone);
+    firmware::test::LoopUnderTest loop;
+    ASSERT_EQ(loop.run(c), LoopStatus::kDone);
   }
   const std::vector<std::string> a = log_without_timing(paths[0]);
   const std::vector<std::string> b = log_without_timing(paths[1]);
@@ -204,9 +205,9 @@ TEST(Scenario, InlineRunsAreDeterministic) {
 // A drive fault mid-run (palm on the table): the loop stops with the fault reported, and the
 // robot holds its last command (true joint angles stay near it, the base does not fall).
 TEST(Scenario, HalFaultStopsTheLoopAndTheRobotHolds) {
-  auto loop = std::make_unique<firmware::ControlLoop>();
+  firmware::test::LoopUnderTest loop;
   firmware::LoopConfig c = hand_force_config("");
-  ASSERT_EQ(loop->configure(c), LoopStatus::kOk);
+  ASSERT_EQ(loop.configure(c), LoopStatus::kOk);
   ASSERT_EQ(loop->activate(), LoopStatus::kOk);
   for (int k = 0; k < 1300; ++k) ASSERT_EQ(loop->tick(), LoopStatus::kOk) << k;  // 6.5 s
   ASSERT_EQ(firmware::current_phase(loop->scenario()), Phase::kRightHold);
@@ -216,7 +217,7 @@ TEST(Scenario, HalFaultStopsTheLoopAndTheRobotHolds) {
   f.index = 3;
   f.reason = hal::FaultReason::kDriveFault;
   f.detail = 0x2310;
-  loop->sim_hal().inject_fault(f);
+  loop.sim_hal().inject_fault(f);
   EXPECT_EQ(loop->tick(), LoopStatus::kHalFault);
   EXPECT_EQ(loop->tick(), LoopStatus::kWrongState);  // stopped
   const firmware::LoopSummary& s = loop->finish();
@@ -225,11 +226,11 @@ TEST(Scenario, HalFaultStopsTheLoopAndTheRobotHolds) {
   EXPECT_EQ(s.fault.index, 3);
   EXPECT_EQ(s.fault.reason, hal::FaultReason::kDriveFault);
   EXPECT_EQ(s.fault.detail, 0x2310u);
-  EXPECT_EQ(loop->sim_hal().state(), hal::LifecycleState::kFault);
+  EXPECT_EQ(loop.sim_hal().state(), hal::LifecycleState::kFault);
   // The physics goes on (the HAL steps it in kFault) with the drives on the last command.
-  const sim::PhysicsWorld& w = loop->world();
+  const sim::PhysicsWorld& w = loop.world();
   const double base_z0 = w.base_pose().translation().z();
-  sim::SimRobotHal& h = loop->sim_hal();
+  sim::SimRobotHal& h = loop.sim_hal();
   for (int k = 0; k < 100; ++k)
     EXPECT_EQ(h.wait_for_tick(h.now_ns() + 5'000'000), hal::HalStatus::kFault);
   double worst = 0.0;

@@ -217,7 +217,6 @@ TEST(SummaryJson, OutcomeTokensAreDistinct) {
   }
   EXPECT_EQ(tokens.size(), static_cast<std::size_t>(LoopStatus::kWrongState) + 1);
   EXPECT_STREQ(outcome_token(LoopStatus::kDone), "completed");
-  EXPECT_STREQ(outcome_token(LoopStatus::kBackendUnavailable), "backend_unavailable");
 }
 
 TEST(SummaryJson, WritesTheFile) {

@@ -15,7 +15,7 @@
 #include <string>
 #include <string_view>
 
-#include "firmware/control_loop.hpp"
+#include "firmware/loop_config.hpp"
 
 namespace firmware {
 

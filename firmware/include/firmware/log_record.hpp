@@ -10,11 +10,12 @@
 #include <limits>
 #include <type_traits>
 
+#include "firmware/contact_slots.hpp"
+
 namespace firmware {
 
-// Contact slots, in this order in every record and CSV (same order as hal::ForceSensor).
-inline constexpr int kLogContactSlots = 4;
-enum class ContactSlot : uint8_t { kRightFoot, kLeftFoot, kRightHand, kLeftHand };
+// Contact slots (contact_slots.hpp), in this order in every record and CSV.
+inline constexpr int kLogContactSlots = kContactSlotCount;
 // Short names used in the CSV column names ("rh_target_fn_n", ...).
 inline constexpr const char* kContactSlotNames[kLogContactSlots] = {"rf", "lf", "rh", "lh"};
 
@@ -53,9 +54,9 @@ struct LogRecord {
   double region_us;
   double qp_us;  // QP build + solve
   double total_us;
-  uint8_t overrun;  // 1 when the tick missed its deadline
+  uint8_t overrun;         // 1 when the tick missed its deadline
   uint8_t detected_fault;  // the latched input-monitor fault (MonitorFault), 0: none
-  double box_x_m;   // box position x, simulator ground truth; NaN when unknown (hardware)
+  double box_x_m;          // box position x, simulator ground truth; NaN when unknown (hardware)
   double base_position_error_m;  // |estimated - true base position|; NaN when unknown
   double base_height_m;          // true base (BODY) height, simulator; NaN when unknown
   double foot_slip_m;            // largest true horizontal sole displacement so far; NaN unknown

@@ -68,11 +68,10 @@ enum class Phase : uint8_t {
 };
 inline constexpr int kPhaseCount = 20;
 inline constexpr std::array<std::string_view, kPhaseCount> kPhaseNames = {
-    "stand",        "right_approach", "right_descend", "right_ramp_in",
-    "right_hold",   "right_cosine",   "left_approach", "left_descend",
-    "left_ramp_in", "left_hold",      "push",          "recentre",      "left_ramp_out",
-    "left_leave",   "right_ramp_out", "right_leave",   "done",
-    "safe_recentre", "safe_release", "safe_hold"};
+    "stand",        "right_approach", "right_descend", "right_ramp_in", "right_hold",
+    "right_cosine", "left_approach",  "left_descend",  "left_ramp_in",  "left_hold",
+    "push",         "recentre",       "left_ramp_out", "left_leave",    "right_ramp_out",
+    "right_leave",  "done",           "safe_recentre", "safe_release",  "safe_hold"};
 [[nodiscard]] const char* to_string(Phase phase);
 [[nodiscard]] const char* to_string(ScenarioId id);
 
@@ -82,9 +81,9 @@ struct ScenarioSettings {
   double right_x_m = 0.40, right_y_m = -0.30;  // palm target on the table
   double box_side_x_m = 0.40, box_y_m = 0.30, box_z_m = 0.85;
   double approach_offset_m = 0.05;   // above the table / before the box side
-  double box_standoff_m = 0.0;  // the left descend ends at the box side with zero velocity
-                                // (the real palm lags the command by ~1 cm under load, so a
-                                // standoff leaves a gap the admittance closes only slowly)
+  double box_standoff_m = 0.0;       // the left descend ends at the box side with zero velocity
+                                     // (the real palm lags the command by ~1 cm under load, so a
+                                     // standoff leaves a gap the admittance closes only slowly)
   double table_force_N = 50.0;       // scenario 1
   double push_table_force_N = 37.5;  // scenarios 2 and 3
   double cosine_min_force_N = 17.0;  // scenario 1
@@ -128,7 +127,7 @@ struct ScenarioSettings {
 
 // What changed this tick (the loop schedules the region and the logs from it).
 struct ScenarioEvents {
-  bool contact_set_changed = false;   // a contact was added or removed (or its axes changed)
+  bool contact_set_changed = false;  // a contact was added or removed (or its axes changed)
   bool ramping = false;  // a contact's force bound or position changes: recompute the region
   bool force_task_restarted = false;  // a force task of the same contact frame came back
   bool done = false;

@@ -40,14 +40,12 @@
 #include <array>
 #include <cstdint>
 
+#include "firmware/contact_slots.hpp"  // kFootCount, kHandCount
 #include "hal/types.hpp"
 #include "wbc/dynamics.hpp"
 #include "wbc/model.hpp"
 
 namespace firmware {
-
-inline constexpr int kFootCount = 2;  // 0 right, 1 left (the order of hal::ForceSensor)
-inline constexpr int kHandCount = 2;  // 0 right, 1 left
 
 enum class EstimatorStatus : uint8_t {
   kOk,

@@ -19,7 +19,8 @@
 // estimator_error, controller_error, region_error, log_error, backend_unavailable, wrong_state.
 #include <string>
 
-#include "firmware/control_loop.hpp"
+#include "firmware/loop_config.hpp"
+#include "firmware/loop_summary.hpp"
 
 namespace firmware {
 

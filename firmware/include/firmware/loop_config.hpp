@@ -1,0 +1,67 @@
+#pragma once
+// What the control loop is asked to run (LoopConfig: scenario, backend, region mode, log,
+// test hooks) and how a run ends (LoopStatus). Plain data, no backend.
+#include <array>
+#include <cstdint>
+#include <string>
+
+#include "firmware/scenario.hpp"
+
+namespace firmware {
+
+// The control period.
+inline constexpr int64_t kPeriodNs = 5'000'000;
+inline constexpr double kPeriodS = 0.005;
+
+enum class RegionMode : uint8_t { kWorker, kInline };
+// The HAL backend (firmware alone chooses it, backend_factory.hpp): the ODE simulation in this
+// process, or the SocketCAN master of hal/can.
+enum class Backend : uint8_t { kSim, kCan };
+
+enum class LoopStatus : uint8_t {
+  kOk,
+  kDone,        // the scenario finished (or the duration cap was reached)
+  kHalFault,    // the HAL reported a fault: deactivated, see fault()
+  kModelError,  // the HRP-4 model or surfaces did not load
+  kSimError,    // the physics world could not be created / reset
+  kHalError,    // configure / activate / read refused (not a fault)
+  kEstimatorError,
+  kControllerError,  // init_controller failed
+  kRegionError,      // the worker did not start / the first region failed
+  kLogError,         // the log writer did not start
+  kSafeStop,         // the input monitor detected a fault; the safe behaviour ran to its end
+  kWrongState,
+};
+[[nodiscard]] const char* to_string(LoopStatus status);
+
+struct LoopConfig {
+  ScenarioId scenario = ScenarioId::kBoxPush;
+  Backend backend = Backend::kSim;
+  // Pace the loop to the wall clock (absolute 5 ms deadlines, clock_nanosleep); otherwise the
+  // simulation runs as fast as it can, in lock-step. Over CAN: the master's real-time cycling
+  // (sleep to each deadline) instead of lock-step with the emulated drives.
+  bool realtime = false;
+  // CAN backend: the four interfaces (bus 0..3 of hal/can/bus_layout.hpp).
+  std::array<std::string, 4> can_interfaces{"vcan0", "vcan1", "vcan2", "vcan3"};
+  // The paper's CoM admittance task (section IV-B) on the regulated hand contacts.
+  bool com_admittance = true;
+  RegionMode region_mode = RegionMode::kWorker;
+  std::string log_path;         // empty: no log
+  double duration_cap_s = 0.0;  // > 0: stop after this much controller time
+  int log_digits = 9;           // significant digits in the CSV (17: exact)
+  ScenarioSettings scenario_settings;
+  // Simulator: a saturated-P servo of Kp_j = this x effort_j N m/rad (see sim::ServoConfig);
+  // 0 gives the rigid ODE motor.
+  double servo_stiffness_per_effort = 100.0;
+  double region_tolerance_m = 1e-3;  // exact method
+  // Test hook: the simulated table top this much above its scripted height (a contact the
+  // script expects where there is none).
+  double table_top_offset_m = 0.0;
+  int region_every_ticks = 20;  // recomputation period during force ramps
+  // Worker mode: a region is adopted exactly this many ticks after its contact set was
+  // submitted (lock-step: the loop waits for it if the worker is late; realtime: it keeps
+  // the previous region and counts a late one), so runs are reproducible bit for bit.
+  int region_latency_ticks = 4;
+};
+
+}  // namespace firmware

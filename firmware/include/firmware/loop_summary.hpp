@@ -1,0 +1,90 @@
+#pragma once
+// What a run of the loop reports (LoopSummary), how it is accumulated tick by tick
+// (SummaryRecorder, apart from the step: it reads the step's log record and state) and its
+// one-screen print.
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "firmware/input_monitor.hpp"
+#include "firmware/log_record.hpp"
+#include "firmware/loop_config.hpp"
+#include "hal/types.hpp"
+
+namespace firmware {
+
+class ControlStep;
+struct StepResult;
+
+struct ContactStats {
+  int samples = 0;
+  double sum_sq = 0.0;
+  double max_abs = 0.0;
+  [[nodiscard]] double rms() const;
+};
+
+struct LoopSummary {
+  LoopStatus outcome = LoopStatus::kOk;
+  hal::Fault fault;
+  int fault_bus = -1;  // bus backends: the bus and node of the fault (-1 / 0: none)
+  int fault_node = 0;
+  int fault_hold_ticks = 0;  // run(): ticks the backend cycled with the drives stopped
+  uint64_t ticks = 0;
+  double time_s = 0.0;
+  std::array<ContactStats, 2> force_error{};  // right / left hand, regulated phases
+  double box_start_x_m = 0.0, box_end_x_m = 0.0;
+  double min_margin_m = 1e9;  // command CoM vs the region in use (ticks with a region)
+  int ticks_without_region = 0;
+  int qp_failures = 0;
+  // Falls and slips (ground truth of the simulator, for the summary and tests only). Without
+  // it (the CAN backend: the simulator is another process) `fell` is judged from the estimated
+  // base height and the box and the slip are unknown (the emulator reports them).
+  bool ground_truth = false;
+  bool fell = false;                 // base below the fall height (ground_truth.cpp)
+  double base_height_min_m = 1e9;    // simulator base (BODY) height
+  double foot_slip_max_m = 0.0;      // horizontal sole displacement since activation
+  int com_outside_region_ticks = 0;  // command CoM outside the region in use (margin < 0)
+  // The first fault the input monitor detected (fault kNone: none); the loop then runs the
+  // scenario's safe behaviour for the rest of the run.
+  MonitorEvent detected;
+  int safe_mode_ticks = 0;
+  double wall_time_s = 0.0;      // activate .. finish, wall clock
+  int overruns = 0;              // ticks that missed their deadline (realtime: the wall-clock one)
+  double max_lateness_us = 0.0;  // realtime: the worst overrun
+  int region_computations = 0;
+  int regions_late = 0;                // worker, realtime: ticks a due region was not ready
+  double region_compute_max_us = 0.0;  // inline mode: the loop's region computation
+  double tick_p50_us = 0.0, tick_p99_us = 0.0, tick_max_us = 0.0;
+  int qp_iterations_max = 0;
+  double qp_iterations_mean = 0.0;
+  uint64_t log_records_dropped = 0;
+  std::string log_path;
+};
+
+class SummaryRecorder {
+ public:
+  // Configure time: reserves the tick times of `duration_s`.
+  void configure(const LoopConfig& config, bool ground_truth, double duration_s);
+  [[nodiscard]] LoopSummary& summary() { return summary_; }
+  [[nodiscard]] const LoopSummary& summary() const { return summary_; }
+  // After each step: force errors of the regulated hands, the margin of the command CoM, the
+  // QP's outcome, the safe-behaviour ticks, the detected fault and the region's statistics.
+  void add_step(const ControlStep& step, const StepResult& result, const LogRecord& record);
+  // A step that stopped at a HAL fault: its detected fault and QP outcome, if it got that far.
+  void add_faulted_step(const ControlStep& step, const StepResult& result);
+  void add_tick_time_us(double us);
+  // After the last tick: the region's statistics, the tick-time percentiles and the mean QP
+  // iterations.
+  void finish(const ControlStep& step);
+
+ private:
+  LoopSummary summary_;
+  std::vector<double> tick_us_;  // reserved at configure
+  double qp_iterations_sum_ = 0.0;
+};
+
+// Prints the one-screen summary.
+void print_summary(const LoopSummary& summary, const LoopConfig& config);
+
+}  // namespace firmware

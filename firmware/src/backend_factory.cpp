@@ -1,0 +1,111 @@
+#include "firmware/backend_factory.hpp"
+
+#include <cstdio>
+#include <vector>
+
+#include "hrp4/hrp4.hpp"
+
+namespace firmware {
+
+LoopStatus SimBackend::create(const LoopConfig& config, const wbc::Model& model) {
+  sim::SceneConfig scene;
+  scene.urdf_path = hrp4::default_urdf_path();
+  scene.box.mass_kg = config.scenario == ScenarioId::kBoxPushLight ? 7.5 : 12.5;
+  scene.servo.stiffness_per_effort_per_rad = config.servo_stiffness_per_effort;
+  scene.table.top_z += config.table_top_offset_m;
+  world_ = std::make_unique<sim::PhysicsWorld>();
+  if (const sim::Status ss = world_->create(scene); ss != sim::Status::kOk) {
+    std::fprintf(stderr, "physics world: %s\n", sim::to_string(ss));
+    return LoopStatus::kSimError;
+  }
+  // Reset to the half-sitting of the model.
+  wbc::Configuration q0 = wbc::neutral_configuration(model);
+  if (!hrp4::set_half_sitting(model, q0)) return LoopStatus::kModelError;
+  std::vector<double> q_world(static_cast<std::size_t>(world_->num_joints()), 0.0);
+  for (int j = 0; j < model.n_joints; ++j) {
+    const int w = world_->joint_index(model.joint_names[static_cast<std::size_t>(j)].c_str());
+    if (w < 0) return LoopStatus::kSimError;
+    q_world[static_cast<std::size_t>(w)] = q0.joint_positions[j];
+  }
+  if (const sim::Status ss = world_->reset(q_world); ss != sim::Status::kOk) {
+    std::fprintf(stderr, "physics world reset: %s\n", sim::to_string(ss));
+    return LoopStatus::kSimError;
+  }
+  sole_frames_ = {world_->frame_index(hrp4::kRightSole), world_->frame_index(hrp4::kLeftSole)};
+  if (sole_frames_[0] < 0 || sole_frames_[1] < 0) return LoopStatus::kSimError;
+  hal_ = std::make_unique<sim::SimRobotHal>(*world_);
+  return LoopStatus::kOk;
+}
+
+BackendPorts SimBackend::ports() {
+  BackendPorts p;
+  p.hal = hal_.get();
+  p.ground_truth = this;
+  return p;
+}
+
+double SimBackend::box_x_m() const { return world_->box_pose().translation().x(); }
+
+wbc::Vector3 SimBackend::base_position_m() const { return world_->base_pose().translation(); }
+
+wbc::Vector3 SimBackend::sole_position_m(int side) const {
+  return world_->frame_pose(sole_frames_[static_cast<std::size_t>(side)]).translation();
+}
+
+LoopStatus CanBackend::create(const LoopConfig& config, const wbc::Model& model) {
+  hal::can::CanMasterConfig mc;
+  interfaces_ = config.can_interfaces;
+  for (std::size_t b = 0; b < mc.interfaces.size(); ++b) mc.interfaces[b] = interfaces_[b].c_str();
+  mc.mode = config.realtime ? hal::can::CycleMode::kRealTime : hal::can::CycleMode::kLockStep;
+  for (int j = 0; j < model.n_joints; ++j) {
+    const wbc::JointLimits& l = model.limits[static_cast<std::size_t>(j)];
+    hal::can::CanJointSpec spec;
+    spec.name = model.joint_names[static_cast<std::size_t>(j)].c_str();
+    spec.lower_rad = l.position_min;
+    spec.upper_rad = l.position_max;
+    spec.velocity_max_radps = l.velocity_max;
+    spec.effort_max_Nm = l.effort_max;
+    if (!mc.add_joint(spec)) return LoopStatus::kModelError;
+  }
+  hal_ = std::make_unique<hal::can::CanRobotHal>(mc);
+  return LoopStatus::kOk;
+}
+
+BackendPorts CanBackend::ports() {
+  BackendPorts p;
+  p.hal = hal_.get();
+  p.diagnostics = this;
+  p.paces_itself = true;
+  return p;
+}
+
+FaultLocation CanBackend::fault_location() const {
+  const hal::can::FaultLocation f = hal_->fault_location();
+  return FaultLocation{f.bus, f.node_id};
+}
+
+void CanBackend::print_configure_error(std::FILE* out) const {
+  const hal::can::ConfigureError& e = hal_->configure_error();
+  std::fprintf(out,
+               " at step '%s' (bus %d node 0x%02x joint %d, SDO 0x%04x:%u abort 0x%08x, bus %s)",
+               hal::can::to_string(e.step), e.bus, e.node_id, e.joint_index, e.sdo_index,
+               e.sdo_subindex, e.abort_code, hal::can::to_string(e.bus_status));
+}
+
+BackendPorts BackendInstance::ports() {
+  if (sim) return sim->ports();
+  if (can) return can->ports();
+  return BackendPorts{};
+}
+
+LoopStatus make_backend(const LoopConfig& config, const wbc::Model& model, BackendInstance& out) {
+  out = BackendInstance{};
+  if (config.backend == Backend::kSim) {
+    out.sim = std::make_unique<SimBackend>();
+    return out.sim->create(config, model);
+  }
+  out.can = std::make_unique<CanBackend>();
+  return out.can->create(config, model);
+}
+
+}  // namespace firmware

@@ -1,0 +1,126 @@
+#include "firmware/loop_summary.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "firmware/contact_slots.hpp"
+#include "firmware/control_step.hpp"
+
+namespace firmware {
+
+double ContactStats::rms() const { return samples > 0 ? std::sqrt(sum_sq / samples) : 0.0; }
+
+void SummaryRecorder::configure(const LoopConfig& config, bool ground_truth, double duration_s) {
+  tick_us_.clear();
+  tick_us_.reserve(static_cast<std::size_t>(duration_s / kPeriodS) + 64);
+  qp_iterations_sum_ = 0.0;
+  summary_ = LoopSummary{};
+  summary_.log_path = config.log_path;
+  summary_.ground_truth = ground_truth;
+}
+
+void SummaryRecorder::add_faulted_step(const ControlStep& step, const StepResult& result) {
+  summary_.detected = step.detected();
+  if (result.controller != wbc::ControllerStatus::kOk) ++summary_.qp_failures;
+}
+
+void SummaryRecorder::add_step(const ControlStep& step, const StepResult& result,
+                               const LogRecord& record) {
+  add_faulted_step(step, result);
+  const ScenarioState& scenario = step.scenario();
+  if (scenario.safe) ++summary_.safe_mode_ticks;
+  for (int h = 0; h < 2; ++h) {
+    const ContactLog& cl = record.contacts[hand_slot(h)];
+    if (cl.active == 0 || !scenario.regulated[static_cast<std::size_t>(h)]) continue;
+    ContactStats& st = summary_.force_error[static_cast<std::size_t>(h)];
+    const double e = std::abs(cl.target_normal_force_n - cl.measured_normal_force_n);
+    ++st.samples;
+    st.sum_sq += e * e;
+    st.max_abs = std::max(st.max_abs, e);
+  }
+  if (step.input().region != nullptr) {
+    summary_.min_margin_m = std::min(summary_.min_margin_m, record.region_margin_m);
+    if (record.region_margin_m < 0.0) ++summary_.com_outside_region_ticks;
+  } else {
+    ++summary_.ticks_without_region;
+  }
+  const int iterations = step.output().qp_iterations;
+  summary_.qp_iterations_max = std::max(summary_.qp_iterations_max, iterations);
+  qp_iterations_sum_ += iterations;
+  const RegionStats& rs = step.region().stats();
+  summary_.region_computations = rs.computations;
+  summary_.regions_late = rs.late;
+  summary_.region_compute_max_us = rs.compute_max_us;
+}
+
+void SummaryRecorder::add_tick_time_us(double us) {
+  if (tick_us_.size() < tick_us_.capacity()) tick_us_.push_back(us);
+}
+
+void SummaryRecorder::finish(const ControlStep& step) {
+  const RegionStats& rs = step.region().stats();
+  summary_.region_computations = rs.computations;
+  summary_.regions_late = rs.late;
+  summary_.region_compute_max_us = rs.compute_max_us;
+  if (!tick_us_.empty()) {
+    std::vector<double> t = tick_us_;
+    std::sort(t.begin(), t.end());
+    auto pct = [&](double p) {
+      const auto i = static_cast<std::size_t>(p * static_cast<double>(t.size() - 1));
+      return t[i];
+    };
+    summary_.tick_p50_us = pct(0.5);
+    summary_.tick_p99_us = pct(0.99);
+    summary_.tick_max_us = t.back();
+  }
+  if (summary_.ticks > 0)
+    summary_.qp_iterations_mean = qp_iterations_sum_ / static_cast<double>(summary_.ticks);
+}
+
+void print_summary(const LoopSummary& s, const LoopConfig& config) {
+  std::printf("scenario      %s (region: %s)\n", to_string(config.scenario),
+              config.region_mode == RegionMode::kWorker ? "worker" : "inline");
+  std::printf("outcome       %s after %llu ticks (%.2f s)\n", to_string(s.outcome),
+              static_cast<unsigned long long>(s.ticks), s.time_s);
+  if (s.outcome == LoopStatus::kHalFault)
+    std::printf(
+        "fault         device %s index %d reason %s at %.3f s (detail 0x%x); drives stopped "
+        "and held for %d ticks\n",
+        hal::to_string(s.fault.device), s.fault.index, hal::to_string(s.fault.reason),
+        1e-9 * static_cast<double>(s.fault.time_ns), s.fault.detail, s.fault_hold_ticks);
+  if (s.outcome == LoopStatus::kHalFault && s.fault_bus >= 0)
+    std::printf("fault at      bus %d node 0x%02x\n", s.fault_bus, s.fault_node);
+  if (s.detected.fault != MonitorFault::kNone)
+    std::printf("detected      %s on %s %d (value %.4g) at %.3f s: safe behaviour for %d ticks\n",
+                to_string(s.detected.fault), to_string(s.detected.device), s.detected.index,
+                s.detected.value, 1e-9 * static_cast<double>(s.detected.time_ns),
+                s.safe_mode_ticks);
+  const char* hands[2] = {"right hand", "left hand"};
+  for (std::size_t h = 0; h < 2; ++h)
+    if (s.force_error[h].samples > 0)
+      std::printf("force error   %s: RMS %.2f N, max %.2f N over %d regulated ticks\n", hands[h],
+                  s.force_error[h].rms(), s.force_error[h].max_abs, s.force_error[h].samples);
+  if (s.ground_truth)
+    std::printf("box           x %.4f -> %.4f m (displacement %.1f mm)\n", s.box_start_x_m,
+                s.box_end_x_m, 1e3 * (s.box_end_x_m - s.box_start_x_m));
+  else
+    std::printf("box           not observed by the controller (see the simulator's summary)\n");
+  std::printf("balance       min margin %.1f mm (command CoM); %d ticks without region\n",
+              1e3 * s.min_margin_m, s.ticks_without_region);
+  std::printf("qp            %d failures; iterations mean %.1f max %d\n", s.qp_failures,
+              s.qp_iterations_mean, s.qp_iterations_max);
+  std::printf("tick compute  p50 %.0f us, p99 %.0f us, max %.0f us; %d overruns\n", s.tick_p50_us,
+              s.tick_p99_us, s.tick_max_us, s.overruns);
+  if (config.region_mode == RegionMode::kInline)
+    std::printf("region inline %d computations, max %.0f us\n", s.region_computations,
+                s.region_compute_max_us);
+  else
+    std::printf("region worker %d regions adopted %d ticks after submission; %d late\n",
+                s.region_computations, config.region_latency_ticks, s.regions_late);
+  std::printf("log           %s (%llu records dropped)\n",
+              s.log_path.empty() ? "(none)" : s.log_path.c_str(),
+              static_cast<unsigned long long>(s.log_records_dropped));
+}
+
+}  // namespace firmware
