@@ -20,6 +20,9 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/monitor.cmake)
 # thread (configure/activate/finish allocate, tick() does not).
 if(TARGET sim_hal AND TARGET hrp4_description)
   add_library(firmware_app
+    src/task_set.cpp
+    src/scenario_com.cpp
+    src/scenario_safe.cpp
     src/scenario.cpp
     src/robot_model.cpp
     src/region_updater.cpp
