@@ -142,14 +142,24 @@ void set_initial_anchors(EstimatorState& state,
   state.initial_anchors_given = true;
 }
 
-EstimatorStatus estimate(const wbc::Model& model, const EstimatorSettings& settings,
-                         EstimatorState& state, const hal::Readings& readings,
-                         const ContactHints& hints, Estimate& out) {
-  if (!state.configured) return EstimatorStatus::kNotConfigured;
-  const int nj = model.n_joints;
-  const int nv = model.nv();
+namespace {
 
-  // --- Input checks (nothing is modified before they pass).
+// What pass 1 (joint kinematics with the base at the origin, base axes = world axes) gives.
+struct Pass1 {
+  wbc::Matrix3 rot;         // R_world_base
+  wbc::Vector3 omega_base;  // base angular velocity, base frame
+  wbc::Vector3 gravity;
+  wbc::Vector3 up;  // against gravity
+  // Sensor wrenches in world axes and contact forces (far-side weight removed).
+  std::array<wbc::Vector6, hal::kForceSensorCount> wrench{};
+  std::array<wbc::Vector3, hal::kForceSensorCount> contact_force{};
+  std::array<wbc::Vector3, kFootCount> sole_world_offset{};  // R s_i
+};
+
+// The input checks (nothing is modified before they pass). qnorm: the IMU quaternion's norm.
+EstimatorStatus check_readings(const wbc::Model& model, EstimatorState& state,
+                               const hal::Readings& readings, double& qnorm) {
+  const int nj = model.n_joints;
   const hal::JointFeedback& joints = readings.joints;
   if (joints.count != nj || !readings.imu.valid) return EstimatorStatus::kBadReadings;
   for (int i = 0; i < kFootCount; ++i) {
@@ -169,53 +179,160 @@ EstimatorStatus estimate(const wbc::Model& model, const EstimatorSettings& setti
       !finite3(readings.imu.angular_velocity_radps)) {
     return EstimatorStatus::kNanInput;
   }
-  const double qnorm = readings.imu.orientation.coeffs().norm();
+  qnorm = readings.imu.orientation.coeffs().norm();
   if (!(std::abs(qnorm - 1.0) <= kQuaternionTolerance)) return EstimatorStatus::kBadReadings;
   if (state.initialized && readings.time_ns <= state.last_time_ns) {
     ++state.stale_count;
     return EstimatorStatus::kStale;
   }
-  const bool first = !state.initialized;
+  return EstimatorStatus::kOk;
+}
 
-  // --- Pass 1: kinematics with the base at the origin, base axes = world axes.
+// Pass 1: orientation and angular velocity from the IMU, sensor wrenches and contact forces
+// in world axes, soles in world axes about the base.
+bool pass1(const wbc::Model& model, EstimatorState& state, const hal::Readings& readings,
+           double qnorm, Pass1& p) {
+  const int nj = model.n_joints;
   wbc::Configuration& q = state.q;
-  wbc::VectorV& v = state.v;
   q.base_position_m.setZero();
   q.base_orientation.setIdentity();
-  for (int j = 0; j < nj; ++j) q.joint_positions[j] = joints.position_rad[j];
-  v.setZero();
-  if (wbc::forward_kinematics(model, state.data, q, v) != wbc::DynamicsStatus::kOk) {
-    return EstimatorStatus::kBadReadings;  // unreachable after the checks above
+  for (int j = 0; j < nj; ++j) q.joint_positions[j] = readings.joints.position_rad[j];
+  state.v.setZero();
+  if (wbc::forward_kinematics(model, state.data, q, state.v) != wbc::DynamicsStatus::kOk) {
+    return false;  // unreachable after the checks
   }
   const wbc::Matrix3 r_base_imu = wbc::frame_placement(model, state.data, state.imu_frame).linear();
   const wbc::Quaternion q_world_imu(readings.imu.orientation.coeffs() / qnorm);
   const wbc::Matrix3 r_world_imu = q_world_imu.toRotationMatrix();
-  const wbc::Matrix3 rot = r_world_imu * r_base_imu.transpose();  // R_world_base
-  const wbc::Vector3 omega_base = r_base_imu * readings.imu.angular_velocity_radps;
-  const wbc::Vector3 gravity = model.gravity_mps2;
-  const double g_norm = gravity.norm();
-  const wbc::Vector3 up = g_norm > 0.0 ? wbc::Vector3(-gravity / g_norm) : wbc::Vector3::UnitZ();
-
-  // Sensor wrenches in world axes and contact forces (far-side weight removed).
-  std::array<wbc::Vector6, hal::kForceSensorCount> wrench{};
-  std::array<wbc::Vector3, hal::kForceSensorCount> contact_force{};
+  p.rot = r_world_imu * r_base_imu.transpose();
+  p.omega_base = r_base_imu * readings.imu.angular_velocity_radps;
+  p.gravity = model.gravity_mps2;
+  const double g_norm = p.gravity.norm();
+  p.up = g_norm > 0.0 ? wbc::Vector3(-p.gravity / g_norm) : wbc::Vector3::UnitZ();
   for (int i = 0; i < hal::kForceSensorCount; ++i) {
     const hal::ForceTorqueReading& ft = readings.force_torque[i];
-    wrench[i].setZero();
-    contact_force[i].setZero();
+    p.wrench[i].setZero();
+    p.contact_force[i].setZero();
     if (!ft.valid) continue;
     const wbc::Matrix3 r_ws =
-        rot * wbc::frame_placement(model, state.data, state.ft_frames[i]).linear();
-    wrench[i].head<3>() = r_ws * ft.force_N;
-    wrench[i].tail<3>() = r_ws * ft.torque_Nm;
-    contact_force[i] = wrench[i].head<3>() - state.mass_beyond_sensor_kg[i] * gravity;
+        p.rot * wbc::frame_placement(model, state.data, state.ft_frames[i]).linear();
+    p.wrench[i].head<3>() = r_ws * ft.force_N;
+    p.wrench[i].tail<3>() = r_ws * ft.torque_Nm;
+    p.contact_force[i] = p.wrench[i].head<3>() - state.mass_beyond_sensor_kg[i] * p.gravity;
   }
+  for (int i = 0; i < kFootCount; ++i) {
+    p.sole_world_offset[i] =
+        p.rot * wbc::frame_placement(model, state.data, state.sole_frames[i]).translation();
+  }
+  return true;
+}
+
+// Base position: force-weighted fit of the anchored feet still in contact; then the feet that
+// touch down are anchored and the ones that left lose their anchor.
+wbc::Vector3 fit_base_position(const EstimatorState& state, const Pass1& p, bool first,
+                               const std::array<bool, kFootCount>& contact,
+                               const std::array<double, kFootCount>& normal,
+                               std::array<wbc::Vector3, kFootCount>& anchor,
+                               std::array<bool, kFootCount>& anchored) {
+  const auto& sole = p.sole_world_offset;
+  wbc::Vector3 position = state.base_position_m;
+  double weight_sum = 0.0;
+  wbc::Vector3 weighted = wbc::Vector3::Zero();
+  for (int i = 0; i < kFootCount; ++i) {
+    if (!(contact[i] && anchored[i])) continue;
+    const double w = std::max(normal[i], kMinWeight_N);
+    weighted += w * (anchor[i] - sole[i]);
+    weight_sum += w;
+  }
+  if (weight_sum > 0.0) {
+    position = weighted / weight_sum;
+  } else if (first) {
+    // No contact at the first call: the initial anchors alone place the base.
+    position = 0.5 * (anchor[0] - sole[0] + anchor[1] - sole[1]);
+  }
+  // Otherwise (touchdown after a flight, or still no contact) the last position is kept: the
+  // touching feet are anchored from it below.
+  for (int i = 0; i < kFootCount; ++i) {
+    if (contact[i] && !(anchored[i] && state.contact[i]) && !first) {
+      anchor[i] = position + sole[i];
+    }
+    anchored[i] = contact[i];
+  }
+  return position;
+}
+
+// Base linear velocity (world axes): J_lin,i v = 0 for the feet in contact (pass-1 Jacobians,
+// whose world axes are the base axes), least squares over the feet for v_base.
+wbc::Vector3 base_velocity_world(const wbc::Model& model, EstimatorState& state,
+                                 const hal::Readings& readings, const Pass1& p,
+                                 const std::array<bool, kFootCount>& contact,
+                                 const std::array<double, kFootCount>& normal) {
+  const int nj = model.n_joints;
+  wbc::Matrix3 normal_matrix = wbc::Matrix3::Zero();
+  wbc::Vector3 rhs = wbc::Vector3::Zero();
+  double wsum = 0.0;
+  for (int i = 0; i < kFootCount; ++i) {
+    if (!contact[i]) continue;
+    const double w = std::max(normal[i], kMinWeight_N);
+    wbc::frame_jacobian(model, state.data, state.sole_frames[i], state.jacobian);
+    const auto jl = state.jacobian.topRows<3>();
+    const wbc::Matrix3 b = jl.leftCols<3>();
+    wbc::Vector3 rest = jl.middleCols<3>(3) * p.omega_base;
+    for (int j = 0; j < nj; ++j) rest += jl.col(6 + j) * readings.joints.velocity_radps[j];
+    normal_matrix += w * b.transpose() * b;
+    rhs -= w * b.transpose() * rest;
+    wsum += w;
+  }
+  if (!(wsum > 0.0)) return wbc::Vector3::Zero();
+  const wbc::Vector3 v_base = normal_matrix.ldlt().solve(rhs);
+  return p.rot * v_base;
+}
+
+void write_estimate(const wbc::Model& model, const EstimatorState& state, const Pass1& p,
+                    const hal::Readings& readings, const std::array<bool, kFootCount>& contact,
+                    const std::array<double, kFootCount>& normal, bool held, Estimate& out) {
+  out.time_ns = readings.time_ns;
+  out.q.base_position_m = state.q.base_position_m;
+  out.q.base_orientation = state.q.base_orientation;
+  out.q.joint_positions.resize(model.n_joints);
+  out.q.joint_positions = state.q.joint_positions;
+  out.v.resize(model.nv());
+  out.v = state.v;
+  for (int i = 0; i < kFootCount; ++i) {
+    out.foot_contact[i] = contact[i];
+    out.foot_normal_force_N[i] = normal[i];
+    out.foot_contact_force_N[i] = p.contact_force[i];
+  }
+  for (int i = 0; i < hal::kForceSensorCount; ++i) {
+    out.sensor_wrench_world[i] = p.wrench[i];
+    out.sensor_valid[i] = readings.force_torque[i].valid;
+  }
+  for (int h = 0; h < kHandCount; ++h)
+    out.hand_contact_force_N[h] = p.contact_force[kFootCount + h];
+  out.com_m = state.data.com_m;
+  out.com_velocity_mps = state.data.com_velocity_mps;
+  out.position_held = held;
+}
+
+}  // namespace
+
+EstimatorStatus estimate(const wbc::Model& model, const EstimatorSettings& settings,
+                         EstimatorState& state, const hal::Readings& readings,
+                         const ContactHints& hints, Estimate& out) {
+  if (!state.configured) return EstimatorStatus::kNotConfigured;
+  double qnorm = 1.0;
+  if (const EstimatorStatus st = check_readings(model, state, readings, qnorm);
+      st != EstimatorStatus::kOk)
+    return st;
+  const bool first = !state.initialized;
+  Pass1 p;
+  if (!pass1(model, state, readings, qnorm, p)) return EstimatorStatus::kBadReadings;
 
   // Contact hysteresis.
   std::array<bool, kFootCount> contact = state.contact;
   std::array<double, kFootCount> normal{};
   for (int i = 0; i < kFootCount; ++i) {
-    normal[i] = contact_force[i].dot(up);
+    normal[i] = p.contact_force[i].dot(p.up);
     if (!hints.foot_may_touch[i]) {
       contact[i] = false;
     } else if (contact[i]) {
@@ -224,76 +341,23 @@ EstimatorStatus estimate(const wbc::Model& model, const EstimatorSettings& setti
       contact[i] = normal[i] > settings.contact_on_N;
     }
   }
-
-  // Soles in the base frame (= world axes at the origin in pass 1).
-  std::array<wbc::Vector3, kFootCount> sole_world_offset{};  // R s_i
-  for (int i = 0; i < kFootCount; ++i) {
-    sole_world_offset[i] =
-        rot * wbc::frame_placement(model, state.data, state.sole_frames[i]).translation();
-  }
+  // Anchors: at the first call both soles, centred on the origin unless given.
   std::array<wbc::Vector3, kFootCount> anchor = state.anchor_m;
   std::array<bool, kFootCount> anchored = state.anchored;
   if (first) {
     if (!state.initial_anchors_given) {
-      const wbc::Vector3 mid = 0.5 * (sole_world_offset[0] + sole_world_offset[1]);
-      for (int i = 0; i < kFootCount; ++i) anchor[i] = sole_world_offset[i] - mid;
+      const wbc::Vector3 mid = 0.5 * (p.sole_world_offset[0] + p.sole_world_offset[1]);
+      for (int i = 0; i < kFootCount; ++i) anchor[i] = p.sole_world_offset[i] - mid;
     }
     anchored = {true, true};
   }
-
-  // --- Base position: force-weighted fit of the anchored feet still in contact.
-  wbc::Vector3 position = state.base_position_m;
-  double weight_sum = 0.0;
-  wbc::Vector3 weighted = wbc::Vector3::Zero();
-  for (int i = 0; i < kFootCount; ++i) {
-    if (!(contact[i] && anchored[i])) continue;
-    const double w = std::max(normal[i], kMinWeight_N);
-    weighted += w * (anchor[i] - sole_world_offset[i]);
-    weight_sum += w;
-  }
-  if (weight_sum > 0.0) {
-    position = weighted / weight_sum;
-  } else if (first) {
-    // No contact at the first call: the initial anchors alone place the base.
-    position = 0.5 * (anchor[0] - sole_world_offset[0] + anchor[1] - sole_world_offset[1]);
-  }
-  // Otherwise (touchdown after a flight, or still no contact) the last position is kept: the
-  // touching feet are anchored from it below.
+  const wbc::Vector3 position =
+      fit_base_position(state, p, first, contact, normal, anchor, anchored);
   const bool held = !(contact[0] || contact[1]);
-  // Re-anchor: a foot touching down is anchored where the kinematics put it now; a foot that
-  // left the ground loses its anchor.
-  for (int i = 0; i < kFootCount; ++i) {
-    if (contact[i] && !(anchored[i] && state.contact[i]) && !first) {
-      anchor[i] = position + sole_world_offset[i];
-    }
-    anchored[i] = contact[i];
-  }
 
-  // --- Base linear velocity: J_lin,i v = 0 for the feet in contact (pass-1 Jacobians, whose
-  // world axes are the base axes), least squares over the feet for v_base (base frame).
-  wbc::Vector3 velocity_world = wbc::Vector3::Zero();
-  {
-    wbc::Matrix3 normal_matrix = wbc::Matrix3::Zero();
-    wbc::Vector3 rhs = wbc::Vector3::Zero();
-    double wsum = 0.0;
-    for (int i = 0; i < kFootCount; ++i) {
-      if (!contact[i]) continue;
-      const double w = std::max(normal[i], kMinWeight_N);
-      wbc::frame_jacobian(model, state.data, state.sole_frames[i], state.jacobian);
-      const auto jl = state.jacobian.topRows<3>();
-      const wbc::Matrix3 b = jl.leftCols<3>();
-      wbc::Vector3 rest = jl.middleCols<3>(3) * omega_base;
-      for (int j = 0; j < nj; ++j) rest += jl.col(6 + j) * joints.velocity_radps[j];
-      normal_matrix += w * b.transpose() * b;
-      rhs -= w * b.transpose() * rest;
-      wsum += w;
-    }
-    if (wsum > 0.0) {
-      const wbc::Vector3 v_base = normal_matrix.ldlt().solve(rhs);
-      velocity_world = rot * v_base;
-    }
-  }
-  // First-order low-pass (world axes: the base frame rotates).
+  // Base linear velocity, then a first-order low-pass (world axes: the base frame rotates).
+  const wbc::Vector3 velocity_world =
+      base_velocity_world(model, state, readings, p, contact, normal);
   const double dt_s =
       first ? 0.0 : 1e-9 * static_cast<double>(readings.time_ns - state.last_time_ns);
   wbc::Vector3 filtered = velocity_world;
@@ -304,12 +368,14 @@ EstimatorStatus estimate(const wbc::Model& model, const EstimatorSettings& setti
   }
 
   // --- Pass 2: the estimated state, CoM, sensor placements.
+  wbc::Configuration& q = state.q;
+  wbc::VectorV& v = state.v;
   q.base_position_m = position;
-  q.base_orientation = wbc::Quaternion(rot);
+  q.base_orientation = wbc::Quaternion(p.rot);
   q.base_orientation.normalize();
-  v.head<3>() = rot.transpose() * filtered;
-  v.segment<3>(3) = omega_base;
-  for (int j = 0; j < nj; ++j) v[6 + j] = joints.velocity_radps[j];
+  v.head<3>() = p.rot.transpose() * filtered;
+  v.segment<3>(3) = p.omega_base;
+  for (int j = 0; j < model.n_joints; ++j) v[6 + j] = readings.joints.velocity_radps[j];
   if (wbc::forward_kinematics(model, state.data, q, v) != wbc::DynamicsStatus::kOk) {
     return EstimatorStatus::kBadReadings;  // unreachable: q and v are finite and normalised
   }
@@ -324,27 +390,7 @@ EstimatorStatus estimate(const wbc::Model& model, const EstimatorSettings& setti
   state.base_position_m = position;
   state.filtered_velocity_world_mps = filtered;
   state.no_contact_ticks = held ? state.no_contact_ticks + 1 : 0;
-
-  out.time_ns = readings.time_ns;
-  out.q.base_position_m = q.base_position_m;
-  out.q.base_orientation = q.base_orientation;
-  out.q.joint_positions.resize(nj);
-  out.q.joint_positions = q.joint_positions;
-  out.v.resize(nv);
-  out.v = v;
-  for (int i = 0; i < kFootCount; ++i) {
-    out.foot_contact[i] = contact[i];
-    out.foot_normal_force_N[i] = normal[i];
-    out.foot_contact_force_N[i] = contact_force[i];
-  }
-  for (int i = 0; i < hal::kForceSensorCount; ++i) {
-    out.sensor_wrench_world[i] = wrench[i];
-    out.sensor_valid[i] = readings.force_torque[i].valid;
-  }
-  for (int h = 0; h < kHandCount; ++h) out.hand_contact_force_N[h] = contact_force[kFootCount + h];
-  out.com_m = state.data.com_m;
-  out.com_velocity_mps = state.data.com_velocity_mps;
-  out.position_held = held;
+  write_estimate(model, state, p, readings, contact, normal, held, out);
   return held ? EstimatorStatus::kNoFootContact : EstimatorStatus::kOk;
 }
 
