@@ -23,23 +23,6 @@ double point_segment_distance(const Eigen::Vector2d& p, const Eigen::Vector2d& a
 
 }  // namespace
 
-int convex_hull_2d(Eigen::Vector2d* points, int count, Eigen::Vector2d* out, double eps) {
-  if (count <= 0) return 0;
-  std::sort(points, points + count, [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
-  });
-  int k = 0;
-  for (int i = 0; i < count; ++i) {
-    while (k >= 2 && cross2(out[k - 2], out[k - 1], points[i]) <= eps) --k;
-    out[k++] = points[i];
-  }
-  for (int i = count - 2, t = k + 1; i >= 0; --i) {
-    while (k >= t && cross2(out[k - 2], out[k - 1], points[i]) <= eps) --k;
-    out[k++] = points[i];
-  }
-  return k > 1 ? k - 1 : k;
-}
-
 double polygon_area(const Eigen::Vector2d* v, int count) {
   double a = 0.0;
   for (int i = 0; i < count; ++i) {
@@ -147,3 +130,24 @@ int bounds_polytope_vertices(const Halfspace3* planes, int count, Eigen::Vector3
 }
 
 }  // namespace balance::detail
+
+namespace balance {
+
+int convex_hull_2d(Eigen::Vector2d* points, int count, Eigen::Vector2d* out, double eps) {
+  if (count <= 0) return 0;
+  std::sort(points, points + count, [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  int k = 0;
+  for (int i = 0; i < count; ++i) {
+    while (k >= 2 && detail::cross2(out[k - 2], out[k - 1], points[i]) <= eps) --k;
+    out[k++] = points[i];
+  }
+  for (int i = count - 2, t = k + 1; i >= 0; --i) {
+    while (k >= t && detail::cross2(out[k - 2], out[k - 1], points[i]) <= eps) --k;
+    out[k++] = points[i];
+  }
+  return k > 1 ? k - 1 : k;
+}
+
+}  // namespace balance

@@ -2,14 +2,13 @@
 // Small 2D convex-polygon tools over caller arrays (no allocation).
 #include <Eigen/Core>
 
+#include "balance/convex_hull2.hpp"
 #include "balance/fixed_vector.hpp"
 #include "balance/problem.hpp"
 
 namespace balance::detail {
 
-// Convex hull (Andrew's monotone chain), counter-clockwise, collinear points dropped.
-// points is reordered in place; returns the hull size (hull written to out, capacity >= count+1).
-int convex_hull_2d(Eigen::Vector2d* points, int count, Eigen::Vector2d* out, double eps);
+using balance::convex_hull_2d;  // public: balance/convex_hull2.hpp
 
 // Signed area (positive for counter-clockwise).
 double polygon_area(const Eigen::Vector2d* v, int count);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <limits>
 
+#include "balance/convex_hull2.hpp"
 #include "balance/region_queries.hpp"
 #include "firmware/contact_slots.hpp"
 #include "firmware/control_step.hpp"
@@ -108,29 +109,7 @@ void RegionSnapshots::push(const ControlStep& step, uint64_t tick, bool contact_
   int n = 0;
   for (int i = 0; i < v.size() && n < static_cast<int>(points_.size()); ++i)
     points_[static_cast<std::size_t>(n++)] = v[i].head<2>();
-  std::sort(points_.begin(), points_.begin() + n,
-            [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-              return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
-            });
-  auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-    return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
-  };
-  int k = 0;  // Andrew's monotone chain, counter-clockwise, into hull_
-  for (int i = 0; i < n; ++i) {
-    while (k >= 2 &&
-           cross(hull_[static_cast<std::size_t>(k - 2)], hull_[static_cast<std::size_t>(k - 1)],
-                 points_[static_cast<std::size_t>(i)]) <= 0.0)
-      --k;
-    hull_[static_cast<std::size_t>(k++)] = points_[static_cast<std::size_t>(i)];
-  }
-  for (int i = n - 2, lower = k + 1; i >= 0; --i) {
-    while (k >= lower &&
-           cross(hull_[static_cast<std::size_t>(k - 2)], hull_[static_cast<std::size_t>(k - 1)],
-                 points_[static_cast<std::size_t>(i)]) <= 0.0)
-      --k;
-    hull_[static_cast<std::size_t>(k++)] = points_[static_cast<std::size_t>(i)];
-  }
-  if (k > 1) --k;  // the last point repeats the first
+  const int k = balance::convex_hull_2d(points_.data(), n, hull_.data(), 0.0);
   struct HullView {
     const Eigen::Vector2d* p;
     int n;
