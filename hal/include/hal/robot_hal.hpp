@@ -1,7 +1,8 @@
 #pragma once
 // The hardware abstraction the controller talks to (one interface, one backend per target, as
-// ArduPilot's AP_HAL): the ODE simulation (sim/) and the SocketCAN bus (hal/can, later) both
-// implement it; the controller never knows which one runs it, and only firmware/ chooses.
+// ArduPilot's AP_HAL): the ODE simulation (sim/) and the SocketCAN CANopen master (hal/can) both
+// implement it; the controller never knows which one runs it, and only firmware/ chooses
+// (firmware/backend_factory.hpp).
 //
 // Lifecycle (ros2_control's): configure -> activate -> { read -> compute -> write ->
 // wait_for_tick } -> deactivate / fault -> finalize. Every call returns a status; none throws
