@@ -11,8 +11,9 @@
 //   QP        wbc::update about the command state, then the monitor of its outcome
 //   write     hal.write of q_next's joints; the command state becomes q_next / v_next (on a
 //             controller failure: the controller's safe hold, v = 0)
-// The first fault the input monitor detects is latched (detected()); from the next step the
-// scenario runs its safe behaviour.
+// The first fault the input monitor detects is latched (detected()) and the scenario runs its
+// safe behaviour from then on: a reading fault in the same step, a lost contact or a QP failure
+// from the next.
 // configure() allocates; settle(), start() and run() do not.
 #include <array>
 #include <cstdint>
