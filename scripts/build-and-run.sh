@@ -7,14 +7,16 @@
 # SVG.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build build --target balance-region hrp4-controller
+# Its own build tree without the tests: the main job needs only the product's dependencies
+# (scripts/install-deps.sh --product).
+cmake -S . -B build-main -G Ninja -DCMAKE_BUILD_TYPE=Release -DBUILD_TESTING=OFF >/dev/null
+cmake --build build-main --target balance-region hrp4-controller
 mkdir -p out
 # Plots: hrp4-controller runs scripts/plot-log.py with the first python3 that has matplotlib.
-./build/firmware/hrp4-controller --scenario push-box --log out --plots --summary out/summary.json
-./build/balance/tools/balance-region tests/data/hrp4_box_pushing.json \
+./build-main/firmware/hrp4-controller --scenario push-box --log out --plots --summary out/summary.json
+./build-main/balance/tools/balance-region tests/data/hrp4_box_pushing.json \
   --output out/hrp4_box_pushing_region.json --svg out/hrp4_box_pushing_region.svg
-./build/balance/tools/balance-region tests/data/hrp4_box_pushing.json --static \
+./build-main/balance/tools/balance-region tests/data/hrp4_box_pushing.json --static \
   --svg out/hrp4_box_pushing_static.svg > out/hrp4_box_pushing_static.json
 python3 - <<'PY'
 import json
