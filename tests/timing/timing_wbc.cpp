@@ -1,0 +1,120 @@
+// Instruction counts of the whole-body controller's update() over a recorded push-box run
+// (data/push_box_update.rec, recorded by record_push_box from the firmware loop). The replay
+// feeds back its own command state (q_next, v_next), as the loop does, and takes everything
+// else (tasks, contacts, measured forces, region) from the recording; it checks that it follows
+// the recorded run (sum of the joint commands) and reports the largest deviation.
+// Every tick is replayed. Counted are windows of kWindow consecutive ticks: one starting at
+// every change of the contact set or of the force tasks (the ticks after a change are the
+// QP's hardest: new rows, a cold active set) and one every <period> ticks (argv[2]) over the
+// whole run, so that every phase is sampled; the ticks between run uninstrumented
+// (callgrind_count.hpp). period 1 counts every tick (about 10 times slower).
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+#include <vector>
+
+#include "callgrind_count.hpp"
+#include "controller_input_codec.hpp"
+#include "hrp4/hrp4.hpp"
+#include "recording.hpp"
+
+namespace {
+
+constexpr auto kInput = [](wbc::ControllerInput& o, auto&& f) { timing::visit_input(o, f); };
+constexpr auto kRegion = [](balance::Region& o, auto&& f) { timing::visit_region(o, f); };
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2 || std::strcmp(argv[1], "wbc_update") != 0) {
+    std::fprintf(stderr, "usage: %s wbc_update [stride]\n", argv[0]);
+    return 2;
+  }
+  const int period = argc > 2 ? std::max(1, std::atoi(argv[2])) : 1;
+  constexpr int kWindow = 10;
+  timing::RecordingReader rec;
+  if (!rec.open(TIMING_SOURCE_DIR "/data/push_box_update.rec")) {
+    std::fprintf(stderr, "cannot read %s\n", TIMING_SOURCE_DIR "/data/push_box_update.rec");
+    return 1;
+  }
+  const int ci = rec.channel("wbc.input"), cr = rec.channel("wbc.region");
+  const int ca = rec.channel("wbc.restart_admittance"), cc = rec.channel("wbc.check");
+  auto model = std::make_unique<wbc::Model>();
+  wbc::SurfaceSet surfaces;
+  auto data = std::make_unique<wbc::ControllerData>();
+  auto input = std::make_unique<wbc::ControllerInput>();
+  auto output = std::make_unique<wbc::ControllerOutput>();
+  auto region = std::make_unique<balance::Region>();
+  wbc::ControllerSettings settings;
+  settings.dt_s = 0.005;  // the firmware's tick
+  if (ci < 0 || cr < 0 || ca < 0 || cc < 0 ||
+      hrp4::load_hrp4(*model, surfaces) != hrp4::LoadStatus::kOk ||
+      wbc::init_controller(*model, settings, *data) != wbc::ControllerStatus::kOk)
+    return 1;
+  if (static_cast<std::size_t>(timing::flat_length(*input, kInput)) != rec.values(ci).size() ||
+      static_cast<std::size_t>(timing::flat_length(*region, kRegion)) != rec.values(cr).size()) {
+    std::fprintf(stderr, "the recording's layout is not this build's ControllerInput\n");
+    return 1;
+  }
+  wbc::init_input(*model, *input);
+  std::vector<std::vector<int>> changed(rec.channel_count());
+  double max_deviation = 0.0;
+  int failures = 0, counted = 0, max_iterations = 0, max_active = 0, max_rows = 0;
+  int contacts = -1, force_tasks = -1, window_left = 0;
+  for (uint32_t t = 0; t < rec.ticks(); ++t) {
+    if (!rec.next_tick(changed.data())) return 1;
+    timing::from_flat(*input, kInput, rec.values(ci));
+    timing::from_flat(*region, kRegion, rec.values(cr));
+    input->region = region->status == balance::RegionStatus::kOk ? region.get() : nullptr;
+    if (rec.values(ca)[0] != 0.0)
+      for (int i = 0; i < input->force_tasks.size(); ++i)
+        data->admittance_contact_frame[static_cast<std::size_t>(i)] = -1;
+    const bool event =
+        input->contacts.size() != contacts || input->force_tasks.size() != force_tasks;
+    contacts = input->contacts.size();
+    force_tasks = input->force_tasks.size();
+    if (event || t % static_cast<uint32_t>(period) == 0) window_left = period == 1 ? 1 : kWindow;
+    timing::set_instrumented(window_left > 0);
+    wbc::ControllerStatus st = wbc::ControllerStatus::kOk;
+    if (window_left > 0) {
+      --window_left;
+      timing::count("wbc_update",
+                    [&] { st = wbc::update(*model, settings, *data, *input, *output); });
+      ++counted;
+      max_iterations = std::max(max_iterations, output->qp_iterations);
+      max_active = std::max(max_active, output->qp_active_set);
+      max_rows = std::max(max_rows, output->qp_equalities + output->qp_inequalities);
+    } else {
+      st = wbc::update(*model, settings, *data, *input, *output);
+    }
+    if (st != wbc::ControllerStatus::kOk) ++failures;
+    max_deviation =
+        std::max(max_deviation, std::abs(output->q_next.joint_positions.sum() - rec.values(cc)[0]));
+    // The command state moves on (as the loop does): the recording stores the difference.
+    if (st == wbc::ControllerStatus::kOk) {
+      input->q = output->q_next;
+      input->v = output->v_next;
+    } else {
+      input->v.setZero();
+    }
+    timing::to_flat(*input, kInput, rec.values(ci));
+  }
+  timing::info("wbc_update", "ticks", rec.ticks());
+  timing::info("wbc_update", "ticks_counted", counted);
+  timing::info("wbc_update", "qp_failures", failures);
+  timing::info("wbc_update", "qp_iterations_max", max_iterations);
+  timing::info("wbc_update", "qp_active_set_max", max_active);
+  timing::info("wbc_update", "qp_rows_max", max_rows);
+  timing::info("wbc_update", "replay_deviation_rad", max_deviation);
+  // The replay must follow the recorded run: a larger deviation means the recording no longer
+  // describes what update() is fed (regenerate it with record_push_box).
+  if (max_deviation > 1e-3) {
+    std::fprintf(stderr, "the replay left the recorded run (sum of joint commands off by %g rad)\n",
+                 max_deviation);
+    return 1;
+  }
+  return 0;
+}
