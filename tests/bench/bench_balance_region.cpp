@@ -1,5 +1,6 @@
 // Benchmarks of the balance-region methods on the paper's stances. Counters report the work
-// (LP solves, pivots, iterations) and the accuracy (measure, max support gap).
+// (LP solves, pivots, iterations) and the accuracy (measure, max support gap); cycles and
+// instructions per iteration where the machine has hardware counters (bench_hw_counters.hpp).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -8,6 +9,7 @@
 
 #include "balance/balance_region.hpp"
 #include "balance/lp_solver.hpp"
+#include "bench_hw_counters.hpp"
 #include "equilibrium_lp.hpp"
 #include "hrp4_stances.hpp"
 
@@ -29,6 +31,8 @@ void run(benchmark::State& state, RegionMethod method, bool robust, double toler
   static balance::Region region;
   balance::RegionSettings settings;
   settings.tolerance_m = tolerance;
+  bench::HwCounterAccumulator hw;
+  hw.begin();
   for (auto _ : state) {
     const balance::RegionStatus st =
         balance::compute_region(problem, method, settings, *data, region);
@@ -38,6 +42,8 @@ void run(benchmark::State& state, RegionMethod method, bool robust, double toler
     }
     benchmark::DoNotOptimize(region.vertices.data());
   }
+  hw.end();
+  hw.report(state);
   state.counters["lp_solves"] = region.stats.lp_solves;
   state.counters["pivots"] = static_cast<double>(region.stats.pivots);
   state.counters["iterations"] = region.stats.iterations;
@@ -76,6 +82,8 @@ void BM_SupportLpWarmResolve(benchmark::State& state) {
   }
   int i = 0;
   long pivots = 0, solves = 0;
+  bench::HwCounterAccumulator hw;
+  hw.begin();
   for (auto _ : state) {
     const Eigen::Vector3d& d = dirs[static_cast<std::size_t>(i++ % kDirections)];
     for (int a = 0; a < 3; ++a) (void)balance::lp_set_cost(ws, com + a, -d[a]);
@@ -84,6 +92,8 @@ void BM_SupportLpWarmResolve(benchmark::State& state) {
     ++solves;
     benchmark::DoNotOptimize(info.objective);
   }
+  hw.end();
+  hw.report(state);
   state.counters["pivots_per_solve"] = static_cast<double>(pivots) / static_cast<double>(solves);
 }
 BENCHMARK(BM_SupportLpWarmResolve)->Unit(benchmark::kMicrosecond);

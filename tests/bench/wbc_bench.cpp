@@ -3,7 +3,9 @@
 // (box push). Each benchmark iteration is one 5 ms control tick continuing the scene's hold:
 //   BM_WbcStep/<stance>  model update + QP build + solve (wbc::update)
 //   BM_QpSolve/<stance>  the solve alone (wbc::solve_built_qp; the build is paused)
-// Counters: median / p99 / max per tick (us) over the run, QP iterations and active-set size.
+// Counters: median / p99 / max per tick (us) over the run, QP iterations and active-set size,
+// cycles and instructions of the timed part per tick where the machine has hardware counters
+// (bench_hw_counters.hpp; hw_counters = 0 when it has none).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -12,6 +14,7 @@
 #include <memory>
 #include <vector>
 
+#include "bench_hw_counters.hpp"
 #include "hrp4_scenes.hpp"
 
 namespace {
@@ -53,10 +56,13 @@ void BM_WbcStep(benchmark::State& state, SceneStage stage) {
   us.reserve(100000);
   double iterations = 0, active = 0;
   int failures = 0;
+  bench::HwCounterAccumulator hw;
   for (auto _ : state) {
+    hw.begin();
     const auto t0 = std::chrono::steady_clock::now();
     const wbc::ControllerStatus st = wbc::update(*s.model, s.settings, *s.data, s.input, s.output);
     const auto t1 = std::chrono::steady_clock::now();
+    hw.end();
     us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
     iterations += s.output.qp_iterations;
     active += s.output.qp_active_set;
@@ -66,6 +72,7 @@ void BM_WbcStep(benchmark::State& state, SceneStage stage) {
     state.ResumeTiming();
   }
   add_stats(state, us, iterations, active);
+  hw.report(state);
   state.counters["failures"] = failures;
   state.counters["qp_variables"] = s.output.qp_variables;
   state.counters["qp_rows"] = s.output.qp_equalities + s.output.qp_inequalities;
@@ -77,14 +84,17 @@ void BM_QpSolve(benchmark::State& state, SceneStage stage) {
   us.reserve(100000);
   double iterations = 0, active = 0;
   int failures = 0;
+  bench::HwCounterAccumulator hw;
   for (auto _ : state) {
     state.PauseTiming();
     wbc::ControllerStatus st = wbc::build_qp(*s.model, s.settings, *s.data, s.input, s.output);
     state.ResumeTiming();
+    hw.begin();
     const auto t0 = std::chrono::steady_clock::now();
     if (st == wbc::ControllerStatus::kOk)
       st = wbc::solve_built_qp(*s.model, s.settings, *s.data, s.input, s.output);
     const auto t1 = std::chrono::steady_clock::now();
+    hw.end();
     const double t = std::chrono::duration<double, std::micro>(t1 - t0).count();
     us.push_back(t);
     iterations += s.output.qp_iterations;
@@ -95,6 +105,7 @@ void BM_QpSolve(benchmark::State& state, SceneStage stage) {
     state.ResumeTiming();
   }
   add_stats(state, us, iterations, active);
+  hw.report(state);
   state.counters["failures"] = failures;
 }
 

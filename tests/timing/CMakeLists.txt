@@ -70,6 +70,7 @@ timing_case(lp_cold_solve timing_balance lp_cold_solve)
 if(TARGET hrp4_description)
   timing_program(timing_wbc SOURCES timing_wbc.cpp LIBS wbc hrp4_description)
   timing_case(wbc_update timing_wbc wbc_update 200)
+  timing_case(wbc_update_cold timing_wbc wbc_update_cold 200)
 endif()
 # The recorder (run by hand, see README.md): the firmware loop on the simulation.
 if(TARGET firmware_app)
@@ -89,3 +90,6 @@ if(TARGET sim_physics)
   target_compile_definitions(timing_sim PRIVATE TIMING_HRP4_URDF="${CMAKE_SOURCE_DIR}/models/hrp4/hrp4.urdf")
   timing_case(sim_substep timing_sim sim_substep)
 endif()
+
+# The hardware-counter helper of the benchmarks (hal/perf_counters.hpp).
+balance_add_test(test_perf_counters SOURCES test_perf_counters.cpp LIBS hal LABELS unit)

@@ -29,10 +29,12 @@ constexpr auto kRegion = [](balance::Region& o, auto&& f) { timing::visit_region
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2 || std::strcmp(argv[1], "wbc_update") != 0) {
-    std::fprintf(stderr, "usage: %s wbc_update [stride]\n", argv[0]);
+  if (argc < 2 ||
+      (std::strcmp(argv[1], "wbc_update") != 0 && std::strcmp(argv[1], "wbc_update_cold") != 0)) {
+    std::fprintf(stderr, "usage: %s wbc_update|wbc_update_cold [period]\n", argv[0]);
     return 2;
   }
+  const char* label = argv[1];
   const int period = argc > 2 ? std::max(1, std::atoi(argv[2])) : 1;
   constexpr int kWindow = 10;
   timing::RecordingReader rec;
@@ -50,6 +52,9 @@ int main(int argc, char** argv) {
   auto region = std::make_unique<balance::Region>();
   wbc::ControllerSettings settings;
   settings.dt_s = 0.005;  // the firmware's tick
+  // The QP's worst case: every solve from the equality-only working set instead of the
+  // previous tick's active set (the most active-set changes a tick of this run can need).
+  settings.qp.warm_start = std::strcmp(label, "wbc_update_cold") != 0;
   if (ci < 0 || cr < 0 || ca < 0 || cc < 0 ||
       hrp4::load_hrp4(*model, surfaces) != hrp4::LoadStatus::kOk ||
       wbc::init_controller(*model, settings, *data) != wbc::ControllerStatus::kOk)
@@ -81,8 +86,7 @@ int main(int argc, char** argv) {
     wbc::ControllerStatus st = wbc::ControllerStatus::kOk;
     if (window_left > 0) {
       --window_left;
-      timing::count("wbc_update",
-                    [&] { st = wbc::update(*model, settings, *data, *input, *output); });
+      timing::count(label, [&] { st = wbc::update(*model, settings, *data, *input, *output); });
       ++counted;
       max_iterations = std::max(max_iterations, output->qp_iterations);
       max_active = std::max(max_active, output->qp_active_set);
@@ -102,13 +106,13 @@ int main(int argc, char** argv) {
     }
     timing::to_flat(*input, kInput, rec.values(ci));
   }
-  timing::info("wbc_update", "ticks", rec.ticks());
-  timing::info("wbc_update", "ticks_counted", counted);
-  timing::info("wbc_update", "qp_failures", failures);
-  timing::info("wbc_update", "qp_iterations_max", max_iterations);
-  timing::info("wbc_update", "qp_active_set_max", max_active);
-  timing::info("wbc_update", "qp_rows_max", max_rows);
-  timing::info("wbc_update", "replay_deviation_rad", max_deviation);
+  timing::info(label, "ticks", rec.ticks());
+  timing::info(label, "ticks_counted", counted);
+  timing::info(label, "qp_failures", failures);
+  timing::info(label, "qp_iterations_max", max_iterations);
+  timing::info(label, "qp_active_set_max", max_active);
+  timing::info(label, "qp_rows_max", max_rows);
+  timing::info(label, "replay_deviation_rad", max_deviation);
   // The replay must follow the recorded run: a larger deviation means the recording no longer
   // describes what update() is fed (regenerate it with record_push_box).
   if (max_deviation > 1e-3) {
