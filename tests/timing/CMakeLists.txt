@@ -57,19 +57,19 @@ endfunction()
 
 timing_program(timing_balance SOURCES timing_balance.cpp LIBS balance)
 foreach(points 8 13 17)
-  timing_case(region_exact_${points} timing_balance region_exact_${points})
+  timing_case(region_exact_${points} timing_balance REPEAT 2 region_exact_${points})
   timing_case(region_static_${points} timing_balance region_static_${points})
 endforeach()
 timing_case(region_projection_17 timing_balance region_projection_17)
 timing_case(region_exact_worst timing_balance region_exact_worst)
-# Two runs whose counts must be identical, sample for sample.
+# REPEAT 2: two runs whose counts must be identical, sample for sample.
 timing_case(lp_warm_resolve timing_balance REPEAT 2 lp_warm_resolve)
 timing_case(lp_cold_solve timing_balance lp_cold_solve)
 
 # The whole-body update() over the recorded push-box run (data/push_box_update.rec).
 if(TARGET hrp4_description)
   timing_program(timing_wbc SOURCES timing_wbc.cpp LIBS wbc hrp4_description)
-  timing_case(wbc_update timing_wbc wbc_update 200)
+  timing_case(wbc_update timing_wbc REPEAT 2 wbc_update 200)
   timing_case(wbc_update_cold timing_wbc wbc_update_cold 200)
 endif()
 # The recorder (run by hand, see README.md): the firmware loop on the simulation.
@@ -81,14 +81,14 @@ endif()
 
 # The CAN master's protocol work of one cycle and its frame decoders (hal/can, no socket).
 timing_program(timing_can SOURCES timing_can.cpp LIBS hal_can_master)
-timing_case(can_cycle timing_can can_cycle)
+timing_case(can_cycle timing_can REPEAT 2 can_cycle)
 timing_case(can_decoders timing_can can_decoders)
 
 # One ODE substep of the simulator.
 if(TARGET sim_physics)
   timing_program(timing_sim SOURCES timing_sim.cpp LIBS sim_physics)
   target_compile_definitions(timing_sim PRIVATE TIMING_HRP4_URDF="${CMAKE_SOURCE_DIR}/models/hrp4/hrp4.urdf")
-  timing_case(sim_substep timing_sim sim_substep)
+  timing_case(sim_substep timing_sim REPEAT 2 sim_substep)
 endif()
 
 # The hardware-counter helper of the benchmarks (hal/perf_counters.hpp).

@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
   }
   const char* label = argv[1];
   const int period = argc > 2 ? std::max(1, std::atoi(argv[2])) : 1;
+  const bool trace = argc > 3 && std::strcmp(argv[3], "trace") == 0;  // counted ticks on stderr
   constexpr int kWindow = 10;
   timing::RecordingReader rec;
   if (!rec.open(TIMING_SOURCE_DIR "/data/push_box_update.rec")) {
@@ -88,6 +89,11 @@ int main(int argc, char** argv) {
       --window_left;
       timing::count(label, [&] { st = wbc::update(*model, settings, *data, *input, *output); });
       ++counted;
+      if (trace)
+        std::fprintf(stderr,
+                     "counted tick %u contacts %d force_tasks %d qp_iterations %d rows %d\n", t,
+                     input->contacts.size(), input->force_tasks.size(), output->qp_iterations,
+                     output->qp_equalities + output->qp_inequalities);
       max_iterations = std::max(max_iterations, output->qp_iterations);
       max_active = std::max(max_active, output->qp_active_set);
       max_rows = std::max(max_rows, output->qp_equalities + output->qp_inequalities);
