@@ -83,6 +83,7 @@ endif()
 timing_program(timing_can SOURCES timing_can.cpp LIBS hal_can_master)
 timing_case(can_cycle timing_can REPEAT 2 can_cycle)
 timing_case(can_decoders timing_can can_decoders)
+timing_case(can_read_worst timing_can can_read_worst)
 
 # One ODE substep of the simulator.
 if(TARGET sim_physics)

@@ -2,8 +2,9 @@
 // write half (per drive: SI command -> RPDO1 fields -> frame, and the SYNC of each bus) and
 // the read half (per node: decode its TPDO1, freshness bookkeeping, wire -> SI) of one cycle
 // with every node of the bus layout (hal/can/bus_layout.hpp: the most frames a cycle carries),
-// and each frame decoder alone. The syscalls (sendmmsg / recvmmsg) are kernel time: callgrind
-// does not see them, and this kernel has no SocketCAN (tests/vcan runs the master on vcan).
+// and each frame decoder alone; the read's worst case: a full receive batch on every bus. The
+// syscalls (sendmmsg / recvmmsg) are kernel time: callgrind does not see them, and this kernel has
+// no SocketCAN (tests/vcan runs the master on vcan).
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -11,6 +12,7 @@
 #include <vector>
 
 #include "callgrind_count.hpp"
+#include "hal/can/batch_io.hpp"
 #include "hal/can/bus_layout.hpp"
 #include "hal/can/can_master_codec.hpp"
 #include "hal/can/canopen.hpp"
@@ -82,6 +84,53 @@ int main(int argc, char** argv) {
   tracker.reset(slots);
   int failures = 0;
 
+  // The master's handling of one received frame of slot s: decode, freshness, wire -> SI.
+  const FtSensorRange ft_range;
+  const ImuRange imu_range;
+  auto read_frame = [&](int s) {
+    const Node& n = nodes[static_cast<std::size_t>(s)];
+    if (n.entry.kind == NodeKind::kDrive) {
+      DriveTpdo1 pdo;
+      if (decode_drive_tpdo1(n.feedback, n.entry.node_id, n.channel.feedback_limits, pdo) !=
+          ProtocolStatus::kOk) {
+        ++failures;
+        return;
+      }
+      if (tracker.on_decoded(s, pdo.sync_counter) && statusword_follows(pdo.statusword)) {
+        const DriveFeedbackSi si = drive_feedback_si(pdo, n.channel.rated_torque_Nm);
+        position[static_cast<std::size_t>(s)] = si.position_rad;
+        velocity[static_cast<std::size_t>(s)] = si.velocity_radps;
+        torque[static_cast<std::size_t>(s)] = si.torque_Nm;
+      }
+    } else if (n.entry.kind == NodeKind::kForceTorqueSensor) {
+      FtTpdo1 pdo;
+      if (decode_ft_tpdo1(n.feedback, ft_range, pdo) != ProtocolStatus::kOk) ++failures;
+      (void)tracker.on_decoded(s, pdo.sync_counter);
+    } else {
+      ImuTpdo1 pdo;
+      if (decode_imu_tpdo1(n.feedback, imu_range, pdo) != ProtocolStatus::kOk) ++failures;
+      (void)tracker.on_decoded(s, pdo.sync_counter);
+    }
+  };
+
+  if (std::strcmp(argv[1], "can_read_worst") == 0) {
+    // Every bus delivers a full receive batch (BatchIo::kMaxBatch frames): its nodes' frames,
+    // then repeats of them (duplicates, decoded and rejected by the freshness bookkeeping).
+    std::vector<int> order;
+    for (int b = 0; b < buses; ++b) {
+      std::vector<int> on_bus;
+      for (int s = 0; s < slots; ++s)
+        if (nodes[static_cast<std::size_t>(s)].entry.bus == b) on_bus.push_back(s);
+      for (int k = 0; k < BatchIo::kMaxBatch && !on_bus.empty(); ++k)
+        order.push_back(on_bus[static_cast<std::size_t>(k) % on_bus.size()]);
+    }
+    timing::count("can_read_worst", [&] {
+      tracker.begin_cycle(counter);
+      for (const int s : order) read_frame(s);
+    });
+    timing::info("can_read_worst", "frames", static_cast<double>(order.size()));
+    return failures == 0 && tracker.complete() ? 0 : 1;
+  }
   if (std::strcmp(argv[1], "can_cycle") == 0) {
     timing::count("can_write_cycle", [&] {
       int f = 0, j = 0;
@@ -100,33 +149,7 @@ int main(int argc, char** argv) {
     });
     timing::count("can_read_cycle", [&] {
       tracker.begin_cycle(counter);
-      const FtSensorRange ft_range;
-      const ImuRange imu_range;
-      for (int s = 0; s < slots; ++s) {
-        const Node& n = nodes[static_cast<std::size_t>(s)];
-        if (n.entry.kind == NodeKind::kDrive) {
-          DriveTpdo1 pdo;
-          if (decode_drive_tpdo1(n.feedback, n.entry.node_id, n.channel.feedback_limits, pdo) !=
-              ProtocolStatus::kOk) {
-            ++failures;
-            continue;
-          }
-          if (tracker.on_decoded(s, pdo.sync_counter) && statusword_follows(pdo.statusword)) {
-            const DriveFeedbackSi si = drive_feedback_si(pdo, n.channel.rated_torque_Nm);
-            position[static_cast<std::size_t>(s)] = si.position_rad;
-            velocity[static_cast<std::size_t>(s)] = si.velocity_radps;
-            torque[static_cast<std::size_t>(s)] = si.torque_Nm;
-          }
-        } else if (n.entry.kind == NodeKind::kForceTorqueSensor) {
-          FtTpdo1 pdo;
-          if (decode_ft_tpdo1(n.feedback, ft_range, pdo) != ProtocolStatus::kOk) ++failures;
-          (void)tracker.on_decoded(s, pdo.sync_counter);
-        } else {
-          ImuTpdo1 pdo;
-          if (decode_imu_tpdo1(n.feedback, imu_range, pdo) != ProtocolStatus::kOk) ++failures;
-          (void)tracker.on_decoded(s, pdo.sync_counter);
-        }
-      }
+      for (int s = 0; s < slots; ++s) read_frame(s);
     });
     timing::info("can_write_cycle", "frames", drives + buses);
     timing::info("can_read_cycle", "frames", slots);
