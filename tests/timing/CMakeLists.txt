@@ -72,9 +72,11 @@ if(TARGET hrp4_description)
   timing_case(wbc_update timing_wbc REPEAT 2 wbc_update 200)
   timing_case(wbc_update_cold timing_wbc wbc_update_cold 200)
 endif()
-# The recorder (run by hand, see README.md): the firmware loop on the simulation.
+# The recorder (run by hand, see README.md): the firmware loop on the simulation. Not built by
+# default (`ninja record_push_box`): it uses the loop's accessors, which a firmware refactoring
+# may rename, and only a new recording needs it.
 if(TARGET firmware_app)
-  add_executable(record_push_box record_push_box.cpp)
+  add_executable(record_push_box EXCLUDE_FROM_ALL record_push_box.cpp)
   target_link_libraries(record_push_box PRIVATE firmware_app)
   tool_target_options(record_push_box)
 endif()
