@@ -7,7 +7,7 @@
 // every change of the contact set or of the force tasks (the ticks after a change are the
 // QP's hardest: new rows, a cold active set) and one every <period> ticks (argv[2]) over the
 // whole run, so that every phase is sampled; the ticks between run uninstrumented
-// (callgrind_count.hpp). period 1 counts every tick (about 10 times slower).
+// (callgrind_count.hpp). period 1 counts every tick (about 3 times the CPU: 32 s against 10 s).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
