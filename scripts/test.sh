@@ -1,25 +1,86 @@
 #!/usr/bin/env bash
-# Runs every test: the host Release build (unit, property, oracle, CLI tests), the
-# allocation-checking and sanitizer builds, and the aarch64 cross build under qemu-user.
+# Runs every test: the host Release build (unit, property, oracle, CLI, closed-loop and vcan
+# tests), the AddressSanitizer + UBSan build (unit and CLI tests) and the aarch64 cross build
+# under qemu-user (unit tests).
+#
+# A stage is a build directory, the tests it runs (ctest -L / -LE regular expressions) and its
+# CMake options, in one array below. The labels also pick what the stage compiles: CMake gets
+# them as BALANCE_TEST_LABELS / BALANCE_TEST_EXCLUDE_LABELS and the target test-programs builds
+# only the selected tests' programs (tests/CMakeLists.txt). The host stage builds everything.
+#
+# Order, for a 2-core machine: the host build first; then the host tests (the long vcan tests
+# in User-Mode Linux start first, by their COST) at normal priority, and beside them, at low
+# priority (nice), the other stages one after the other (build, then tests), which fill the
+# cycles the host tests leave idle. Their output is in build/stages.log, printed at the end.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=$(nproc)
 
+# The sanitizer stage leaves out fuzz_can_decode: clang builds it with its own sanitizers whatever
+# the build type, and it runs with a fixed seed and run count, so it would be the host stage's
+# run again.
+#     dir            ctest -L   ctest -LE    CMake options
+host=(build          ""         ""           -DCMAKE_BUILD_TYPE=Release)
+asan=(build-asan     "unit|cli" "slow|fuzz"  -DCMAKE_BUILD_TYPE=RelWithDebInfo
+      -DBALANCE_SANITIZE=address,undefined -DBALANCE_BUILD_BENCH=OFF)
+aarch64=(build-aarch64 unit     slow         -DCMAKE_BUILD_TYPE=Release
+         -DCMAKE_TOOLCHAIN_FILE=toolchain/aarch64-linux-gnu.cmake -DBALANCE_BUILD_TOOLS=OFF
+         -DWBC_BUILD_LOADERS=OFF -DBALANCE_ORACLE_TESTS=OFF -DBALANCE_BUILD_BENCH=OFF)
+
+# build DIR LABELS EXCLUDE CMAKE_OPTIONS...: configure, then build the selected tests' programs
+# (every target when no label is given).
+build() {
+  local dir=$1 labels=$2 exclude=$3
+  shift 3
+  cmake -S . -B "$dir" -G Ninja "-DBALANCE_TEST_LABELS=$labels" \
+    "-DBALANCE_TEST_EXCLUDE_LABELS=$exclude" "$@" >/dev/null
+  if [ -z "$labels$exclude" ]; then
+    cmake --build "$dir" -j "$jobs"
+    return
+  fi
+  cmake --build "$dir" -j "$jobs" --target test-programs
+  # An unbuilt gtest program shows in ctest -N as <target>_NOT_BUILT, without labels, so no
+  # selection would run it: it must be one that the selection leaves out.
+  local t
+  for t in $(ctest --test-dir "$dir" -N | sed -n 's/.*Test *#[0-9]*: \(.*\)_NOT_BUILT$/\1/p'); do
+    if ! grep -qx "$t" "$dir/test-programs-skipped.txt"; then
+      echo "test.sh: $t is not built in $dir: register it (balance_test_programs)" >&2
+      return 1
+    fi
+  done
+}
+
+# run_tests DIR LABELS EXCLUDE
+run_tests() {
+  local sel=()
+  [ -z "$2" ] || sel+=(-L "$2")
+  [ -z "$3" ] || sel+=(-LE "$3")
+  ctest --test-dir "$1" --output-on-failure -j "$jobs" "${sel[@]}"
+}
+
 echo "== host Release build"
-cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build build -j "$jobs"
-ctest --test-dir build --output-on-failure -j "$jobs"
+build "${host[@]}"
 
-echo "== AddressSanitizer + UndefinedBehaviorSanitizer build (unit and CLI tests)"
-cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DBALANCE_SANITIZE=address,undefined -DBALANCE_BUILD_BENCH=OFF >/dev/null
-cmake --build build-asan -j "$jobs"
-ASAN_OPTIONS=detect_leaks=1 ctest --test-dir build-asan --output-on-failure -j "$jobs" -L 'unit|cli' -LE slow
+(
+  renice -n 15 -p "$BASHPID" >/dev/null
+  echo "== AddressSanitizer + UndefinedBehaviorSanitizer build (unit and CLI tests)"
+  build "${asan[@]}"
+  echo "== aarch64 cross build"
+  build "${aarch64[@]}"
+  echo "== AddressSanitizer + UndefinedBehaviorSanitizer tests"
+  ASAN_OPTIONS=detect_leaks=1 run_tests "${asan[@]:0:3}"
+  echo "== aarch64 unit tests under qemu-user"
+  run_tests "${aarch64[@]:0:3}"
+) > build/stages.log 2>&1 &
+stages=$!
 
-echo "== aarch64 cross build under qemu-user"
-cmake -S . -B build-aarch64 -G Ninja -DCMAKE_BUILD_TYPE=Release \
-  -DCMAKE_TOOLCHAIN_FILE=toolchain/aarch64-linux-gnu.cmake \
-  -DBALANCE_BUILD_TOOLS=OFF -DWBC_BUILD_LOADERS=OFF -DBALANCE_ORACLE_TESTS=OFF \
-  -DBALANCE_BUILD_BENCH=OFF >/dev/null
-cmake --build build-aarch64 -j "$jobs"
-ctest --test-dir build-aarch64 --output-on-failure -j "$jobs" -L unit -LE slow
+echo "== host tests (the asan and aarch64 stages run beside them at low priority)"
+host_rc=0
+run_tests "${host[@]:0:3}" || host_rc=$?
+stages_rc=0
+wait "$stages" || stages_rc=$?
+echo "== the asan and aarch64 stages (build/stages.log)"
+grep -v '^\[[0-9]*/[0-9]*\] ' build/stages.log || true
+[ "$host_rc" = 0 ] || echo "test.sh: host tests failed" >&2
+[ "$stages_rc" = 0 ] || echo "test.sh: the asan / aarch64 stages failed" >&2
+[ "$host_rc" = 0 ] && [ "$stages_rc" = 0 ]

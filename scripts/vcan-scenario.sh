@@ -4,7 +4,10 @@
 # the four buses, hrp4-joint-emulator plays the robot's nodes with the ODE physics behind them,
 # hrp4-controller --backend can drives them. Writes into OUT: summary.json (the controller's),
 # emulator.json (the simulator's ground truth), candump.log, the controller's log.
-# usage: [EMULATOR_ARGS="--drop 2:3@300 ..."] vcan-scenario.sh BUILD_DIR SCENARIO OUT [controller flags...]
+# usage: [EMULATOR_ARGS="--drop 2:3@300 ..."] [VCAN_CANDUMP=0] vcan-scenario.sh BUILD_DIR SCENARIO OUT
+#        [controller flags...]
+# VCAN_CANDUMP=0: no candump.log (for runs whose capture nobody reads: in User-Mode Linux candump's
+# one system call per frame is ~40 % of a fault run's CPU time).
 set -euo pipefail
 build=$1 scenario=$2 out=$3
 shift 3
@@ -19,7 +22,7 @@ pids=()
 cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; }
 trap cleanup EXIT
 
-if command -v candump >/dev/null; then
+if [ "${VCAN_CANDUMP:-1}" != 0 ] && command -v candump >/dev/null; then
   # The kernel caps a socket's receive buffer at net.core.rmem_max (208 KiB by default, ~200 FD
   # frames): raise it when we may (root in the test VM), so candump's -r takes effect.
   if [ -w /proc/sys/net/core/rmem_max ]; then

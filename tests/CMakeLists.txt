@@ -15,8 +15,38 @@ include(GoogleTest)
 # Where the shared reference data lives (absent in a user's clone: those tests skip).
 get_filename_component(BALANCE_SHARED_DIR ${CMAKE_SOURCE_DIR}/../shared ABSOLUTE)
 
+# Programs per test label, for builds that run only some of the tests (scripts/test.sh's
+# sanitizer and cross stages): the target `test-programs` builds the programs (and what they run)
+# of the tests that `ctest -L "${BALANCE_TEST_LABELS}" -LE "${BALANCE_TEST_EXCLUDE_LABELS}"`
+# selects, nothing else; empty BALANCE_TEST_LABELS selects every test. A test's labels are
+# matched joined by ":" (see balance_add_test), which for unanchored regular expressions is
+# ctest's "any label matches". Every program a test runs must be registered here
+# (balance_add_test does it; add_test and direct gtest_discover_tests callers call
+# balance_test_programs): scripts/test.sh fails on an unbuilt gtest program it does not know
+# (`<target>_NOT_BUILT` in ctest -N) and ctest fails a test whose program is missing.
+set(BALANCE_TEST_LABELS "" CACHE STRING "ctest -L regex: test-programs builds only these tests' programs")
+set(BALANCE_TEST_EXCLUDE_LABELS "" CACHE STRING "ctest -LE regex, with BALANCE_TEST_LABELS")
+add_custom_target(test-programs)
+set(BALANCE_TEST_PROGRAMS_SKIPPED ${CMAKE_BINARY_DIR}/test-programs-skipped.txt)
+file(WRITE ${BALANCE_TEST_PROGRAMS_SKIPPED} "")
+# balance_test_programs(LABELS target...): the tests labelled LABELS (a list or "a:b") run these.
+function(balance_test_programs labels)
+  list(JOIN labels ":" _labels)
+  if(_labels MATCHES "${BALANCE_TEST_LABELS}" AND
+     (BALANCE_TEST_EXCLUDE_LABELS STREQUAL "" OR NOT _labels MATCHES "${BALANCE_TEST_EXCLUDE_LABELS}"))
+    add_dependencies(test-programs ${ARGN})
+  else()
+    foreach(_target ${ARGN})
+      file(APPEND ${BALANCE_TEST_PROGRAMS_SKIPPED} "${_target}\n")
+    endforeach()
+  endif()
+endfunction()
+
+# balance_add_test(name SOURCES ... [LIBS ...] LABELS ... [COST seconds]): COST, the rough run
+# time of one of its test cases on an idle machine, makes ctest -j start the long ones first (it
+# has no measured times in a fresh build directory).
 function(balance_add_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "" "COST" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE balance GTest::gtest_main ${T_LIBS})
   tool_target_options(${name})
@@ -27,7 +57,12 @@ function(balance_add_test name)
   # pass a list-valued property, and ctest -L / -LE take regular expressions, so
   # `ctest -L oracle` and `-LE slow` still select by any part.
   list(JOIN T_LABELS ":" _labels)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS "${_labels}")
+  set(_cost)
+  if(T_COST)
+    set(_cost COST ${T_COST})
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS "${_labels}" ${_cost})
+  balance_test_programs("${_labels}" ${name})
 endfunction()
 
 add_subdirectory(support)

@@ -25,6 +25,7 @@ function(balance_cli_test name)
       -P ${CMAKE_CURRENT_SOURCE_DIR}/run_cli.cmake)
   set_tests_properties(cli_${name} PROPERTIES LABELS cli)
 endfunction()
+balance_test_programs(cli balance-region)
 
 # --- command line ---------------------------------------------------------------------------
 balance_cli_test(help RC 0 ARGS --help STDOUT "Usage: balance-region INPUT.*surface")

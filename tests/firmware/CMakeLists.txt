@@ -10,10 +10,13 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/monitor.cmake)
 if(TARGET firmware_app)
   # Whole scenarios in closed loop with the simulator (tens of seconds each): not in the
   # sanitizer and cross stages of scripts/test.sh (label slow).
-  balance_add_test(test_scenario SOURCES test_scenario.cpp LIBS firmware_app LABELS unit slow)
+  # COST: seconds per test case on an idle machine (about 1 s per simulated second).
+  balance_add_test(test_scenario SOURCES test_scenario.cpp LIBS firmware_app LABELS unit slow
+    COST 15)
   balance_add_test(test_box_push SOURCES test_box_push.cpp LIBS firmware_app alloc_counter
-    LABELS unit slow)
-  balance_add_test(test_faults SOURCES test_faults.cpp LIBS firmware_app LABELS unit slow)
+    LABELS unit slow COST 25)
+  balance_add_test(test_faults SOURCES test_faults.cpp LIBS firmware_app LABELS unit slow
+    COST 15)
 endif()
 
 # hrp4-controller's command line and JSON summary (firmware_cli).
@@ -52,6 +55,7 @@ if(TARGET hrp4-controller)
         -P ${CMAKE_CURRENT_SOURCE_DIR}/run_controller.cmake)
     set_tests_properties(cli_controller_${name} PROPERTIES LABELS cli)
   endfunction()
+  balance_test_programs(cli hrp4-controller)
 
   if(Python3_Interpreter_FOUND)
     set(work ${CTRL_OUT}/force_regulation)

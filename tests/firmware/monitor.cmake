@@ -12,5 +12,5 @@ if(TARGET firmware_monitor AND TARGET firmware_app)
   balance_add_test(test_input_monitor_sim
     SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_input_monitor_sim.cpp
     LIBS firmware_monitor firmware_app
-    LABELS unit slow)
+    LABELS unit slow COST 10)
 endif()

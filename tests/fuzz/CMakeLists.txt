@@ -48,3 +48,4 @@ add_test(NAME fuzz_can_decode
           -DWORK=${CMAKE_CURRENT_BINARY_DIR}/corpus-work -DRUNS=1000000
           -P ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzzer.cmake)
 set_tests_properties(fuzz_can_decode PROPERTIES LABELS "unit:fuzz" TIMEOUT 120)
+balance_test_programs(unit:fuzz fuzz_can_decode_build)

@@ -21,5 +21,6 @@ if(TARGET hrp4-joint-emulator AND NOT CMAKE_CROSSCOMPILING)
   add_test(NAME vcan_can_emulator
     COMMAND bash ${CMAKE_SOURCE_DIR}/toolchain/vcan-uml.sh --ifaces "vcan0 vcan1 vcan2 vcan3"
             --timeout 240 -- $<TARGET_FILE:test_can_emulator_vcan> --gtest_color=no)
-  set_tests_properties(vcan_can_emulator PROPERTIES LABELS vcan TIMEOUT 300)
+  set_tests_properties(vcan_can_emulator PROPERTIES LABELS vcan TIMEOUT 300 COST 120)
+  balance_test_programs(vcan test_can_emulator_vcan hrp4-joint-emulator)
 endif()

@@ -51,6 +51,7 @@ if(BALANCE_NO_MALLOC_CHECK AND TARGET alloc_counter)
     BALANCE_SHARED_DIR="${BALANCE_SHARED_DIR}" BALANCE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   gtest_discover_tests(test_region_no_alloc DISCOVERY_TIMEOUT 120
                        PROPERTIES LABELS "unit:noalloc")
+  balance_test_programs(unit:noalloc test_region_no_alloc)
 endif()
 
 # Incremental 3D convex hull (balance/src/convex_hull3.cpp): invariants after every insertion,

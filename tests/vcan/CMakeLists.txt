@@ -18,7 +18,8 @@ tool_target_options(test_socketcan_vcan)
 add_test(NAME vcan_socketcan
   COMMAND bash ${BALANCE_VCAN_VM} --ifaces "vcan0 vcan1 vcan2 vcan3" --timeout 240 ${_vcan_tc_args}
           -- $<TARGET_FILE:test_socketcan_vcan> --gtest_color=no)
-set_tests_properties(vcan_socketcan PROPERTIES LABELS vcan TIMEOUT 300)
+set_tests_properties(vcan_socketcan PROPERTIES LABELS vcan TIMEOUT 300 COST 120)
+balance_test_programs(vcan test_socketcan_vcan)
 include(${CMAKE_CURRENT_SOURCE_DIR}/can_master.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/can_scenario.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/can_faults.cmake)

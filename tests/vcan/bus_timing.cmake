@@ -45,5 +45,6 @@ if(TARGET hrp4-joint-emulator AND TARGET hal_can_master AND NOT CMAKE_CROSSCOMPI
               $<TARGET_FILE:hrp4-joint-emulator> ${CMAKE_SOURCE_DIR}/models/hrp4/hrp4.urdf
               ${BALANCE_CANDUMP})
     set_tests_properties(vcan_bus_timing PROPERTIES LABELS "vcan:realtime" TIMEOUT 300)
+    balance_test_programs(vcan:realtime test_can_bus_timing hrp4-joint-emulator)
   endif()
 endif()

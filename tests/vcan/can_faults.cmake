@@ -1,10 +1,21 @@
-# Faults injected on the real bus, detected by the controller (label vcan; one UML boot, eight
-# short runs).
+# Faults injected on the real bus, detected by the controller (label vcan): eight short runs in
+# two tests of four (one User-Mode Linux boot each; the guest has one CPU, so ctest -j2 runs the
+# two halves at once): the feedback-loss faults, and the frame / drive faults.
 find_package(Python3 COMPONENTS Interpreter)
 if(TARGET hrp4-controller AND TARGET hrp4-joint-emulator AND Python3_Interpreter_FOUND)
-  add_test(NAME vcan_controller_faults
-    COMMAND bash ${CMAKE_SOURCE_DIR}/toolchain/vcan-uml.sh --ifaces "vcan0 vcan1 vcan2 vcan3"
-            --timeout 1500 -- bash ${CMAKE_CURRENT_SOURCE_DIR}/run_can_faults.sh
-            ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/faults)
-  set_tests_properties(vcan_controller_faults PROPERTIES LABELS vcan TIMEOUT 1800)
+  foreach(_group "lost|drop delay kill ft_drop" "frames|duplicate corrupt drive_fault flood")
+    string(REPLACE "|" ";" _group "${_group}")
+    list(GET _group 0 _name)
+    list(GET _group 1 _cases)
+    separate_arguments(_cases)
+    add_test(NAME vcan_controller_faults_${_name}
+      COMMAND bash ${CMAKE_SOURCE_DIR}/toolchain/vcan-uml.sh --ifaces "vcan0 vcan1 vcan2 vcan3"
+              --timeout 1500 -- bash ${CMAKE_CURRENT_SOURCE_DIR}/run_can_faults.sh
+              ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/faults_${_name}
+              ${_cases})
+    # COST: seconds on an idle machine (measured 33.5 s of CPU per case in the guest).
+    set_tests_properties(vcan_controller_faults_${_name} PROPERTIES LABELS vcan TIMEOUT 1800
+                         COST 150)
+  endforeach()
+  balance_test_programs(vcan hrp4-controller hrp4-joint-emulator)
 endif()

@@ -8,4 +8,5 @@ tool_target_options(test_can_master_vcan)
 add_test(NAME vcan_can_master
   COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/../../toolchain/vcan-uml.sh --ifaces "vcan0 vcan1 vcan2 vcan3"
           --timeout 400 -- $<TARGET_FILE:test_can_master_vcan> --gtest_color=no)
-set_tests_properties(vcan_can_master PROPERTIES LABELS vcan TIMEOUT 450)
+set_tests_properties(vcan_can_master PROPERTIES LABELS vcan TIMEOUT 450 COST 120)
+balance_test_programs(vcan test_can_master_vcan)

@@ -5,5 +5,6 @@ if(TARGET hrp4-controller AND TARGET hrp4-joint-emulator AND Python3_Interpreter
   add_test(NAME vcan_scenario_push_box
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_can_scenario.sh ${CMAKE_SOURCE_DIR}
             ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/scenario_push_box push-box)
-  set_tests_properties(vcan_scenario_push_box PROPERTIES LABELS vcan TIMEOUT 1800)
+  set_tests_properties(vcan_scenario_push_box PROPERTIES LABELS vcan TIMEOUT 1800 COST 360)
+  balance_test_programs(vcan hrp4-controller hrp4-joint-emulator)
 endif()

@@ -3,10 +3,12 @@
 # (hrp4-controller --backend can and hrp4-joint-emulator over vcan0..vcan3): the controller must
 # detect it (the HAL fault names the bus, node and reason), stop the drives (quick stop, held
 # 0.5 s under supervision) and log why; the emulator's ground truth shows the robot standing.
-# Run inside vcan (tests/vcan/can_faults.cmake runs it through toolchain/vcan-uml.sh).
-# usage: run_can_faults.sh SOURCE_DIR BUILD_DIR OUT_DIR
+# Run inside vcan (tests/vcan/can_faults.cmake runs it through toolchain/vcan-uml.sh, the cases
+# split over two tests so that ctest -j runs two User-Mode Linux guests at once).
+# usage: run_can_faults.sh SOURCE_DIR BUILD_DIR OUT_DIR [CASE...]   (default: every case)
 set -euo pipefail
 src=$1 build=$2 out=$3
+shift 3
 rm -rf "$out"
 mkdir -p "$out"
 fails=0
@@ -21,12 +23,19 @@ cases=(
   "drive_fault|--drive-fault 2:6@300:2310|drive fault|2|6|0x2310"
   "flood|--flood 3:40@300+20|none|-1|0"
 )
+selected=("$@")
+run=0
 for c in "${cases[@]}"; do
   IFS='|' read -r name flags reason bus node detail <<<"$c"
+  if [ ${#selected[@]} -gt 0 ] && ! printf '%s\n' "${selected[@]}" | grep -qx "$name"; then
+    continue
+  fi
+  run=$((run + 1))
   echo "== $name: emulator $flags, expect: $reason (bus $bus node $node ${detail:-})"
   set +e
-  EMULATOR_ARGS="$flags" bash "$src/scripts/vcan-scenario.sh" "$build" force-regulation \
-    "$out/$name" --duration-s 2.5 > "$out/$name.txt" 2>&1
+  # No candump: these checks read the controller's and the emulator's summaries only.
+  VCAN_CANDUMP=0 EMULATOR_ARGS="$flags" bash "$src/scripts/vcan-scenario.sh" "$build" \
+    force-regulation "$out/$name" --duration-s 2.5 > "$out/$name.txt" 2>&1
   set -e
   tail -n 14 "$out/$name.txt"
   args=(--reason "$reason" --bus "$bus" --node "$node")
@@ -34,5 +43,9 @@ for c in "${cases[@]}"; do
   python3 "$src/tests/vcan/check_can_fault.py" "$out/$name/summary.json" \
     "$out/$name/emulator.json" "${args[@]}" || fails=$((fails + 1))
 done
-echo "run_can_faults: $fails of ${#cases[@]} case(s) failed"
-[ "$fails" = 0 ]
+if [ "$run" != "${#selected[@]}" ] && [ ${#selected[@]} -gt 0 ]; then
+  echo "run_can_faults: unknown case in: ${selected[*]}"
+  exit 1
+fi
+echo "run_can_faults: $fails of $run case(s) failed"
+[ "$run" -gt 0 ] && [ "$fails" = 0 ]

@@ -28,4 +28,5 @@ if(BALANCE_NO_MALLOC_CHECK AND TARGET hrp4_description AND TARGET alloc_counter)
     HRP4_DESCRIPTION_DIR="${CMAKE_SOURCE_DIR}/models/hrp4")
   gtest_discover_tests(test_controller_no_alloc DISCOVERY_TIMEOUT 120
                        PROPERTIES LABELS "unit:noalloc")
+  balance_test_programs(unit:noalloc test_controller_no_alloc)
 endif()
