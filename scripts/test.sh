@@ -15,6 +15,13 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=$(nproc)
+# Each step reports its wall time and the CPU time of the processes it waited for (a User-Mode
+# Linux guest's processes are not among them: they end with the guest).
+timed() {
+  local TIMEFORMAT="== $1: %R s wall, %U s user + %S s sys CPU"
+  shift
+  time "$@"
+}
 
 # The sanitizer stage leaves out fuzz_can_decode: clang builds it with its own sanitizers whatever
 # the build type, and it runs with a fixed seed and run count, so it would be the host stage's
@@ -42,7 +49,7 @@ build() {
   # An unbuilt gtest program shows in ctest -N as <target>_NOT_BUILT, without labels, so no
   # selection would run it: it must be one that the selection leaves out.
   local t
-  for t in $(ctest --test-dir "$dir" -N | sed -n 's/.*Test *#[0-9]*: \(.*\)_NOT_BUILT$/\1/p'); do
+  for t in $(ctest --test-dir "$dir" -N 2>/dev/null | sed -n 's/.*Test *#[0-9]*: \(.*\)_NOT_BUILT$/\1/p'); do
     if ! grep -qx "$t" "$dir/test-programs-skipped.txt"; then
       echo "test.sh: $t is not built in $dir: register it (balance_test_programs)" >&2
       return 1
@@ -59,24 +66,26 @@ run_tests() {
 }
 
 echo "== host Release build"
-build "${host[@]}"
+timed "host build" build "${host[@]}"
 
 (
   renice -n 15 -p "$BASHPID" >/dev/null
   echo "== AddressSanitizer + UndefinedBehaviorSanitizer build (unit and CLI tests)"
-  build "${asan[@]}"
+  timed "asan build" build "${asan[@]}"
   echo "== aarch64 cross build"
-  build "${aarch64[@]}"
+  timed "aarch64 build" build "${aarch64[@]}"
   echo "== AddressSanitizer + UndefinedBehaviorSanitizer tests"
-  ASAN_OPTIONS=detect_leaks=1 run_tests "${asan[@]:0:3}"
+  export ASAN_OPTIONS=detect_leaks=1
+  timed "asan tests" run_tests "${asan[@]:0:3}"
+  unset ASAN_OPTIONS
   echo "== aarch64 unit tests under qemu-user"
-  run_tests "${aarch64[@]:0:3}"
+  timed "aarch64 tests" run_tests "${aarch64[@]:0:3}"
 ) > build/stages.log 2>&1 &
 stages=$!
 
 echo "== host tests (the asan and aarch64 stages run beside them at low priority)"
 host_rc=0
-run_tests "${host[@]:0:3}" || host_rc=$?
+timed "host tests" run_tests "${host[@]:0:3}" || host_rc=$?
 stages_rc=0
 wait "$stages" || stages_rc=$?
 echo "== the asan and aarch64 stages (build/stages.log)"

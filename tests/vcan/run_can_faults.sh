@@ -32,11 +32,17 @@ for c in "${cases[@]}"; do
   fi
   run=$((run + 1))
   echo "== $name: emulator $flags, expect: $reason (bus $bus node $node ${detail:-})"
-  set +e
   # No candump: these checks read the controller's and the emulator's summaries only.
-  VCAN_CANDUMP=0 EMULATOR_ARGS="$flags" bash "$src/scripts/vcan-scenario.sh" "$build" \
-    force-regulation "$out/$name" --duration-s 2.5 > "$out/$name.txt" 2>&1
-  set -e
+  # A run whose configure step failed (boot-up / SDO answers late: its 2 s and 200 ms timeouts
+  # are wall-clock, and a loaded host starves the one-CPU guest) has no result: run it once more.
+  for attempt in 1 2; do
+    set +e
+    VCAN_CANDUMP=0 EMULATOR_ARGS="$flags" bash "$src/scripts/vcan-scenario.sh" "$build" \
+      force-regulation "$out/$name" --duration-s 2.5 > "$out/$name.txt" 2>&1
+    set -e
+    grep -q '^HAL (can backend) configure: ' "$out/$name.txt" || break
+    [ "$attempt" = 2 ] || { echo "(configure failed, no result: once more)"; head -n 1 "$out/$name.txt"; }
+  done
   tail -n 14 "$out/$name.txt"
   args=(--reason "$reason" --bus "$bus" --node "$node")
   [ -n "${detail:-}" ] && args+=(--detail "$detail")
