@@ -25,10 +25,13 @@ timed() {
 
 # The sanitizer stage leaves out fuzz_can_decode: clang builds it with its own sanitizers whatever
 # the build type, and it runs with a fixed seed and run count, so it would be the host stage's
-# run again.
+# run again. Its debug information is -g1 (line tables and function names: what the sanitizers'
+# stack traces print; measured on test_qp_solver.cpp: 81.5 s of CPU to compile, against more
+# than 91 s with -g).
 #     dir            ctest -L   ctest -LE    CMake options
 host=(build          ""         ""           -DCMAKE_BUILD_TYPE=Release)
 asan=(build-asan     "unit|cli" "slow|fuzz"  -DCMAKE_BUILD_TYPE=RelWithDebInfo
+      "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG"
       -DBALANCE_SANITIZE=address,undefined -DBALANCE_BUILD_BENCH=OFF)
 aarch64=(build-aarch64 unit     slow         -DCMAKE_BUILD_TYPE=Release
          -DCMAKE_TOOLCHAIN_FILE=toolchain/aarch64-linux-gnu.cmake -DBALANCE_BUILD_TOOLS=OFF
