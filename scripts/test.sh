@@ -27,7 +27,7 @@ timed() {
 # the build type, and it runs with a fixed seed and run count, so it would be the host stage's
 # run again. Its debug information is -g1 (line tables and function names: what the sanitizers'
 # stack traces print; measured on test_qp_solver.cpp: 81.5 s of CPU to compile, against more
-# than 91 s with -g).
+# than 104 s with -g, stopped there).
 #     dir            ctest -L   ctest -LE    CMake options
 host=(build          ""         ""           -DCMAKE_BUILD_TYPE=Release)
 asan=(build-asan     "unit|cli" "slow|fuzz"  -DCMAKE_BUILD_TYPE=RelWithDebInfo
