@@ -12,5 +12,5 @@ if(TARGET firmware_monitor AND TARGET firmware_app)
   balance_add_test(test_input_monitor_sim
     SOURCES test_input_monitor_sim.cpp
     LIBS firmware_monitor firmware_backend
-    LABELS unit slow)
+    LABELS unit slow COST 10)
 endif()
