@@ -152,6 +152,17 @@ ProjectionSweepInfo lp_sweep_projection(LpWorkspace& ws, int col_a, int col_b,
     // Pivots at a full turn only revisit the first edge.
     if (theta + delta >= two_pi - 1e-9) break;
     theta += delta;
+    if (best_class > 0) {
+      // At a breakpoint the entering reduced cost is zero at theta by definition; what is left
+      // of it is rounding (or up to dual_tol for an edge, class 1). Remove it: the pivot divides
+      // it by the pivot element, and a tiny pivot turns it into a wrong-sign reduced cost of
+      // the leaving variable, which re-enters at the same theta (class 0) and undoes the pivot,
+      // forever (an edge of a few um whose normal is within dual_tol of theta).
+      const double c = std::cos(theta), s = std::sin(theta);
+      const double alpha_q = c * ws.sweep_d1[q] + s * ws.sweep_d2[q];
+      ws.sweep_d1[q] -= alpha_q * c;
+      ws.sweep_d2[q] -= alpha_q * s;
+    }
     int leave = -1;
     const bool bland = degenerate_run > st.degenerate_pivots_before_bland;
     const StepResult res =

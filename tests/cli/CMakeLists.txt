@@ -96,6 +96,21 @@ balance_cli_test(two_feet_static_svg RC 0
                  ARGS --static --svg ${CLI_OUT}/two_feet_static.svg ${CLI_DATA}/hrp4_two_feet.json
                  STATUS ok DIMENSION 2 SVG_FILE ${CLI_OUT}/two_feet_static.svg)
 balance_cli_test(xml_static RC 0 ARGS ${CLI_IN}/tripod.xml --static STATUS ok DIMENSION 2)
+# Issue 12: a foot on a tilted step made the shadow-vertex sweep cycle (capacity exceeded,
+# exit 4): every method and option must give a region.
+balance_cli_test(tilted_step_exact RC 0 ARGS ${CLI_IN}/tilted_step.json
+                 STATUS ok DIMENSION 3 METHOD exact)
+balance_cli_test(tilted_step_exact_coarse RC 0 ARGS ${CLI_IN}/tilted_step.json --tolerance 1e-3
+                 STATUS ok DIMENSION 3 METHOD exact)
+balance_cli_test(tilted_step_exact_16_sides RC 0 ARGS ${CLI_IN}/tilted_step.json
+                 --friction-sides 16 STATUS ok DIMENSION 3 METHOD exact)
+balance_cli_test(tilted_step_static RC 0 ARGS ${CLI_IN}/tilted_step.json --static
+                 STATUS ok DIMENSION 2 METHOD static)
+balance_cli_test(tilted_step_static_projection RC 0
+                 ARGS ${CLI_IN}/tilted_step.json --static --method projection
+                 STATUS ok DIMENSION 2 METHOD static)
+balance_cli_test(tilted_step_projection RC 0 ARGS ${CLI_IN}/tilted_step.json --method projection
+                 STATUS ok DIMENSION 3 METHOD projection)
 balance_cli_test(xml_exact RC 0 ARGS ${CLI_IN}/tripod.xml STATUS ok DIMENSION 3)
 balance_cli_test(iteration_limit RC 0
                  ARGS ${CLI_DATA}/hrp4_box_pushing.json --method projection --max-iterations 1

@@ -71,3 +71,18 @@ if(TARGET alloc_counter)
   balance_add_test(test_region_runtime SOURCES test_region_runtime.cpp LIBS alloc_counter
                    LABELS unit)
 endif()
+
+# Random-stance families against the GLPK oracle (issue 12): 1000 stances by default (label
+# slow: not in the sanitizer run); the full 10^4 as test_region_families_long, label `long`,
+# registered only with -DBALANCE_LONG_TESTS=ON (exclude it with `ctest -LE long`).
+option(BALANCE_LONG_TESTS "Register the long tests (10^4-stance family test, label long)" OFF)
+if(BALANCE_ORACLE_TESTS)
+  balance_add_test(test_region_families SOURCES test_region_families.cpp LIBS ${GLPK_LIB}
+                   LABELS unit oracle slow)
+  if(BALANCE_LONG_TESTS)
+    add_test(NAME test_region_families_long COMMAND test_region_families
+             --gtest_filter=RegionFamilies.*)
+    set_tests_properties(test_region_families_long PROPERTIES LABELS long
+                         ENVIRONMENT BALANCE_FAMILY_STANCES=10000 TIMEOUT 7200)
+  endif()
+endif()
