@@ -81,6 +81,10 @@ TEST(RegionFamilies, EveryFamilyAndMethodAgainstTheOracle) {
   const auto t0 = std::chrono::steady_clock::now();
   double method_ms[3] = {0, 0, 0};
   for (int i = first; i < first + count; ++i) {
+    if ((i - first) % 500 == 0 && i > first)  // a long run shows how far it got
+      std::printf("[progress] %d stances done, %d failed assertions\n", i - first,
+                  failed_assertions());
+    std::fflush(stdout);
     const FamilyStance s = make_family_stance(kSeed, i);
     const BalanceProblem& p = s.problem;
     const int f = static_cast<int>(s.family);
