@@ -72,17 +72,20 @@ if(TARGET alloc_counter)
                    LABELS unit)
 endif()
 
-# Random-stance families against the GLPK oracle (issue 12): 1000 stances by default (label
-# slow: not in the sanitizer run); the full 10^4 as test_region_families_long, label `long`,
-# registered only with -DBALANCE_LONG_TESTS=ON (exclude it with `ctest -LE long`).
+# Random-stance families against the GLPK oracle (issue 12): test_region_families, 1000
+# stances (about 140 s of CPU; labels unit:oracle:slow, so not in the sanitizer run), and the full
+# 10^4 as test_region_families_long, label `long`, registered only with -DBALANCE_LONG_TESTS=ON
+# (and excluded by `ctest -LE long`). One CTest test each (not discovered) for the timeout.
 option(BALANCE_LONG_TESTS "Register the long tests (10^4-stance family test, label long)" OFF)
 if(BALANCE_ORACLE_TESTS)
-  balance_add_test(test_region_families SOURCES test_region_families.cpp LIBS ${GLPK_LIB}
-                   LABELS unit oracle slow)
+  add_executable(test_region_families test_region_families.cpp)
+  target_link_libraries(test_region_families PRIVATE balance GTest::gtest_main ${GLPK_LIB})
+  tool_target_options(test_region_families)
+  add_test(NAME test_region_families COMMAND test_region_families)
+  set_tests_properties(test_region_families PROPERTIES LABELS "unit:oracle:slow" TIMEOUT 3600)
   if(BALANCE_LONG_TESTS)
-    add_test(NAME test_region_families_long COMMAND test_region_families
-             --gtest_filter=RegionFamilies.*)
+    add_test(NAME test_region_families_long COMMAND test_region_families)
     set_tests_properties(test_region_families_long PROPERTIES LABELS long
-                         ENVIRONMENT BALANCE_FAMILY_STANCES=10000 TIMEOUT 7200)
+                         ENVIRONMENT BALANCE_FAMILY_STANCES=10000 TIMEOUT 36000)
   endif()
 endif()
