@@ -7,7 +7,7 @@
 // palm on a table and a palm on the side of a box); a palm on a wall; a knee on the floor or a
 // thigh on a seat. The families after the first two stand on flat feet or on a step at random.
 // Friction 0.2..1.0 per surface, 4 / 6 / 8 / 16 cone sides, 1 / 4 / 8 CoM accelerations, force
-// bounds drawn per surface (fmin 0 or up to 2 % of the weight per point, fmax absent or
+// bounds drawn per surface (fmin 0 or up to 2 % of the weight over the surface, fmax absent or
 // 0.15..1.5 weights per surface for the legs, 20..150 N per point for the hands), mass
 // 30..80 kg. Half of the stances are written as a user writes a contact set: positions rounded
 // to the millimetre and normals to two decimals (not unit; make_contact normalises them), which
