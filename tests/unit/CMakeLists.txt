@@ -72,3 +72,21 @@ if(TARGET alloc_counter)
   balance_add_test(test_region_runtime SOURCES test_region_runtime.cpp LIBS alloc_counter
                    LABELS unit)
 endif()
+
+# Random-stance families against the GLPK oracle (issue 12): test_region_families, 1000
+# stances (about 140 s of CPU; labels unit:oracle:slow, so not in the sanitizer run), and the full
+# 10^4 as test_region_families_long, label `long`, registered only with -DBALANCE_LONG_TESTS=ON
+# (and excluded by `ctest -LE long`). One CTest test each (not discovered) for the timeout.
+option(BALANCE_LONG_TESTS "Register the long tests (10^4-stance family test, label long)" OFF)
+if(BALANCE_ORACLE_TESTS)
+  add_executable(test_region_families test_region_families.cpp)
+  target_link_libraries(test_region_families PRIVATE balance GTest::gtest_main ${GLPK_LIB})
+  tool_target_options(test_region_families)
+  add_test(NAME test_region_families COMMAND test_region_families)
+  set_tests_properties(test_region_families PROPERTIES LABELS "unit:oracle:slow" TIMEOUT 3600)
+  if(BALANCE_LONG_TESTS)
+    add_test(NAME test_region_families_long COMMAND test_region_families)
+    set_tests_properties(test_region_families_long PROPERTIES LABELS long
+                         ENVIRONMENT BALANCE_FAMILY_STANCES=10000 TIMEOUT 36000)
+  endif()
+endif()
