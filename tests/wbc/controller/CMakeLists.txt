@@ -19,13 +19,12 @@ if(BALANCE_NO_MALLOC_CHECK AND TARGET hrp4_description AND TARGET alloc_counter)
     ${PROJECT_SOURCE_DIR}/balance/include ${PROJECT_SOURCE_DIR}/wbc/include
     ${PROJECT_SOURCE_DIR}/models/include)
   target_link_libraries(test_controller_no_alloc PRIVATE Eigen3::Eigen Threads::Threads
-    tinyxml2::tinyxml2 alloc_counter GTest::gtest_main)
+    tinyxml2::tinyxml2 hrp4_data_path alloc_counter GTest::gtest_main)
   tool_target_options(test_controller_no_alloc)
   target_compile_options(test_controller_no_alloc PRIVATE
     -include ${PROJECT_SOURCE_DIR}/tests/support/eigen_no_malloc.hpp)
   target_compile_definitions(test_controller_no_alloc PRIVATE EIGEN_NO_AUTOMATIC_RESIZING
-    EIGEN_STACK_ALLOCATION_LIMIT=524288
-    HRP4_DESCRIPTION_DIR="${PROJECT_SOURCE_DIR}/models/hrp4")
+    EIGEN_STACK_ALLOCATION_LIMIT=524288)
   gtest_discover_tests(test_controller_no_alloc DISCOVERY_TIMEOUT 120
                        PROPERTIES LABELS "unit:noalloc")
   balance_test_programs(unit:noalloc test_controller_no_alloc)
