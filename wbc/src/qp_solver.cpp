@@ -129,6 +129,42 @@ void rank1_update4(double a0, double* __restrict y0, double a1, double* __restri
   }
 }
 
+// Givens rotation taking (a, b) to (h, 0), h = |(a, b)|, with cs = a / h and sn = b / h.
+// a * a + b * b underflows when |a| and |b| are both below ~1.5e-154 (h would come out as 0 or
+// a few-bit subnormal, and cs, sn as NaN or wrong), and overflows above ~1.3e154. Such entries
+// are real: rounding residues of updates whose exact value is 0 (J's structural zeros after
+// many rotations, down to 1e-215 with FMA contraction, 1e-160 without), or rows scaled far
+// from 1. Then the rotation is computed from (a, b) / max(|a|, |b|). Otherwise cs and sn keep
+// the caller's form (division or multiplication by 1 / h) so that the usual path keeps its
+// rounding.
+struct Rotation {
+  double cs, sn, h;
+};
+bool squared_norm_in_range(double sq) {
+  return sq >= std::numeric_limits<double>::min() && sq <= std::numeric_limits<double>::max();
+}
+Rotation scaled_rotation(double a, double b) {
+  const double scale = std::fmax(std::fabs(a), std::fabs(b));
+  const double as = a / scale, bs = b / scale;
+  const double r = std::sqrt(as * as + bs * bs);
+  return {as / r, bs / r, scale * r};
+}
+// cs = a * (1 / h), sn = b * (1 / h).
+Rotation rotation_by_inverse(double a, double b) {
+  const double sq = a * a + b * b;
+  if (!squared_norm_in_range(sq)) return scaled_rotation(a, b);
+  const double h = std::sqrt(sq);
+  const double inv = 1.0 / h;
+  return {a * inv, b * inv, h};
+}
+// cs = a / h, sn = b / h.
+Rotation rotation_by_division(double a, double b) {
+  const double sq = a * a + b * b;
+  if (!squared_norm_in_range(sq)) return scaled_rotation(a, b);
+  const double h = std::sqrt(sq);
+  return {a / h, b / h, h};
+}
+
 // Marks a warm-start candidate while the initial working set is built (deduplicates it).
 constexpr std::uint8_t kPending = 3;
 
@@ -382,11 +418,9 @@ bool GiSolver::prepare_step(QpActiveConstraint c, double* d2sq) {
   for (int j = n_ - 1; j > q_; --j) {
     const double b = d[j];
     if (b == 0.0) continue;
-    const double a = d[j - 1];
-    const double h = std::sqrt(a * a + b * b);
-    const double inv = 1.0 / h;
-    const double cs = a * inv, sn = b * inv;
-    d[j - 1] = h;
+    const Rotation rot = rotation_by_inverse(d[j - 1], b);
+    const double cs = rot.cs, sn = rot.sn;
+    d[j - 1] = rot.h;
     d[j] = 0.0;
     merge_rows(j - 1, j);
     double* ja = jcol(j - 1);
@@ -577,10 +611,9 @@ void GiSolver::drop(int k) {
     double* rj = rcol(j);
     const double b = rj[j + 1];
     if (b == 0.0) continue;
-    const double a = rj[j];
-    const double h = std::sqrt(a * a + b * b);
-    const double cs = a / h, sn = b / h;
-    rj[j] = h;
+    const Rotation rot = rotation_by_division(rj[j], b);
+    const double cs = rot.cs, sn = rot.sn;
+    rj[j] = rot.h;
     rj[j + 1] = 0.0;
     for (int col = j + 1; col < q_; ++col) {
       double* rc = rcol(col);

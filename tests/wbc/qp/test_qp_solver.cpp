@@ -248,6 +248,49 @@ TEST(QpSolverInfeasible, EqualityAgainstBounds) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// (3b) Scale: the same problems with every constraint row and its bounds multiplied by 2^-500
+// (exact in binary floating point) have the same solution x. The H^-1-metric normals are then
+// ~1e-151, their squares ~1e-302: a Givens rotation that forms a^2 + b^2 unguarded underflows
+// there (h = 0, NaN in J), the dependence test reads the NaN as "dependent" and returns a false
+// infeasibility certificate. FMA contraction produces the same kind of tiny entries from J's
+// structural zeros (the two structured warm-start problems below, on aarch64 and x86-64 FMA).
+TEST(QpSolverScale, RowsScaledFarBelowOneGiveTheSameSolution) {
+  Fixture f;
+  auto scaled = std::make_unique<QpProblem>();
+  auto ws_scaled = std::make_unique<QpWorkspace>();
+  std::mt19937_64 rng(77);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  const double k = std::ldexp(1.0, -500);
+  double worst_dx = 0.0;
+  int total_active = 0;
+  constexpr int kProblems = 300;
+  for (int trial = 0; trial < kProblems; ++trial) {
+    RandomQpSpec spec;
+    spec.n = 1 + trial % 30;
+    spec.me = static_cast<int>(uniform(rng) * 0.5 * spec.n);
+    spec.mi = static_cast<int>(uniform(rng) * 2.5 * spec.n);
+    spec.bound_fraction = 0.0;  // bounds are unit rows: not scaled
+    make_random_qp(rng, spec, f.problem.get());
+    ASSERT_EQ(f.solve(), QpStatus::kOptimal) << trial;
+    total_active += f.ws->active_count;
+    *scaled = *f.problem;
+    scaled->A_eq *= k;
+    scaled->b_eq *= k;
+    scaled->C *= k;
+    scaled->l *= k;
+    scaled->u *= k;
+    ASSERT_EQ(solve_qp(*scaled, f.settings, *ws_scaled), QpStatus::kOptimal) << trial;
+    const double dx =
+        (ws_scaled->x - f.ws->x).cwiseAbs().maxCoeff() / (1.0 + f.ws->x.cwiseAbs().maxCoeff());
+    EXPECT_LE(dx, 1e-9) << trial;
+    worst_dx = std::max(worst_dx, dx);
+  }
+  EXPECT_GT(total_active, kProblems);  // constrained problems
+  std::printf("rows scaled by 2^-500: %d problems, worst |x - x_unscaled| %.2e\n", kProblems,
+              worst_dx);
+}
+
+// ---------------------------------------------------------------------------------------------
 // (4) Degenerate problems.
 TEST(QpSolverDegenerate, DuplicatedRows) {
   Fixture f;
