@@ -4,6 +4,8 @@ add_library(wbc
   src/model.cpp
   src/dynamics.cpp
   src/qp_solver.cpp
+  src/qp_factorization.cpp
+  src/qp_initial_set.cpp
   src/controller.cpp
   src/balance_problem.cpp
 )

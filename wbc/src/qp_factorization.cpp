@@ -1,0 +1,384 @@
+// Factorisations of the Goldfarb-Idnani solver (see qp_gi_solver.hpp): the envelope Cholesky
+// of H, J = L^-T, the step directions from J, and J, R kept under adds (Givens rotations, or one
+// Householder reflector in the initial working set) and drops (Givens rotations of R's rows).
+#include <cmath>
+#include <limits>
+
+#include "qp_gi_solver.hpp"
+
+namespace wbc::qp_detail {
+namespace {
+
+// Givens rotation taking (a, b) to (h, 0), h = |(a, b)|, with cs = a / h and sn = b / h.
+// a * a + b * b underflows when |a| and |b| are both below ~1.5e-154 (h would come out as 0 or
+// a few-bit subnormal, and cs, sn as NaN or wrong), and overflows above ~1.3e154. Such entries
+// are real: rounding residues of updates whose exact value is 0 (J's structural zeros after
+// many rotations, down to 1e-215 with FMA contraction, 1e-160 without), or rows scaled far
+// from 1. Then the rotation is computed from (a, b) / max(|a|, |b|). Otherwise cs and sn keep
+// the caller's form (division or multiplication by 1 / h) so that the usual path keeps its
+// rounding.
+struct Rotation {
+  double cs, sn, h;
+};
+bool squared_norm_in_range(double sq) {
+  return sq >= std::numeric_limits<double>::min() && sq <= std::numeric_limits<double>::max();
+}
+Rotation scaled_rotation(double a, double b) {
+  const double scale = std::fmax(std::fabs(a), std::fabs(b));
+  const double as = a / scale, bs = b / scale;
+  const double r = std::sqrt(as * as + bs * bs);
+  return {as / r, bs / r, scale * r};
+}
+// cs = a * (1 / h), sn = b * (1 / h).
+Rotation rotation_by_inverse(double a, double b) {
+  const double sq = a * a + b * b;
+  if (!squared_norm_in_range(sq)) return scaled_rotation(a, b);
+  const double h = std::sqrt(sq);
+  const double inv = 1.0 / h;
+  return {a * inv, b * inv, h};
+}
+// cs = a / h, sn = b / h.
+Rotation rotation_by_division(double a, double b) {
+  const double sq = a * a + b * b;
+  if (!squared_norm_in_range(sq)) return scaled_rotation(a, b);
+  const double h = std::sqrt(sq);
+  return {a / h, b / h, h};
+}
+
+}  // namespace
+
+QpStatus GiSolver::factorize() {
+  // Envelope of the lower triangle of H: row i starts at column l_first[i], column j ends at
+  // row h_col_end[j] - 1. The Cholesky factor keeps the row envelope (no fill before the first
+  // nonzero of a row), so block-diagonal H costs the sum of its blocks' factorisations.
+  const int n = n_;
+  int* lf = w_.l_first;
+  int* ce = w_.h_col_end;
+  const double* hd = p_.H.data();
+  for (int i = 0; i < n; ++i) lf[i] = i;
+  for (int j = 0; j < n; ++j) {
+    const double* col = hd + static_cast<std::ptrdiff_t>(j) * n;
+    int last = j;
+    for (int i = j + 1; i < n; ++i) {
+      if (col[i] != 0.0) {
+        last = i;
+        if (lf[i] == i) lf[i] = j;
+      }
+    }
+    ce[j] = last + 1;
+  }
+  // Cholesky H = U^T U in dot-product form on the upper triangle of U = L^T (stored in w_.L):
+  //   U_ij = (H_ij - U(:, i) . U(:, j)) / U_ii over the common envelope, contiguous column dots.
+  // H is read from its lower triangle.
+  w_.L.resize(n, n);
+  double* U = w_.L.data();
+  w_.inv_diag.resize(n);
+  double* inv_diag = w_.inv_diag.data();  // 1 / U_ii: multiplications instead of divisions
+  for (int j = 0; j < n; ++j) {
+    double* uj = U + static_cast<std::ptrdiff_t>(j) * n;
+    const int fj = lf[j];
+    for (int i = 0; i < fj; ++i) uj[i] = 0.0;
+    for (int i = fj; i < j; ++i) {
+      const double* ui = U + static_cast<std::ptrdiff_t>(i) * n;
+      const int lo = fj > lf[i] ? fj : lf[i];
+      const double s = i > lo ? dot(ui + lo, uj + lo, i - lo) : 0.0;
+      uj[i] = (p_.H(j, i) - s) * inv_diag[i];
+    }
+    const double pivot = p_.H(j, j) - (j > fj ? ConstMap(uj + fj, j - fj).squaredNorm() : 0.0);
+    if (!(pivot > kPivotTolerance * std::fabs(p_.H(j, j))) || !(pivot > 0.0)) {
+      return QpStatus::kNotPositiveDefinite;
+    }
+    uj[j] = std::sqrt(pivot);
+    inv_diag[j] = 1.0 / uj[j];
+    for (int i = j + 1; i < n; ++i) uj[i] = 0.0;
+  }
+  w_.R.resize(n, n);
+  w_.J.resize(n, n);
+  invert_factor();
+  return QpStatus::kOptimal;
+}
+
+// J = L^-T = U^-1 (upper triangular), column j by back substitution U y = e_j. The nonzero
+// rows of y grow from j towards the first rows of the envelopes reached.
+void GiSolver::invert_factor() {
+  const double* U = w_.L.data();
+  const double* inv_diag = w_.inv_diag.data();
+  const int* lf = w_.l_first;
+  for (int j = 0; j < n_; ++j) {
+    double* y = jcol(j);
+    for (int i = 0; i < n_; ++i) y[i] = 0.0;
+    y[j] = 1.0;
+    int lo = j;
+    for (int k = j; k >= lo; --k) {
+      const double v = y[k] * inv_diag[k];
+      y[k] = v;
+      if (v == 0.0) continue;
+      const int f = lf[k];
+      if (k > f) axpy(-v, U + static_cast<std::ptrdiff_t>(k) * n_ + f, y + f, k - f);
+      if (f < lo) lo = f;
+    }
+    w_.j_first[j] = lo;
+    w_.j_rows[j] = j + 1;
+  }
+}
+
+// x = -J J^T g.
+void GiSolver::unconstrained_minimiser() {
+  double* t = w_.x_scratch.data();
+  const double* g = p_.g.data();
+  for (int j = 0; j < n_; ++j) {
+    const int lo = jfirst(j), hi = jend(j);
+    t[j] = hi > lo ? dot(jcol(j) + lo, g + lo, hi - lo) : 0.0;
+  }
+  double* x = w_.x.data();
+  for (int i = 0; i < n_; ++i) x[i] = 0.0;
+  for (int j = 0; j < n_; ++j) {
+    const int lo = jfirst(j), hi = jend(j);
+    if (hi > lo) axpy(-t[j], jcol(j) + lo, x + lo, hi - lo);
+  }
+}
+
+// d = J^T n for the normal n of c (a row gather plus n dot products over the rows where both
+// the column of J and n may be nonzero, or one row of J for a bound).
+void GiSolver::compute_d(QpActiveConstraint c) {
+  double* d = w_.d.data();
+  if (is_bound(c.kind)) {
+    const double sign = c.kind == QpConstraintKind::kBoundLower ? 1.0 : -1.0;
+    for (int j = 0; j < n_; ++j) d[j] = sign * w_.J(c.index, j);
+    return;
+  }
+  double* np = w_.s_scratch.data();
+  const bool eq = c.kind == QpConstraintKind::kEquality;
+  const double* src = eq ? p_.A_eq.data() + c.index : p_.C.data() + c.index;
+  const std::ptrdiff_t stride = eq ? p_.me : p_.mi;
+  const double sign = c.kind == QpConstraintKind::kUpper ? -1.0 : 1.0;
+  int first = n_, end = 0;
+  for (int i = 0; i < n_; ++i) {
+    const double v = sign * src[i * stride];
+    np[i] = v;
+    if (v != 0.0) {
+      if (first == n_) first = i;
+      end = i + 1;
+    }
+  }
+  for (int j = 0; j < n_; ++j) {
+    const int lo = jfirst(j) > first ? jfirst(j) : first;
+    const int hi = jend(j) < end ? jend(j) : end;
+    d[j] = hi > lo ? dot(jcol(j) + lo, np + lo, hi - lo) : 0.0;
+  }
+}
+
+// From d = J^T n: r = R^-1 d1, |d2|^2 and whether n depends on the working set. If not, the
+// columns q.. of J are rotated so that d2 = (h, 0, ..., 0) (a change of basis of the null
+// space, valid whether n is added next or not; it is the rotation an add needs anyway), and
+// z = J2 d2 = h J(:, q).
+bool GiSolver::prepare_step(QpActiveConstraint c, double* d2sq) {
+  compute_d(c);
+  double* d = w_.d.data();
+  double* z = w_.z_step.data();
+  double* r = w_.r_step.data();
+  const double s1 = q_ > 0 ? ConstMap(d, q_).squaredNorm() : 0.0;
+  const double s2 = q_ < n_ ? ConstMap(d + q_, n_ - q_).squaredNorm() : 0.0;
+  *d2sq = s2;
+  // Column-oriented back substitution.
+  for (int i = 0; i < q_; ++i) r[i] = d[i];
+  for (int j = q_ - 1; j >= 0; --j) {
+    const double* rj = rcol(j);
+    const double v = r[j] / rj[j];
+    r[j] = v;
+    for (int i = 0; i < j; ++i) r[i] -= v * rj[i];
+  }
+  const double tol = s_.dependency_tolerance;
+  if (!(s2 > tol * tol * (s1 + s2)) || s2 == 0.0) {
+    for (int i = 0; i < n_; ++i) z[i] = 0.0;
+    return false;
+  }
+  for (int j = n_ - 1; j > q_; --j) {
+    const double b = d[j];
+    if (b == 0.0) continue;
+    const Rotation rot = rotation_by_inverse(d[j - 1], b);
+    const double cs = rot.cs, sn = rot.sn;
+    d[j - 1] = rot.h;
+    d[j] = 0.0;
+    merge_rows(j - 1, j);
+    double* ja = jcol(j - 1);
+    double* jb = jcol(j);
+    for (int i = jfirst(j), end = jend(j); i < end; ++i) {
+      const double va = ja[i], vb = jb[i];
+      ja[i] = cs * va + sn * vb;
+      jb[i] = cs * vb - sn * va;
+    }
+  }
+  const double h = d[q_];
+  const double* jq = jcol(q_);
+  const int lo = jfirst(q_), end = jend(q_);
+  for (int i = 0; i < lo; ++i) z[i] = 0.0;
+  for (int i = lo; i < end; ++i) z[i] = h * jq[i];
+  for (int i = end; i < n_; ++i) z[i] = 0.0;
+  return true;
+}
+
+// x += t z, u -= t r, u_plus += t.
+void GiSolver::take_step(double t, double* u_plus) {
+  double* x = w_.x.data();
+  const double* z = w_.z_step.data();
+  for (int i = 0; i < n_; ++i) x[i] += t * z[i];
+  double* u = w_.u_mult.data();
+  const double* r = w_.r_step.data();
+  for (int i = 0; i < q_; ++i) u[i] -= t * r[i];
+  *u_plus += t;
+}
+
+// Appends c to the working set after prepare_step(c) returned true (d = (d1, h, 0...)):
+// R(:, q) = d(0:q+1).
+void GiSolver::add(QpActiveConstraint c, double multiplier) {
+  const double* d = w_.d.data();
+  double* rq = rcol(q_);
+  for (int i = 0; i <= q_; ++i) rq[i] = d[i];
+  w_.active[q_] = c;
+  w_.u_mult[q_] = multiplier;
+  const bool lower_side =
+      c.kind == QpConstraintKind::kLower || c.kind == QpConstraintKind::kBoundLower;
+  set_state(c, lower_side ? kAtLower : kAtUpper);
+  ++q_;
+}
+
+void GiSolver::swap_columns(int a, int b) {
+  const int lo = jfirst(a) < jfirst(b) ? jfirst(a) : jfirst(b);
+  const int hi = jend(a) > jend(b) ? jend(a) : jend(b);
+  double* ja = jcol(a);
+  double* jb = jcol(b);
+  for (int i = lo; i < hi; ++i) {
+    const double t = ja[i];
+    ja[i] = jb[i];
+    jb[i] = t;
+  }
+  int t = w_.j_first[a];
+  w_.j_first[a] = w_.j_first[b];
+  w_.j_first[b] = t;
+  t = w_.j_rows[a];
+  w_.j_rows[a] = w_.j_rows[b];
+  w_.j_rows[b] = t;
+  double* d = w_.d.data();
+  const double td = d[a];
+  d[a] = d[b];
+  d[b] = td;
+}
+
+// Appends c given d = J^T n with |d2|^2 = d2sq > 0: moves the largest entry of d2 to position
+// q (a column swap of J), then one Householder reflector P (d2 -> alpha e_q) applied to the
+// columns of J where d2 is nonzero (J <- J P), so that columns of J untouched by n keep their
+// zero rows. The multiplier is set later (block_initial_set).
+void GiSolver::add_householder(QpActiveConstraint c, double d2sq) {
+  double* d = w_.d.data();
+  int p = q_;
+  double best = std::fabs(d[q_]);
+  for (int j = q_ + 1; j < n_; ++j) {
+    if (std::fabs(d[j]) > best) {
+      best = std::fabs(d[j]);
+      p = j;
+    }
+  }
+  if (p != q_) swap_columns(q_, p);
+  const double x1 = d[q_];
+  const double norm = std::sqrt(d2sq);
+  const double alpha = x1 > 0.0 ? -norm : norm;
+  // P = I - tau v v^T, v = d2 - alpha e_q, tau = 2 / |v|^2 = 1 / (alpha (alpha - x1)).
+  const double tau = 1.0 / (alpha * (alpha - x1));
+  d[q_] = x1 - alpha;  // d2 now holds v
+  // Support of v, and the rows its columns of J span.
+  int* support = w_.support;
+  int count = 0, lo = n_, hi = 0;
+  for (int j = q_; j < n_; ++j) {
+    if (d[j] == 0.0) continue;
+    support[count++] = j;
+    if (jfirst(j) < lo) lo = jfirst(j);
+    if (jend(j) > hi) hi = jend(j);
+  }
+  if (hi > lo) {
+    // w = J v over rows [lo, hi) (each column over its own rows), then J(:, j) -= tau v_j w.
+    // Four columns per pass where their rows agree (w is loaded and stored once per pass).
+    double* wv = w_.z_step.data();
+    for (int i = lo; i < hi; ++i) wv[i] = 0.0;
+    int k = 0;
+    while (k < count) {
+      const int j = support[k];
+      const int a = jfirst(j), b = jend(j);
+      if (k + 3 < count) {
+        const int j1 = support[k + 1], j2 = support[k + 2], j3 = support[k + 3];
+        if (jfirst(j1) == a && jfirst(j2) == a && jfirst(j3) == a && jend(j1) == b &&
+            jend(j2) == b && jend(j3) == b) {
+          axpy4(d[j], jcol(j) + a, d[j1], jcol(j1) + a, d[j2], jcol(j2) + a, d[j3], jcol(j3) + a,
+                wv + a, b - a);
+          k += 4;
+          continue;
+        }
+      }
+      if (b > a) axpy(d[j], jcol(j) + a, wv + a, b - a);
+      ++k;
+    }
+    k = 0;
+    for (; k + 3 < count; k += 4) {
+      const int j0 = support[k], j1 = support[k + 1], j2 = support[k + 2], j3 = support[k + 3];
+      rank1_update4(-tau * d[j0], jcol(j0) + lo, -tau * d[j1], jcol(j1) + lo, -tau * d[j2],
+                    jcol(j2) + lo, -tau * d[j3], jcol(j3) + lo, wv + lo, hi - lo);
+    }
+    for (; k < count; ++k) {
+      const int j = support[k];
+      axpy(-tau * d[j], wv + lo, jcol(j) + lo, hi - lo);
+    }
+    for (k = 0; k < count; ++k) {
+      w_.j_first[support[k]] = lo;
+      w_.j_rows[support[k]] = hi;
+    }
+  }
+  for (int k = 0; k < count; ++k) d[support[k]] = 0.0;
+  // Positive diagonal of R: flip the sign of column q of J if needed.
+  double h = alpha;
+  if (h < 0.0) {
+    h = -h;
+    double* jq = jcol(q_);
+    for (int i = jfirst(q_); i < jend(q_); ++i) jq[i] = -jq[i];
+  }
+  d[q_] = h;
+  add(c, 0.0);
+}
+
+// Removes working-set entry k: shifts the columns of R, then restores the upper triangle
+// with rotations of rows (j, j+1), applied to the columns (j, j+1) of J as well.
+void GiSolver::drop(int k) {
+  set_state(w_.active[k], kFree);
+  for (int j = k; j + 1 < q_; ++j) {
+    const double* src = rcol(j + 1);
+    double* dst = rcol(j);
+    for (int i = 0; i <= j + 1; ++i) dst[i] = src[i];
+    w_.active[j] = w_.active[j + 1];
+    w_.u_mult[j] = w_.u_mult[j + 1];
+  }
+  --q_;
+  for (int j = k; j < q_; ++j) {
+    double* rj = rcol(j);
+    const double b = rj[j + 1];
+    if (b == 0.0) continue;
+    const Rotation rot = rotation_by_division(rj[j], b);
+    const double cs = rot.cs, sn = rot.sn;
+    rj[j] = rot.h;
+    rj[j + 1] = 0.0;
+    for (int col = j + 1; col < q_; ++col) {
+      double* rc = rcol(col);
+      const double va = rc[j], vb = rc[j + 1];
+      rc[j] = cs * va + sn * vb;
+      rc[j + 1] = cs * vb - sn * va;
+    }
+    merge_rows(j, j + 1);
+    double* ja = jcol(j);
+    double* jb = jcol(j + 1);
+    for (int i = jfirst(j + 1), end = jend(j + 1); i < end; ++i) {
+      const double va = ja[i], vb = jb[i];
+      ja[i] = cs * va + sn * vb;
+      jb[i] = cs * vb - sn * va;
+    }
+  }
+}
+
+}  // namespace wbc::qp_detail

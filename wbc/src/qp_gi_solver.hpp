@@ -1,0 +1,141 @@
+#pragma once
+// The Goldfarb-Idnani solver behind solve_qp() (private to wbc/src): its state, the kernels and
+// the constants its parts share. Method (D. Goldfarb, A. Idnani, "A numerically stable dual
+// method for solving strictly convex quadratic programs", Math. Programming 27, 1983):
+//
+// Every constraint is written as n^T x >= b (upper sides and upper bounds with n = -row) or
+// n^T x = b. With H = L L^T and the working-set normals N (q columns), the solver keeps
+//     J = L^-T Q,   L^-1 N = Q [R; 0],   R upper triangular (q x q),
+// so that J1 = J(:, 0:q) and J2 = J(:, q:n) give the step directions
+//     z = J2 J2^T n   (primal, in the null space of the working set, H-metric),
+//     r = R^-1 J1^T n (change of the working-set multipliers per unit multiplier of n).
+// Adding a constraint rotates the trailing columns of J with Givens rotations; dropping one
+// removes a column of R and restores it to triangular form with Givens rotations on its rows
+// (and the same rotations on the columns of J). Both cost O(n^2).
+// Structure (the whole-body controller's H is block diagonal: a dense acceleration block and
+// small force blocks): the Cholesky factor is computed on the row envelope of H, J = L^-T keeps
+// its block structure, and each column of J carries the row range outside which it is zero, so
+// products and rotations skip the zero blocks. The initial working set (equalities and the
+// warm-start set) is built in one pass with one Householder reflector per constraint, narrowest
+// normals first (they only mix columns of J inside their block), and x, u in closed form.
+//
+// Files: qp_factorization.cpp (Cholesky, J = L^-T, the rotations and reflectors of adds and
+// drops), qp_initial_set.cpp (equalities and warm start), qp_solver.cpp (the active-set loop,
+// statuses and results).
+#include <Eigen/Core>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+
+#include "wbc/qp_solver.hpp"
+
+namespace wbc::qp_detail {
+
+constexpr std::uint8_t kFree = 0;
+constexpr std::uint8_t kAtLower = 1;
+constexpr std::uint8_t kAtUpper = 2;
+// Cholesky pivots below this fraction of the diagonal entry count as "not positive definite".
+constexpr double kPivotTolerance = 64.0 * std::numeric_limits<double>::epsilon();
+// Components of r below this fraction of max |r| are rounding noise (not a blocking constraint).
+constexpr double kRatioTolerance = 1e-13;
+
+inline bool is_inequality(QpConstraintKind kind) { return kind != QpConstraintKind::kEquality; }
+
+inline bool is_bound(QpConstraintKind kind) {
+  return kind == QpConstraintKind::kBoundLower || kind == QpConstraintKind::kBoundUpper;
+}
+
+using ConstMap = Eigen::Map<const Eigen::VectorXd>;
+using MutMap = Eigen::Map<Eigen::VectorXd>;
+
+// Vectorised kernels on raw column pieces (count > 0).
+inline double dot(const double* a, const double* b, int count) {
+  return ConstMap(a, count).dot(ConstMap(b, count));
+}
+inline void axpy(double alpha, const double* x, double* y, int count) {
+  MutMap(y, count) += alpha * ConstMap(x, count);
+}
+// y += a0 x0 + a1 x1 + a2 x2 + a3 x3 (one fused loop).
+inline void axpy4(double a0, const double* x0, double a1, const double* x1, double a2,
+                  const double* x2, double a3, const double* x3, double* y, int count) {
+  MutMap(y, count) += a0 * ConstMap(x0, count) + a1 * ConstMap(x1, count) +
+                      a2 * ConstMap(x2, count) + a3 * ConstMap(x3, count);
+}
+// y_k += a_k x for four distinct columns y_k (x loaded once).
+inline void rank1_update4(double a0, double* __restrict y0, double a1, double* __restrict y1,
+                          double a2, double* __restrict y2, double a3, double* __restrict y3,
+                          const double* __restrict x, int count) {
+  for (int i = 0; i < count; ++i) {
+    const double v = x[i];
+    y0[i] += a0 * v;
+    y1[i] += a1 * v;
+    y2[i] += a2 * v;
+    y3[i] += a3 * v;
+  }
+}
+
+// Marks a warm-start candidate while the initial working set is built (deduplicates it).
+constexpr std::uint8_t kPending = 3;
+
+class GiSolver {
+ public:
+  GiSolver(const QpProblem& problem, const QpSettings& settings, QpWorkspace& w)
+      : p_(problem), s_(settings), w_(w), n_(problem.n) {}
+
+  QpStatus run(int warm_count);
+
+ private:
+  double* jcol(int j) { return w_.J.data() + static_cast<std::ptrdiff_t>(j) * n_; }
+  double* rcol(int j) { return w_.R.data() + static_cast<std::ptrdiff_t>(j) * n_; }
+  // Column j of J is zero outside rows [jfirst(j), jend(j)). J starts as the inverse of the
+  // (envelope-structured) Cholesky factor; combining columns gives both the union of the ranges.
+  int jfirst(int j) const { return w_.j_first[j]; }
+  int jend(int j) const { return w_.j_rows[j]; }
+  void merge_rows(int a, int b) {
+    const int lo = w_.j_first[a] < w_.j_first[b] ? w_.j_first[a] : w_.j_first[b];
+    const int hi = w_.j_rows[a] > w_.j_rows[b] ? w_.j_rows[a] : w_.j_rows[b];
+    w_.j_first[a] = lo;
+    w_.j_first[b] = lo;
+    w_.j_rows[a] = hi;
+    w_.j_rows[b] = hi;
+  }
+
+  // qp_solver.cpp: the active-set loop (run = start, initial_working_set, iterate).
+  QpStatus start();
+  QpStatus initial_working_set(int warm_count);
+  QpStatus iterate();
+  // qp_factorization.cpp: H = L L^T, J = L^-T Q and R under adds and drops.
+  QpStatus factorize();
+  void invert_factor();
+  void unconstrained_minimiser();
+  // qp_solver.cpp: constraint data.
+  double rhs(QpActiveConstraint c) const;
+  double dot_normal(QpActiveConstraint c, const double* v) const;
+  int support_width(QpActiveConstraint c) const;
+  void compute_d(QpActiveConstraint c);
+  bool prepare_step(QpActiveConstraint c, double* d2sq);
+  void take_step(double t, double* u_plus);
+  void add(QpActiveConstraint c, double multiplier);
+  void add_householder(QpActiveConstraint c, double d2sq);
+  void swap_columns(int a, int b);
+  void drop(int k);
+  void set_state(QpActiveConstraint c, std::uint8_t state);
+  std::uint8_t state(QpActiveConstraint c) const;
+  // qp_initial_set.cpp: equalities and the warm-start set.
+  bool usable_warm(QpActiveConstraint c) const;
+  bool block_initial_set(int warm_count);
+  QpStatus sequential_initial_set(int warm_count);
+  // qp_solver.cpp: the iterations.
+  bool select_violated(QpActiveConstraint* c);
+  int blocking_constraint(double* t1) const;
+  void fill_results(const QpActiveConstraint* pending, double pending_multiplier);
+
+  const QpProblem& p_;
+  const QpSettings& s_;
+  QpWorkspace& w_;
+  const int n_;
+  int q_ = 0;
+};
+
+}  // namespace wbc::qp_detail
