@@ -1,15 +1,24 @@
-# Fuzz target of the CAN protocol decoders (libFuzzer, clang from Debian: clang and
-# libclang-rt-14-dev). Built with clang directly from the protocol sources, whatever the
-# project's compiler, with -fsanitize=fuzzer,address,undefined; registered as the ctest
-# `fuzz_can_decode` (label unit:fuzz): a bounded, deterministic run (-runs, -seed=1) from the
-# seed corpus in corpus/ (valid frames of every kind), copied first to a scratch directory so
-# the checked-in corpus is never modified.
-if(CMAKE_CROSSCOMPILING OR NOT DEFINED HAL_CAN_PROTOCOL_SOURCES)
+# libFuzzer targets (clang from Debian: clang and libclang-rt-14-dev), built with clang directly
+# from the sources they exercise, whatever the project's compiler, with
+# -fsanitize=fuzzer,address,undefined (leaks included: ASan's leak check runs at exit):
+#   fuzz_can_decode   the CAN protocol decoders (hal_can_protocol), seeds corpus-can/
+#   fuzz_contact_set  the JSON and stabiliplus XML contact-set readers (balance/tools), seeds
+#                     corpus-contact-set/ and the JSON files of tests/data
+#   fuzz_urdf         the URDF loader (wbc/src/urdf_loader.cpp), seeds corpus-urdf/ and
+#                     models/hrp4/hrp4.urdf
+#   fuzz_rsdf         the RSDF surface loader (wbc/src/surfaces.cpp) against models/hrp4,
+#                     seeds corpus-rsdf/ and models/hrp4/hrp4.rsdf
+# Each run is bounded and deterministic (-runs, -seed=1) from its seeds, copied first to a
+# scratch directory so that the checked-in corpora are never modified (run_fuzzer.cmake).
+# Default run: ctest `fuzz_<name>` (label unit:fuzz), a short run. With -DBALANCE_FUZZ_LONG=ON
+# also `fuzz_<name>_long` (label fuzz-long): 10^6 executions each (scripts/test-hardening.sh).
+if(CMAKE_CROSSCOMPILING)
   return()
 endif()
+option(BALANCE_FUZZ_LONG "Register the 10^6-execution fuzz runs (label fuzz-long)" OFF)
 find_program(BALANCE_FUZZ_CLANGXX NAMES clang++-14 clang++)
 if(NOT BALANCE_FUZZ_CLANGXX)
-  message(STATUS "clang++ not found: fuzz_can_decode not built")
+  message(STATUS "clang++ not found: fuzz targets not built")
   return()
 endif()
 # libFuzzer's runtime is a separate Debian package: check that it links.
@@ -23,28 +32,96 @@ execute_process(
           -o ${_probe_dir}/probe
   RESULT_VARIABLE _probe_result OUTPUT_QUIET ERROR_QUIET)
 if(NOT _probe_result EQUAL 0)
-  message(STATUS "${BALANCE_FUZZ_CLANGXX} cannot link libFuzzer: fuzz_can_decode not built")
+  message(STATUS "${BALANCE_FUZZ_CLANGXX} cannot link libFuzzer: fuzz targets not built")
   return()
 endif()
 
-set(_fuzz_exe ${CMAKE_CURRENT_BINARY_DIR}/fuzz_can_decode)
-set(_fuzz_sources ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_can_decode.cpp ${HAL_CAN_PROTOCOL_SOURCES})
-# One clang invocation builds the whole program: rebuild when any protocol header changes.
-file(GLOB _fuzz_headers CONFIGURE_DEPENDS ${HAL_CAN_PROTOCOL_INCLUDE_DIR}/hal/can/*.hpp
-     ${HAL_CAN_PROTOCOL_INCLUDE_DIR}/../src/can/*.hpp)
-add_custom_command(
-  OUTPUT ${_fuzz_exe}
-  COMMAND ${BALANCE_FUZZ_CLANGXX} -std=c++20 -O1 -g -fno-omit-frame-pointer
-          -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -fno-exceptions
-          -fno-rtti -Wall -Wextra -Werror -I${HAL_CAN_PROTOCOL_INCLUDE_DIR} ${_fuzz_sources}
-          -o ${_fuzz_exe}
-  DEPENDS ${_fuzz_sources} ${_fuzz_headers}
-  COMMENT "Building the libFuzzer target fuzz_can_decode with ${BALANCE_FUZZ_CLANGXX}"
-  VERBATIM)
-add_custom_target(fuzz_can_decode_build ALL DEPENDS ${_fuzz_exe})
+# add_fuzzer(NAME SOURCES ... DEPENDS ... FLAGS ... LIBS ... SEEDS dir... MAX_LEN n
+#            SHORT_RUNS n [NO_EXCEPTIONS])
+function(add_fuzzer name)
+  cmake_parse_arguments(F "NO_EXCEPTIONS" "MAX_LEN;SHORT_RUNS" "SOURCES;DEPENDS;FLAGS;LIBS;SEEDS"
+                        ${ARGN})
+  set(_exe ${CMAKE_CURRENT_BINARY_DIR}/${name})
+  set(_eh)
+  if(F_NO_EXCEPTIONS)
+    set(_eh -fno-exceptions -fno-rtti)
+  endif()
+  # One clang invocation builds the whole program: rebuild when any listed header changes.
+  add_custom_command(
+    OUTPUT ${_exe}
+    COMMAND ${BALANCE_FUZZ_CLANGXX} -std=c++20 -O1 -g -fno-omit-frame-pointer
+            -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all ${_eh} -Wall -Wextra
+            -Werror ${F_FLAGS} ${F_SOURCES} ${F_LIBS} -o ${_exe}
+    DEPENDS ${F_SOURCES} ${F_DEPENDS}
+    COMMENT "Building the libFuzzer target ${name} with ${BALANCE_FUZZ_CLANGXX}"
+    VERBATIM)
+  add_custom_target(${name}_build ALL DEPENDS ${_exe})
+  string(REPLACE ";" "|" _seeds "${F_SEEDS}")
+  set(_run ${CMAKE_COMMAND} -DFUZZER=${_exe} "-DSEEDS=${_seeds}" -DMAX_LEN=${F_MAX_LEN})
+  add_test(NAME ${name}
+    COMMAND ${_run} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/${name}-work -DRUNS=${F_SHORT_RUNS}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzzer.cmake)
+  set_tests_properties(${name} PROPERTIES LABELS "unit:fuzz" TIMEOUT 300)
+  if(BALANCE_FUZZ_LONG)
+    add_test(NAME ${name}_long
+      COMMAND ${_run} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/${name}-long-work -DRUNS=1000000
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzzer.cmake)
+    set_tests_properties(${name}_long PROPERTIES LABELS "fuzz-long" TIMEOUT 14400)
+  endif()
+endfunction()
 
-add_test(NAME fuzz_can_decode
-  COMMAND ${CMAKE_COMMAND} -DFUZZER=${_fuzz_exe} -DSEEDS=${CMAKE_CURRENT_SOURCE_DIR}/corpus
-          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/corpus-work -DRUNS=1000000
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzzer.cmake)
-set_tests_properties(fuzz_can_decode PROPERTIES LABELS "unit:fuzz" TIMEOUT 120)
+if(DEFINED HAL_CAN_PROTOCOL_SOURCES)
+  file(GLOB _can_headers CONFIGURE_DEPENDS ${HAL_CAN_PROTOCOL_INCLUDE_DIR}/hal/can/*.hpp
+       ${HAL_CAN_PROTOCOL_INCLUDE_DIR}/../src/can/*.hpp)
+  # Cheap (about 10 us per input): the full 10^6 executions in the default run.
+  add_fuzzer(fuzz_can_decode NO_EXCEPTIONS
+    SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_can_decode.cpp ${HAL_CAN_PROTOCOL_SOURCES}
+    DEPENDS ${_can_headers}
+    FLAGS -I${HAL_CAN_PROTOCOL_INCLUDE_DIR}
+    SEEDS ${CMAKE_CURRENT_SOURCE_DIR}/corpus-can
+    MAX_LEN 80 SHORT_RUNS 1000000)
+endif()
+
+# The readers are configure-time tool code (they allocate; nlohmann_json throws inside the
+# contact-set reader, which catches): exceptions on. tinyxml2 is Debian's (not instrumented).
+find_library(BALANCE_FUZZ_TINYXML2 tinyxml2)
+find_path(BALANCE_FUZZ_NLOHMANN nlohmann/json.hpp)
+find_path(BALANCE_FUZZ_EIGEN Eigen/Core PATH_SUFFIXES eigen3)
+if(NOT BALANCE_FUZZ_TINYXML2 OR NOT BALANCE_FUZZ_NLOHMANN OR NOT BALANCE_FUZZ_EIGEN)
+  message(STATUS "tinyxml2, nlohmann_json or Eigen not found: reader fuzz targets not built")
+  return()
+endif()
+set(_src ${CMAKE_SOURCE_DIR})
+file(GLOB _balance_sources CONFIGURE_DEPENDS ${_src}/balance/src/*.cpp)
+file(GLOB _balance_headers CONFIGURE_DEPENDS ${_src}/balance/include/balance/*.hpp
+     ${_src}/balance/src/*.hpp)
+file(GLOB _wbc_headers CONFIGURE_DEPENDS ${_src}/wbc/include/wbc/*.hpp)
+set(_reader_flags -I${_src}/balance/include -I${_src}/wbc/include -I${BALANCE_FUZZ_EIGEN}
+    -I${BALANCE_FUZZ_NLOHMANN} -DEIGEN_STACK_ALLOCATION_LIMIT=524288)
+
+add_fuzzer(fuzz_contact_set
+  SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_contact_set.cpp
+          ${_src}/balance/tools/contact_set_io.cpp ${_balance_sources}
+  DEPENDS ${_src}/balance/tools/contact_set_io.hpp ${_balance_headers}
+  FLAGS ${_reader_flags} -I${_src}/balance/tools
+  LIBS ${BALANCE_FUZZ_TINYXML2}
+  SEEDS ${CMAKE_CURRENT_SOURCE_DIR}/corpus-contact-set ${_src}/tests/data ${_src}/tests/cli/inputs
+  MAX_LEN 4096 SHORT_RUNS 20000)
+
+add_fuzzer(fuzz_urdf
+  SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_urdf.cpp ${_src}/wbc/src/urdf_loader.cpp
+          ${_src}/wbc/src/model.cpp
+  DEPENDS ${_wbc_headers} ${_balance_headers}
+  FLAGS ${_reader_flags}
+  LIBS ${BALANCE_FUZZ_TINYXML2}
+  SEEDS ${CMAKE_CURRENT_SOURCE_DIR}/corpus-urdf ${_src}/models/hrp4
+  MAX_LEN 4096 SHORT_RUNS 20000)
+
+add_fuzzer(fuzz_rsdf
+  SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_rsdf.cpp ${_src}/wbc/src/surfaces.cpp
+          ${_src}/wbc/src/urdf_loader.cpp ${_src}/wbc/src/model.cpp
+  DEPENDS ${_wbc_headers} ${_balance_headers}
+  FLAGS ${_reader_flags} "-DFUZZ_RSDF_MODEL=\"${_src}/models/hrp4/hrp4.urdf\""
+  LIBS ${BALANCE_FUZZ_TINYXML2}
+  SEEDS ${CMAKE_CURRENT_SOURCE_DIR}/corpus-rsdf ${_src}/models/hrp4
+  MAX_LEN 4096 SHORT_RUNS 20000)
