@@ -5,7 +5,8 @@
 #   fma-aarch64  the real-time libraries cross-built for aarch64 with -ffp-contract=fast (GCC's
 #                aarch64 default; the usual cross build has it off): their unit tests under
 #                qemu-aarch64-static
-#   fuzz         the libFuzzer targets (tests/fuzz), 10^6 executions each (label fuzz-long)
+#   fuzz         the reader libFuzzer targets (tests/fuzz), 10^6 executions each (label
+#                fuzz-long; fuzz_can_decode does its 10^6 in the default run)
 #   tsan         ThreadSanitizer build of the region worker with its triple buffers
 #                (test_region_runtime) and the log writer thread (test_log_ring, test_log_writer)
 # Usage: scripts/test-hardening.sh [stage ...]   (default: all stages, in this order)
@@ -43,12 +44,16 @@ stage_fma_aarch64() {
 stage_fuzz() {
   cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=Release -DBALANCE_FUZZ_LONG=ON \
     -DBALANCE_BUILD_BENCH=OFF "${launcher[@]}" >/dev/null
-  cmake --build build-fuzz -j "$jobs" --target fuzz_can_decode_build fuzz_contact_set_build \
+  cmake --build build-fuzz -j "$jobs" --target fuzz_contact_set_build \
     fuzz_urdf_build fuzz_rsdf_build
   # Each run prints stat::number_of_executed_units (its execution count).
-  ctest --test-dir build-fuzz --output-on-failure -j "$jobs" -L fuzz-long -V \
-    | grep -E 'Test +#|stat::number_of_executed_units|Passed|Failed|ERROR|SUMMARY' || true
-  ctest --test-dir build-fuzz -j "$jobs" -L fuzz-long >/dev/null
+  local log=build-fuzz/fuzz-long.log
+  if ! ctest --test-dir build-fuzz --output-on-failure -j "$jobs" -L fuzz-long -V >"$log" 2>&1; then
+    tail -n 60 "$log"
+    echo "fuzz-long failed (whole output: $log)"
+    return 1
+  fi
+  grep -E 'stat::number_of_executed_units|Test +#' "$log" || true
 }
 
 stage_tsan() {

@@ -11,7 +11,8 @@
 # Each run is bounded and deterministic (-runs, -seed=1) from its seeds, copied first to a
 # scratch directory so that the checked-in corpora are never modified (run_fuzzer.cmake).
 # Default run: ctest `fuzz_<name>` (label unit:fuzz), a short run. With -DBALANCE_FUZZ_LONG=ON
-# also `fuzz_<name>_long` (label fuzz-long): 10^6 executions each (scripts/test-hardening.sh).
+# also `fuzz_<name>_long` (label fuzz-long): 10^6 executions each (scripts/test-hardening.sh),
+# for the targets whose default run is shorter.
 if(CMAKE_CROSSCOMPILING)
   return()
 endif()
@@ -62,7 +63,7 @@ function(add_fuzzer name)
     COMMAND ${_run} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/${name}-work -DRUNS=${F_SHORT_RUNS}
             -P ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzzer.cmake)
   set_tests_properties(${name} PROPERTIES LABELS "unit:fuzz" TIMEOUT 300)
-  if(BALANCE_FUZZ_LONG)
+  if(BALANCE_FUZZ_LONG AND F_SHORT_RUNS LESS 1000000)
     add_test(NAME ${name}_long
       COMMAND ${_run} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/${name}-long-work -DRUNS=1000000
               -P ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzzer.cmake)
@@ -92,7 +93,6 @@ if(NOT BALANCE_FUZZ_TINYXML2 OR NOT BALANCE_FUZZ_NLOHMANN OR NOT BALANCE_FUZZ_EI
   return()
 endif()
 set(_src ${CMAKE_SOURCE_DIR})
-file(GLOB _balance_sources CONFIGURE_DEPENDS ${_src}/balance/src/*.cpp)
 file(GLOB _balance_headers CONFIGURE_DEPENDS ${_src}/balance/include/balance/*.hpp
      ${_src}/balance/src/*.hpp)
 file(GLOB _wbc_headers CONFIGURE_DEPENDS ${_src}/wbc/include/wbc/*.hpp)
@@ -101,7 +101,7 @@ set(_reader_flags -I${_src}/balance/include -I${_src}/wbc/include -I${BALANCE_FU
 
 add_fuzzer(fuzz_contact_set
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_contact_set.cpp
-          ${_src}/balance/tools/contact_set_io.cpp ${_balance_sources}
+          ${_src}/balance/tools/contact_set_io.cpp ${_src}/balance/src/problem.cpp
   DEPENDS ${_src}/balance/tools/contact_set_io.hpp ${_balance_headers}
   FLAGS ${_reader_flags} -I${_src}/balance/tools
   LIBS ${BALANCE_FUZZ_TINYXML2}

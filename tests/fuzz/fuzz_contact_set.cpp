@@ -29,6 +29,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     return 0;
   }
   require(balance::check_problem(set.problem).ok());
-  require(set.contact_names.size() == set.problem.contacts.size());
+  require(static_cast<int>(set.contact_names.size()) == set.problem.contacts.size());
   return 0;
 }
