@@ -35,8 +35,11 @@ host=(build          ""         ""           -DCMAKE_BUILD_TYPE=Release)
 asan=(build-asan     "unit|cli" "slow|fuzz|noalloc" -DCMAKE_BUILD_TYPE=RelWithDebInfo
       "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG"
       -DBALANCE_SANITIZE=address,undefined -DBALANCE_BUILD_BENCH=OFF)
+# aarch64 with GCC's default there, FMA contraction (-ffp-contract=fast: what a robot's own
+# build gets; the QP's Givens rotations are guarded for it).
 aarch64=(build-aarch64 unit     slow         -DCMAKE_BUILD_TYPE=Release
-         -DCMAKE_TOOLCHAIN_FILE=toolchain/aarch64-linux-gnu.cmake -DBALANCE_BUILD_TOOLS=OFF
+         -DCMAKE_TOOLCHAIN_FILE=toolchain/aarch64-linux-gnu.cmake -DBALANCE_FP_CONTRACT=fast
+         -DBALANCE_BUILD_TOOLS=OFF
          -DWBC_BUILD_LOADERS=OFF -DBALANCE_ORACLE_TESTS=OFF -DBALANCE_BUILD_BENCH=OFF)
 
 # build DIR LABELS EXCLUDE CMAKE_OPTIONS...: configure, then build the selected tests' programs
@@ -85,6 +88,8 @@ timed "host build" build "${host[@]}"
   unset ASAN_OPTIONS
   echo "== aarch64 unit tests under qemu-user"
   timed "aarch64 tests" run_tests "${aarch64[@]:0:3}"
+  echo "== ThreadSanitizer: the region worker, its triple buffers, the log writer thread"
+  timed "tsan" bash scripts/test-hardening.sh tsan
 ) > build/stages.log 2>&1 &
 stages=$!
 

@@ -64,6 +64,8 @@ LoopStatus ControlLoop::configure(const LoopConfig& config, const RobotModel& ro
       config.duration_cap_s > 0.0 ? config.duration_cap_s : scenario_duration_s(config.scenario);
   ground_truth_.configure(backend.ground_truth);
   recorder_.configure(config, ground_truth_.available(), duration);
+  recorder_.summary().hw_counters = perf_.open() == hal::PerfStatus::kOk;
+  recorder_.summary().hw_counters_reason = perf_.reason();
   if (ground_truth_.available()) recorder_.summary().box_start_x_m = ground_truth_.box_x_m();
   configured_ = true;
   return LoopStatus::kOk;
@@ -127,6 +129,7 @@ LoopStatus ControlLoop::activate() {
 LoopStatus ControlLoop::tick() {
   if (!active_) return LoopStatus::kWrongState;
   tick_start_ = SteadyClock::now();
+  (void)perf_.read(perf_start_);
   reset(record_);
   deadline_ns_ += kPeriodNs;
   const double time_s = static_cast<double>(tick_) * kPeriodS;
@@ -144,6 +147,7 @@ LoopStatus ControlLoop::tick() {
   if (log_) snapshots_.on_tick(step_, tick_, r.events.contact_set_changed, r.events.ramping, *log_);
   record_.total_us = us_since(tick_start_);
   recorder_.add_tick_time_us(record_.total_us);
+  if (hal::PerfSample now; perf_.read(now)) recorder_.add_tick_counts(now - perf_start_);
   return end_of_tick(r);
 }
 

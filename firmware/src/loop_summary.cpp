@@ -14,6 +14,9 @@ double ContactStats::rms() const { return samples > 0 ? std::sqrt(sum_sq / sampl
 void SummaryRecorder::configure(const LoopConfig& config, bool ground_truth, double duration_s) {
   tick_us_.clear();
   tick_us_.reserve(static_cast<std::size_t>(duration_s / kPeriodS) + 64);
+  tick_counts_.clear();
+  tick_counts_.reserve(tick_us_.capacity());
+  region_age_bins_.fill(0);
   qp_iterations_sum_ = 0.0;
   summary_ = LoopSummary{};
   summary_.log_path = config.log_path;
@@ -52,10 +55,18 @@ void SummaryRecorder::add_step(const ControlStep& step, const StepResult& result
   summary_.region_computations = rs.computations;
   summary_.regions_late = rs.late;
   summary_.region_compute_max_us = rs.compute_max_us;
+  const uint64_t age = step.region().age_ticks();
+  ++region_age_bins_[std::min<std::size_t>(age, kAgeBins - 1)];
+  summary_.region_age_max_ticks = std::max(summary_.region_age_max_ticks, age);
+  if (age > 0) ++summary_.region_stale_ticks;
 }
 
 void SummaryRecorder::add_tick_time_us(double us) {
   if (tick_us_.size() < tick_us_.capacity()) tick_us_.push_back(us);
+}
+
+void SummaryRecorder::add_tick_counts(const hal::PerfSample& counts) {
+  if (tick_counts_.size() < tick_counts_.capacity()) tick_counts_.push_back(counts);
 }
 
 void SummaryRecorder::finish(const ControlStep& step) {
@@ -73,6 +84,28 @@ void SummaryRecorder::finish(const ControlStep& step) {
     summary_.tick_p50_us = pct(0.5);
     summary_.tick_p99_us = pct(0.99);
     summary_.tick_max_us = t.back();
+  }
+  uint64_t aged = 0, total = 0;
+  for (const uint64_t n : region_age_bins_) total += n;
+  for (std::size_t a = 0; a < kAgeBins; ++a) {
+    aged += region_age_bins_[a];
+    if (2 * aged >= total && total > 0) {
+      summary_.region_age_p50_ticks = a;
+      break;
+    }
+  }
+  if (!tick_counts_.empty()) {
+    std::vector<uint64_t> instructions, cycles;
+    for (const hal::PerfSample& c : tick_counts_) {
+      instructions.push_back(c.instructions);
+      cycles.push_back(c.cycles);
+    }
+    std::sort(instructions.begin(), instructions.end());
+    std::sort(cycles.begin(), cycles.end());
+    summary_.tick_instructions_p50 = instructions[(instructions.size() - 1) / 2];
+    summary_.tick_instructions_max = instructions.back();
+    summary_.tick_cycles_p50 = cycles[(cycles.size() - 1) / 2];
+    summary_.tick_cycles_max = cycles.back();
   }
   if (summary_.ticks > 0)
     summary_.qp_iterations_mean = qp_iterations_sum_ / static_cast<double>(summary_.ticks);
@@ -112,6 +145,18 @@ void print_summary(const LoopSummary& s, const LoopConfig& config) {
               s.qp_iterations_mean, s.qp_iterations_max);
   std::printf("tick compute  p50 %.0f us, p99 %.0f us, max %.0f us; %d overruns\n", s.tick_p50_us,
               s.tick_p99_us, s.tick_max_us, s.overruns);
+  if (s.hw_counters)
+    std::printf("tick counters instructions p50 %llu max %llu; cycles p50 %llu max %llu\n",
+                static_cast<unsigned long long>(s.tick_instructions_p50),
+                static_cast<unsigned long long>(s.tick_instructions_max),
+                static_cast<unsigned long long>(s.tick_cycles_p50),
+                static_cast<unsigned long long>(s.tick_cycles_max));
+  else
+    std::printf("tick counters none: %s\n", s.hw_counters_reason.c_str());
+  std::printf("region age    p50 %llu ticks, max %llu ticks; %d ticks older than the newest "
+              "due contact set\n",
+              static_cast<unsigned long long>(s.region_age_p50_ticks),
+              static_cast<unsigned long long>(s.region_age_max_ticks), s.region_stale_ticks);
   if (config.region_mode == RegionMode::kInline)
     std::printf("region inline %d computations, max %.0f us\n", s.region_computations,
                 s.region_compute_max_us);

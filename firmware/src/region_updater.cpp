@@ -79,12 +79,17 @@ bool RegionUpdater::submit(const wbc::Model& model, const ScenarioState& scenari
   pending_ = true;
   pending_sequence_ = ++submissions_;
   pending_due_tick_ = due_tick;
+  // Built now: latency_ticks_ before its due tick (activation: due at once, at tick 0).
+  const auto latency = static_cast<uint64_t>(latency_ticks_);
+  pending_built_tick_ = due_tick >= latency ? due_tick - latency : 0;
   return true;
 }
 
 bool RegionUpdater::compute_inline(const wbc::Model& model, const ScenarioState& scenario,
-                                   wbc::Data& kinematics, wbc::ControllerInput& input) {
+                                   uint64_t tick, wbc::Data& kinematics,
+                                   wbc::ControllerInput& input) {
   ticks_since_ = 0;
+  in_use_built_tick_ = tick;
   if (!build_problem(model, scenario, kinematics, input)) return false;
   balance::RegionSettings rs;
   rs.tolerance_m = tolerance_m_;
@@ -114,6 +119,7 @@ bool RegionUpdater::adopt_pending(const wbc::Model& model, const ScenarioState& 
     return true;
   }
   worker_region_ = r->status == balance::RegionStatus::kOk ? r : nullptr;
+  in_use_built_tick_ = pending_built_tick_;
   ++sequence_;
   ++stats_.computations;
   pending_ = false;
@@ -125,7 +131,16 @@ bool RegionUpdater::adopt_pending(const wbc::Model& model, const ScenarioState& 
 bool RegionUpdater::update_now(const wbc::Model& model, const ScenarioState& scenario, bool due,
                                uint64_t tick, bool may_block, wbc::Data& kinematics,
                                wbc::ControllerInput& input) {
-  if (!worker_) return !due || compute_inline(model, scenario, kinematics, input);
+  if (due) last_due_tick_ = tick;
+  const bool ok = update_region(model, scenario, due, tick, may_block, kinematics, input);
+  age_ticks_ = in_use_built_tick_ >= last_due_tick_ ? 0 : tick - last_due_tick_;
+  return ok;
+}
+
+bool RegionUpdater::update_region(const wbc::Model& model, const ScenarioState& scenario,
+                                  bool due, uint64_t tick, bool may_block,
+                                  wbc::Data& kinematics, wbc::ControllerInput& input) {
+  if (!worker_) return !due || compute_inline(model, scenario, tick, kinematics, input);
   if (due) {
     ticks_since_ = 0;
     if (pending_) {

@@ -217,6 +217,23 @@ std::string summary_json(const LoopSummary& s, const LoopConfig& c) {
   w.field_measured("base_height_min_m", s.base_height_min_m, s.base_height_min_m < kUnsetMin);
   w.field_measured("foot_slip_max_m", s.foot_slip_max_m, s.ground_truth);
   w.field_int("region_computations", s.region_computations);
+  w.key("region_age_ticks");
+  w.begin_object();
+  w.field_int("p50", static_cast<long long>(s.region_age_p50_ticks));
+  w.field_int("max", static_cast<long long>(s.region_age_max_ticks));
+  w.field_int("stale_ticks", s.region_stale_ticks);
+  w.end_object();
+  // Hardware counters of the tick's computation, or why there are none (null values).
+  w.key("tick_counters");
+  w.begin_object();
+  w.field_string("status", s.hw_counters ? "ok" : s.hw_counters_reason);
+  w.field_measured("instructions_p50", static_cast<double>(s.tick_instructions_p50),
+                   s.hw_counters);
+  w.field_measured("instructions_max", static_cast<double>(s.tick_instructions_max),
+                   s.hw_counters);
+  w.field_measured("cycles_p50", static_cast<double>(s.tick_cycles_p50), s.hw_counters);
+  w.field_measured("cycles_max", static_cast<double>(s.tick_cycles_max), s.hw_counters);
+  w.end_object();
   w.field_string("log_path", s.log_path);
   w.field_int("log_records_dropped", static_cast<long long>(s.log_records_dropped));
 

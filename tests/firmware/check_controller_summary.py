@@ -112,6 +112,26 @@ def main():
         check(is_type(tick.get(k), float) and tick[k] > 0, "tick_us.%s = %r" % (k, tick.get(k)))
     if not errors:
         check(tick["p50"] <= tick["p99"] <= tick["max"], "tick_us not ordered: %r" % tick)
+    # Region age: an object of non-negative integers, median <= max, and stale ticks exactly
+    # when the maximum is above zero.
+    age = s.get("region_age_ticks")
+    check(isinstance(age, dict) and all(is_type(age.get(k), int) and age[k] >= 0
+                                        for k in ("p50", "max", "stale_ticks")),
+          "region_age_ticks %r" % (age,))
+    if not errors:
+        check(age["p50"] <= age["max"] and (age["max"] > 0) == (age["stale_ticks"] > 0)
+              and age["stale_ticks"] <= s["ticks"], "region_age_ticks %r" % (age,))
+    # Hardware counters: "ok" with positive counts, or a reason and null counts.
+    hw = s.get("tick_counters")
+    keys = ("instructions_p50", "instructions_max", "cycles_p50", "cycles_max")
+    if not isinstance(hw, dict) or not isinstance(hw.get("status"), str):
+        check(False, "tick_counters %r" % (hw,))
+    elif hw["status"] == "ok":
+        check(all(is_type(hw.get(k), float) and hw[k] > 0 for k in keys)
+              and hw["instructions_p50"] <= hw["instructions_max"], "tick_counters %r" % (hw,))
+    else:
+        check(len(hw["status"]) > 10 and all(hw.get(k, 0) is None for k in keys),
+              "tick_counters %r" % (hw,))
     # The loop's period is 5 ms: controller time is ticks x period.
     check(abs(s["sim_time_s"] - a.ticks * PERIOD_S) < 1e-9, "sim_time_s %r" % s["sim_time_s"])
     check(s["wall_time_s"] > 0, "wall_time_s %r" % s["wall_time_s"])

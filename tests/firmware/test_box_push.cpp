@@ -219,6 +219,13 @@ TEST(BoxPush, WorkerRunsAreDeterministic) {
     firmware::test::LoopUnderTest loop;
     ASSERT_EQ(loop.run(c), LoopStatus::kDone);
     regions = loop->summary().region_computations;
+    // A worker region comes into use exactly region_latency_ticks after its contact set (twice
+    // that when a request waited for the one in flight): the age is 0 on most ticks.
+    const firmware::LoopSummary& s = loop->summary();
+    EXPECT_EQ(s.region_age_p50_ticks, 0u);
+    EXPECT_GE(s.region_age_max_ticks, static_cast<uint64_t>(c.region_latency_ticks));
+    EXPECT_LE(s.region_age_max_ticks, static_cast<uint64_t>(2 * c.region_latency_ticks));
+    EXPECT_GE(s.region_stale_ticks, regions - 1);
   }
   EXPECT_GT(regions, 5);
   const std::vector<std::string> a = log_without_timing(paths[0]);

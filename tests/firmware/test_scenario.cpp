@@ -129,6 +129,9 @@ TEST(Scenario, HandForceRegulationCompletes) {
   EXPECT_EQ(s.qp_failures, 0);
   EXPECT_EQ(without_region, 0);
   EXPECT_EQ(outside, 0) << "worst margin " << worst_margin;
+  // Inline: the QP at tick k uses the region of tick k's contact set.
+  EXPECT_EQ(s.region_age_max_ticks, 0u);
+  EXPECT_EQ(s.region_stale_ticks, 0);
   EXPECT_GT(regulated, 900);  // 1 + 4 + 1 s of regulation
   EXPECT_LT(rms, kForceRmsTolerance_N);
   // The hand left: no table force, the true palm well above the table.

@@ -90,6 +90,8 @@ class ControlLoop {
   GroundTruthTracker ground_truth_;
   // Run.
   int64_t deadline_ns_ = 0;
+  hal::PerfCounters perf_;         // the tick's cycles and instructions, where the machine has them
+  hal::PerfSample perf_start_;
   hal::DeadlineTimer wall_timer_;  // --realtime: absolute 5 ms deadlines on CLOCK_MONOTONIC
   uint64_t tick_ = 0;
   SteadyClock::time_point wall_start_{};

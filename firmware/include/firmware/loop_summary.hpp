@@ -10,6 +10,7 @@
 #include "firmware/input_monitor.hpp"
 #include "firmware/log_record.hpp"
 #include "firmware/loop_config.hpp"
+#include "hal/perf_counters.hpp"
 #include "hal/types.hpp"
 
 namespace firmware {
@@ -55,7 +56,17 @@ struct LoopSummary {
   int region_computations = 0;
   int regions_late = 0;                // worker, realtime: ticks a due region was not ready
   double region_compute_max_us = 0.0;  // inline mode: the loop's region computation
+  // Region age (RegionUpdater::age_ticks) over the ticks: its median, its maximum and the
+  // ticks with a region older than the newest due contact set.
+  uint64_t region_age_p50_ticks = 0, region_age_max_ticks = 0;
+  int region_stale_ticks = 0;
   double tick_p50_us = 0.0, tick_p99_us = 0.0, tick_max_us = 0.0;
+  // Hardware counters of the tick's computation (hal/perf_counters.hpp), where the machine has
+  // them; otherwise hw_counters false and hw_counters_reason says why.
+  bool hw_counters = false;
+  std::string hw_counters_reason;
+  uint64_t tick_instructions_p50 = 0, tick_instructions_max = 0;
+  uint64_t tick_cycles_p50 = 0, tick_cycles_max = 0;
   int qp_iterations_max = 0;
   double qp_iterations_mean = 0.0;
   uint64_t log_records_dropped = 0;
@@ -64,6 +75,7 @@ struct LoopSummary {
 
 class SummaryRecorder {
  public:
+  static constexpr std::size_t kAgeBins = 64;
   // Configure time: reserves the tick times of `duration_s`.
   void configure(const LoopConfig& config, bool ground_truth, double duration_s);
   [[nodiscard]] LoopSummary& summary() { return summary_; }
@@ -74,6 +86,8 @@ class SummaryRecorder {
   // A step that stopped at a HAL fault: its detected fault and QP outcome, if it got that far.
   void add_faulted_step(const ControlStep& step, const StepResult& result);
   void add_tick_time_us(double us);
+  // The tick's hardware counts (only called where the machine has counters).
+  void add_tick_counts(const hal::PerfSample& counts);
   // After the last tick: the region's statistics, the tick-time percentiles and the mean QP
   // iterations.
   void finish(const ControlStep& step);
@@ -81,6 +95,8 @@ class SummaryRecorder {
  private:
   LoopSummary summary_;
   std::vector<double> tick_us_;  // reserved at configure
+  std::vector<hal::PerfSample> tick_counts_;         // reserved at configure
+  std::array<uint64_t, kAgeBins> region_age_bins_{};  // last bin: kAgeBins - 1 ticks or older
   double qp_iterations_sum_ = 0.0;
 };
 

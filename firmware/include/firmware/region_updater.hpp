@@ -48,14 +48,23 @@ class RegionUpdater {
   void stop();
 
   [[nodiscard]] uint32_t sequence() const { return sequence_; }  // +1 per region adopted
+  // Age of the region in use after the last update(), in ticks: 0 when it was built from the
+  // contact set of the newest due tick (a contact added or removed, or a ramp step due),
+  // otherwise the ticks since that due tick (worker: its latency while a region is in flight).
+  [[nodiscard]] uint64_t age_ticks() const { return age_ticks_; }
   [[nodiscard]] const RegionStats& stats() const { return stats_; }
 
  private:
   [[nodiscard]] bool update_now(const wbc::Model& model, const ScenarioState& scenario, bool due,
                                 uint64_t tick, bool may_block, wbc::Data& kinematics,
                                 wbc::ControllerInput& input);
+  // update_now() without the age bookkeeping.
+  [[nodiscard]] bool update_region(const wbc::Model& model, const ScenarioState& scenario,
+                                   bool due, uint64_t tick, bool may_block,
+                                   wbc::Data& kinematics, wbc::ControllerInput& input);
   [[nodiscard]] bool compute_inline(const wbc::Model& model, const ScenarioState& scenario,
-                                    wbc::Data& kinematics, wbc::ControllerInput& input);
+                                    uint64_t tick, wbc::Data& kinematics,
+                                    wbc::ControllerInput& input);
   [[nodiscard]] bool build_problem(const wbc::Model& model, const ScenarioState& scenario,
                                    wbc::Data& kinematics, const wbc::ControllerInput& input);
   [[nodiscard]] bool submit(const wbc::Model& model, const ScenarioState& scenario,
@@ -78,6 +87,9 @@ class RegionUpdater {
   uint32_t sequence_ = 0;
   bool pending_ = false, deferred_ = false;  // worker: a submission in flight / one asked for
   uint64_t pending_sequence_ = 0, pending_due_tick_ = 0, submissions_ = 0;
+  // Region age: the tick of the newest due request, the tick whose contact set the pending
+  // submission and the region in use were built from.
+  uint64_t last_due_tick_ = 0, pending_built_tick_ = 0, in_use_built_tick_ = 0, age_ticks_ = 0;
   const balance::Region* worker_region_ = nullptr;
   RegionStats stats_;
 };
