@@ -133,7 +133,8 @@ bool RegionUpdater::update_now(const wbc::Model& model, const ScenarioState& sce
                                wbc::ControllerInput& input) {
   if (due) last_due_tick_ = tick;
   const bool ok = update_region(model, scenario, due, tick, may_block, kinematics, input);
-  age_ticks_ = in_use_built_tick_ >= last_due_tick_ ? 0 : tick - last_due_tick_;
+  // Stale at the due tick itself already: that tick's QP uses the older region.
+  age_ticks_ = in_use_built_tick_ >= last_due_tick_ ? 0 : tick - last_due_tick_ + 1;
   return ok;
 }
 

@@ -50,7 +50,8 @@ class RegionUpdater {
   [[nodiscard]] uint32_t sequence() const { return sequence_; }  // +1 per region adopted
   // Age of the region in use after the last update(), in ticks: 0 when it was built from the
   // contact set of the newest due tick (a contact added or removed, or a ramp step due),
-  // otherwise the ticks since that due tick (worker: its latency while a region is in flight).
+  // otherwise the ticks the QP has used an older one since that due tick, counting it (worker:
+  // 1 .. latency_ticks while a region is in flight).
   [[nodiscard]] uint64_t age_ticks() const { return age_ticks_; }
   [[nodiscard]] const RegionStats& stats() const { return stats_; }
 
