@@ -75,10 +75,20 @@ endif()
 # The recorder (run by hand, see README.md): the firmware loop on the simulation. Not built by
 # default (`ninja record_push_box`): it uses the loop's accessors, which a firmware refactoring
 # may rename, and only a new recording needs it.
-if(TARGET firmware_app)
+if(TARGET firmware_backend)
   add_executable(record_push_box EXCLUDE_FROM_ALL record_push_box.cpp)
-  target_link_libraries(record_push_box PRIVATE firmware_app)
+  target_link_libraries(record_push_box PRIVATE firmware_backend)
   tool_target_options(record_push_box)
+  # The HAL stream of the push-box run (data/push_box_hal.rec) for control_tick, run by hand.
+  add_executable(record_control_tick EXCLUDE_FROM_ALL record_control_tick.cpp)
+  target_link_libraries(record_control_tick PRIVATE firmware_backend)
+  tool_target_options(record_control_tick)
+endif()
+# One whole control tick (firmware::ControlStep::run) over the recorded HAL stream, replayed by
+# ReplayHal (no physics): links the step's library only, no backend.
+if(TARGET firmware_app)
+  timing_program(timing_control_tick SOURCES timing_control_tick.cpp LIBS firmware_app)
+  timing_case(control_tick timing_control_tick REPEAT 2 control_tick 200)
 endif()
 
 # The CAN master's protocol work of one cycle and its frame decoders (hal/can, no socket).

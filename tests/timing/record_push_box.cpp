@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "controller_input_codec.hpp"
+#include "firmware/backend_factory.hpp"
 #include "firmware/control_loop.hpp"
 #include "recording.hpp"
 
@@ -24,8 +25,12 @@ int main(int argc, char** argv) {
   }
   firmware::LoopConfig config;
   config.scenario = firmware::ScenarioId::kBoxPush;
+  auto robot = std::make_unique<firmware::RobotModel>();
+  firmware::BackendInstance backend;
   firmware::ControlLoop loop;
-  if (loop.configure(config) != firmware::LoopStatus::kOk ||
+  if (firmware::load_robot_model(*robot) != firmware::LoopStatus::kOk ||
+      firmware::make_backend(config, robot->model, backend) != firmware::LoopStatus::kOk ||
+      loop.configure(config, *robot, backend.ports()) != firmware::LoopStatus::kOk ||
       loop.activate() != firmware::LoopStatus::kOk) {
     std::fprintf(stderr, "the loop did not start\n");
     return 1;
