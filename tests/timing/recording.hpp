@@ -12,8 +12,8 @@
 // previous tick's q_next / v_next, which is what the loop feeds back), "wbc.region" (the region
 // in use), "wbc.restart_admittance" (1: the loop reset the admittance filters this tick) and
 // "wbc.check" (sum of the recorded q_next joint positions, to check that the replay follows the
-// run). The whole control tick driven by a sensor stream adds a channel, e.g. "hal.readings"
-// (hal::Readings flattened the same way), without changing the format.
+// run). The HAL recording of the whole control tick (push_box_hal.rec, recording_hal.hpp) has
+// "hal.readings", "hal.commands", "hal.wrote" and "step.events" in the same format.
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
