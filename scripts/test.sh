@@ -27,10 +27,10 @@ timed() {
 # the balance and wbc libraries with EIGEN_RUNTIME_NO_MALLOC to run cases the sanitized unit
 # tests also run; the host and aarch64 stages run them), and fuzz_can_decode: clang builds it
 # with its own sanitizers whatever the build type, and it runs with a fixed seed and run count,
-# so it would be the host stage's run again. It is optimised at -O1 (what the sanitizers'
-# documentation advises; it compiles faster than -O2) and its debug information is -g1 (line tables and
-# function names: what the sanitizers' stack traces print; measured on test_qp_solver.cpp:
-# 81.5 s of CPU to compile, against more than 104 s with -g, stopped there).
+# so it would be the host stage's run again. It is optimised at -O1 (as the sanitizers'
+# documentation advises: the stage's build took 760 s of CPU against 1027 s at -O2, its tests
+# 279 s against 249 s) and its debug information is -g1 (line tables and function names: what
+# the sanitizers' stack traces print).
 #     dir            ctest -L   ctest -LE    CMake options
 host=(build          ""         ""           -DCMAKE_BUILD_TYPE=Release)
 asan=(build-asan     "unit|cli" "slow|fuzz|noalloc" -DCMAKE_BUILD_TYPE=RelWithDebInfo
