@@ -88,6 +88,9 @@ install(FILES ${PROJECT_BINARY_DIR}/hrp4_balanceConfig.cmake
 install(FILES ${PROJECT_SOURCE_DIR}/toolchain/tinyxml2.cmake
         DESTINATION ${HRP4_BALANCE_CMAKE_DESTINATION} RENAME hrp4_balance-tinyxml2.cmake)
 
+# The project's licence (the models carry their own, installed with them).
+install(FILES ${PROJECT_SOURCE_DIR}/LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR})
+
 # --- pkg-config (balance only) ------------------------------------------------------------------
 # prefix relative to the .pc file, so that a moved prefix still works.
 file(RELATIVE_PATH HRP4_BALANCE_PC_TO_PREFIX /prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig /prefix)
