@@ -67,8 +67,10 @@ bool RegionUpdater::build_problem(const wbc::Model& model, const ScenarioState& 
     k.max_normal_force_N = std::min(k.max_normal_force_N, scenario.hand_region_bound_N[hand]);
     if (k.max_normal_force_N <= k.min_normal_force_N + 1e-9) kept.pop_back();
   }
-  return wbc::make_balance_problem(model, kinematics, kept.data(), kept.size(), problem_settings_,
-                                   *problem_);
+  const bool built = wbc::make_balance_problem(model, kinematics, kept.data(), kept.size(),
+                                               problem_settings_, *problem_);
+  if (built) ++problems_built_;
+  return built;
 }
 
 bool RegionUpdater::submit(const wbc::Model& model, const ScenarioState& scenario,
@@ -138,9 +140,9 @@ bool RegionUpdater::update_now(const wbc::Model& model, const ScenarioState& sce
   return ok;
 }
 
-bool RegionUpdater::update_region(const wbc::Model& model, const ScenarioState& scenario,
-                                  bool due, uint64_t tick, bool may_block,
-                                  wbc::Data& kinematics, wbc::ControllerInput& input) {
+bool RegionUpdater::update_region(const wbc::Model& model, const ScenarioState& scenario, bool due,
+                                  uint64_t tick, bool may_block, wbc::Data& kinematics,
+                                  wbc::ControllerInput& input) {
   if (!worker_) return !due || compute_inline(model, scenario, tick, kinematics, input);
   if (due) {
     ticks_since_ = 0;

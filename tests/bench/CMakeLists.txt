@@ -13,3 +13,12 @@ if(TARGET hrp4_description)
   target_include_directories(wbc_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/wbc/controller)
   tool_target_options(wbc_bench)
 endif()
+
+# The paper's evaluation (Table I, the linearization figure) from the contact sets of our own
+# scenario 2 run (data/push_box_contact_sets.bin, written by record_contact_sets; see README).
+if(TARGET firmware_backend)
+  # Run by hand to regenerate the data file (it runs the whole push-box simulation).
+  add_executable(record_contact_sets EXCLUDE_FROM_ALL record_contact_sets.cpp)
+  target_link_libraries(record_contact_sets PRIVATE firmware_backend)
+  tool_target_options(record_contact_sets)
+endif()

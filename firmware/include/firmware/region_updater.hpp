@@ -54,15 +54,19 @@ class RegionUpdater {
   // 1 .. latency_ticks while a region is in flight).
   [[nodiscard]] uint64_t age_ticks() const { return age_ticks_; }
   [[nodiscard]] const RegionStats& stats() const { return stats_; }
+  // The newest problem built for the region (submitted to the worker or computed inline) and
+  // how many were built so far: a recorder reads the contact sets the loop submits from these.
+  [[nodiscard]] const balance::BalanceProblem& last_problem() const { return *problem_; }
+  [[nodiscard]] uint64_t problems_built() const { return problems_built_; }
 
  private:
   [[nodiscard]] bool update_now(const wbc::Model& model, const ScenarioState& scenario, bool due,
                                 uint64_t tick, bool may_block, wbc::Data& kinematics,
                                 wbc::ControllerInput& input);
   // update_now() without the age bookkeeping.
-  [[nodiscard]] bool update_region(const wbc::Model& model, const ScenarioState& scenario,
-                                   bool due, uint64_t tick, bool may_block,
-                                   wbc::Data& kinematics, wbc::ControllerInput& input);
+  [[nodiscard]] bool update_region(const wbc::Model& model, const ScenarioState& scenario, bool due,
+                                   uint64_t tick, bool may_block, wbc::Data& kinematics,
+                                   wbc::ControllerInput& input);
   [[nodiscard]] bool compute_inline(const wbc::Model& model, const ScenarioState& scenario,
                                     uint64_t tick, wbc::Data& kinematics,
                                     wbc::ControllerInput& input);
@@ -88,6 +92,7 @@ class RegionUpdater {
   uint32_t sequence_ = 0;
   bool pending_ = false, deferred_ = false;  // worker: a submission in flight / one asked for
   uint64_t pending_sequence_ = 0, pending_due_tick_ = 0, submissions_ = 0;
+  uint64_t problems_built_ = 0;
   // Region age: the tick of the newest due request, the tick whose contact set the pending
   // submission and the region in use were built from.
   uint64_t last_due_tick_ = 0, pending_built_tick_ = 0, in_use_built_tick_ = 0, age_ticks_ = 0;
