@@ -140,9 +140,9 @@ bool RegionUpdater::update_now(const wbc::Model& model, const ScenarioState& sce
   return ok;
 }
 
-bool RegionUpdater::update_region(const wbc::Model& model, const ScenarioState& scenario, bool due,
-                                  uint64_t tick, bool may_block, wbc::Data& kinematics,
-                                  wbc::ControllerInput& input) {
+bool RegionUpdater::update_region(const wbc::Model& model, const ScenarioState& scenario,
+                                  bool due, uint64_t tick, bool may_block,
+                                  wbc::Data& kinematics, wbc::ControllerInput& input) {
   if (!worker_) return !due || compute_inline(model, scenario, tick, kinematics, input);
   if (due) {
     ticks_since_ = 0;

@@ -64,9 +64,9 @@ class RegionUpdater {
                                 uint64_t tick, bool may_block, wbc::Data& kinematics,
                                 wbc::ControllerInput& input);
   // update_now() without the age bookkeeping.
-  [[nodiscard]] bool update_region(const wbc::Model& model, const ScenarioState& scenario, bool due,
-                                   uint64_t tick, bool may_block, wbc::Data& kinematics,
-                                   wbc::ControllerInput& input);
+  [[nodiscard]] bool update_region(const wbc::Model& model, const ScenarioState& scenario,
+                                   bool due, uint64_t tick, bool may_block,
+                                   wbc::Data& kinematics, wbc::ControllerInput& input);
   [[nodiscard]] bool compute_inline(const wbc::Model& model, const ScenarioState& scenario,
                                     uint64_t tick, wbc::Data& kinematics,
                                     wbc::ControllerInput& input);
