@@ -11,6 +11,7 @@ add_library(balance
   src/region_assembly.cpp
   src/exact_region.cpp
   src/projection_region.cpp
+  src/projection_volume_measure.cpp
   src/balance_region.cpp
   src/region_queries.cpp
   src/contact_transition.cpp

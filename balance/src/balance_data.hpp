@@ -8,6 +8,7 @@
 #include "balance/convex_hull3.hpp"
 #include "balance/lp_solver.hpp"
 #include "equilibrium_lp.hpp"
+#include "projection_volume_measure.hpp"
 
 namespace balance {
 
@@ -49,6 +50,7 @@ struct BalanceData {
   std::unique_ptr<std::uint32_t[]> support_inner_gen;  // generation of the inner face cached
   std::unique_ptr<int[]> int_scratch;                  // 4 * kMaxHullPoints
   std::unique_ptr<Eigen::Vector3d[]> vec_scratch;      // kMaxHullPoints
+  detail::VolumeMeasureScratch volume;                 // projection with the volume measure
   detail::HalfPlane clip[kMaxClipEdges];
   int clip_count = 0;
 };

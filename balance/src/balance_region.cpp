@@ -89,7 +89,8 @@ BalanceDataPtr make_balance_data() {
        make_array(d->support_gen, 2 * kMaxHullPoints) &&
        make_array(d->support_inner_gen, 2 * kMaxHullPoints) &&
        make_array(d->int_scratch, 8 * kMaxHullPoints) &&
-       make_array(d->vec_scratch, 2 * kMaxHullPoints);
+       make_array(d->vec_scratch, 2 * kMaxHullPoints) &&
+       d->volume.create(inner.max_faces, inner.max_points);
   if (!ok) return nullptr;
   return d;
 }

@@ -59,6 +59,18 @@ void scan_support(const ConvexHull3& inner, const ConvexHull3& outer, int f,
   data.support_inner_gen[f] = face.generation;
 }
 
+// Accumulates the phases of the iterations into RegionStats when the caller gave a clock.
+struct PhaseClock {
+  double (*clock_us)() = nullptr;
+  double t0 = 0.0;
+  void start() {
+    if (clock_us != nullptr) t0 = clock_us();
+  }
+  void stop(double* us) const {
+    if (clock_us != nullptr) *us += clock_us() - t0;
+  }
+};
+
 bool cache_valid(const ConvexHull3& inner, const ConvexHull3& outer, int f,
                  const BalanceData& data) {
   if (data.support_inner_gen[f] != inner.faces[f].generation) return false;
@@ -85,6 +97,9 @@ RegionStatus compute_projection_region(const RegionSettings& settings, BalanceDa
   LpSettings lp_settings;
   lp_settings.primal_tolerance = 1e-10;
   SupportSolver lp{ws, com_col, out.stats, lp_settings};
+  PhaseClock clock{settings.phase_clock_us, 0.0};
+  const bool by_volume = settings.measure == ProjectionMeasure::kVolume;
+  VolumeMeasureScratch& vol = data.volume;
 
   // Initial directions: the 6 axis directions, then the 8 cube diagonals if still flat.
   Eigen::Vector3d* pts = data.vec_scratch.get();
@@ -106,14 +121,18 @@ RegionStatus compute_projection_region(const RegionSettings& settings, BalanceDa
         d = Eigen::Vector3d((k & 1) ? -1.0 : 1.0, (k & 2) ? -1.0 : 1.0, (k & 4) ? -1.0 : 1.0)
                 .normalized();
       }
+      clock.start();
       const RegionStatus st = lp.solve(d, &pts[n0]);
+      clock.stop(&out.stats.solve_us);
       if (st != RegionStatus::kOk) return st;
       planes[n0].normal = d;
       planes[n0].offset = d.dot(pts[n0]);
       ++n0;
     }
+    clock.start();
     hull_reset(inner);
     hs = hull_init(inner, pts, n0, 1e-8);
+    clock.stop(&out.stats.update_us);
   }
   if (hs == HullStatus::kDegenerate) return RegionStatus::kNoInterior;
   if (hs != HullStatus::kOk) return RegionStatus::kSolverFailure;
@@ -136,14 +155,20 @@ RegionStatus compute_projection_region(const RegionSettings& settings, BalanceDa
   };
   for (const Halfspace3& b : sp.bounds) dual[nd++] = dual_point(b.normal, b.offset);
   for (int k = 0; k < n0; ++k) dual[nd++] = dual_point(planes[k].normal, planes[k].offset);
+  clock.start();
   hs = hull_init(outer, dual, nd, 1e-12);
+  clock.stop(&out.stats.update_us);
   if (hs != HullStatus::kOk) return RegionStatus::kSolverFailure;
 
   // The cache is keyed by face slot and generation, which restart with every hull: forget
   // whatever an earlier call left in it.
+  clock.start();
   for (int f = 0; f < inner.max_faces; ++f) data.support_face[f] = -1;
+  if (by_volume)
+    for (int f = 0; f < inner.max_faces; ++f) vol.cut_inner_gen[f] = 0;
   for (int f = 0; f < inner.face_slots_used; ++f)
     if (inner.faces[f].alive) scan_support(inner, outer, f, x_in, data);
+  clock.stop(&out.stats.measure_us);
 
   const double tol = settings.tolerance_m;
   int iterations = 0;
@@ -151,26 +176,46 @@ RegionStatus compute_projection_region(const RegionSettings& settings, BalanceDa
   RegionStatus result = RegionStatus::kOk;
   for (;;) {
     // Pick the face with the largest support function; accumulate the paper's measure.
-    int best = -1;
-    double best_s = 0.0, measure = 0.0;
+    clock.start();
+    int best = -1, best_by_volume = -1;
+    double best_s = 0.0, measure = 0.0, best_v = 0.0;
     for (int f = 0; f < inner.face_slots_used; ++f) {
       if (!inner.faces[f].alive) continue;
       if (!cache_valid(inner, outer, f, data)) scan_support(inner, outer, f, x_in, data);
       double s = data.support_value[f];
       if (s < -1e-7) return RegionStatus::kSolverFailure;  // inner outside outer: a bug
       if (s < 0.0) s = 0.0;
-      measure += s * face_area(inner, f) / 3.0;
+      if (by_volume) {
+        // The cut-off volume, recomputed when the face is new or the outer change reached it.
+        const HullFace& face = inner.faces[f];
+        if (vol.cut_inner_gen[f] != face.generation) {
+          vol.cut_volume[f] = s > 0.0 ? outer_cut_volume(outer, x_in, face.normal, face.offset,
+                                                         data.support_face[f], vol)
+                                      : 0.0;
+          vol.cut_inner_gen[f] = face.generation;
+        }
+        if (vol.cut_volume[f] > best_v) {
+          best_v = vol.cut_volume[f];
+          best_by_volume = f;
+        }
+      } else {
+        measure += s * face_area(inner, f) / 3.0;
+      }
       if (s > best_s) {
         best_s = s;
         best = f;
       }
     }
+    if (by_volume) measure = outer_polytope_volume(outer, x_in, vol) - hull_volume(inner);
+    clock.stop(&out.stats.measure_us);
     out.stats.measure = measure;
     out.stats.max_support_gap_m = best_s;
     const bool done =
         settings.stop_on_measure ? measure <= settings.measure_tolerance_m3 : best_s <= tol;
     if (done || best < 0) break;
-    if (settings.direction_rule == DirectionRule::kNewestFacesFirst && local_count > 0) {
+    if (by_volume && best_by_volume >= 0) {
+      best = best_by_volume;
+    } else if (settings.direction_rule == DirectionRule::kNewestFacesFirst && local_count > 0) {
       // Prefer the faces around the newest support point: the LP then starts next to its
       // optimum. The stopping rule is unchanged (the largest gap over all faces).
       int local = -1;
@@ -192,9 +237,12 @@ RegionStatus compute_projection_region(const RegionSettings& settings, BalanceDa
     ++iterations;
     const Eigen::Vector3d d = inner.faces[best].normal;
     Eigen::Vector3d c;
+    clock.start();
     const RegionStatus st = lp.solve(d, &c);
+    clock.stop(&out.stats.solve_us);
     if (st != RegionStatus::kOk) return st;
     const int outer_hint = data.support_face[best];
+    clock.start();
     const HullStatus hi = hull_add_point(inner, c, best);
     local_count = 0;
     if (hi == HullStatus::kOk) {
@@ -207,12 +255,24 @@ RegionStatus compute_projection_region(const RegionSettings& settings, BalanceDa
     const double h = d.dot(c);
     HullStatus ho = HullStatus::kInside;
     if (h - d.dot(x_in) > 0.0) ho = hull_add_point(outer, dual_point(d, h), outer_hint);
+    clock.stop(&out.stats.update_us);
     if (ho != HullStatus::kOk && ho != HullStatus::kInside)
       return ho == HullStatus::kCapacityExceeded ? RegionStatus::kCapacityExceeded
                                                  : RegionStatus::kSolverFailure;
     if (hi == HullStatus::kInside && ho == HullStatus::kInside) {
       // Neither polytope moved: this face is a face of the region within the hulls' eps.
       data.support_value[best] = 0.0;
+      if (by_volume) vol.cut_volume[best] = 0.0;
+    }
+    if (by_volume && ho == HullStatus::kOk) {
+      // Only the faces the removed part of the outer polytope reaches beyond change volume.
+      clock.start();
+      for (int f = 0; f < inner.face_slots_used; ++f) {
+        if (!inner.faces[f].alive || vol.cut_inner_gen[f] != inner.faces[f].generation) continue;
+        if (outer_change_reaches(outer, x_in, inner.faces[f].normal, inner.faces[f].offset))
+          vol.cut_inner_gen[f] = 0;
+      }
+      clock.stop(&out.stats.measure_us);
     }
   }
   out.stats.iterations = iterations;

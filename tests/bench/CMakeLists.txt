@@ -22,3 +22,7 @@ if(TARGET firmware_backend)
   target_link_libraries(record_contact_sets PRIVATE firmware_backend)
   tool_target_options(record_contact_sets)
 endif()
+
+add_executable(paper_table1 paper_table1.cpp)
+target_link_libraries(paper_table1 PRIVATE balance)
+tool_target_options(paper_table1)

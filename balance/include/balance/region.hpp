@@ -33,6 +33,15 @@ enum class DirectionRule : std::uint8_t {
                       // above tolerance, else the paper's rule (keeps LP warm starts local)
 };
 
+// How the projection method measures the gap between its inner and outer polytopes (the next
+// direction, and the stopping measure with stop_on_measure).
+enum class ProjectionMeasure : std::uint8_t {
+  kSupportFunction,  // the paper: support function s_i per inner face; measure sum s_i A_i / 3
+  kVolume,  // Audren et al. (the paper's Table I baseline): the outer volume each inner face cuts
+            // off; the largest one's face is next (direction_rule ignored); measure
+            // V(outer) - V(inner)
+};
+
 struct RegionSettings {
   // Exact method: Hausdorff tolerance of each cross-section (m). Projection: the largest
   // support gap s_i left between inner and outer polytopes (m), unless stop_on_measure.
@@ -45,6 +54,11 @@ struct RegionSettings {
   // only.
   bool warm_start = false;
   DirectionRule direction_rule = DirectionRule::kNewestFacesFirst;
+  ProjectionMeasure measure = ProjectionMeasure::kSupportFunction;
+  // Projection: when set, the phases of the iterations are timed with this clock (microseconds,
+  // any epoch; the caller picks wall or CPU time) into stats. For benchmarks: never used for a
+  // decision.
+  double (*phase_clock_us)() = nullptr;
 };
 
 struct RegionStats {
@@ -55,6 +69,11 @@ struct RegionStats {
   double measure = 0.0;            // projection: sum s_i A_i / 3 (m^3); exact: 0 (within tolerance)
   double max_support_gap_m = 0.0;  // projection: max s_i; exact: the tolerance used
   double time_us = 0.0;            // filled by callers that time it (not used for any decision)
+  // Projection with phase_clock_us: the paper's Table I rows. solve: the LPs; measure: the support
+  // functions or cut-off volumes and the stopping measure; update: the inner and outer hulls.
+  double solve_us = 0.0;
+  double measure_us = 0.0;
+  double update_us = 0.0;
 };
 
 // V- and H-representation. At the compiled capacities a Region is about 440 KB: allocate it
