@@ -26,3 +26,16 @@ endif()
 add_executable(paper_table1 paper_table1.cpp)
 target_link_libraries(paper_table1 PRIVATE balance)
 tool_target_options(paper_table1)
+
+# The library again with 64 friction sides (capacity.hpp, BALANCE_MAX_FRICTION_SIDES), only for
+# the linearization figure's 64-sided reference region; never linked with `balance` itself.
+get_target_property(_balance_sources balance SOURCES)
+list(TRANSFORM _balance_sources PREPEND ${PROJECT_SOURCE_DIR}/balance/)
+add_library(balance_cones64 STATIC EXCLUDE_FROM_ALL ${_balance_sources})
+target_include_directories(balance_cones64 PUBLIC ${PROJECT_SOURCE_DIR}/balance/include)
+target_compile_definitions(balance_cones64 PUBLIC BALANCE_MAX_FRICTION_SIDES=64)
+target_link_libraries(balance_cones64 PUBLIC Eigen3::Eigen Threads::Threads)
+rt_target_options(balance_cones64)
+add_executable(paper_linearization paper_linearization.cpp)
+target_link_libraries(paper_linearization PRIVATE balance_cones64)
+tool_target_options(paper_linearization)

@@ -7,7 +7,14 @@ namespace balance {
 inline constexpr int kMaxContactPoints = 32;
 inline constexpr int kMaxAccelerations = 8;
 inline constexpr int kMinFrictionSides = 3;
+// BALANCE_MAX_FRICTION_SIDES: a wider build for studies only (tests/bench links a copy of the
+// library with 64 sides for the paper's linearization figure); never mix two widths in one
+// program.
+#ifdef BALANCE_MAX_FRICTION_SIDES
+inline constexpr int kMaxFrictionSides = BALANCE_MAX_FRICTION_SIDES;
+#else
 inline constexpr int kMaxFrictionSides = 16;
+#endif
 inline constexpr int kDefaultFrictionSides = 8;
 inline constexpr int kMaxComBoundRows = 16;
 
