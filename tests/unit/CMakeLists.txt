@@ -67,6 +67,11 @@ else()
   balance_add_test(test_convex_hull3 SOURCES test_convex_hull3.cpp LABELS unit)
 endif()
 
+# The projection method's volume measure (internal): analytic volumes and Monte Carlo.
+balance_add_test(test_projection_volume_measure SOURCES test_projection_volume_measure.cpp
+                 LABELS unit)
+target_include_directories(test_projection_volume_measure PRIVATE ${PROJECT_SOURCE_DIR}/balance/src)
+
 # Queries, contact ramps, the worker thread and its triple buffers.
 if(TARGET alloc_counter)
   balance_add_test(test_region_runtime SOURCES test_region_runtime.cpp LIBS alloc_counter
