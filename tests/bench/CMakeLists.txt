@@ -26,6 +26,14 @@ endif()
 add_executable(paper_table1 paper_table1.cpp)
 target_link_libraries(paper_table1 PRIVATE balance)
 tool_target_options(paper_table1)
+# One set per point count: well-formed output, projection volumes against the exact method.
+find_program(BALANCE_BENCH_PYTHON NAMES python3 REQUIRED)
+add_test(NAME paper_table1_check
+  COMMAND ${BALANCE_BENCH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_paper_table1.py
+          $<TARGET_FILE:paper_table1> ${CMAKE_CURRENT_SOURCE_DIR}/data/push_box_contact_sets.bin
+          ${CMAKE_CURRENT_BINARY_DIR}/paper_table1_check)
+set_tests_properties(paper_table1_check PROPERTIES LABELS "bench:paper" TIMEOUT 120)
+balance_test_programs("bench:paper" paper_table1)
 
 # The library again with 64 friction sides (capacity.hpp, BALANCE_MAX_FRICTION_SIDES), only for
 # the linearization figure's 64-sided reference region; never linked with `balance` itself.
@@ -36,6 +44,6 @@ target_include_directories(balance_cones64 PUBLIC ${PROJECT_SOURCE_DIR}/balance/
 target_compile_definitions(balance_cones64 PUBLIC BALANCE_MAX_FRICTION_SIDES=64)
 target_link_libraries(balance_cones64 PUBLIC Eigen3::Eigen Threads::Threads)
 rt_target_options(balance_cones64)
-add_executable(paper_linearization paper_linearization.cpp)
+add_executable(paper_linearization EXCLUDE_FROM_ALL paper_linearization.cpp)
 target_link_libraries(paper_linearization PRIVATE balance_cones64)
 tool_target_options(paper_linearization)
