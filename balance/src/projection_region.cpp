@@ -4,7 +4,8 @@
 // outer vertex); the stopping measure is sum_i s_i A_i / 3 (or max s_i); the inner polytope
 // (hull of support points) grows by an incremental hull insertion started from the search
 // face; the outer polytope (intersection of support half-spaces) is cut by plane insertion in
-// the dual hull, started from the support point's dual face.
+// the dual hull, started from the support point's dual face. ProjectionMeasure::kVolume swaps
+// the measure for the outer volume each inner face cuts off (projection_volume_measure.hpp).
 #include <Eigen/Geometry>
 #include <cmath>
 

@@ -5,12 +5,19 @@
 //   projection, volume      the same with Audren et al.'s measure (outer volume cut off by each
 //                           inner face; measure V(outer) - V(inner)), the paper's baseline
 //   exact                   our method 4 (total only: it has no such phases)
-// Each set is computed --repeat times per method; a set's time is its median run (wall clock,
-// steady_clock: a benchmark, not a test), and a table cell is the median over the sets with
-// that number of points. Writes <out>/table1.md, <out>/table1.csv and <out>/table1_sets.csv
-// (one row per set and method: times, iterations, LP solves, volume).
+// Each set is computed --repeat times per method; a set's time is its median run (the thread's
+// CPU time by default, or the wall clock: a benchmark, not a test; the phases are timed inside
+// the library with the same clock, RegionSettings::phase_clock_us), and a table cell is the
+// median over the sets with that number of points. Writes <out>/table1.md, <out>/table1.csv and
+// <out>/table1_sets.csv (one row per set and method: times, iterations, LP solves, volume).
 //   paper_table1 SETS.bin --out DIR [--repeat R] [--per-count N] [--accelerations paper|logged]
 //                [--tolerance M] [--measure-tolerance M3] [--exact-tolerance M]
+//                [--clock cpu|wall] [--direction-rule newest|paper]
+// Defaults: gap tolerance 1 mm for both projections (each stops when every inner face is within
+// 1 mm of the outer polytope; --measure-tolerance stops each on its own measure instead),
+// 10 um for the exact method, the paper's 8 CoM accelerations, thread CPU time, and the
+// library's default direction rule for the support variant (newest faces first; "paper": the
+// global largest support function). The volume variant always takes the largest cut-off volume.
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -52,13 +59,14 @@ struct Options {
   bool paper_accelerations = true;
   double tolerance_m = 1e-3, measure_tolerance_m3 = 0.0, exact_tolerance_m = 1e-5;
   bool wall_clock = false;  // default: the thread's CPU time
+  balance::DirectionRule direction_rule = balance::DirectionRule::kNewestFacesFirst;
 };
 
 int usage(const char* argv0) {
   std::fprintf(stderr,
                "usage: %s SETS.bin --out DIR [--repeat R] [--per-count N] "
                "[--accelerations paper|logged] [--tolerance M] [--measure-tolerance M3] "
-               "[--exact-tolerance M] [--clock cpu|wall]\n",
+               "[--exact-tolerance M] [--clock cpu|wall] [--direction-rule newest|paper]\n",
                argv0);
   return 2;
 }
@@ -81,6 +89,11 @@ bool parse(int argc, char** argv, Options* o) {
       const std::string v = argv[++i];
       if (v != "cpu" && v != "wall") return false;
       o->wall_clock = v == "wall";
+    } else if (a == "--direction-rule" && has_value) {
+      const std::string v = argv[++i];
+      if (v != "paper" && v != "newest") return false;
+      o->direction_rule = v == "paper" ? balance::DirectionRule::kLargestGap
+                                       : balance::DirectionRule::kNewestFacesFirst;
     } else if (a == "--tolerance" && has_value) {
       o->tolerance_m = std::atof(argv[++i]);
     } else if (a == "--measure-tolerance" && has_value) {
@@ -141,6 +154,7 @@ int main(int argc, char** argv) {
       balance::RegionSettings rs;
       rs.measure = kMethods[m].measure;
       rs.phase_clock_us = clock_us;
+      rs.direction_rule = opt.direction_rule;
       if (kMethods[m].method == balance::RegionMethod::kExact) {
         rs.tolerance_m = opt.exact_tolerance_m;
       } else {

@@ -89,6 +89,21 @@ TEST(RegionNoAlloc, NoAllocationWithoutWarmUpNorOnErrors) {
   }
 }
 
+// The projection method with the volume measure (the paper's Table I baseline).
+TEST(RegionNoAlloc, ProjectionWithTheVolumeMeasureDoesNotAllocate) {
+  const BalanceProblem p = seventeen_point_stance();
+  BalanceDataPtr data = make_balance_data();
+  ASSERT_TRUE(data);
+  auto out = std::make_unique<Region>();
+  RegionSettings s;
+  s.tolerance_m = 1e-3;
+  s.measure = balance::ProjectionMeasure::kVolume;
+  const Measured r = measure(p, RegionMethod::kProjection, s, *data, *out);
+  EXPECT_EQ(r.status, RegionStatus::kOk);
+  EXPECT_EQ(r.allocations, 0u) << r.report;
+  EXPECT_EQ(r.eigen_failures, 0) << "Eigen wanted to allocate";
+}
+
 TEST(RegionNoAlloc, TheHookSeesAnAllocation) {
   // The measurement can fail: an allocation inside the guard is counted.
   AllocationGuard guard;
