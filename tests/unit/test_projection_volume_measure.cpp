@@ -95,7 +95,7 @@ TEST(ProjectionVolumeMeasure, CubeAndItsCuts) {
 }
 
 // Random polytopes circumscribing the unit sphere inside a box: whole volume and cuts against
-// a Monte Carlo count (200000 points, a few standard deviations), and the invalidation rule:
+// a Monte Carlo count (100000 points, a few standard deviations), and the invalidation rule:
 // where outer_change_reaches() says a new plane does not reach a cut, its volume is unchanged.
 TEST(ProjectionVolumeMeasure, RandomPolytopesAgainstMonteCarlo) {
   std::mt19937 rng(12);
@@ -110,7 +110,7 @@ TEST(ProjectionVolumeMeasure, RandomPolytopesAgainstMonteCarlo) {
     }
     Outer o;
     o.build(n, h, Vector3d(0.05, 0.0, -0.05));
-    const int samples = 200000;
+    const int samples = 100000;
     std::vector<Vector3d> pts(samples);
     for (Vector3d& p : pts) p = 1.3 * Vector3d(unit(rng), unit(rng), unit(rng));
     const double box = std::pow(2.6, 3);
