@@ -1,10 +1,10 @@
 #include "firmware/cli_options.hpp"
 
 #include <array>
-#include <cerrno>
-#include <cmath>
-#include <cstdlib>
 #include <filesystem>
+#include <program_cli.hpp>
+#include <utility>
+#include <vector>
 
 namespace firmware {
 namespace {
@@ -20,22 +20,116 @@ constexpr ScenarioName kScenarioNames[] = {
     {ScenarioId::kBoxPushLight, "push-light-box", "3"},
 };
 
-// The whole string is one finite number (strtod alone accepts "1x", "nan", "inf").
-bool parse_number(const std::string& s, double* out) {
-  if (s.empty()) return false;
-  char* end = nullptr;
-  errno = 0;
-  const double v = std::strtod(s.c_str(), &end);
-  if (end != s.c_str() + s.size() || errno == ERANGE || !std::isfinite(v)) return false;
-  *out = v;
-  return true;
-}
-
 bool ends_with(std::string_view s, std::string_view suffix) {
   return s.size() >= suffix.size() && s.substr(s.size() - suffix.size()) == suffix;
 }
 
-CliResult error(CliStatus status, std::string message) { return {status, std::move(message)}; }
+// "A B C D" or "A,B,C,D": four names shorter than IFNAMSIZ.
+void parse_interfaces(const std::string& value, std::array<std::string, 4>& out) {
+  const std::string flag = "--can-ifaces";
+  program_cli::require_value(flag, value);
+  std::array<std::string, 4> names;
+  std::size_t n = 0, pos = 0;
+  while (pos < value.size()) {
+    const std::size_t start = value.find_first_not_of(" ,", pos);
+    if (start == std::string::npos) break;
+    const std::size_t end = value.find_first_of(" ,", start);
+    if (n == names.size()) throw program_cli::bad_value(flag, value, "four interface names");
+    names[n++] = value.substr(start, end == std::string::npos ? end : end - start);
+    pos = end == std::string::npos ? value.size() : end;
+  }
+  if (n != names.size()) throw program_cli::bad_value(flag, value, "four interface names");
+  for (const std::string& name : names)
+    if (name.size() >= 16)
+      throw program_cli::bad_value(flag, value, "interface names shorter than 16 characters");
+  out = names;
+}
+
+constexpr const char* kFooter =
+    "A value follows its flag or comes after '=' (--scenario=push-box); a flag given twice\n"
+    "keeps the last value. --log DIR puts the log in DIR/<scenario>.csv (region snapshots\n"
+    "next to it); a value ending in .csv is the log file itself.\n"
+    "Ctrl-C (SIGINT) or SIGTERM ends a run early: the log is flushed, the summary printed and\n"
+    "written (outcome \"interrupted\").\n"
+    "Exit codes: 0 the scenario completed; 1 a fault or failure (a detected fault ends after\n"
+    "the safe behaviour, the summary is still written); 2 bad arguments (also an output place\n"
+    "that cannot be created); 130 interrupted by SIGINT, 143 by SIGTERM.";
+
+// What the flags write besides `options` (the log's name depends on the scenario, which may
+// come after --log).
+struct Pending {
+  std::string log_value;
+  bool bus_budget = false;
+};
+
+// The option table: one line per flag.
+void declare(CLI::App& app, CliOptions& o, Pending& p) {
+  using program_cli::add_choice;
+  using program_cli::add_number;
+  using program_cli::add_switch;
+  using program_cli::add_text;
+  using program_cli::non_negative;
+  using program_cli::positive;
+  LoopConfig& l = o.loop;
+  program_cli::configure(app, "hrp4-controller", kFooter);
+  app.description(
+      "Runs one of the paper's experiments through the 5 ms control loop and prints a summary.");
+  add_choice(app, "--backend", l.backend, {{"sim", Backend::kSim}, {"can", Backend::kCan}},
+             "HAL backend: the ODE simulation in this process (default) or the SocketCAN "
+             "master (hal/can) on four buses");
+  app.add_option_function<std::string>(
+         "--can-ifaces", [&l](const std::string& v) { parse_interfaces(v, l.can_interfaces); },
+         "the CAN backend's four interfaces (default \"vcan0 vcan1 vcan2 vcan3\")")
+      ->type_name("\"A B C D\"");
+  add_choice(app, "--scenario", l.scenario,
+             {{"force-regulation", ScenarioId::kHandForce},
+              {"push-box", ScenarioId::kBoxPush},
+              {"push-light-box", ScenarioId::kBoxPushLight},
+              {"1", ScenarioId::kHandForce},
+              {"2", ScenarioId::kBoxPush},
+              {"3", ScenarioId::kBoxPushLight}},
+             "force-regulation (1), push-box (2, default: 12.5 kg box), push-light-box (3: "
+             "7.5 kg box)",
+             {"force-regulation", "push-box", "push-light-box", "1", "2", "3"});
+  add_text(app, "--log", p.log_value,
+           "log to DIR/<scenario>.csv, region snapshots next to it (default out/)", "DIR");
+  add_switch(app, "--plots", o.plots,
+             "after the run, plot the log into DIR (scripts/plot-log.py, matplotlib)");
+  add_text(app, "--summary", o.summary_path, "write the summary as JSON to FILE", "FILE");
+  add_switch(app, "--realtime", l.realtime, "pace the loop to the wall clock (5 ms deadlines)");
+  add_choice(app, "--region", l.region_mode,
+             {{"worker", RegionMode::kWorker}, {"inline", RegionMode::kInline}},
+             "balance region on a worker thread (default) or in the tick");
+  add_number(app, "--duration-s", l.duration_cap_s, "stop after S s of controller time", positive())
+      ->type_name("S");
+  add_number(app, "--servo-kp-per-effort", l.servo_stiffness_per_effort,
+             "sim servo Kp_j = K x effort_j in 1/rad (0: rigid; default 100)", non_negative())
+      ->type_name("K");
+  add_number(app, "--admittance", l.scenario_settings.admittance_mps_per_N,
+             "force admittance in m/s/N (default 5e-4)", positive())
+      ->type_name("A");
+  add_switch(app, "--no-com-admittance", l.com_admittance,
+             "without the CoM admittance task (paper, section IV-B)", false);
+  add_number(app, "--com-admittance-gain", l.scenario_settings.com_admittance_gain,
+             "its k_ad (default 1)", positive())
+      ->type_name("K");
+  add_switch(app, "--bus-budget", p.bus_budget,
+             "print the CAN buses' worst-case load per 5 ms cycle and exit");
+}
+
+CliStatus status_of(program_cli::ErrorKind kind) {
+  switch (kind) {
+    case program_cli::ErrorKind::kUnknownOption:
+      return CliStatus::kUnknownOption;
+    case program_cli::ErrorKind::kMissingValue:
+      return CliStatus::kMissingValue;
+    case program_cli::ErrorKind::kUnexpectedValue:
+      return CliStatus::kUnexpectedValue;
+    case program_cli::ErrorKind::kBadValue:
+      break;
+  }
+  return CliStatus::kBadValue;
+}
 
 }  // namespace
 
@@ -45,6 +139,8 @@ const char* to_string(CliStatus status) {
       return "ok";
     case CliStatus::kHelp:
       return "help";
+    case CliStatus::kVersion:
+      return "version";
     case CliStatus::kBusBudget:
       return "bus budget";
     case CliStatus::kUnknownOption:
@@ -86,148 +182,40 @@ const char* backend_name(Backend backend) {
 }
 
 std::string usage_text() {
-  return "Usage: hrp4-controller [options]\n"
-         "Runs one of the paper's experiments through the 5 ms control loop and prints a "
-         "summary.\n"
-         "  --backend sim|can        HAL backend: the ODE simulation in this process (default)\n"
-         "                           or the SocketCAN master (hal/can) on four buses\n"
-         "  --can-ifaces \"A B C D\"  the CAN backend's interfaces (default vcan0 .. vcan3)\n"
-         "  --scenario NAME          force-regulation (1), push-box (2, default: 12.5 kg box),\n"
-         "                           push-light-box (3: 7.5 kg box)\n"
-         "  --log DIR                log to DIR/<scenario>.csv, region snapshots next to it\n"
-         "                           (default out/; a value ending in .csv is the file itself)\n"
-         "  --plots                  after the run, plot the log into DIR "
-         "(scripts/plot-log.py, matplotlib)\n"
-         "  --summary FILE           write the summary as JSON to FILE\n"
-         "  --realtime               pace the loop to the wall clock (5 ms deadlines)\n"
-         "  --region worker|inline   balance region on a worker thread (default) or in the tick\n"
-         "  --duration-s S           stop after S s of controller time (S > 0)\n"
-         "  --servo-kp-per-effort K  sim servo Kp_j = K x effort_j (K >= 0, 0: rigid; default "
-         "100)\n"
-         "  --admittance A           force admittance in m/s/N (A > 0, default 5e-4)\n"
-         "  --no-com-admittance      without the CoM admittance task (paper, section IV-B)\n"
-         "  --com-admittance-gain K  its k_ad (K > 0, default 1)\n"
-         "  --bus-budget             print the CAN buses' worst-case load per 5 ms cycle and exit\n"
-         "  --help                   this text\n"
-         "Exit code: 0 completed, 1 fault or failure, 2 bad arguments.\n";
+  CliOptions o;
+  Pending p;
+  CLI::App app;
+  declare(app, o, p);
+  return app.help();
+}
+
+std::string version_text() {
+  return std::string("hrp4-controller ") + program_cli::kProjectVersion;
 }
 
 CliResult parse_cli(int argc, const char* const* argv, CliOptions& options) {
-  bool log_is_file = false;
-  std::string log_value;
-  for (int i = 1; i < argc; ++i) {
-    std::string flag = argv[i];
-    std::string value;
-    bool inline_value = false;
-    if (flag.rfind("--", 0) == 0) {
-      if (const std::size_t eq = flag.find('='); eq != std::string::npos) {
-        value = flag.substr(eq + 1);
-        flag.resize(eq);
-        inline_value = true;
-      }
-    }
-
-    if (flag == "--help" || flag == "-h") {
-      if (inline_value) return error(CliStatus::kUnexpectedValue, flag + " takes no value");
+  Pending p;
+  CLI::App app;
+  declare(app, options, p);
+  const program_cli::Parsed parsed = program_cli::parse(app, argc, argv);
+  switch (parsed.action) {
+    case program_cli::Parsed::Action::kHelp:
       return {CliStatus::kHelp, {}};
-    }
-    if (flag == "--bus-budget") {
-      if (inline_value) return error(CliStatus::kUnexpectedValue, flag + " takes no value");
-      return {CliStatus::kBusBudget, {}};
-    }
-    // Switches.
-    if (flag == "--plots" || flag == "--realtime" || flag == "--no-com-admittance") {
-      if (inline_value) return error(CliStatus::kUnexpectedValue, flag + " takes no value");
-      if (flag == "--plots") options.plots = true;
-      if (flag == "--realtime") options.loop.realtime = true;
-      if (flag == "--no-com-admittance") options.loop.com_admittance = false;
-      continue;
-    }
-
-    const bool takes_value = flag == "--backend" || flag == "--can-ifaces" ||
-                             flag == "--scenario" || flag == "--log" || flag == "--summary" ||
-                             flag == "--region" || flag == "--duration-s" ||
-                             flag == "--servo-kp-per-effort" || flag == "--admittance" ||
-                             flag == "--com-admittance-gain";
-    if (!takes_value) {
-      if (flag.rfind('-', 0) == 0)
-        return error(CliStatus::kUnknownOption, "unknown option " + flag);
-      return error(CliStatus::kUnknownOption, "unexpected argument '" + flag + "'");
-    }
-    if (!inline_value) {
-      if (i + 1 >= argc) return error(CliStatus::kMissingValue, flag + " needs a value");
-      value = argv[++i];
-    }
-    if (value.empty()) return error(CliStatus::kMissingValue, flag + " needs a value");
-    const auto bad = [&](const char* what) {
-      return error(CliStatus::kBadValue, flag + " '" + value + "': " + what);
-    };
-
-    if (flag == "--backend") {
-      if (value == "sim") {
-        options.loop.backend = Backend::kSim;
-      } else if (value == "can") {
-        options.loop.backend = Backend::kCan;
-      } else {
-        return bad("expected sim or can");
-      }
-    } else if (flag == "--can-ifaces") {
-      std::array<std::string, 4> names;
-      std::size_t n = 0, pos = 0;
-      while (pos < value.size()) {
-        const std::size_t start = value.find_first_not_of(" ,", pos);
-        if (start == std::string::npos) break;
-        const std::size_t end = value.find_first_of(" ,", start);
-        if (n == names.size()) return bad("expected four interface names");
-        names[n++] = value.substr(start, end == std::string::npos ? end : end - start);
-        pos = end == std::string::npos ? value.size() : end;
-      }
-      if (n != names.size()) return bad("expected four interface names");
-      for (const std::string& name : names)
-        if (name.size() >= 16) return bad("an interface name is longer than IFNAMSIZ - 1");
-      options.loop.can_interfaces = names;
-    } else if (flag == "--scenario") {
-      if (!parse_scenario_name(value, &options.loop.scenario))
-        return bad("expected force-regulation, push-box, push-light-box (or 1, 2, 3)");
-    } else if (flag == "--log") {
-      log_value = value;
-      log_is_file = ends_with(value, ".csv");
-    } else if (flag == "--summary") {
-      options.summary_path = value;
-    } else if (flag == "--region") {
-      if (value == "worker") {
-        options.loop.region_mode = RegionMode::kWorker;
-      } else if (value == "inline") {
-        options.loop.region_mode = RegionMode::kInline;
-      } else {
-        return bad("expected worker or inline");
-      }
-    } else if (flag == "--duration-s") {
-      double v = 0.0;
-      if (!parse_number(value, &v) || !(v > 0.0)) return bad("expected a number of seconds > 0");
-      options.loop.duration_cap_s = v;
-    } else if (flag == "--servo-kp-per-effort") {
-      double v = 0.0;
-      if (!parse_number(value, &v) || !(v >= 0.0)) return bad("expected a number >= 0");
-      options.loop.servo_stiffness_per_effort = v;
-    } else if (flag == "--com-admittance-gain") {
-      double v = 0.0;
-      if (!parse_number(value, &v) || !(v > 0.0)) return bad("expected a number > 0");
-      options.loop.scenario_settings.com_admittance_gain = v;
-    } else {  // --admittance
-      double v = 0.0;
-      if (!parse_number(value, &v) || !(v > 0.0)) return bad("expected a number > 0 (m/s/N)");
-      options.loop.scenario_settings.admittance_mps_per_N = v;
-    }
+    case program_cli::Parsed::Action::kVersion:
+      return {CliStatus::kVersion, {}};
+    case program_cli::Parsed::Action::kError:
+      return {status_of(parsed.error), parsed.message};
+    case program_cli::Parsed::Action::kRun:
+      break;
   }
+  if (p.bus_budget) return {CliStatus::kBusBudget, {}};
 
-  // The log's name depends on the scenario, which may come after --log.
-  if (log_is_file) {
-    const std::filesystem::path file(log_value);
+  if (ends_with(p.log_value, ".csv")) {
+    const std::filesystem::path file(p.log_value);
     options.log_dir = file.has_parent_path() ? file.parent_path().string() : std::string(".");
-    options.loop.log_path = log_value;
+    options.loop.log_path = p.log_value;
   } else {
-    if (!log_value.empty()) options.log_dir = log_value;
+    if (!p.log_value.empty()) options.log_dir = p.log_value;
     options.loop.log_path = (std::filesystem::path(options.log_dir) /
                              (std::string(scenario_cli_name(options.loop.scenario)) + ".csv"))
                                 .string();

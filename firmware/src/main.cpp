@@ -123,6 +123,10 @@ int main(int argc, char** argv) {
     std::fputs(firmware::usage_text().c_str(), stdout);
     return 0;
   }
+  if (parsed.status == firmware::CliStatus::kVersion) {
+    std::printf("%s\n", firmware::version_text().c_str());
+    return 0;
+  }
   if (parsed.status == firmware::CliStatus::kBusBudget) {
     char table[4096];
     std::size_t written = 0;
@@ -135,8 +139,8 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (parsed.status != firmware::CliStatus::kOk) {
-    std::fprintf(stderr, "hrp4-controller: %s\n%s", parsed.message.c_str(),
-                 firmware::usage_text().c_str());
+    std::fprintf(stderr, "hrp4-controller: %s\nRun with --help for the options.\n",
+                 parsed.message.c_str());
     return 2;
   }
   const firmware::LoopConfig& config = options.loop;

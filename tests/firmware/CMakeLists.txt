@@ -21,7 +21,8 @@ endif()
 
 # hrp4-controller's command line and JSON summary (firmware_cli).
 if(TARGET firmware_cli)
-  balance_add_test(test_cli_options SOURCES test_cli_options.cpp LIBS firmware_cli LABELS unit)
+  balance_add_test(test_cli_options SOURCES test_cli_options.cpp LIBS firmware_cli program_cli
+    LABELS unit)
   # Parsed back by nlohmann::json (independent, strict); it is also what balance-region uses.
   find_package(nlohmann_json 3.2 QUIET)
   if(nlohmann_json_FOUND)

@@ -3,6 +3,7 @@
 // message that names the flag.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -133,16 +134,17 @@ TEST(CliOptions, Help) {
   EXPECT_EQ(parse({"-h"}).result.status, CliStatus::kHelp);
   EXPECT_EQ(parse({"--scenario", "1", "--help"}).result.status, CliStatus::kHelp);
   const std::string usage = usage_text();
-  for (const char* flag :
-       {"--backend", "--scenario", "--log", "--plots", "--summary", "--realtime", "--region",
-        "--duration-s", "--servo-kp-per-effort", "--admittance", "--no-com-admittance", "--help",
-        "force-regulation", "push-box", "push-light-box"})
+  for (const char* flag : {"--backend", "--scenario", "--log", "--plots", "--summary", "--realtime",
+                           "--region", "--duration-s", "--servo-kp-per-effort", "--admittance",
+                           "--no-com-admittance", "--help", "--can-ifaces", "--com-admittance-gain",
+                           "--bus-budget", "force-regulation", "push-box", "push-light-box"})
     EXPECT_NE(usage.find(flag), std::string::npos) << flag;
 }
 
 TEST(CliOptions, MissingValues) {
-  for (const char* flag : {"--backend", "--scenario", "--log", "--summary", "--region",
-                           "--duration-s", "--servo-kp-per-effort", "--admittance"}) {
+  for (const char* flag :
+       {"--backend", "--scenario", "--log", "--summary", "--region", "--duration-s",
+        "--servo-kp-per-effort", "--admittance", "--can-ifaces", "--com-admittance-gain"}) {
     Parsed p = parse({flag});
     EXPECT_EQ(p.result.status, CliStatus::kMissingValue) << flag;
     EXPECT_NE(p.result.message.find(flag), std::string::npos) << p.result.message;
@@ -165,10 +167,13 @@ TEST(CliOptions, UnknownOptions) {
 }
 
 TEST(CliOptions, SwitchesTakeNoValue) {
-  for (const char* arg : {"--plots=yes", "--realtime=1", "--no-com-admittance=true", "--help=x"}) {
+  for (const char* arg : {"--plots=yes", "--realtime=1", "--no-com-admittance=true", "--plots=true",
+                          "--bus-budget=yes", "--help=x", "--version=1"}) {
     Parsed p = parse({arg});
     EXPECT_EQ(p.result.status, CliStatus::kUnexpectedValue) << arg;
-    EXPECT_FALSE(p.result.message.empty());
+    const std::string flag = std::string(arg).substr(0, std::string(arg).find('='));
+    EXPECT_NE(p.result.message.find(flag + " takes no value"), std::string::npos)
+        << p.result.message;
   }
 }
 
@@ -205,9 +210,84 @@ TEST(CliOptions, BadValues) {
     EXPECT_NE(p.result.message.find(c[0]), std::string::npos) << p.result.message;
     EXPECT_NE(p.result.message.find("'" + c[1] + "'"), std::string::npos) << p.result.message;
   }
-  // The first error wins over later ones.
+  // With two errors, one of them is reported (CLI11 checks the values before the unknown
+  // flags, whatever their order).
   EXPECT_EQ(parse({"--duration-s", "0", "--frobnicate"}).result.status, CliStatus::kBadValue);
-  EXPECT_EQ(parse({"--frobnicate", "--duration-s", "0"}).result.status, CliStatus::kUnknownOption);
+  EXPECT_EQ(parse({"--frobnicate", "--duration-s", "0"}).result.status, CliStatus::kBadValue);
+  EXPECT_EQ(parse({"--frobnicate", "--duration-s", "1"}).result.status, CliStatus::kUnknownOption);
+}
+
+TEST(CliOptions, CanInterfaces) {
+  const std::array<std::string, 4> expected = {"can0", "can1", "can2", "can3"};
+  EXPECT_EQ(parse_ok({"--can-ifaces", "can0 can1 can2 can3"}).loop.can_interfaces, expected);
+  EXPECT_EQ(parse_ok({"--can-ifaces=can0,can1,can2,can3"}).loop.can_interfaces, expected);
+  EXPECT_EQ(parse_ok({"--can-ifaces", " can0, can1  can2,can3 "}).loop.can_interfaces, expected);
+  EXPECT_EQ(parse_ok({}).loop.can_interfaces,
+            (std::array<std::string, 4>{"vcan0", "vcan1", "vcan2", "vcan3"}));
+  for (const char* bad : {"can0 can1 can2", "a b c d e", "a b c interface-name-16", " , "}) {
+    Parsed p = parse({"--can-ifaces", bad});
+    EXPECT_EQ(p.result.status, CliStatus::kBadValue) << bad;
+    EXPECT_NE(p.result.message.find(std::string("--can-ifaces '") + bad + "'"), std::string::npos)
+        << p.result.message;
+  }
+  EXPECT_EQ(parse({"--can-ifaces", ""}).result.status, CliStatus::kMissingValue);
+}
+
+// Every value flag in both spellings ("--flag value" and "--flag=value"), and the last of two
+// values wins, for each of them.
+TEST(CliOptions, EveryFlagBothSpellings) {
+  const struct {
+    const char* flag;
+    const char* first;
+    const char* second;
+  } flags[] = {
+      {"--backend", "can", "sim"},           {"--can-ifaces", "a b c d", "e f g h"},
+      {"--scenario", "1", "push-light-box"}, {"--log", "x", "y"},
+      {"--summary", "a.json", "b.json"},     {"--region", "inline", "worker"},
+      {"--duration-s", "3", "0.5"},          {"--servo-kp-per-effort", "0", "7.25"},
+      {"--admittance", "1e-3", "2e-4"},      {"--com-admittance-gain", "2", "0.5"},
+  };
+  for (const auto& f : flags) {
+    const CliOptions a = parse_ok({f.flag, f.second});
+    const CliOptions b = parse_ok({std::string(f.flag) + "=" + f.second});
+    const CliOptions c = parse_ok({f.flag, f.first, f.flag, f.second});
+    for (const CliOptions* o : {&b, &c}) {
+      EXPECT_EQ(o->loop.backend, a.loop.backend) << f.flag;
+      EXPECT_EQ(o->loop.can_interfaces, a.loop.can_interfaces) << f.flag;
+      EXPECT_EQ(o->loop.scenario, a.loop.scenario) << f.flag;
+      EXPECT_EQ(o->loop.log_path, a.loop.log_path) << f.flag;
+      EXPECT_EQ(o->summary_path, a.summary_path) << f.flag;
+      EXPECT_EQ(o->loop.region_mode, a.loop.region_mode) << f.flag;
+      EXPECT_EQ(o->loop.duration_cap_s, a.loop.duration_cap_s) << f.flag;
+      EXPECT_EQ(o->loop.servo_stiffness_per_effort, a.loop.servo_stiffness_per_effort) << f.flag;
+      EXPECT_EQ(o->loop.scenario_settings.admittance_mps_per_N,
+                a.loop.scenario_settings.admittance_mps_per_N)
+          << f.flag;
+      EXPECT_EQ(o->loop.scenario_settings.com_admittance_gain,
+                a.loop.scenario_settings.com_admittance_gain)
+          << f.flag;
+    }
+  }
+  // The values written out: what each flag sets.
+  EXPECT_EQ(parse_ok({"--com-admittance-gain", "0.5"}).loop.scenario_settings.com_admittance_gain,
+            0.5);
+  EXPECT_EQ(parse_ok({"--servo-kp-per-effort=7.25"}).loop.servo_stiffness_per_effort, 7.25);
+  EXPECT_EQ(parse_ok({"--log=y"}).loop.log_path, "y/push-box.csv");
+}
+
+TEST(CliOptions, Version) {
+  EXPECT_EQ(parse({"--version"}).result.status, CliStatus::kVersion);
+  EXPECT_EQ(parse({"--scenario", "1", "--version"}).result.status, CliStatus::kVersion);
+  // The CMake project version (passed as HRP4_BALANCE_VERSION), "MAJOR.MINOR.PATCH".
+  EXPECT_EQ(version_text(), std::string("hrp4-controller ") + HRP4_BALANCE_VERSION);
+  EXPECT_NE(usage_text().find("--version"), std::string::npos);
+}
+
+TEST(CliOptions, HelpDocumentsExitCodesAndSignals) {
+  const std::string usage = usage_text();
+  for (const char* text : {"Exit codes:", "0 the scenario completed", "1 a fault",
+                           "2 bad arguments", "130", "SIGINT", "143", "SIGTERM"})
+    EXPECT_NE(usage.find(text), std::string::npos) << text;
 }
 
 TEST(CliOptions, BusBudgetIsAnAction) {
@@ -218,9 +298,9 @@ TEST(CliOptions, BusBudgetIsAnAction) {
 }
 
 TEST(CliOptions, StatusNames) {
-  for (CliStatus s :
-       {CliStatus::kOk, CliStatus::kHelp, CliStatus::kBusBudget, CliStatus::kUnknownOption,
-        CliStatus::kMissingValue, CliStatus::kBadValue, CliStatus::kUnexpectedValue})
+  for (CliStatus s : {CliStatus::kOk, CliStatus::kHelp, CliStatus::kVersion, CliStatus::kBusBudget,
+                      CliStatus::kUnknownOption, CliStatus::kMissingValue, CliStatus::kBadValue,
+                      CliStatus::kUnexpectedValue})
     EXPECT_STRNE(to_string(s), "unknown");
   EXPECT_STREQ(backend_name(Backend::kSim), "sim");
   EXPECT_STREQ(backend_name(Backend::kCan), "can");

@@ -5,10 +5,12 @@
 //   hrp4-controller [--backend sim|can] [--scenario force-regulation|push-box|push-light-box]
 //                   [--log DIR] [--plots] [--summary FILE] [--realtime] [--region worker|inline]
 //                   [--duration-s S] [--servo-kp-per-effort K] [--admittance A]
-//                   [--no-com-admittance] [--bus-budget] [--help]
+//                   [--no-com-admittance] [--bus-budget] [--help] [--version]
 //
-// Values follow the flag as the next argument or after '=' (--scenario=push-box). A flag given
-// twice keeps the last value. Scenario aliases: 1, 2, 3 (the paper's experiment numbers).
+// On CLI11 with the conventions of all three programs (cli/program_cli.hpp): values follow the
+// flag as the next argument or after '=' (--scenario=push-box), a flag given twice keeps the
+// last value. Scenario aliases: 1, 2, 3 (the paper's experiment numbers). The flags are the
+// table in declare() (cli_options.cpp), one line each.
 // --log DIR puts the log in DIR/<scenario>.csv (the region snapshots next to it, see
 // log_writer.hpp); a value ending in ".csv" is taken as the log file itself (the old form).
 #include <cstdint>
@@ -22,6 +24,7 @@ namespace firmware {
 enum class CliStatus : uint8_t {
   kOk,
   kHelp,             // --help / -h: print usage_text(), exit 0
+  kVersion,          // --version: print version_text(), exit 0
   kBusBudget,        // --bus-budget: print the CAN buses' worst-case load table, exit 0
   kUnknownOption,    // not a flag of this program (or a stray positional argument)
   kMissingValue,     // a flag that needs a value was the last argument, or got "--flag="
@@ -46,6 +49,8 @@ struct CliResult {
 [[nodiscard]] CliResult parse_cli(int argc, const char* const* argv, CliOptions& options);
 
 [[nodiscard]] std::string usage_text();
+// "hrp4-controller 0.1.0" (the CMake project version).
+[[nodiscard]] std::string version_text();
 
 // "force-regulation", "push-box", "push-light-box".
 [[nodiscard]] const char* scenario_cli_name(ScenarioId id);
