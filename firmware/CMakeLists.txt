@@ -50,12 +50,14 @@ if(TARGET sim_hal AND TARGET hrp4_description)
   # program_cli) and its JSON summary. Not control-path code (run before / after the loop): tool
   # flags (exceptions: CLI11 and nlohmann-json throw).
   include(${PROJECT_SOURCE_DIR}/cli/program_cli.cmake)
+  find_package(nlohmann_json 3.2 REQUIRED)
   add_library(firmware_cli
     src/cli_options.cpp
     src/summary_json.cpp
   )
   target_include_directories(firmware_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-  target_link_libraries(firmware_cli PUBLIC firmware_app PRIVATE program_cli)
+  target_link_libraries(firmware_cli PUBLIC firmware_app PRIVATE program_cli
+                        nlohmann_json::nlohmann_json)
   tool_target_options(firmware_cli)
 
   # The command-line program (argument parsing and file-system setup: tool flags). --plots runs

@@ -113,6 +113,11 @@ void declare(CLI::App& app, CliOptions& o, Pending& p) {
   add_number(app, "--com-admittance-gain", l.scenario_settings.com_admittance_gain,
              "its k_ad (default 1)", positive())
       ->type_name("K");
+  add_number(app, "--table-top-offset", l.table_top_offset_m,
+             "sim fault injection: the table top M m above its scripted height (a contact the "
+             "script expects where there is none)",
+             program_cli::closed(-0.5, 0.5))
+      ->type_name("M");
   add_switch(app, "--bus-budget", p.bus_budget,
              "print the CAN buses' worst-case load per 5 ms cycle and exit");
 }

@@ -39,6 +39,8 @@ const char* to_string(LoopStatus s) {
       return "safe stop after a detected fault";
     case LoopStatus::kWrongState:
       return "wrong state";
+    case LoopStatus::kInterrupted:
+      return "interrupted";
   }
   return "unknown";
 }
@@ -123,6 +125,7 @@ LoopStatus ControlLoop::activate() {
   if (pace_to_wall_clock() && wall_timer_.start(kPeriodNs) != hal::TimerStatus::kOnTime)
     return LoopStatus::kHalError;
   active_ = true;
+  progress_.active.store(true, std::memory_order_relaxed);
   return LoopStatus::kOk;
 }
 
@@ -170,6 +173,8 @@ LoopStatus ControlLoop::end_of_tick(const StepResult& result) {
   ++tick_;
   s.ticks = tick_;
   s.time_s = static_cast<double>(tick_) * kPeriodS;
+  progress_.ticks.store(tick_, std::memory_order_relaxed);
+  progress_.min_margin_m.store(s.min_margin_m, std::memory_order_relaxed);
   if (wt == hal::HalStatus::kFault) return on_fault();
   const LoopStatus end = step_.scenario().safe ? LoopStatus::kSafeStop : LoopStatus::kDone;
   if (result.events.done) return end;
@@ -198,6 +203,7 @@ const LoopSummary& ControlLoop::finish() {
   LoopSummary& s = recorder_.summary();
   if (finished_) return s;
   finished_ = true;
+  progress_.active.store(false, std::memory_order_relaxed);
   if (active_ || s.ticks > 0)
     s.wall_time_s = std::chrono::duration<double>(SteadyClock::now() - wall_start_).count();
   step_.stop_region_worker();
@@ -235,8 +241,13 @@ LoopStatus ControlLoop::run(const LoopConfig& config, const RobotModel& robot,
   if (st != LoopStatus::kOk) return st;
   st = activate();
   if (st != LoopStatus::kOk) return st;
+  const std::atomic<bool>* stop = config.stop_request;
   do {
     st = tick();
+    if (st == LoopStatus::kOk && stop != nullptr && stop->load(std::memory_order_relaxed)) {
+      st = LoopStatus::kInterrupted;
+      recorder_.summary().outcome = st;
+    }
   } while (st == LoopStatus::kOk);
   if (st == LoopStatus::kHalFault) hold_after_fault();
   (void)finish();

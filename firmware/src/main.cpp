@@ -1,19 +1,28 @@
 // hrp4-controller: runs one of the paper's experiments (section V) through the HAL at 5 ms,
 // prints a one-screen summary, and optionally writes it as JSON and plots the log.
 // Flags: firmware/include/firmware/cli_options.hpp (or --help).
-// Exit code: 0 completed, 1 fault or failure (configure / activate, summary not written),
-// 2 bad arguments (including a log directory or summary file that cannot be created).
+// Exit code: 0 completed, 1 fault or failure (a detected fault: after the safe behaviour, with
+// the summary; configure / activate: summary not written), 2 bad arguments (including a log
+// directory or summary file that cannot be created), 128 + signal number when SIGINT (130) or
+// SIGTERM (143) ended the run (between two ticks: log flushed, summary printed and written).
 #include <fcntl.h>
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
+#include <chrono>
+#include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <memory>
+#include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "firmware/backend_factory.hpp"
@@ -28,6 +37,77 @@ extern char** environ;
 namespace {
 
 namespace fs = std::filesystem;
+
+// Set by the signal handler, read by the loop between ticks (LoopConfig::stop_request).
+std::atomic<bool> g_stop_request{false};
+volatile sig_atomic_t g_stop_signal = 0;
+static_assert(std::atomic<bool>::is_always_lock_free);  // async-signal-safe
+
+void on_stop_signal(int sig) {
+  g_stop_signal = sig;
+  g_stop_request.store(true, std::memory_order_relaxed);
+}
+
+// SIGINT and SIGTERM end the run at the next tick; SA_RESETHAND: a second one kills as usual.
+void install_stop_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sa.sa_flags = SA_RESETHAND | SA_RESTART;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+// A one-line progress display on a terminal (stderr, only when it is one): scenario time,
+// real-time ratio and the minimum balance margin so far, rewritten twice a second with '\r'.
+class ProgressLine {
+ public:
+  ProgressLine(const firmware::LoopProgress& progress, double duration_s)
+      : progress_(progress), duration_s_(duration_s) {
+    if (isatty(STDERR_FILENO) == 1) thread_ = std::thread([this] { run(); });
+  }
+  ~ProgressLine() { stop(); }
+  ProgressLine(const ProgressLine&) = delete;
+  ProgressLine& operator=(const ProgressLine&) = delete;
+  void stop() {
+    if (!thread_.joinable()) return;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stopping_ = true;
+    }
+    wake_.notify_all();
+    thread_.join();
+    if (printed_) std::fputs("\r\033[K", stderr);  // erase the line
+  }
+
+ private:
+  void run() {
+    using Clock = std::chrono::steady_clock;
+    Clock::time_point start{};
+    std::unique_lock<std::mutex> lock(mutex_);
+    while (!wake_.wait_for(lock, std::chrono::milliseconds(500), [this] { return stopping_; })) {
+      if (!progress_.active.load(std::memory_order_relaxed)) continue;
+      if (start == Clock::time_point{}) start = Clock::now();
+      const double t_s =
+          static_cast<double>(progress_.ticks.load(std::memory_order_relaxed)) * firmware::kPeriodS;
+      const double wall_s = std::chrono::duration<double>(Clock::now() - start).count();
+      const double margin_m = progress_.min_margin_m.load(std::memory_order_relaxed);
+      char margin[32] = "-";
+      if (margin_m < 1e9) std::snprintf(margin, sizeof margin, "%.1f mm", 1e3 * margin_m);
+      std::fprintf(stderr, "\r\033[Kt %6.2f / %.2f s   realtime %5.2f x   min margin %s", t_s,
+                   duration_s_, wall_s > 0.0 ? t_s / wall_s : 0.0, margin);
+      std::fflush(stderr);
+      printed_ = true;
+    }
+  }
+  const firmware::LoopProgress& progress_;
+  double duration_s_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  bool stopping_ = false;
+  bool printed_ = false;
+  std::thread thread_;
+};
 
 // Runs argv[0] (searched on PATH when it has no '/') and waits; the exit status, or -1 if it
 // could not be started or did not exit normally. quiet: stdout and stderr to /dev/null.
@@ -143,6 +223,7 @@ int main(int argc, char** argv) {
                  parsed.message.c_str());
     return 2;
   }
+  options.loop.stop_request = &g_stop_request;
   const firmware::LoopConfig& config = options.loop;
 
   // Output places first: a typo in a path should not cost a whole run.
@@ -170,11 +251,19 @@ int main(int argc, char** argv) {
   auto loop = std::make_unique<firmware::ControlLoop>();
   firmware::LoopStatus st = firmware::load_robot_model(*robot);
   if (st == firmware::LoopStatus::kOk) st = firmware::make_backend(config, robot->model, backend);
-  if (st == firmware::LoopStatus::kOk) st = loop->run(config, *robot, backend.ports());
+  if (st == firmware::LoopStatus::kOk) {
+    install_stop_handlers();
+    ProgressLine progress(loop->progress(), config.duration_cap_s > 0.0
+                                                ? config.duration_cap_s
+                                                : firmware::scenario_duration_s(config.scenario));
+    st = loop->run(config, *robot, backend.ports());
+    progress.stop();
+  }
   firmware::LoopSummary summary = loop->summary();
   summary.outcome = st;  // configure / activate failures never reach finish()
   const bool ran = st == firmware::LoopStatus::kDone || st == firmware::LoopStatus::kHalFault ||
-                   st == firmware::LoopStatus::kSafeStop;
+                   st == firmware::LoopStatus::kSafeStop ||
+                   st == firmware::LoopStatus::kInterrupted;
   if (ran) {
     firmware::print_summary(summary, config);
     print_extra(summary);
@@ -182,7 +271,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "hrp4-controller: %s\n", firmware::to_string(st));
   }
 
-  bool ok = st == firmware::LoopStatus::kDone;
+  bool ok = st == firmware::LoopStatus::kDone || st == firmware::LoopStatus::kInterrupted;
   if (!options.summary_path.empty()) {
     if (firmware::write_summary_json(options.summary_path, summary, config)) {
       if (ran) std::printf("summary       %s\n", options.summary_path.c_str());
@@ -195,5 +284,6 @@ int main(int argc, char** argv) {
   // Plots are for people: their failure is reported but does not change the outcome.
   if (options.plots && ran) (void)plot_log(config.log_path, options.log_dir);
   std::fflush(stdout);
+  if (ok && st == firmware::LoopStatus::kInterrupted) return 128 + g_stop_signal;
   return ok ? 0 : 1;
 }

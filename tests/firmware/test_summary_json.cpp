@@ -66,8 +66,9 @@ const std::vector<std::string> kRequiredKeys = {"scenario",
 void expect_near_rel(const json& v, double expected, const std::string& what) {
   ASSERT_TRUE(v.is_number()) << what << " is " << v.dump();
   const double got = v.get<double>();
-  // %.9g: 9 significant digits.
-  EXPECT_NEAR(got, expected, 1e-8 * std::abs(expected)) << what;
+  // Full precision (the text reads back to the same double): within a few ulps of a value
+  // computed another way (0.25 - 0.1 is not the double nearest 0.15), where %.9g text was 1e-9 off.
+  EXPECT_NEAR(got, expected, 1e-15 * std::abs(expected)) << what;
 }
 
 LoopSummary known_summary() {
@@ -192,7 +193,7 @@ TEST(SummaryJson, UnmeasuredValuesAreNullAndNoFault) {
   expect_near_rel(k["min_margin_m"], -0.002, "min_margin_m");
 }
 
-TEST(SummaryJson, NineSignificantDigitsAndExtremes) {
+TEST(SummaryJson, ExactRoundTripAndExtremes) {
   LoopSummary s;
   s.time_s = 123.456789012345;
   s.wall_time_s = 1e-300;  // a ratio of 1.2e302: still a finite number
@@ -203,20 +204,30 @@ TEST(SummaryJson, NineSignificantDigitsAndExtremes) {
   expect_near_rel(j["sim_time_s"], 123.456789012345, "sim_time_s");
   expect_near_rel(j["realtime_ratio"], 123.456789012345e300, "realtime_ratio");
   EXPECT_TRUE(j["foot_slip_max_m"].is_null());
+  // Bit-exact through the text: values with 17 significant digits.
+  LoopSummary e;
+  e.min_margin_m = 0.1 + 0.2;  // 0.30000000000000004
+  e.time_s = std::nextafter(1.0, 2.0);
+  e.qp_iterations_mean = 1.0 / 3.0;
+  const json k = parse_strict(summary_json(e, LoopConfig{}));
+  EXPECT_EQ(k["min_margin_m"].get<double>(), e.min_margin_m);
+  EXPECT_EQ(k["sim_time_s"].get<double>(), e.time_s);
+  EXPECT_EQ(k["qp_iterations"]["mean"].get<double>(), e.qp_iterations_mean);
   ASSERT_TRUE(j["box_end_x_m"].is_number());
   EXPECT_GE(j["box_end_x_m"].get<double>(), 0.0);
 }
 
 TEST(SummaryJson, OutcomeTokensAreDistinct) {
   std::set<std::string> tokens;
-  for (int i = 0; i <= static_cast<int>(LoopStatus::kWrongState); ++i) {
+  for (int i = 0; i <= static_cast<int>(LoopStatus::kInterrupted); ++i) {
     const std::string t = outcome_token(static_cast<LoopStatus>(i));
     EXPECT_NE(t, "unknown") << i;
     EXPECT_EQ(t.find(' '), std::string::npos) << t;
     tokens.insert(t);
   }
-  EXPECT_EQ(tokens.size(), static_cast<std::size_t>(LoopStatus::kWrongState) + 1);
+  EXPECT_EQ(tokens.size(), static_cast<std::size_t>(LoopStatus::kInterrupted) + 1);
   EXPECT_STREQ(outcome_token(LoopStatus::kDone), "completed");
+  EXPECT_STREQ(outcome_token(LoopStatus::kInterrupted), "interrupted");
 }
 
 TEST(SummaryJson, WritesTheFile) {

@@ -12,6 +12,7 @@
 // simulation backend only: log and summary, never the control); hal.wait_for_tick(deadline).
 // On a controller failure the command holds (the controller's safe hold); on a HAL fault the
 // loop deactivates the HAL and stops with the fault reported.
+#include <atomic>
 #include <cstdint>
 #include <memory>
 
@@ -29,6 +30,16 @@
 #include "hal/robot_hal.hpp"
 
 namespace firmware {
+
+// What another thread may read while the loop runs (a progress display): relaxed atomics,
+// stored once per tick, lock-free.
+struct LoopProgress {
+  std::atomic<uint64_t> ticks{0};
+  std::atomic<double> min_margin_m{1e9};  // 1e9: no region yet
+  std::atomic<bool> active{false};
+};
+static_assert(std::atomic<uint64_t>::is_always_lock_free &&
+              std::atomic<double>::is_always_lock_free && std::atomic<bool>::is_always_lock_free);
 
 class ControlLoop {
  public:
@@ -52,6 +63,8 @@ class ControlLoop {
   [[nodiscard]] const ControlStep& step() const { return step_; }
   [[nodiscard]] const LogRecord& last_record() const { return record_; }
   [[nodiscard]] const LoopSummary& summary() const { return recorder_.summary(); }
+  // Safe to read from any thread during run().
+  [[nodiscard]] const LoopProgress& progress() const { return progress_; }
   [[nodiscard]] hal::RobotHal& robot_hal() { return *backend_.hal; }
   [[nodiscard]] const wbc::ControllerInput& input() const { return step_.input(); }
   [[nodiscard]] const wbc::ControllerOutput& output() const { return step_.output(); }
@@ -90,12 +103,13 @@ class ControlLoop {
   GroundTruthTracker ground_truth_;
   // Run.
   int64_t deadline_ns_ = 0;
-  hal::PerfCounters perf_;         // the tick's cycles and instructions, where the machine has them
+  hal::PerfCounters perf_;  // the tick's cycles and instructions, where the machine has them
   hal::PerfSample perf_start_;
   hal::DeadlineTimer wall_timer_;  // --realtime: absolute 5 ms deadlines on CLOCK_MONOTONIC
   uint64_t tick_ = 0;
   SteadyClock::time_point wall_start_{};
   SteadyClock::time_point tick_start_{};
+  LoopProgress progress_;
 };
 
 }  // namespace firmware

@@ -2,6 +2,7 @@
 // What the control loop is asked to run (LoopConfig: scenario, backend, region mode, log,
 // test hooks) and how a run ends (LoopStatus). Plain data, no backend.
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <string>
 
@@ -31,6 +32,7 @@ enum class LoopStatus : uint8_t {
   kLogError,         // the log writer did not start
   kSafeStop,         // the input monitor detected a fault; the safe behaviour ran to its end
   kWrongState,
+  kInterrupted,  // LoopConfig::stop_request was raised (SIGINT / SIGTERM): ended between ticks
 };
 [[nodiscard]] const char* to_string(LoopStatus status);
 
@@ -62,6 +64,9 @@ struct LoopConfig {
   // submitted (lock-step: the loop waits for it if the worker is late; realtime: it keeps
   // the previous region and counts a late one), so runs are reproducible bit for bit.
   int region_latency_ticks = 4;
+  // Raised from outside (a signal handler: lock-free, async-signal-safe), read between ticks:
+  // the loop then ends with kInterrupted, the log flushed and the summary filled. nullptr: never.
+  const std::atomic<bool>* stop_request = nullptr;
 };
 
 }  // namespace firmware

@@ -12,11 +12,13 @@
 //    "log_path", "log_records_dropped",
 //    "fault": null | {"device", "index", "reason", "time_s", "detail"}}
 //
-// Numbers are written with %.9g; NaN and infinities as null (JSON has neither). So are values
+// Written with nlohmann-json: numbers as the shortest text that reads back to the same double
+// (integers as integers); NaN and infinities as null (JSON has neither). So are values
 // that were never measured: a hand's force error with no regulated tick, min_margin_m with no
 // region, base_height_min_m with no tick, realtime_ratio with no wall time.
-// "outcome" is a stable token: ok, completed, hal_fault, model_error, sim_error, hal_error,
-// estimator_error, controller_error, region_error, log_error, backend_unavailable, wrong_state.
+// "outcome" is a stable token: ok, completed, hal_fault, safe_stop, model_error, sim_error,
+// hal_error, estimator_error, controller_error, region_error, log_error, wrong_state,
+// interrupted (SIGINT / SIGTERM).
 #include <string>
 
 #include "firmware/loop_config.hpp"
