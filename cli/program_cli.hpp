@@ -15,6 +15,7 @@
 //   program_cli::add_choice(app, "--backend", o.backend, {{"sim", kSim}, {"can", kCan}}, "...");
 //   program_cli::add_text(app, "--summary", o.summary_path, "write the summary to FILE");
 //   program_cli::add_switch(app, "--plots", o.plots, "plot the log after the run");
+// An old spelling kept as a deprecated alias: "--can-ifaces,--ifaces" (the first is shown).
 #include <CLI/CLI.hpp>
 #include <cerrno>
 #include <cmath>
@@ -201,6 +202,28 @@ CLI::Option* add_choice(CLI::App& app, const std::string& names, T& target,
           },
           help)
       ->type_name(list);
+}
+
+// A flag that may be given several times (each value kept, in order): `each` gets every value
+// and throws bad_value() for a bad one.
+template <class Each>
+CLI::Option* add_repeated(CLI::App& app, const std::string& names, Each each,
+                          const std::string& help, const std::string& type = "SPEC") {
+  const std::string flag = first_name(names);
+  return app
+      .add_option_function<std::vector<std::string>>(
+          names,
+          [flag, each](const std::vector<std::string>& values) {
+            for (const std::string& v : values) {
+              require_value(flag, v);
+              each(flag, v);
+            }
+          },
+          help)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+      ->allow_extra_args(false)
+      ->expected(1)
+      ->type_name(type);
 }
 
 // A switch: sets target to `value`; "--switch=anything" is an error.

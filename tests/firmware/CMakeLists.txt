@@ -67,6 +67,27 @@ if(TARGET hrp4-controller)
       CHECK ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_controller_summary.py
             ${work}/s.json --scenario force-regulation --ticks 200 --log-dir ${work} --plots)
   endif()
+  if(Python3_Interpreter_FOUND)
+    # Ctrl-C and SIGTERM end a run between two ticks: exit 130 / 143, the summary written
+    # (outcome interrupted), every tick in the flushed log. About 1 s of simulation each.
+    foreach(sig SIGINT SIGTERM)
+      add_test(NAME cli_controller_interrupt_${sig}
+        COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_interrupt.py
+                $<TARGET_FILE:hrp4-controller> ${CTRL_OUT}/interrupt_${sig} ${sig})
+      set_tests_properties(cli_controller_interrupt_${sig} PROPERTIES LABELS cli)
+    endforeach()
+    # A detected fault (the table 3 cm lower than the script expects: the right palm never
+    # meets it): the safe behaviour runs to its end, exit 1, the summary says why. About 12 s
+    # of simulation: label slow.
+    set(work ${CTRL_OUT}/detected_fault)
+    controller_cli_test(detected_fault RC 1 WORK ${work}
+      ARGS --scenario force-regulation --table-top-offset -0.03 --log ${work}
+           --summary ${work}/s.json
+      STDOUT "outcome +safe stop after a detected fault.*summary +${work}/s.json"
+      CHECK ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_fault_summary.py
+            ${work}/s.json contact_lost)
+    set_tests_properties(cli_controller_detected_fault PROPERTIES LABELS "cli;slow")
+  endif()
   controller_cli_test(backend_can RC 1 WORK ${CTRL_OUT}/can
     ARGS --backend can --scenario 1 --duration-s 1 --log ${CTRL_OUT}/can
     STDERR "HAL \\(can backend\\) configure: ")
@@ -79,6 +100,13 @@ if(TARGET hrp4-controller)
   controller_cli_test(bad_scenario RC 2 ARGS --scenario 4 STDERR "--scenario '4'")
   controller_cli_test(bad_number RC 2 ARGS --duration-s 1s STDERR "--duration-s '1s'")
   controller_cli_test(missing_value RC 2 ARGS --scenario 1 --log STDERR "--log needs a value")
+  controller_cli_test(version RC 0 ARGS --version STDOUT "^hrp4-controller ${PROJECT_VERSION}\n$")
+  controller_cli_test(help_exit_codes RC 0 ARGS --help
+    STDOUT "Exit codes: 0 .*1 a fault.*2 bad arguments.*130 interrupted by SIGINT, 143 by SIGTERM")
+  controller_cli_test(bad_servo_number RC 2 ARGS --servo-kp-per-effort abc
+    STDERR "--servo-kp-per-effort 'abc': expected a number >= 0")
+  controller_cli_test(switch_with_value RC 2 ARGS --realtime=yes STDERR "--realtime takes no value")
+  controller_cli_test(equals_value RC 2 ARGS --scenario=9 STDERR "--scenario '9'")
   # Checked before the run: no wasted simulation.
   controller_cli_test(unwritable_summary RC 2 WORK ${CTRL_OUT}/unwritable
     ARGS --duration-s 1 --log ${CTRL_OUT}/unwritable --summary ${CTRL_OUT}/unwritable/no/s.json

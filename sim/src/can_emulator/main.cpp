@@ -2,6 +2,9 @@
 // CANopen / CiA 402 nodes on four SocketCAN buses, with the ODE physics behind them
 // (sim/README.md, "CAN joint-driver emulator"). Lock-step: one physics period per SYNC.
 // --plant kinematic: a bus-timing bench instead (drives on a test stand, no robot, no physics).
+// The command line and the JSON summary are in their own files (emulator_cli.cpp,
+// emulator_summary_json.cpp: tool flags, CLI11 and nlohmann-json throw); this file keeps the
+// real-time flags.
 #include <signal.h>
 #include <time.h>
 
@@ -14,6 +17,8 @@
 #include <string>
 #include <vector>
 
+#include "emulator_cli.hpp"
+#include "emulator_summary_json.hpp"
 #include "hal/can/batch_io.hpp"  // sendmmsg / recvmmsg: one system call per bus and direction
 #include "hal/can/socketcan_bus.hpp"
 #include "hrp4/data_dir.hpp"
@@ -35,67 +40,6 @@ hc::StaticFrameQueue<kRxCapacity> g_rx[hc::kBusCount];
 hc::StaticFrameQueue<kTxCapacity> g_tx[hc::kBusCount];
 hc::SocketCanBus g_bus[hc::kBusCount];
 Emulator g_emulator;
-
-void usage() {
-  std::fprintf(
-      stderr,
-      "usage: hrp4-joint-emulator [options]\n"
-      "  --ifaces \"A B C D\"        the four interfaces (default vcan0 vcan1 vcan2 vcan3)\n"
-      "  --iface0..--iface3 NAME    one of them\n"
-      "  --plant ode|kinematic      ode (default): the ODE simulation of the robot and its scene.\n"
-      "                             kinematic: a bus-timing bench mode, NOT a simulation: no\n"
-      "                             robot and no physics; the drives are on a test stand, each\n"
-      "                             position follows its servo target with a first-order lag\n"
-      "                             (--lag-ms), velocity its derivative, torque 0; the ankle FT\n"
-      "                             sensors read half the URDF's weight each, the wrists zero,\n"
-      "                             the IMU upright and still (for real-time runs of the bus)\n"
-      "  --lag-ms T                 kinematic plant: the lag's time constant (default 20 ms)\n"
-      "  --scene table-only|box-12.5kg|box-7.5kg   (default box-12.5kg)\n"
-      "  --urdf FILE                robot description (default the bundled HRP-4)\n"
-      "  --servo-stiffness K        servo stiffness per effort, 1/rad (default 100, as the "
-      "firmware; 0: rigid)\n"
-      "  --table-top-offset M       table height change (m)\n"
-      "  --response-delay-us N      wait N us after the physics step before the TPDO1s\n"
-      "  --cycles N                 stop after N SYNC cycles (default: until every node\n"
-      "                             is NMT-stopped, or SIGTERM / SIGINT)\n"
-      "  --summary FILE             JSON ground truth at exit\n"
-      "  --seed N                   fault injection RNG seed (default 1)\n"
-      "  --drop|--duplicate|--corrupt|--delay BUS:NODE@CYCLE | BUS:NODE%%RATE\n"
-      "                             TPDO1 faults (BUS, NODE may be '*')\n"
-      "  --kill BUS:NODE@CYCLE      the node goes silent from that cycle on\n"
-      "  --drive-fault BUS:NODE@CYCLE[:CODE]   raise a drive fault (EMCY CODE, hex)\n"
-      "  --flood BUS:FRAMES@CYCLE[+CYCLES]     high-priority frames (id 0x001) per cycle\n"
-      "  --verbose                  per-run statistics on stderr\n");
-}
-
-bool write_summary(const char* path, const sim::canemu::EmulatorSummary& s, double cycle_us_mean,
-                   double cycle_us_max) {
-  char buf[2048];
-  const int n = std::snprintf(
-      buf, sizeof buf,
-      "{\n  \"cycles\": %lld,\n  \"box_present\": %s,\n  \"box_displacement_m\": %.6f,\n"
-      "  \"base_min_height_m\": %.6f,\n  \"foot_slip_max_m\": %.6f,\n"
-      "  \"missed_commands\": %lld,\n  \"corrupt_commands\": %lld,\n  \"faults_raised\": %lld,\n"
-      "  \"sync_overruns\": %lld,\n  \"physics_fault\": %s,\n"
-      "  \"injected\": {\"dropped\": %lld, \"duplicated\": %lld, \"corrupted\": %lld, "
-      "\"delayed\": %lld, \"flood_frames\": %lld},\n"
-      "  \"cycle_cost_us\": {\"mean\": %.1f, \"max\": %.1f}\n}\n",
-      static_cast<long long>(s.cycles), s.box_present ? "true" : "false",
-      s.box_present ? s.box_end_x_m - s.box_start_x_m : 0.0,
-      std::isfinite(s.base_min_height_m) ? s.base_min_height_m : 0.0, s.foot_slip_max_m,
-      static_cast<long long>(s.missed_commands), static_cast<long long>(s.corrupt_commands),
-      static_cast<long long>(s.faults_raised), static_cast<long long>(s.sync_overruns),
-      s.physics_fault ? "true" : "false", static_cast<long long>(s.injected.dropped),
-      static_cast<long long>(s.injected.duplicated), static_cast<long long>(s.injected.corrupted),
-      static_cast<long long>(s.injected.delayed), static_cast<long long>(s.injected.flood_frames),
-      cycle_us_mean, cycle_us_max);
-  if (n <= 0 || n >= static_cast<int>(sizeof buf)) return false;
-  FILE* f = std::fopen(path, "w");
-  if (f == nullptr) return false;
-  const bool ok =
-      std::fwrite(buf, 1, static_cast<std::size_t>(n), f) == static_cast<std::size_t>(n);
-  return std::fclose(f) == 0 && ok;
-}
 
 hc::BatchIo g_batch;
 std::array<hc::CanFrame, hc::BatchIo::kMaxBatch> g_batch_frames;
@@ -136,112 +80,7 @@ void receive(int b) {
   }
 }
 
-struct Options {
-  std::array<std::string, hc::kBusCount> ifaces = {"vcan0", "vcan1", "vcan2", "vcan3"};
-  std::string scene_name = "box-12.5kg";
-  std::string urdf = hrp4::data_path("models/hrp4/hrp4.urdf");
-  std::string summary_path;
-  double stiffness = 100.0, table_offset_m = 0.0;
-  long long response_delay_us = 0, max_cycles = 0;
-  bool verbose = false;
-  bool kinematic = false;
-  double lag_ms = 20.0;
-  sim::canemu::EmulatorConfig config;
-};
-
-// One option with its value `v`; false on a bad value. `known` false: not an option of ours.
-bool parse_value(const std::string& a, const char* v, Options& o, bool& known) {
-  known = true;
-  if (a == "--ifaces") {
-    char tmp[256];
-    std::snprintf(tmp, sizeof tmp, "%s", v);
-    int n = 0;
-    for (char* t = std::strtok(tmp, " ,"); t != nullptr && n < hc::kBusCount;
-         t = std::strtok(nullptr, " ,"))
-      o.ifaces[static_cast<std::size_t>(n++)] = t;
-    return n == hc::kBusCount;
-  }
-  if (a.rfind("--iface", 0) == 0 && a.size() == 8 && a[7] >= '0' && a[7] <= '3') {
-    o.ifaces[static_cast<std::size_t>(a[7] - '0')] = v;
-    return true;
-  }
-  if (a == "--plant") {
-    const std::string p = v;
-    o.kinematic = p == "kinematic";
-    return p == "ode" || p == "kinematic";
-  }
-  if (a == "--lag-ms") {
-    o.lag_ms = std::strtod(v, nullptr);
-    return o.lag_ms > 0.0 && o.lag_ms < 10'000.0;
-  }
-  if (a == "--scene") {
-    o.scene_name = v;
-    return o.scene_name == "table-only" || o.scene_name == "box-12.5kg" ||
-           o.scene_name == "box-7.5kg";
-  }
-  if (a == "--urdf") {
-    o.urdf = v;
-  } else if (a == "--servo-stiffness") {
-    o.stiffness = std::strtod(v, nullptr);
-  } else if (a == "--table-top-offset") {
-    o.table_offset_m = std::strtod(v, nullptr);
-  } else if (a == "--response-delay-us") {
-    o.response_delay_us = std::strtoll(v, nullptr, 10);
-    return o.response_delay_us >= 0 && o.response_delay_us < 1'000'000;
-  } else if (a == "--cycles") {
-    o.max_cycles = std::strtoll(v, nullptr, 10);
-    return o.max_cycles >= 0;
-  } else if (a == "--summary") {
-    o.summary_path = v;
-  } else if (a == "--seed") {
-    o.config.faults.seed = std::strtoull(v, nullptr, 0);
-  } else if (a == "--drop" || a == "--duplicate" || a == "--corrupt" || a == "--delay") {
-    const std::string spec = a.substr(2) + ":" + v;
-    return sim::canemu::parse_frame_rule(spec.c_str(), o.config.faults);
-  } else if (a == "--kill") {
-    return sim::canemu::parse_kill(v, o.config.faults);
-  } else if (a == "--drive-fault") {
-    return sim::canemu::parse_drive_fault(v, o.config.faults);
-  } else if (a == "--flood") {
-    return sim::canemu::parse_flood(v, o.config.faults);
-  } else {
-    known = false;
-  }
-  return true;
-}
-
-// The command line into `o`; -1 to run, else the exit code (0 after --help, 2 bad arguments).
-int parse_options(int argc, char** argv, Options& o) {
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    const bool has_value = i + 1 < argc;
-    const char* v = has_value ? argv[i + 1] : "";
-    if (a == "--help" || a == "-h") {
-      usage();
-      return 0;
-    } else if (a == "--verbose") {
-      o.verbose = true;
-      continue;
-    }
-    if (!has_value) {
-      std::fprintf(stderr, "hrp4-joint-emulator: %s needs a value\n", a.c_str());
-      return 2;
-    }
-    ++i;
-    bool known = true;
-    const bool ok = parse_value(a, v, o, known);
-    if (!known) {
-      std::fprintf(stderr, "hrp4-joint-emulator: unknown option %s\n", a.c_str());
-      usage();
-      return 2;
-    }
-    if (!ok) {
-      std::fprintf(stderr, "hrp4-joint-emulator: bad value for %s: '%s'\n", a.c_str(), v);
-      return 2;
-    }
-  }
-  return -1;
-}
+using Options = sim::canemu::EmulatorOptions;
 
 // Half-sitting angle of a joint by name (0 when the posture does not name it).
 double half_sitting_rad(const char* joint) {
@@ -292,8 +131,8 @@ int build_bench(const Options& o, sim::canemu::KinematicPlantConfig& bench) {
 int build_world(const Options& o, sim::PhysicsWorld& world) {
   sim::SceneConfig scene;
   scene.urdf_path = o.urdf;
-  scene.box.enabled = o.scene_name != "table-only";
-  scene.box.mass_kg = o.scene_name == "box-7.5kg" ? 7.5 : 12.5;
+  scene.box.enabled = o.scene != sim::canemu::EmulatorScene::kTableOnly;
+  scene.box.mass_kg = o.scene == sim::canemu::EmulatorScene::kBox7_5kg ? 7.5 : 12.5;
   scene.servo.stiffness_per_effort_per_rad = o.stiffness;
   scene.table.top_z += o.table_offset_m;
   if (const sim::Status s = world.create(scene); s != sim::Status::kOk) {
@@ -406,7 +245,8 @@ int report(const Options& o, const RunCost& cost) {
                  static_cast<long long>(s.missed_commands), static_cast<long long>(s.faults_raised),
                  s.box_present ? s.box_end_x_m - s.box_start_x_m : 0.0, s.base_min_height_m,
                  s.foot_slip_max_m);
-  if (!o.summary_path.empty() && !write_summary(o.summary_path.c_str(), s, mean_us, max_us)) {
+  if (!o.summary_path.empty() &&
+      !sim::canemu::write_emulator_summary(o.summary_path, s, mean_us, max_us)) {
     std::fprintf(stderr, "hrp4-joint-emulator: cannot write %s\n", o.summary_path.c_str());
     return 6;
   }
@@ -417,7 +257,7 @@ int report(const Options& o, const RunCost& cost) {
 
 int main(int argc, char** argv) {
   Options o;
-  if (const int code = parse_options(argc, argv, o); code >= 0) return code;
+  if (const int code = sim::canemu::parse_emulator_cli(argc, argv, o); code >= 0) return code;
   static sim::PhysicsWorld world;
   sim::canemu::KinematicPlantConfig bench;
   if (const int code = o.kinematic ? build_bench(o, bench) : build_world(o, world); code != 0)
@@ -436,9 +276,10 @@ int main(int argc, char** argv) {
   sigaction(SIGINT, &sa, nullptr);
   flush_all(true);  // boot-up messages
   if (o.verbose)
-    std::fprintf(stderr, "hrp4-joint-emulator: up on %s %s %s %s (%s)\n", o.ifaces[0].c_str(),
-                 o.ifaces[1].c_str(), o.ifaces[2].c_str(), o.ifaces[3].c_str(),
-                 o.kinematic ? "kinematic bench plant, no physics" : o.scene_name.c_str());
+    std::fprintf(
+        stderr, "hrp4-joint-emulator: up on %s %s %s %s (%s)\n", o.ifaces[0].c_str(),
+        o.ifaces[1].c_str(), o.ifaces[2].c_str(), o.ifaces[3].c_str(),
+        o.kinematic ? "kinematic bench plant, no physics" : sim::canemu::scene_label(o.scene));
   RunCost cost;
   const int exit_code = serve(o, world, out, cost);
   flush_all(true);
