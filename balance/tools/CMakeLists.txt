@@ -14,6 +14,10 @@ target_link_libraries(balance_io
   PRIVATE nlohmann_json::nlohmann_json tinyxml2::tinyxml2)
 tool_target_options(balance_io)
 
+# The command line: CLI11 through program_cli (cli/program_cli.hpp, shared by the three programs);
+# the region JSON: nlohmann-json (the library balance itself depends on neither).
+include(${PROJECT_SOURCE_DIR}/cli/program_cli.cmake)
 add_executable(balance-region balance_region_main.cpp)
-target_link_libraries(balance-region PRIVATE balance_io balance)
+target_link_libraries(balance-region PRIVATE balance_io balance program_cli
+                      nlohmann_json::nlohmann_json)
 tool_target_options(balance-region)

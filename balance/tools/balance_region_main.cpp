@@ -1,5 +1,5 @@
 // balance-region: computes the CoM balance region of a contact set (JSON or stabiliplus XML)
-// and prints it as JSON. See usage() for the contract.
+// and prints it as JSON. See --help (kDescription, kFooter) for the contract.
 //
 // Exit codes: 0 ok (also an iteration limit: status "iteration_limit" and a warning),
 // 2 bad input or bad command line, 3 no equilibrium (empty or flat region), 4 solver failure
@@ -14,7 +14,9 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
+#include <program_cli.hpp>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -33,26 +35,14 @@ constexpr int kExitSolver = 4;
 
 constexpr const char* kProgram = "balance-region";
 
-void usage(std::ostream& os) {
-  os << R"(Usage: balance-region INPUT [--static] [--method projection|exact] [--tolerance T]
-                      [--max-iterations N] [--friction-sides S] [--output FILE] [--svg FILE]
+constexpr const char* kDescription =
+    "Computes the region of CoM positions from which the robot can keep its balance on the "
+    "given contacts (for every CoM acceleration of the set) and prints it as JSON.";
 
-Computes the region of CoM positions from which the robot can keep its balance on the given
-contacts (for every CoM acceleration of the set) and prints it as JSON.
-
-INPUT                 contact set, JSON or stabiliplus XML, decided by content (first non-space
-                      character '{' = JSON, '<' = XML); "-" reads standard input.
---static              static CoM polygon (2D, x-y; ignores the accelerations, needs gravity
-                      along -z).
---method M            projection | exact (default exact). Ignored with --static.
---tolerance T         tolerance in m (default 1e-5 for exact and --static, 1e-3 for projection):
-                      exact: Hausdorff tolerance of each cross-section; projection: largest
-                      support gap between inner and outer approximations.
---max-iterations N    iteration limit (default 2000).
---friction-sides S    sides of the linearised friction cones, 3..16 (overrides the file).
---output FILE         write the JSON to FILE instead of standard output.
---svg FILE            also draw the region and the contacts as an SVG picture.
---help                this text.
+constexpr const char* kFooter =
+    R"(INPUT is a contact set, JSON or stabiliplus XML, decided by content (first non-space
+character '{' = JSON, '<' = XML); "-" reads standard input. A value follows its flag or comes
+after '='; a flag given twice keeps the last value.
 
 Output: {"status": "ok"|"iteration_limit", "dimension": 2|3,
          "vertices": [[x, y(, z)], ...], "halfspaces": [[a_x, a_y(, a_z), b], ...] (a . c <= b),
@@ -80,9 +70,7 @@ JSON input (SI units; optional fields show their default):
 stabiliplus XML input: <data><robot><Mass/><NumFeet/><ContactPoint>...</robot>
   <accelerations><matrix>...</accelerations></data>, R = Rx(phi) Rz(theta) Rx(psi), normal =
   R[:,2]. Each acceleration matrix is the gravito-inertial vector v = gravity - a: we use
-  gravity (0, 0, -9.81) and a = gravity - v. CoM bounds: the default box above.
-)";
-}
+  gravity (0, 0, -9.81) and a = gravity - v. CoM bounds: the default box above.)";
 
 struct Options {
   std::string input;
@@ -92,125 +80,65 @@ struct Options {
   std::optional<double> tolerance;
   std::optional<int> max_iterations;
   std::optional<int> friction_sides;
+  double tolerance_value = 0.0;  // as parsed: the optionals above say whether they were given
+  int max_iterations_value = 0;
+  int friction_sides_value = 0;
   std::string output;
   std::string svg;
-  bool help = false;
 };
 
-struct ArgError {
-  std::string message;
-};
-
-bool parse_double_arg(const std::string& s, double* out) {
-  if (s.empty()) return false;
-  char* end = nullptr;
-  const double v = std::strtod(s.c_str(), &end);
-  if (end != s.c_str() + s.size()) return false;
-  *out = v;
-  return true;
-}
-
-bool parse_int_arg(const std::string& s, long long* out) {
-  if (s.empty()) return false;
-  char* end = nullptr;
-  errno = 0;
-  const long long v = std::strtoll(s.c_str(), &end, 10);
-  if (end != s.c_str() + s.size() || errno == ERANGE) return false;
-  *out = v;
-  return true;
-}
-
-// Returns an error message, or "" on success.
-std::string parse_args(int argc, char** argv, Options* o) {
-  bool have_input = false;
-  bool only_positional = false;
-  for (int i = 1; i < argc; ++i) {
-    std::string arg = argv[i];
-    if (only_positional || arg == "-" || arg.empty() || arg[0] != '-') {
-      if (have_input) return "more than one INPUT ('" + o->input + "' and '" + arg + "')";
-      o->input = arg;
-      have_input = true;
-      continue;
-    }
-    if (arg == "--") {
-      only_positional = true;
-      continue;
-    }
-    std::string value;
-    bool has_inline_value = false;
-    if (const std::size_t eq = arg.find('='); arg.rfind("--", 0) == 0 && eq != std::string::npos) {
-      value = arg.substr(eq + 1);
-      arg = arg.substr(0, eq);
-      has_inline_value = true;
-    }
-    auto take_value = [&](std::string* out) -> std::string {
-      if (has_inline_value) {
-        *out = value;
-        return "";
-      }
-      if (i + 1 >= argc) return arg + ": missing value";
-      *out = argv[++i];
-      return "";
-    };
-    auto no_value = [&]() -> std::string {
-      return has_inline_value ? arg + ": takes no value" : "";
-    };
-    std::string err;
-    if (arg == "--help" || arg == "-h") {
-      if (!(err = no_value()).empty()) return err;
-      o->help = true;
-    } else if (arg == "--static") {
-      if (!(err = no_value()).empty()) return err;
-      o->is_static = true;
-    } else if (arg == "--method") {
-      std::string v;
-      if (!(err = take_value(&v)).empty()) return err;
-      if (v == "exact") {
-        o->method = balance::RegionMethod::kExact;
-      } else if (v == "projection") {
-        o->method = balance::RegionMethod::kProjection;
-      } else {
-        return "--method: '" + v + "' is not one of: projection, exact";
-      }
-      o->method_name = v;
-    } else if (arg == "--tolerance") {
-      std::string v;
-      if (!(err = take_value(&v)).empty()) return err;
-      double t = 0;
-      if (!parse_double_arg(v, &t)) return "--tolerance: '" + v + "' is not a number";
-      if (!std::isfinite(t) || !(t > 0.0))
-        return "--tolerance: must be a finite number > 0 (got " + v + ")";
-      o->tolerance = t;
-    } else if (arg == "--max-iterations") {
-      std::string v;
-      if (!(err = take_value(&v)).empty()) return err;
-      long long n = 0;
-      if (!parse_int_arg(v, &n)) return "--max-iterations: '" + v + "' is not an integer";
-      if (n < 1 || n > 100000000) return "--max-iterations: " + v + " outside [1, 100000000]";
-      o->max_iterations = static_cast<int>(n);
-    } else if (arg == "--friction-sides") {
-      std::string v;
-      if (!(err = take_value(&v)).empty()) return err;
-      long long n = 0;
-      if (!parse_int_arg(v, &n)) return "--friction-sides: '" + v + "' is not an integer";
-      if (n < balance::kMinFrictionSides || n > balance::kMaxFrictionSides) {
-        return "--friction-sides: " + v + " outside [" +
-               std::to_string(balance::kMinFrictionSides) + ", " +
-               std::to_string(balance::kMaxFrictionSides) + "]";
-      }
-      o->friction_sides = static_cast<int>(n);
-    } else if (arg == "--output" || arg == "-o") {
-      if (!(err = take_value(&o->output)).empty()) return err;
-      if (o->output.empty()) return arg + ": empty file name";
-    } else if (arg == "--svg") {
-      if (!(err = take_value(&o->svg)).empty()) return err;
-      if (o->svg.empty()) return arg + ": empty file name";
-    } else {
-      return "unknown option '" + arg + "'";
-    }
+// The option table (one line per flag) and the checks CLI11 cannot express. Prints the help,
+// the version or the error: -1 to run, otherwise the exit code (0 help / version, 2 bad).
+int parse_args(int argc, char** argv, Options* o) {
+  using program_cli::add_choice;
+  using program_cli::add_number;
+  using program_cli::add_switch;
+  using program_cli::add_text;
+  CLI::App app;
+  program_cli::configure(app, kProgram, kFooter);
+  app.description(kDescription);
+  std::vector<std::string> inputs;
+  app.add_option("INPUT", inputs, "contact set: a .json or .xml file, or - (standard input)")
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  add_switch(app, "--static", o->is_static,
+             "static CoM polygon (2D, x-y; ignores the accelerations, needs gravity along -z)");
+  add_choice(app, "--method", o->method,
+             {{"projection", balance::RegionMethod::kProjection},
+              {"exact", balance::RegionMethod::kExact}},
+             "projection | exact (default exact). Ignored with --static.");
+  add_number(app, "--tolerance", o->tolerance_value,
+             "tolerance in m (default 1e-5 for exact and --static, 1e-3 for projection): exact: "
+             "Hausdorff tolerance of each cross-section; projection: largest support gap "
+             "between inner and outer approximations",
+             program_cli::positive())
+      ->type_name("T");
+  add_number(app, "--max-iterations", o->max_iterations_value, "iteration limit (default 2000)",
+             program_cli::closed(1, 100'000'000));
+  add_number(app, "--friction-sides", o->friction_sides_value,
+             "sides of the linearised friction cones (overrides the file)",
+             program_cli::closed(balance::kMinFrictionSides, balance::kMaxFrictionSides))
+      ->type_name("S");
+  add_text(app, "--output,-o", o->output, "write the JSON to FILE instead of standard output",
+           "FILE");
+  add_text(app, "--svg", o->svg, "also draw the region and the contacts as an SVG picture", "FILE");
+  const program_cli::Parsed parsed = program_cli::parse(app, argc, argv);
+  if (parsed.action != program_cli::Parsed::Action::kRun) return program_cli::report(app, parsed);
+  program_cli::Parsed check;
+  check.action = program_cli::Parsed::Action::kError;
+  if (inputs.size() > 1) {
+    check.message = "more than one INPUT ('" + inputs[0] + "' and '" + inputs[1] + "')";
+    return program_cli::report(app, check);
   }
-  if (!o->help && !have_input) return "missing INPUT (a .json or .xml contact set)";
-  return "";
+  if (inputs.empty()) {
+    check.message = "missing INPUT (a .json or .xml contact set)";
+    return program_cli::report(app, check);
+  }
+  o->input = inputs[0];
+  o->method_name = o->method == balance::RegionMethod::kExact ? "exact" : "projection";
+  if (app.count("--tolerance") > 0) o->tolerance = o->tolerance_value;
+  if (app.count("--max-iterations") > 0) o->max_iterations = o->max_iterations_value;
+  if (app.count("--friction-sides") > 0) o->friction_sides = o->friction_sides_value;
+  return -1;
 }
 
 // JSON number: shortest round-trip text; JSON has no NaN/infinity (null, which never happens
@@ -220,80 +148,84 @@ std::string num(double v) {
   return balance::io::format_number(v);
 }
 
-std::string json_string(std::string_view s) {
-  std::string out = "\"";
-  for (const char c : s) {
-    switch (c) {
-      case '"':
-        out += "\\\"";
-        break;
-      case '\\':
-        out += "\\\\";
-        break;
-      case '\n':
-        out += "\\n";
-        break;
-      case '\t':
-        out += "\\t";
-        break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof(buf), "\\u%04x", static_cast<unsigned>(c));
-          out += buf;
-        } else {
-          out.push_back(c);
-        }
+using Json = nlohmann::ordered_json;  // keys in the order written
+
+// A number, or null when it is not finite (never for a valid region).
+Json number(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
+
+// The text of j: every value encoded by nlohmann-json (numbers as the shortest text that reads
+// back to the same double); laid out one key per line and one row (a vertex, a half-space, a
+// face: an array of scalars) per line.
+void layout(const Json& j, int indent, std::string& out) {
+  const std::string pad(static_cast<std::size_t>(indent), ' ');
+  const std::string inner(static_cast<std::size_t>(indent + 2), ' ');
+  if (j.is_object()) {
+    out += '{';
+    bool first = true;
+    for (const auto& item : j.items()) {
+      out += first ? "\n" : ",\n";
+      first = false;
+      out += inner + Json(item.key()).dump() + ": ";
+      layout(item.value(), indent + 2, out);
     }
+    out += first ? "}" : "\n" + pad + "}";
+  } else if (j.is_array() && !j.empty() && j.front().is_structured()) {
+    out += '[';
+    for (std::size_t i = 0; i < j.size(); ++i) {
+      out += (i == 0 ? "\n" : ",\n") + inner;
+      layout(j[i], indent + 2, out);
+    }
+    out += "\n" + pad + "]";
+  } else if (j.is_array()) {
+    out += '[';
+    for (std::size_t i = 0; i < j.size(); ++i) out += (i == 0 ? "" : ", ") + j[i].dump();
+    out += ']';
+  } else {
+    out += j.dump(-1, ' ', false, Json::error_handler_t::replace);
   }
-  return out + "\"";
 }
 
 std::string region_json(const balance::Region& r, const std::string& status,
                         const std::string& method) {
   const bool is2d = r.dimension == 2;
-  std::string s = "{\n";
-  s += "  \"status\": " + json_string(status) + ",\n";
-  s += "  \"dimension\": " + std::to_string(r.dimension) + ",\n";
-  s += "  \"vertices\": [";
+  Json j;
+  j["status"] = status;
+  j["dimension"] = r.dimension;
+  j["vertices"] = Json::array();
   for (int i = 0; i < r.vertices.size(); ++i) {
     const Eigen::Vector3d& v = r.vertices[i];
-    s += (i == 0 ? "\n    [" : ",\n    [") + num(v.x()) + ", " + num(v.y());
-    if (!is2d) s += ", " + num(v.z());
-    s += "]";
+    Json row = {number(v.x()), number(v.y())};
+    if (!is2d) row.push_back(number(v.z()));
+    j["vertices"].push_back(std::move(row));
   }
-  s += r.vertices.empty() ? "],\n" : "\n  ],\n";
-  s += "  \"halfspaces\": [";
+  j["halfspaces"] = Json::array();
   for (int i = 0; i < r.halfspaces.size(); ++i) {
     const balance::Halfspace3& h = r.halfspaces[i];
-    s += (i == 0 ? "\n    [" : ",\n    [") + num(h.normal.x()) + ", " + num(h.normal.y());
-    if (!is2d) s += ", " + num(h.normal.z());
-    s += ", " + num(h.offset) + "]";
+    Json row = {number(h.normal.x()), number(h.normal.y())};
+    if (!is2d) row.push_back(number(h.normal.z()));
+    row.push_back(number(h.offset));
+    j["halfspaces"].push_back(std::move(row));
   }
-  s += r.halfspaces.empty() ? "],\n" : "\n  ],\n";
   if (!is2d) {
-    s += "  \"faces\": [";
+    j["faces"] = Json::array();
     const int nf = r.face_start.size() - 1;
     for (int f = 0; f < nf; ++f) {
-      s += f == 0 ? "\n    [" : ",\n    [";
-      for (int k = r.face_start[f]; k < r.face_start[f + 1]; ++k) {
-        s += (k == r.face_start[f] ? "" : ", ") + std::to_string(r.face_indices[k]);
-      }
-      s += "]";
+      Json face = Json::array();
+      for (int k = r.face_start[f]; k < r.face_start[f + 1]; ++k) face.push_back(r.face_indices[k]);
+      j["faces"].push_back(std::move(face));
     }
-    s += nf <= 0 ? "],\n" : "\n  ],\n";
   }
   const balance::RegionStats& st = r.stats;
-  s += "  \"stats\": {\n";
-  s += "    \"method\": " + json_string(method) + ",\n";
-  s += "    \"lp_solves\": " + std::to_string(st.lp_solves) + ",\n";
-  s += "    \"iterations\": " + std::to_string(st.iterations) + ",\n";
-  s += "    \"pivots\": " + std::to_string(st.pivots) + ",\n";
-  s += "    \"measure\": " + num(st.measure) + ",\n";
-  s += "    \"max_support_gap_m\": " + num(st.max_support_gap_m) + ",\n";
-  s += "    \"time_us\": " + num(st.time_us) + "\n";
-  s += "  }\n}\n";
-  return s;
+  j["stats"] = {{"method", method},
+                {"lp_solves", st.lp_solves},
+                {"iterations", st.iterations},
+                {"pivots", st.pivots},
+                {"measure", number(st.measure)},
+                {"max_support_gap_m", number(st.max_support_gap_m)},
+                {"time_us", number(st.time_us)}};
+  std::string out;
+  layout(j, 0, out);
+  return out + "\n";
 }
 
 bool write_file(const std::string& path, const std::string& text, std::string* error) {
@@ -318,15 +250,7 @@ int fail(int code, const std::string& message) {
 
 int run(int argc, char** argv) {
   Options opt;
-  if (const std::string err = parse_args(argc, argv, &opt); !err.empty()) {
-    std::cerr << kProgram << ": " << err << "\nTry '" << kProgram << " --help'.\n";
-    return kExitBadInput;
-  }
-  if (opt.help) {
-    usage(std::cout);
-    std::cout.flush();
-    return kExitOk;
-  }
+  if (const int code = parse_args(argc, argv, &opt); code >= 0) return code;
 
   balance::io::ContactSet set;
   if (const balance::io::IoResult r = balance::io::load_contact_set(opt.input, set); !r.ok) {

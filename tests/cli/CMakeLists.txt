@@ -28,23 +28,30 @@ endfunction()
 balance_test_programs(cli balance-region)
 
 # --- command line ---------------------------------------------------------------------------
-balance_cli_test(help RC 0 ARGS --help STDOUT "Usage: balance-region INPUT.*surface")
+balance_cli_test(help RC 0 ARGS --help STDOUT "Usage: balance-region .*INPUT.*Exit codes: 0 ok.*surface")
+balance_cli_test(version RC 0 ARGS --version STDOUT "^balance-region ${PROJECT_VERSION}\n$")
 balance_cli_test(no_input RC 2 STDERR "missing INPUT")
 balance_cli_test(unknown_option RC 2 ARGS ${CLI_DATA}/hrp4_two_feet.json --frobnicate
-                 STDERR "unknown option '--frobnicate'")
+                 STDERR "unknown option --frobnicate")
 balance_cli_test(bad_method RC 2 ARGS ${CLI_DATA}/hrp4_two_feet.json --method simplex
-                 STDERR "--method: 'simplex'")
+                 STDERR "--method 'simplex': expected one of projection\\|exact")
 balance_cli_test(bad_friction_sides_option RC 2
                  ARGS ${CLI_DATA}/hrp4_two_feet.json --friction-sides 2
-                 STDERR "--friction-sides: 2 outside \\[3, 16\\]")
+                 STDERR "--friction-sides '2': expected an integer in \\[3, 16\\]")
 balance_cli_test(negative_tolerance RC 2 ARGS ${CLI_DATA}/hrp4_two_feet.json --tolerance -1
                  STDERR "--tolerance")
 balance_cli_test(non_numeric_tolerance RC 2 ARGS ${CLI_DATA}/hrp4_two_feet.json --tolerance abc
-                 STDERR "--tolerance: 'abc' is not a number")
+                 STDERR "--tolerance 'abc': expected a number > 0")
 balance_cli_test(zero_iterations RC 2 ARGS ${CLI_DATA}/hrp4_two_feet.json --max-iterations 0
                  STDERR "--max-iterations")
 balance_cli_test(missing_option_value RC 2 ARGS ${CLI_DATA}/hrp4_two_feet.json --tolerance
-                 STDERR "--tolerance: missing value")
+                 STDERR "--tolerance needs a value")
+balance_cli_test(nan_tolerance RC 2 ARGS ${CLI_DATA}/hrp4_two_feet.json --tolerance=nan
+                 STDERR "--tolerance 'nan': expected a number > 0")
+balance_cli_test(fractional_iterations RC 2 ARGS ${CLI_DATA}/hrp4_two_feet.json --max-iterations 1.5
+                 STDERR "--max-iterations '1.5': expected an integer in \\[1, 100000000\\]")
+balance_cli_test(static_takes_no_value RC 2 ARGS ${CLI_DATA}/hrp4_two_feet.json --static=yes
+                 STDERR "--static takes no value")
 balance_cli_test(two_inputs RC 2 ARGS ${CLI_DATA}/hrp4_two_feet.json ${CLI_DATA}/hrp4_box_pushing.json
                  STDERR "more than one INPUT")
 
