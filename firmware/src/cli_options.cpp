@@ -93,6 +93,10 @@ void declare(CLI::App& app, CliOptions& o, Pending& p) {
              {"force-regulation", "push-box", "push-light-box", "1", "2", "3"});
   add_text(app, "--log", p.log_value,
            "log to DIR/<scenario>.csv, region snapshots next to it (default out/)", "DIR");
+  add_choice(app, "--log-format", l.log_format,
+             {{"annotated", LogFormat::kAnnotated}, {"plotjuggler", LogFormat::kPlotJuggler}},
+             "annotated (default: \"#\" metadata lines, enums as numbers; what --plots reads) "
+             "or plotjuggler (one header line, no comment line, enums as names)");
   add_switch(app, "--plots", o.plots,
              "after the run, plot the log into DIR (scripts/plot-log.py, matplotlib)");
   add_text(app, "--summary", o.summary_path, "write the summary as JSON to FILE", "FILE");
@@ -214,6 +218,9 @@ CliResult parse_cli(int argc, const char* const* argv, CliOptions& options) {
       break;
   }
   if (p.bus_budget) return {CliStatus::kBusBudget, {}};
+  if (options.plots && options.loop.log_format != LogFormat::kAnnotated)
+    return {CliStatus::kBadValue,
+            "--log-format 'plotjuggler': --plots reads the annotated log (its metadata)"};
 
   if (ends_with(p.log_value, ".csv")) {
     const std::filesystem::path file(p.log_value);

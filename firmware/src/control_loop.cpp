@@ -1,7 +1,10 @@
 #include "firmware/control_loop.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cstdio>
+#include <span>
+#include <string_view>
 
 namespace firmware {
 namespace {
@@ -10,6 +13,20 @@ constexpr int kSettleTicks = 20;      // inactive ticks before activation: touch
 constexpr int kFaultHoldTicks = 100;  // 0.5 s of supervised stop after a HAL fault
 
 const char* backend_label(Backend backend) { return backend == Backend::kSim ? "sim" : "can"; }
+
+// The names of an enum's values 0, 1, ... (its to_string() up to the first "unknown"), for the
+// plotjuggler log's enum columns.
+using NameTable = std::array<std::string_view, 32>;
+template <class Enum>
+std::span<const std::string_view> value_names(NameTable& out) {
+  std::size_t n = 0;
+  for (; n < out.size(); ++n) {
+    const std::string_view name = to_string(static_cast<Enum>(n));
+    if (name == "unknown") break;
+    out[n] = name;
+  }
+  return {out.data(), n};
+}
 
 }  // namespace
 
@@ -101,7 +118,12 @@ LoopStatus ControlLoop::start_log() {
   header.fsm_state_names = std::span<const std::string_view>(kFsmNames, std::size(kFsmNames));
   header.snapshot_labels =
       std::span<const std::string_view>(kSnapshotLabels, std::size(kSnapshotLabels));
+  NameTable qp_names{}, controller_names{}, fault_names{};  // copied by start()
+  header.qp_status_names = value_names<wbc::QpStatus>(qp_names);
+  header.controller_status_names = value_names<wbc::ControllerStatus>(controller_names);
+  header.detected_fault_names = value_names<MonitorFault>(fault_names);
   LogWriterConfig lc;
+  lc.format = config_.log_format;
   lc.double_digits = config_.log_digits;
   if (log_->start(config_.log_path, header, lc) != LogStatus::kOk) return LoopStatus::kLogError;
   return LoopStatus::kOk;

@@ -52,6 +52,7 @@ class Line {
     put('\n');
     return ok_ ? len_ : 0;
   }
+  void put_char(char c) { put(c); }
 
  private:
   void sep() {
@@ -82,19 +83,37 @@ struct HeaderVisitor {
   Line& line;
   void u(const char* prefix, const char* n, uint64_t) { line.name(prefix, n); }
   void d(const char* prefix, const char* n, double) { line.name(prefix, n); }
+  template <class Pick>
+  void e(const char* prefix, const char* n, uint64_t, Pick) {
+    line.name(prefix, n);
+  }
 };
 struct ValueVisitor {
   Line& line;
+  const LogEnumNames* names;  // nullptr: enum columns as numbers
   void u(const char*, const char*, uint64_t v) { line.u(v); }
   void d(const char*, const char*, double v) { line.d(v); }
+  // An enum column: its name from `pick(*names)` when there is one, else the number.
+  template <class Pick>
+  void e(const char* prefix, const char* n, uint64_t v, Pick pick) {
+    if (names != nullptr) {
+      const std::span<const std::string_view> list = pick(*names);
+      if (v < list.size() && !list[v].empty()) {
+        line.name(nullptr, "");
+        for (const char c : list[v]) line.put_char(c == ',' || c == '\n' || c == '\r' ? '_' : c);
+        return;
+      }
+    }
+    u(prefix, n, v);
+  }
 };
 
 template <class V>
 void visit_record(const LogRecord& r, V& v) {
   v.u(nullptr, "tick", r.tick);
   v.d(nullptr, "time_s", r.time_s);
-  v.u(nullptr, "phase", r.phase);
-  v.u(nullptr, "fsm_state", r.fsm_state);
+  v.e(nullptr, "phase", r.phase, [](const LogEnumNames& n) { return n.phase; });
+  v.e(nullptr, "fsm_state", r.fsm_state, [](const LogEnumNames& n) { return n.fsm_state; });
   for (int k = 0; k < kLogContactSlots; ++k) {
     const char* p = kContactSlotNames[k];
     const ContactLog& c = r.contacts[k];
@@ -127,16 +146,18 @@ void visit_record(const LogRecord& r, V& v) {
   v.u("region", "vertices", r.region_vertices);
   v.u("region", "seq", r.region_sequence);
   v.d("region", "margin_m", r.region_margin_m);
-  v.u("qp", "status", r.qp_status);
+  v.e("qp", "status", r.qp_status, [](const LogEnumNames& n) { return n.qp_status; });
   v.u("qp", "iterations", r.qp_iterations);
   v.u("qp", "active_set", r.qp_active_set);
-  v.u(nullptr, "controller_status", r.controller_status);
+  v.e(nullptr, "controller_status", r.controller_status,
+      [](const LogEnumNames& n) { return n.controller_status; });
   v.d("t", "estimate_us", r.estimate_us);
   v.d("t", "region_us", r.region_us);
   v.d("t", "qp_us", r.qp_us);
   v.d("t", "total_us", r.total_us);
   v.u(nullptr, "overrun", r.overrun);
-  v.u(nullptr, "detected_fault", r.detected_fault);
+  v.e(nullptr, "detected_fault", r.detected_fault,
+      [](const LogEnumNames& n) { return n.detected_fault; });
   v.d(nullptr, "box_x_m", r.box_x_m);
   v.d(nullptr, "base_error_m", r.base_position_error_m);
   v.d(nullptr, "base_z_m", r.base_height_m);
@@ -149,7 +170,7 @@ void visit_snapshot(const RegionSnapshot& s, uint64_t index, V& v) {
   v.u(nullptr, "snapshot", index);
   v.u(nullptr, "tick", s.tick);
   v.d(nullptr, "time_s", s.time_s);
-  v.u(nullptr, "label", s.label);
+  v.e(nullptr, "label", s.label, [](const LogEnumNames& n) { return n.snapshot_label; });
   v.u("region", "seq", s.region_sequence);
   v.u(nullptr, "vertex_count", s.vertex_count);
   v.d("com", "x_m", s.com_m[0]);
@@ -242,8 +263,13 @@ std::size_t format_log_header(char* buf, std::size_t size) {
 }
 
 std::size_t format_log_record(const LogRecord& r, int double_digits, char* buf, std::size_t size) {
+  return format_log_record(r, double_digits, nullptr, buf, size);
+}
+
+std::size_t format_log_record(const LogRecord& r, int double_digits, const LogEnumNames* names,
+                              char* buf, std::size_t size) {
   Line line(buf, size, double_digits);
-  ValueVisitor v{line};
+  ValueVisitor v{line, names};
   visit_record(r, v);
   return line.finish();
 }
@@ -260,9 +286,10 @@ std::size_t format_snapshot_header(char* buf, std::size_t size) {
 }
 
 std::size_t format_snapshot_vertex(const RegionSnapshot& s, uint64_t index, int vertex,
-                                   int double_digits, char* buf, std::size_t size) {
+                                   int double_digits, char* buf, std::size_t size,
+                                   const LogEnumNames* names) {
   Line line(buf, size, double_digits);
-  ValueVisitor v{line};
+  ValueVisitor v{line, names};
   visit_snapshot(s, index, v);
   const int count = s.vertex_count < kMaxSnapshotVertices ? s.vertex_count : kMaxSnapshotVertices;
   if (vertex >= 0 && vertex < count) {
@@ -309,10 +336,12 @@ LogStatus LogWriter::start(std::string_view path, const LogHeader& header,
   }
 
   char line[kMaxLogLineChars];
-  write_metadata(log_file_, "records", header, config_.double_digits);
+  const bool annotated = config_.format == LogFormat::kAnnotated;
+  if (annotated) write_metadata(log_file_, "records", header, config_.double_digits);
   std::fwrite(line, 1, format_log_header(line, sizeof(line)), log_file_);
-  write_metadata(snapshot_file_, "region-snapshots", header, config_.double_digits);
+  if (annotated) write_metadata(snapshot_file_, "region-snapshots", header, config_.double_digits);
   std::fwrite(line, 1, format_snapshot_header(line, sizeof(line)), snapshot_file_);
+  row_names_ = annotated ? nullptr : copy_names(header);
 
   records_written_.store(0);
   snapshots_written_.store(0);
@@ -322,6 +351,27 @@ LogStatus LogWriter::start(std::string_view path, const LogHeader& header,
   thread_ = std::thread(&LogWriter::run, this);
   running_.store(true, std::memory_order_release);
   return LogStatus::kOk;
+}
+
+// Owned copies of the header's enum names (configure time: allocates), and the views into them
+// the writer thread formats rows with.
+const LogEnumNames* LogWriter::copy_names(const LogHeader& h) {
+  const std::span<const std::string_view> lists[] = {
+      h.phase_names,          h.fsm_state_names, h.qp_status_names, h.controller_status_names,
+      h.detected_fault_names, h.snapshot_labels};
+  names_storage_.clear();
+  for (const auto& list : lists)
+    for (const std::string_view n : list) names_storage_.emplace_back(n);
+  name_views_.assign(names_storage_.begin(), names_storage_.end());
+  std::span<const std::string_view>* fields[] = {&names_.phase,          &names_.fsm_state,
+                                                 &names_.qp_status,      &names_.controller_status,
+                                                 &names_.detected_fault, &names_.snapshot_label};
+  std::size_t at = 0;
+  for (std::size_t k = 0; k < std::size(lists); ++k) {
+    *fields[k] = std::span<const std::string_view>(name_views_.data() + at, lists[k].size());
+    at += lists[k].size();
+  }
+  return &names_;
 }
 
 bool LogWriter::push(const LogRecord& record) {
@@ -340,7 +390,8 @@ bool LogWriter::drain_once() {
   LogRecord r;
   for (int k = 0; k < kDrainBatch && records_->pop(r); ++k) {
     any = true;
-    const std::size_t n = format_log_record(r, config_.double_digits, line, sizeof(line));
+    const std::size_t n =
+        format_log_record(r, config_.double_digits, row_names_, line, sizeof(line));
     if (n == 0 || std::fwrite(line, 1, n, log_file_) != n) write_failed_ = true;
     records_written_.fetch_add(1, std::memory_order_relaxed);
   }
@@ -351,8 +402,8 @@ bool LogWriter::drain_once() {
     const uint64_t index = snapshots_written_.load(std::memory_order_relaxed);
     const int lines = s.vertex_count > 0 ? s.vertex_count : 1;
     for (int vtx = 0; vtx < lines && vtx < kMaxSnapshotVertices; ++vtx) {
-      const std::size_t n =
-          format_snapshot_vertex(s, index, vtx, config_.double_digits, line, sizeof(line));
+      const std::size_t n = format_snapshot_vertex(s, index, vtx, config_.double_digits, line,
+                                                   sizeof(line), row_names_);
       if (n == 0 || std::fwrite(line, 1, n, snapshot_file_) != n) write_failed_ = true;
     }
     snapshots_written_.store(index + 1, std::memory_order_relaxed);
@@ -387,12 +438,14 @@ LogStatus LogWriter::stop() {
   final_.records_dropped = records_->dropped();
   final_.snapshots_written = snapshots_written_.load();
   final_.snapshots_dropped = snapshots_->dropped();
-  std::fprintf(log_file_, "# records_written: %llu\n# records_dropped: %llu\n",
-               static_cast<unsigned long long>(final_.records_written),
-               static_cast<unsigned long long>(final_.records_dropped));
-  std::fprintf(snapshot_file_, "# snapshots_written: %llu\n# snapshots_dropped: %llu\n",
-               static_cast<unsigned long long>(final_.snapshots_written),
-               static_cast<unsigned long long>(final_.snapshots_dropped));
+  if (config_.format == LogFormat::kAnnotated) {
+    std::fprintf(log_file_, "# records_written: %llu\n# records_dropped: %llu\n",
+                 static_cast<unsigned long long>(final_.records_written),
+                 static_cast<unsigned long long>(final_.records_dropped));
+    std::fprintf(snapshot_file_, "# snapshots_written: %llu\n# snapshots_dropped: %llu\n",
+                 static_cast<unsigned long long>(final_.snapshots_written),
+                 static_cast<unsigned long long>(final_.snapshots_dropped));
+  }
   if (std::ferror(log_file_) != 0 || std::ferror(snapshot_file_) != 0) write_failed_ = true;
   if (std::fclose(log_file_) != 0) write_failed_ = true;
   if (std::fclose(snapshot_file_) != 0) write_failed_ = true;

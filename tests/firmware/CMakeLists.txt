@@ -76,6 +76,12 @@ if(TARGET hrp4-controller)
                 $<TARGET_FILE:hrp4-controller> ${CTRL_OUT}/interrupt_${sig} ${sig})
       set_tests_properties(cli_controller_interrupt_${sig} PROPERTIES LABELS cli)
     endforeach()
+    # --log-format plotjuggler: a plain CSV, enums as names (0.25 s of controller time).
+    set(work ${CTRL_OUT}/plotjuggler)
+    controller_cli_test(plotjuggler_log RC 0 WORK ${work}
+      ARGS --scenario force-regulation --duration-s 0.25 --log ${work} --log-format=plotjuggler
+      CHECK ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_plotjuggler_log.py
+            ${work}/force-regulation.csv 50)
     # A detected fault (the table 3 cm lower than the script expects: the right palm never
     # meets it): the safe behaviour runs to its end, exit 1, the summary says why. About 12 s
     # of simulation: label slow.

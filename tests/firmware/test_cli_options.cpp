@@ -202,6 +202,11 @@ TEST(CliOptions, BadValues) {
       {"--admittance", "-1e-3"},
       {"--admittance", "fast"},
       {"--admittance", "infinity"},
+      {"--log-format", "csv"},
+      {"--table-top-offset", "1"},
+      {"--table-top-offset", "-0.03m"},
+      {"--com-admittance-gain", "0"},
+      {"--can-ifaces", "a b"},
   };
   for (const auto& c : cases) {
     Parsed p = parse(c);
@@ -241,11 +246,18 @@ TEST(CliOptions, EveryFlagBothSpellings) {
     const char* first;
     const char* second;
   } flags[] = {
-      {"--backend", "can", "sim"},           {"--can-ifaces", "a b c d", "e f g h"},
-      {"--scenario", "1", "push-light-box"}, {"--log", "x", "y"},
-      {"--summary", "a.json", "b.json"},     {"--region", "inline", "worker"},
-      {"--duration-s", "3", "0.5"},          {"--servo-kp-per-effort", "0", "7.25"},
-      {"--admittance", "1e-3", "2e-4"},      {"--com-admittance-gain", "2", "0.5"},
+      {"--backend", "can", "sim"},
+      {"--can-ifaces", "a b c d", "e f g h"},
+      {"--scenario", "1", "push-light-box"},
+      {"--log", "x", "y"},
+      {"--summary", "a.json", "b.json"},
+      {"--region", "inline", "worker"},
+      {"--duration-s", "3", "0.5"},
+      {"--servo-kp-per-effort", "0", "7.25"},
+      {"--admittance", "1e-3", "2e-4"},
+      {"--com-admittance-gain", "2", "0.5"},
+      {"--log-format", "annotated", "plotjuggler"},
+      {"--table-top-offset", "0.1", "-0.03"},
   };
   for (const auto& f : flags) {
     const CliOptions a = parse_ok({f.flag, f.second});
@@ -266,6 +278,8 @@ TEST(CliOptions, EveryFlagBothSpellings) {
       EXPECT_EQ(o->loop.scenario_settings.com_admittance_gain,
                 a.loop.scenario_settings.com_admittance_gain)
           << f.flag;
+      EXPECT_EQ(o->loop.log_format, a.loop.log_format) << f.flag;
+      EXPECT_EQ(o->loop.table_top_offset_m, a.loop.table_top_offset_m) << f.flag;
     }
   }
   // The values written out: what each flag sets.
@@ -273,6 +287,11 @@ TEST(CliOptions, EveryFlagBothSpellings) {
             0.5);
   EXPECT_EQ(parse_ok({"--servo-kp-per-effort=7.25"}).loop.servo_stiffness_per_effort, 7.25);
   EXPECT_EQ(parse_ok({"--log=y"}).loop.log_path, "y/push-box.csv");
+  EXPECT_EQ(parse_ok({}).loop.log_format, LogFormat::kAnnotated);
+  EXPECT_EQ(parse_ok({"--log-format", "plotjuggler"}).loop.log_format, LogFormat::kPlotJuggler);
+  EXPECT_EQ(parse_ok({"--table-top-offset=-0.03"}).loop.table_top_offset_m, -0.03);
+  // --plots reads the annotated log's metadata.
+  EXPECT_EQ(parse({"--plots", "--log-format", "plotjuggler"}).result.status, CliStatus::kBadValue);
 }
 
 TEST(CliOptions, Version) {

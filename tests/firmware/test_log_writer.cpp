@@ -321,6 +321,100 @@ TEST(LogWriter, FullRingDropsAreCountedAndTheRestIsWrittenInOrder) {
   remove_if_passed(dir);
 }
 
+// LogFormat::kPlotJuggler: no "#" line in either file, one header line with the documented
+// columns, the enum columns as the header's names (a comma in a name replaced, as in the
+// annotated metadata), the number where there is no name.
+TEST(LogWriter, PlotJugglerFormatHasOneHeaderLineAndEnumNames) {
+  const std::string dir = temp_dir("plotjuggler");
+  const std::string path = dir + "/log.csv";
+  const std::string_view qp_names[] = {"optimal", "infeasible"};
+  firmware::LogHeader header = test_header();
+  header.qp_status_names = qp_names;
+  firmware::LogWriter writer;
+  firmware::LogWriterConfig config;
+  config.format = firmware::LogFormat::kPlotJuggler;
+  ASSERT_EQ(writer.start(path, header, config), firmware::LogStatus::kOk);
+  std::mt19937_64 rng(11);
+  std::vector<LogRecord> records;
+  for (int k = 0; k < 50; ++k) {
+    LogRecord r = random_record(rng, static_cast<uint64_t>(k));
+    r.phase = static_cast<uint8_t>(k % 5);      // 4: no name
+    r.fsm_state = static_cast<uint8_t>(k % 3);  // all named
+    r.qp_status = static_cast<uint8_t>(k % 3);  // 2: no name
+    r.controller_status = 1;                    // no names given at all
+    records.push_back(r);
+    while (!writer.push(r)) std::this_thread::yield();
+  }
+  RegionSnapshot snap;
+  firmware::reset(snap);
+  snap.label = 1;
+  snap.vertex_count = 2;
+  ASSERT_TRUE(writer.push_snapshot(snap));
+  ASSERT_EQ(writer.stop(), firmware::LogStatus::kOk);
+
+  const auto lines_of = [](const std::string& file) {
+    std::vector<std::string> lines;
+    std::FILE* f = std::fopen(file.c_str(), "r");
+    EXPECT_NE(f, nullptr) << file;
+    if (f == nullptr) return lines;
+    std::string line;
+    for (int c = std::fgetc(f); c != EOF; c = std::fgetc(f)) {
+      if (c == '\n') {
+        lines.push_back(line);
+        line.clear();
+      } else {
+        line.push_back(static_cast<char>(c));
+      }
+    }
+    EXPECT_TRUE(line.empty()) << "last line without a newline";
+    std::fclose(f);
+    return lines;
+  };
+  const auto split = [](const std::string& line) {
+    std::vector<std::string> fields(1);
+    for (const char c : line) {
+      if (c == ',') {
+        fields.emplace_back();
+      } else {
+        fields.back().push_back(c);
+      }
+    }
+    return fields;
+  };
+  const std::vector<std::string> lines = lines_of(path);
+  ASSERT_EQ(lines.size(), records.size() + 1);
+  for (const std::string& line : lines) EXPECT_NE(line.rfind('#', 0), 0u) << line;
+  const auto columns = expected_columns();
+  const std::vector<std::string> head = split(lines[0]);
+  ASSERT_EQ(head.size(), columns.size());
+  for (std::size_t k = 0; k < columns.size(); ++k) EXPECT_EQ(head[k], columns[k].name);
+  const auto col = [&](const char* name) {
+    for (std::size_t k = 0; k < head.size(); ++k)
+      if (head[k] == name) return k;
+    ADD_FAILURE() << "no column " << name;
+    return std::size_t{0};
+  };
+  const char* phase_text[] = {"idle", "rh approach", "rh_ ramp", "push box", "4"};
+  const char* state_text[] = {"standing", "adding", "holding"};
+  const char* qp_text[] = {"optimal", "infeasible", "2"};
+  for (std::size_t row = 0; row < records.size(); ++row) {
+    const std::vector<std::string> f = split(lines[row + 1]);
+    ASSERT_EQ(f.size(), columns.size()) << "row " << row;
+    EXPECT_EQ(f[col("tick")], std::to_string(row));
+    EXPECT_EQ(f[col("phase")], phase_text[row % 5]) << row;
+    EXPECT_EQ(f[col("fsm_state")], state_text[row % 3]) << row;
+    EXPECT_EQ(f[col("qp_status")], qp_text[row % 3]) << row;
+    EXPECT_EQ(f[col("controller_status")], "1") << row;
+  }
+  // The snapshots' file: the same, its label as a name.
+  const std::vector<std::string> snap_lines = lines_of(firmware::snapshot_path_for(path));
+  ASSERT_EQ(snap_lines.size(), 3u);  // header + one line per vertex
+  for (const std::string& line : snap_lines) EXPECT_NE(line.rfind('#', 0), 0u) << line;
+  EXPECT_EQ(split(snap_lines[0])[3], "label");
+  EXPECT_EQ(split(snap_lines[1])[3], "ramp");
+  remove_if_passed(dir);
+}
+
 TEST(LogWriter, PushAndFormattingDoNotAllocate) {
   const std::string dir = temp_dir("alloc");
   const std::string path = dir + "/log.csv";
@@ -333,12 +427,16 @@ TEST(LogWriter, PushAndFormattingDoNotAllocate) {
   snap.vertex_count = 3;
   char line[firmware::kMaxLogLineChars];
   std::size_t total = 0;
+  firmware::LogEnumNames names;
+  names.phase = kPhases;
+  names.fsm_state = kStates;
   balance::test::AllocationGuard guard;
   for (int k = 0; k < 2000; ++k) {
     (void)writer.push(rec);
     if (k % 100 == 0) (void)writer.push_snapshot(snap);
     total += firmware::format_log_record(rec, 17, line, sizeof(line));
     total += firmware::format_snapshot_vertex(snap, 0, 0, 17, line, sizeof(line));
+    total += firmware::format_log_record(rec, 9, &names, line, sizeof(line));  // plotjuggler
   }
   const std::size_t n = guard.count();
   guard.release();

@@ -15,6 +15,11 @@
 //                          x/y nan), columns listed by format_snapshot_header().
 // Doubles are written with LogWriterConfig::double_digits significant digits (%.9g by default;
 // 17 round-trips exactly); NaN as "nan", infinities as "inf" / "-inf".
+// LogFormat::kPlotJuggler (LogWriterConfig::format): the same two files with no "#" line at
+// all (one header line, then the rows: what PlotJuggler's CSV loader and other plain CSV
+// readers expect) and the enum columns (phase, fsm_state, qp_status, controller_status,
+// detected_fault, label) as their names from LogHeader (the number when a name is missing).
+// scripts/plot-log.py reads the default, annotated format (it needs the metadata).
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
@@ -24,7 +29,9 @@
 #include <string>
 #include <string_view>
 #include <thread>
+#include <vector>
 
+#include "firmware/log_format.hpp"
 #include "firmware/log_record.hpp"
 #include "firmware/log_ring.hpp"
 
@@ -55,9 +62,20 @@ struct LogHeader {
   std::span<const std::string_view> phase_names;      // index = LogRecord::phase
   std::span<const std::string_view> fsm_state_names;  // index = LogRecord::fsm_state
   std::span<const std::string_view> snapshot_labels;  // index = RegionSnapshot::label
+  // Names of the other enum columns, for LogFormat::kPlotJuggler (empty: numbers).
+  std::span<const std::string_view> qp_status_names;          // index = LogRecord::qp_status
+  std::span<const std::string_view> controller_status_names;  // LogRecord::controller_status
+  std::span<const std::string_view> detected_fault_names;     // LogRecord::detected_fault
+};
+
+// The names an enum column is written with (kPlotJuggler); an empty span: the number.
+struct LogEnumNames {
+  std::span<const std::string_view> phase, fsm_state, qp_status, controller_status, detected_fault,
+      snapshot_label;
 };
 
 struct LogWriterConfig {
+  LogFormat format = LogFormat::kAnnotated;
   int double_digits = 9;      // significant digits of doubles; 17 = exact round trip
   int idle_sleep_us = 2000;   // writer's sleep when both rings are empty
   int flush_period_ms = 500;  // the writer flushes stdio at least this often
@@ -100,6 +118,7 @@ class LogWriter {
 
   void run();
   bool drain_once();
+  const LogEnumNames* copy_names(const LogHeader& header);
 
   std::unique_ptr<RecordRing> records_;
   std::unique_ptr<SnapshotRing> snapshots_;
@@ -113,6 +132,11 @@ class LogWriter {
   std::atomic<bool> stopping_{false};  // writer: drain and exit
   std::atomic<uint64_t> records_written_{0}, snapshots_written_{0};
   bool write_failed_ = false;  // writer thread only until joined
+  // kPlotJuggler: the enum names, copied at start() (views into names_storage_).
+  std::vector<std::string> names_storage_;
+  std::vector<std::string_view> name_views_;
+  LogEnumNames names_{};
+  const LogEnumNames* row_names_ = nullptr;  // nullptr: enums as numbers
   LogStats final_{};
 };
 
@@ -124,10 +148,14 @@ class LogWriter {
 [[nodiscard]] std::size_t format_log_header(char* buf, std::size_t size);
 [[nodiscard]] std::size_t format_log_record(const LogRecord& r, int double_digits, char* buf,
                                             std::size_t size);
+// With enum columns as names (names == nullptr: as numbers, the function above).
+[[nodiscard]] std::size_t format_log_record(const LogRecord& r, int double_digits,
+                                            const LogEnumNames* names, char* buf, std::size_t size);
 [[nodiscard]] std::size_t format_snapshot_header(char* buf, std::size_t size);
 // Vertex line `vertex` (0 <= vertex < max(1, s.vertex_count)) of snapshot number `index`.
 [[nodiscard]] std::size_t format_snapshot_vertex(const RegionSnapshot& s, uint64_t index,
                                                  int vertex, int double_digits, char* buf,
-                                                 std::size_t size);
+                                                 std::size_t size,
+                                                 const LogEnumNames* names = nullptr);
 
 }  // namespace firmware

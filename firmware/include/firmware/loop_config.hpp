@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <string>
 
+#include "firmware/log_format.hpp"
 #include "firmware/scenario.hpp"
 
 namespace firmware {
@@ -48,9 +49,10 @@ struct LoopConfig {
   // The paper's CoM admittance task (section IV-B) on the regulated hand contacts.
   bool com_admittance = true;
   RegionMode region_mode = RegionMode::kWorker;
-  std::string log_path;         // empty: no log
-  double duration_cap_s = 0.0;  // > 0: stop after this much controller time
-  int log_digits = 9;           // significant digits in the CSV (17: exact)
+  std::string log_path;                          // empty: no log
+  double duration_cap_s = 0.0;                   // > 0: stop after this much controller time
+  int log_digits = 9;                            // significant digits in the CSV (17: exact)
+  LogFormat log_format = LogFormat::kAnnotated;  // see log_format.hpp
   ScenarioSettings scenario_settings;
   // Simulator: a saturated-P servo of Kp_j = this x effort_j N m/rad (see sim::ServoConfig);
   // 0 gives the rigid ODE motor.
