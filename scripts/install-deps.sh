@@ -6,10 +6,11 @@
 set -euo pipefail
 export DEBIAN_FRONTEND=noninteractive
 
-# The product: libraries, programs, the Python module, the plots of the main job.
+# The product: libraries, programs (their command line: CLI11; their JSON: nlohmann-json), the
+# Python module, the plots of the main job.
 product=(
   build-essential cmake ninja-build pkg-config
-  libeigen3-dev nlohmann-json3-dev libtinyxml2-dev libode-dev
+  libeigen3-dev nlohmann-json3-dev libcli11-dev libtinyxml2-dev libode-dev
   python3 python3-dev pybind11-dev python3-numpy python3-matplotlib
 )
 # Only the tests: GoogleTest, the test oracles (never linked into the product: GLPK, qhull,

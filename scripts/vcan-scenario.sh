@@ -11,9 +11,9 @@
 set -euo pipefail
 build=$1 scenario=$2 out=$3
 shift 3
+# Both programs take the same scenario names (the emulator builds that scenario's scene).
 case $scenario in
-  force-regulation|1|push-box|2) scene=box-12.5kg ;;
-  push-light-box|3) scene=box-7.5kg ;;
+  force-regulation|1|push-box|2|push-light-box|3) ;;
   *) echo "vcan-scenario: unknown scenario $scenario" >&2; exit 2 ;;
 esac
 mkdir -p "$out"
@@ -39,7 +39,7 @@ if [ "${VCAN_CANDUMP:-1}" != 0 ] && command -v candump >/dev/null; then
   pids+=($!)
 fi
 # shellcheck disable=SC2086  # EMULATOR_ARGS: words on purpose (fault injection flags)
-"$build/sim/hrp4-joint-emulator" --ifaces "$ifaces" --scene "$scene" \
+"$build/sim/hrp4-joint-emulator" --can-ifaces "$ifaces" --scenario "$scenario" \
   --summary "$out/emulator.json" ${EMULATOR_ARGS:-} &
 emu=$!
 pids+=($emu)

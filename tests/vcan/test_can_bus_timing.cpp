@@ -192,7 +192,7 @@ int main(int argc, char** argv) {
   if (child < 0) return 2;
   if (child == 0) {
     execl(emulator.c_str(), emulator.c_str(), "--plant", "kinematic", "--urdf", urdf.c_str(),
-          "--ifaces", iface_arg.c_str(), "--verbose", static_cast<char*>(nullptr));
+          "--can-ifaces", iface_arg.c_str(), "--verbose", static_cast<char*>(nullptr));
     std::perror("bus-timing: exec hrp4-joint-emulator");
     _exit(127);
   }
