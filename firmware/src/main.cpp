@@ -84,18 +84,23 @@ class ProgressLine {
   void run() {
     using Clock = std::chrono::steady_clock;
     Clock::time_point start{};
+    double start_t_s = 0.0;
     std::unique_lock<std::mutex> lock(mutex_);
     while (!wake_.wait_for(lock, std::chrono::milliseconds(500), [this] { return stopping_; })) {
       if (!progress_.active.load(std::memory_order_relaxed)) continue;
-      if (start == Clock::time_point{}) start = Clock::now();
       const double t_s =
           static_cast<double>(progress_.ticks.load(std::memory_order_relaxed)) * firmware::kPeriodS;
+      if (start == Clock::time_point{}) {  // the ratio is measured from this first look on
+        start = Clock::now();
+        start_t_s = t_s;
+        continue;
+      }
       const double wall_s = std::chrono::duration<double>(Clock::now() - start).count();
       const double margin_m = progress_.min_margin_m.load(std::memory_order_relaxed);
       char margin[32] = "-";
       if (margin_m < 1e9) std::snprintf(margin, sizeof margin, "%.1f mm", 1e3 * margin_m);
       std::fprintf(stderr, "\r\033[Kt %6.2f / %.2f s   realtime %5.2f x   min margin %s", t_s,
-                   duration_s_, wall_s > 0.0 ? t_s / wall_s : 0.0, margin);
+                   duration_s_, wall_s > 0.0 ? (t_s - start_t_s) / wall_s : 0.0, margin);
       std::fflush(stderr);
       printed_ = true;
     }
