@@ -138,7 +138,7 @@ class Session {
     summary_ = path;
     const std::string ifaces = names[0] + " " + names[1] + " " + names[2] + " " + names[3];
     std::vector<std::string> args = {HRP4_JOINT_EMULATOR, "--can-ifaces", ifaces,
-                                     "--summary",         summary_,   "--verbose"};
+                                     "--summary",         summary_,       "--verbose"};
     args.insert(args.end(), extra.begin(), extra.end());
     std::vector<char*> argv;
     for (std::string& a : args) argv.push_back(a.data());
