@@ -1,7 +1,10 @@
 #include "firmware/control_loop.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cstdio>
+#include <span>
+#include <string_view>
 
 namespace firmware {
 namespace {
@@ -10,6 +13,20 @@ constexpr int kSettleTicks = 20;      // inactive ticks before activation: touch
 constexpr int kFaultHoldTicks = 100;  // 0.5 s of supervised stop after a HAL fault
 
 const char* backend_label(Backend backend) { return backend == Backend::kSim ? "sim" : "can"; }
+
+// The names of an enum's values 0, 1, ... (its to_string() up to the first "unknown"), for the
+// plotjuggler log's enum columns.
+using NameTable = std::array<std::string_view, 32>;
+template <class Enum>
+std::span<const std::string_view> value_names(NameTable& out) {
+  std::size_t n = 0;
+  for (; n < out.size(); ++n) {
+    const std::string_view name = to_string(static_cast<Enum>(n));
+    if (name == "unknown") break;
+    out[n] = name;
+  }
+  return {out.data(), n};
+}
 
 }  // namespace
 
@@ -39,6 +56,8 @@ const char* to_string(LoopStatus s) {
       return "safe stop after a detected fault";
     case LoopStatus::kWrongState:
       return "wrong state";
+    case LoopStatus::kInterrupted:
+      return "interrupted";
   }
   return "unknown";
 }
@@ -99,7 +118,12 @@ LoopStatus ControlLoop::start_log() {
   header.fsm_state_names = std::span<const std::string_view>(kFsmNames, std::size(kFsmNames));
   header.snapshot_labels =
       std::span<const std::string_view>(kSnapshotLabels, std::size(kSnapshotLabels));
+  NameTable qp_names{}, controller_names{}, fault_names{};  // copied by start()
+  header.qp_status_names = value_names<wbc::QpStatus>(qp_names);
+  header.controller_status_names = value_names<wbc::ControllerStatus>(controller_names);
+  header.detected_fault_names = value_names<MonitorFault>(fault_names);
   LogWriterConfig lc;
+  lc.format = config_.log_format;
   lc.double_digits = config_.log_digits;
   if (log_->start(config_.log_path, header, lc) != LogStatus::kOk) return LoopStatus::kLogError;
   return LoopStatus::kOk;
@@ -123,6 +147,7 @@ LoopStatus ControlLoop::activate() {
   if (pace_to_wall_clock() && wall_timer_.start(kPeriodNs) != hal::TimerStatus::kOnTime)
     return LoopStatus::kHalError;
   active_ = true;
+  progress_.active.store(true, std::memory_order_relaxed);
   return LoopStatus::kOk;
 }
 
@@ -170,6 +195,8 @@ LoopStatus ControlLoop::end_of_tick(const StepResult& result) {
   ++tick_;
   s.ticks = tick_;
   s.time_s = static_cast<double>(tick_) * kPeriodS;
+  progress_.ticks.store(tick_, std::memory_order_relaxed);
+  progress_.min_margin_m.store(s.min_margin_m, std::memory_order_relaxed);
   if (wt == hal::HalStatus::kFault) return on_fault();
   const LoopStatus end = step_.scenario().safe ? LoopStatus::kSafeStop : LoopStatus::kDone;
   if (result.events.done) return end;
@@ -198,6 +225,7 @@ const LoopSummary& ControlLoop::finish() {
   LoopSummary& s = recorder_.summary();
   if (finished_) return s;
   finished_ = true;
+  progress_.active.store(false, std::memory_order_relaxed);
   if (active_ || s.ticks > 0)
     s.wall_time_s = std::chrono::duration<double>(SteadyClock::now() - wall_start_).count();
   step_.stop_region_worker();
@@ -235,8 +263,13 @@ LoopStatus ControlLoop::run(const LoopConfig& config, const RobotModel& robot,
   if (st != LoopStatus::kOk) return st;
   st = activate();
   if (st != LoopStatus::kOk) return st;
+  const std::atomic<bool>* stop = config.stop_request;
   do {
     st = tick();
+    if (st == LoopStatus::kOk && stop != nullptr && stop->load(std::memory_order_relaxed)) {
+      st = LoopStatus::kInterrupted;
+      recorder_.summary().outcome = st;
+    }
   } while (st == LoopStatus::kOk);
   if (st == LoopStatus::kHalFault) hold_after_fault();
   (void)finish();

@@ -2,9 +2,11 @@
 // What the control loop is asked to run (LoopConfig: scenario, backend, region mode, log,
 // test hooks) and how a run ends (LoopStatus). Plain data, no backend.
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <string>
 
+#include "firmware/log_format.hpp"
 #include "firmware/scenario.hpp"
 
 namespace firmware {
@@ -31,6 +33,7 @@ enum class LoopStatus : uint8_t {
   kLogError,         // the log writer did not start
   kSafeStop,         // the input monitor detected a fault; the safe behaviour ran to its end
   kWrongState,
+  kInterrupted,  // LoopConfig::stop_request was raised (SIGINT / SIGTERM): ended between ticks
 };
 [[nodiscard]] const char* to_string(LoopStatus status);
 
@@ -46,9 +49,10 @@ struct LoopConfig {
   // The paper's CoM admittance task (section IV-B) on the regulated hand contacts.
   bool com_admittance = true;
   RegionMode region_mode = RegionMode::kWorker;
-  std::string log_path;         // empty: no log
-  double duration_cap_s = 0.0;  // > 0: stop after this much controller time
-  int log_digits = 9;           // significant digits in the CSV (17: exact)
+  std::string log_path;                          // empty: no log
+  double duration_cap_s = 0.0;                   // > 0: stop after this much controller time
+  int log_digits = 9;                            // significant digits in the CSV (17: exact)
+  LogFormat log_format = LogFormat::kAnnotated;  // see log_format.hpp
   ScenarioSettings scenario_settings;
   // Simulator: a saturated-P servo of Kp_j = this x effort_j N m/rad (see sim::ServoConfig);
   // 0 gives the rigid ODE motor.
@@ -62,6 +66,9 @@ struct LoopConfig {
   // submitted (lock-step: the loop waits for it if the worker is late; realtime: it keeps
   // the previous region and counts a late one), so runs are reproducible bit for bit.
   int region_latency_ticks = 4;
+  // Raised from outside (a signal handler: lock-free, async-signal-safe), read between ticks:
+  // the loop then ends with kInterrupted, the log flushed and the summary filled. nullptr: never.
+  const std::atomic<bool>* stop_request = nullptr;
 };
 
 }  // namespace firmware
