@@ -83,7 +83,7 @@ install(EXPORT hrp4_balance_targets NAMESPACE hrp4_balance::
 install(FILES ${PROJECT_BINARY_DIR}/hrp4_balanceConfig.cmake
               ${PROJECT_BINARY_DIR}/hrp4_balanceConfigVersion.cmake
         DESTINATION ${HRP4_BALANCE_CMAKE_DESTINATION})
-# The tinyxml2 finder (wbc_loaders and sim_physics link tinyxml2 privately; static archives
+# The tinyxml2 finder (wbc_loaders links tinyxml2 privately; static archives
 # still need it at the consumer's link).
 install(FILES ${PROJECT_SOURCE_DIR}/toolchain/tinyxml2.cmake
         DESTINATION ${HRP4_BALANCE_CMAKE_DESTINATION} RENAME hrp4_balance-tinyxml2.cmake)

@@ -13,6 +13,28 @@ rt_target_options(firmware_log)
 include(${CMAKE_CURRENT_SOURCE_DIR}/estimator.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/monitor.cmake)
 
+# --- The simulator's robot from the URDF reader ----------------------------------------------
+# firmware_sim_robot: sim::RobotDescription from wbc's URDF document (sim/ reads no file and
+# knows nothing of wbc/: the program level joins them). Configure time only.
+if(TARGET sim_physics AND TARGET wbc_loaders)
+  add_library(firmware_sim_robot src/sim_robot_description.cpp)
+  target_include_directories(firmware_sim_robot PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(firmware_sim_robot PUBLIC sim_physics wbc_loaders)
+  rt_target_options(firmware_sim_robot)
+endif()
+
+# hrp4-joint-emulator: the emulated CAN nodes (sim/can_emulator.cmake) on four SocketCAN
+# interfaces, the robot read with wbc's URDF reader. hrp4_data_path: the robot description found
+# at run time (models/include/hrp4/data_dir.hpp); it also carries the half-sitting table
+# (header-only, no wbc): hrp4/half_sitting.hpp.
+if(TARGET sim_can_emulator AND TARGET firmware_sim_robot AND
+   (NOT CMAKE_CROSSCOMPILING OR BALANCE_BUILD_TOOLS))
+  add_executable(hrp4-joint-emulator src/joint_emulator_main.cpp)
+  target_link_libraries(hrp4-joint-emulator PRIVATE sim_can_emulator hal_socketcan hrp4_data_path
+                                                    firmware_sim_robot)
+  rt_target_options(hrp4-joint-emulator)
+endif()
+
 # --- Control loop -----------------------------------------------------------------------------
 # firmware_app: the paper's scenarios (FSM), the control step (read -> estimate -> scenario ->
 # region -> QP -> write), its log record and summary, and the 5 ms loop over any hal::RobotHal
@@ -43,7 +65,7 @@ if(TARGET sim_hal AND TARGET hrp4_description)
   add_library(firmware_backend src/backend_factory.cpp)
   target_include_directories(firmware_backend PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
   target_link_libraries(firmware_backend PUBLIC firmware_app sim_hal hal_can_master
-                        hrp4_description)
+                        hrp4_description firmware_sim_robot)
   rt_target_options(firmware_backend)
 
   # firmware_cli: the program's command line (parsed into a LoopConfig) and its JSON summary.

@@ -1,6 +1,6 @@
-# sim_physics: the ODE physics of the simulation (robot from its URDF, floor, table, box,
-# position servos, sensors). Depends on external libraries only (ODE, tinyxml2, Eigen); sim_hal
-# (below) adapts it to the HAL.
+# sim_physics: the ODE physics of the simulation (the robot from a plain description struct,
+# floor, table, box, position servos, sensors). Depends on external libraries only (ODE, Eigen):
+# it reads no file; sim_hal (below) adapts it to the HAL.
 find_package(PkgConfig QUIET)
 if(PkgConfig_FOUND)
   pkg_check_modules(ODE QUIET IMPORTED_TARGET ode)
@@ -9,17 +9,15 @@ if(NOT TARGET PkgConfig::ODE)
   message(FATAL_ERROR "ODE (libode-dev) not found: install it, or configure with "
                       "-DSIM_BUILD_PHYSICS=OFF for a build without the simulation")
 endif()
-include(${PROJECT_SOURCE_DIR}/toolchain/tinyxml2.cmake)
-
 add_library(sim_physics
   src/physics_world.cpp
   src/physics_world_build.cpp
   src/physics_world_sensors.cpp
-  src/urdf_description.cpp
+  src/status.cpp
 )
 target_include_directories(sim_physics PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                               $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(sim_physics PUBLIC Eigen3::Eigen PRIVATE PkgConfig::ODE tinyxml2::tinyxml2)
+target_link_libraries(sim_physics PUBLIC Eigen3::Eigen PRIVATE PkgConfig::ODE)
 # Debian's libode is the double-precision build; the headers default to dDOUBLE, say it anyway.
 target_compile_definitions(sim_physics PRIVATE dIDEDOUBLE)
 rt_target_options(sim_physics)

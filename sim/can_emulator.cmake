@@ -1,7 +1,7 @@
 # The emulated HRP-4 CAN nodes (issue 5). sim_can_emulator: the pure node logic (CiA 402 drives,
 # FT / IMU nodes, the node set on the four buses with the physics behind it, fault injection),
-# frames in / frames out, no sockets. hrp4-joint-emulator: the executable that runs it on four
-# SocketCAN interfaces.
+# frames in / frames out, no sockets. The executable that runs it on four SocketCAN interfaces,
+# hrp4-joint-emulator, is built in firmware/ (it reads the URDF with wbc's reader).
 add_library(sim_can_emulator
   src/can_emulator/node_comm.cpp
   src/can_emulator/emulated_drive.cpp
@@ -13,11 +13,3 @@ target_include_directories(sim_can_emulator PUBLIC $<BUILD_INTERFACE:${CMAKE_CUR
                                                    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(sim_can_emulator PUBLIC sim_physics hal_can_protocol)
 rt_target_options(sim_can_emulator)
-
-if(NOT CMAKE_CROSSCOMPILING OR BALANCE_BUILD_TOOLS)
-  add_executable(hrp4-joint-emulator src/can_emulator/main.cpp)
-  # hrp4_data_path: the robot description found at run time (models/include/hrp4/data_dir.hpp);
-  # it also carries the half-sitting table (header-only, no wbc): hrp4/half_sitting.hpp.
-  target_link_libraries(hrp4-joint-emulator PRIVATE sim_can_emulator hal_socketcan hrp4_data_path)
-  rt_target_options(hrp4-joint-emulator)
-endif()

@@ -20,10 +20,13 @@ rt_target_options(wbc)
 # size check rejects the type (a compile-time limit only: no effect on layout or ABI).
 target_compile_definitions(wbc PUBLIC EIGEN_STACK_ALLOCATION_LIMIT=524288)
 
-# Configure-time loaders (URDF, RSDF surfaces): tinyxml2, may allocate, never in the loop.
+# Configure-time loaders: the project's one URDF reader (its file-order document, which the
+# programs also turn into the simulator's robot), the Model built from it, and the RSDF
+# surfaces. tinyxml2, may allocate, never in the loop.
 if(WBC_BUILD_LOADERS)
   include(${PROJECT_SOURCE_DIR}/toolchain/tinyxml2.cmake)
   add_library(wbc_loaders
+    src/urdf_document.cpp
     src/urdf_loader.cpp
     src/surfaces.cpp
   )

@@ -3,13 +3,18 @@
 #include <cstdio>
 #include <vector>
 
+#include "firmware/sim_robot_description.hpp"
 #include "hrp4/hrp4.hpp"
 
 namespace firmware {
 
 LoopStatus SimBackend::create(const LoopConfig& config, const wbc::Model& model) {
   sim::SceneConfig scene;
-  scene.urdf_path = hrp4::default_urdf_path();
+  wbc::UrdfError urdf_error;
+  if (read_sim_robot(hrp4::default_urdf_path(), scene.robot, &urdf_error) != wbc::UrdfStatus::kOk) {
+    std::fprintf(stderr, "physics world: %s\n", urdf_error.message);
+    return LoopStatus::kModelError;
+  }
   scene.box.mass_kg = config.scenario == ScenarioId::kBoxPushLight ? 7.5 : 12.5;
   scene.servo.stiffness_per_effort_per_rad = config.servo_stiffness_per_effort;
   scene.table.top_z += config.table_top_offset_m;

@@ -1,6 +1,6 @@
-// Construction of the ODE world (create()): the URDF tree into ODE bodies, hinges, force-torque
-// sensors and collision boxes, then the environment and the warm-up of ODE's lazy allocations.
-// Configure time only: allocates. The stepping is physics_world.cpp.
+// Construction of the ODE world (create()): the robot's tree (SceneConfig::robot) into ODE bodies,
+// hinges, force-torque sensors and collision boxes, then the environment and the warm-up of ODE's
+// lazy allocations. Configure time only: allocates. The stepping is physics_world.cpp.
 #include <ode/ode.h>
 
 #include <Eigen/Eigenvalues>
@@ -11,7 +11,6 @@
 
 #include "physics_world_ode.hpp"
 #include "sim/physics_world.hpp"
-#include "sim/urdf_description.hpp"
 
 namespace sim {
 
@@ -141,7 +140,7 @@ void PhysicsWorld::destroy() {
   status_ = Status::kNotReady;
 }
 
-// The robot's URDF tree into the world's links, joints, bodies, sensors and collision boxes
+// The robot's tree into the world's links, joints, bodies, sensors and collision boxes
 // (depth first, bodies parents first), then the ODE bodies, hinges and geoms.
 struct PhysicsWorld::RobotBuilder {
   struct GeomSpec {
@@ -159,7 +158,7 @@ struct PhysicsWorld::RobotBuilder {
 
   PhysicsWorld& w;
   const SceneConfig& config;
-  UrdfDescription urdf;
+  const RobotDescription& robot;
   std::vector<MassAccum> mass;
   std::vector<Isometry3> link_in_ref;
   std::vector<int> body_parent;  // parent body (-1: root)
@@ -179,13 +178,13 @@ struct PhysicsWorld::RobotBuilder {
     body_parent.push_back(parent);
     return static_cast<int>(w.bodies_.size()) - 1;
   }
-  static void add_inertial(MassAccum& acc, const Isometry3& in_ref, const UrdfInertial& in) {
+  static void add_inertial(MassAccum& acc, const Isometry3& in_ref, const LinkInertial& in) {
     if (!in.present || in.mass_kg <= 0.0) return;
     const Isometry3 t = in_ref * in.origin;
     acc.add(in.mass_kg, t.translation(), t.linear() * in.inertia * t.linear().transpose());
   }
   void process(int link, int body, const Isometry3& in_ref, int part);
-  [[nodiscard]] bool add_ft_sensor(const UrdfLink& link, int body, const Isometry3& in_ref,
+  [[nodiscard]] bool add_ft_sensor(const RobotLink& link, int body, const Isometry3& in_ref,
                                    int part, int ft_joint, SensorPlane& plane);
   [[nodiscard]] Status order_ft_sensors();
   [[nodiscard]] Status mass_properties();
@@ -194,36 +193,38 @@ struct PhysicsWorld::RobotBuilder {
 };
 
 Status PhysicsWorld::RobotBuilder::read_tree(int& root) {
-  if (const Status s = parse_urdf_file(config.urdf_path.c_str(), urdf); s != Status::kOk) return s;
-  const int n_links = static_cast<int>(urdf.links.size());
+  // The description is the caller's plain struct: check that it is a tree.
+  const int n_links = static_cast<int>(robot.links.size());
   std::vector<int> parent_joint(n_links, -1);
-  for (std::size_t j = 0; j < urdf.joints.size(); ++j) {
-    const int child = urdf.link_index(urdf.joints[j].child);
-    if (parent_joint[child] >= 0) return Status::kParseError;  // two parents
+  for (std::size_t j = 0; j < robot.joints.size(); ++j) {
+    const int parent = robot.joints[j].parent_link, child = robot.joints[j].child_link;
+    if (parent < 0 || parent >= n_links || child < 0 || child >= n_links)
+      return Status::kBadDescription;
+    if (parent_joint[child] >= 0) return Status::kBadDescription;  // two parents
     parent_joint[child] = static_cast<int>(j);
   }
   root = -1;
   for (int l = 0; l < n_links; ++l)
     if (parent_joint[l] < 0) {
-      if (root >= 0) return Status::kParseError;  // two roots
+      if (root >= 0) return Status::kBadDescription;  // two roots
       root = l;
     }
-  if (root < 0) return Status::kParseError;
+  if (root < 0) return Status::kBadDescription;
 
   w.links_.resize(n_links);
-  for (int l = 0; l < n_links; ++l) w.links_[l].name = urdf.links[l].name;
+  for (int l = 0; l < n_links; ++l) w.links_[l].name = robot.links[l].name;
   link_in_ref.assign(n_links, Isometry3::Identity());
   int movable = 0;
-  for (const UrdfJoint& j : urdf.joints)
-    if (j.type != UrdfJointType::kFixed) ++movable;
+  for (const RobotJoint& j : robot.joints)
+    if (j.type != RobotJointType::kFixed) ++movable;
   if (movable > kMaxJoints) return Status::kCapacityExceeded;
   if (config.ft_sensor_frames.size() > static_cast<std::size_t>(kMaxFtSensors))
     return Status::kCapacityExceeded;
-  joint_slot.assign(urdf.joints.size(), -1);
+  joint_slot.assign(robot.joints.size(), -1);
   {
     int next = 0;
-    for (std::size_t j = 0; j < urdf.joints.size(); ++j)
-      if (urdf.joints[j].type != UrdfJointType::kFixed) joint_slot[j] = next++;
+    for (std::size_t j = 0; j < robot.joints.size(); ++j)
+      if (robot.joints[j].type != RobotJointType::kFixed) joint_slot[j] = next++;
   }
   w.joints_.resize(movable);
   return Status::kOk;
@@ -232,7 +233,7 @@ Status PhysicsWorld::RobotBuilder::read_tree(int& root) {
 // A sensor on `link` (its fixed child `ft_joint`): the link keeps one rigid body; its equivalent
 // uniform box is cut only to know the mass properties of the part beyond the sensor (its two
 // pieces add up to the link). False (build set) when the layout is not supported.
-bool PhysicsWorld::RobotBuilder::add_ft_sensor(const UrdfLink& link, int body,
+bool PhysicsWorld::RobotBuilder::add_ft_sensor(const RobotLink& link, int body,
                                                const Isometry3& in_ref, int part, int ft_joint,
                                                SensorPlane& plane) {
   if (!in_ref.isApprox(Isometry3::Identity()) || part >= 0) {
@@ -241,15 +242,15 @@ bool PhysicsWorld::RobotBuilder::add_ft_sensor(const UrdfLink& link, int body,
   }
   plane.far_part = static_cast<int>(w.fts_.size());
   far_mass.emplace_back();
-  const Isometry3 s = urdf.joints[ft_joint].origin;
+  const Isometry3 s = robot.joints[ft_joint].origin;
   plane.p = s.translation();
   plane.n = s.linear().col(2);
   FtInfo ft;
-  ft.name = urdf.joints[ft_joint].child;
+  ft.name = robot.links[robot.joints[ft_joint].child_link].name;
   ft.body = body;
   ft.in_ref = s;
   w.fts_.push_back(ft);
-  const UrdfInertial& in = link.inertial;
+  const LinkInertial& in = link.inertial;
   if (!(in.present && in.mass_kg > 0.0)) {
     build = Status::kUnsupportedModel;  // nothing to split
     return false;
@@ -275,12 +276,12 @@ void PhysicsWorld::RobotBuilder::process(int link, int body, const Isometry3& in
   w.links_[link].body = body;
   w.links_[link].ft_part = part;
   link_in_ref[link] = in_ref;
-  const UrdfLink& L = urdf.links[link];
+  const RobotLink& L = robot.links[link];
   // An FT sensor on this link?
   int ft_joint = -1;
-  for (std::size_t j = 0; j < urdf.joints.size(); ++j)
-    if (urdf.joints[j].parent == L.name && urdf.joints[j].type == UrdfJointType::kFixed &&
-        is_ft(urdf.joints[j].child)) {
+  for (std::size_t j = 0; j < robot.joints.size(); ++j)
+    if (robot.joints[j].parent_link == link && robot.joints[j].type == RobotJointType::kFixed &&
+        is_ft(robot.links[robot.joints[j].child_link].name)) {
       if (ft_joint >= 0) {
         build = Status::kUnsupportedModel;  // two sensors on one link
         return;
@@ -302,21 +303,21 @@ void PhysicsWorld::RobotBuilder::process(int link, int body, const Isometry3& in
     const double sx = plane.n.dot(x - plane.p);
     return (sx * origin_side > 0.0 || (sx == 0.0 && origin_side == 0.0)) ? -1 : far_part;
   };
-  for (const UrdfBox& b : L.collision_boxes) {
+  for (const CollisionBox& b : L.collision_boxes) {
     const Isometry3 t = in_ref * b.origin;
     geoms.push_back({body, side(t.translation()), t, b.size_m});
   }
-  for (std::size_t j = 0; j < urdf.joints.size(); ++j) {
-    const UrdfJoint& uj = urdf.joints[j];
-    if (uj.parent != L.name) continue;
-    const int child = urdf.link_index(uj.child);
+  for (std::size_t j = 0; j < robot.joints.size(); ++j) {
+    const RobotJoint& uj = robot.joints[j];
+    if (uj.parent_link != link) continue;
+    const int child = uj.child_link;
     const Isometry3 t = in_ref * uj.origin;
     const int child_part = static_cast<int>(j) == ft_joint ? far_part : side(t.translation());
-    if (uj.type == UrdfJointType::kFixed) {
+    if (uj.type == RobotJointType::kFixed) {
       process(child, body, t, child_part);
       continue;
     }
-    if (uj.type != UrdfJointType::kRevolute && uj.type != UrdfJointType::kContinuous) {
+    if (uj.type != RobotJointType::kRevolute && uj.type != RobotJointType::kContinuous) {
       build = Status::kUnsupportedModel;
       return;
     }
@@ -326,7 +327,7 @@ void PhysicsWorld::RobotBuilder::process(int link, int body, const Isometry3& in
     ji.parent_ft_part = child_part;
     ji.in_parent_ref = t;
     ji.axis = uj.axis;
-    ji.limited = uj.type == UrdfJointType::kRevolute && uj.has_limit && uj.lower < uj.upper;
+    ji.limited = uj.type == RobotJointType::kRevolute && uj.has_limit && uj.lower < uj.upper;
     ji.lower = uj.lower;
     ji.upper = uj.upper;
     ji.effort = uj.effort * config.servo.effort_scale;
@@ -458,7 +459,7 @@ void PhysicsWorld::RobotBuilder::create_geoms() {
 }
 
 Status PhysicsWorld::build_robot() {
-  RobotBuilder rb{*this, config_, {}, {}, {}, {}, {}, {}, {}, Status::kOk};
+  RobotBuilder rb{*this, config_, config_.robot, {}, {}, {}, {}, {}, {}, Status::kOk};
   int root = -1;
   if (const Status s = rb.read_tree(root); s != Status::kOk) return s;
   const int root_body = rb.new_body(-1);
@@ -577,7 +578,7 @@ Status PhysicsWorld::create(const SceneConfig& config) {
   config_ = config;
   if (!ode_ready()) return Status::kOdeUnavailable;
   if (const Status s = create_world(); s != Status::kOk) return s;
-  if (!config.urdf_path.empty()) {
+  if (!config.robot.empty()) {
     if (const Status s = build_robot(); s != Status::kOk) return s;
   }
   if (const Status s = build_environment(); s != Status::kOk) return s;

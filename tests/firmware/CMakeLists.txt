@@ -11,7 +11,7 @@ if(TARGET firmware_app)
   # Whole scenarios in closed loop with the simulator (tens of seconds each): not in the
   # sanitizer and cross stages of scripts/test.sh (label slow).
   # COST: seconds per test case on an idle machine (about 1 s per simulated second).
-  balance_add_test(test_scenario SOURCES test_scenario.cpp LIBS firmware_backend LABELS unit slow
+  balance_add_test(test_scenario SOURCES test_scenario.cpp LIBS firmware_backend sim_robot_fixture LABELS unit slow
     COST 15)
   balance_add_test(test_box_push SOURCES test_box_push.cpp LIBS firmware_backend alloc_counter
     LABELS unit slow COST 25)

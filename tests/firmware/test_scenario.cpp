@@ -17,6 +17,7 @@
 #include "firmware/control_loop.hpp"
 #include "firmware/scenario.hpp"
 #include "hrp4/hrp4.hpp"
+#include "sim_robot_fixture.hpp"
 #include "test_log_csv.hpp"
 #include "test_loop_setup.hpp"
 
@@ -154,7 +155,7 @@ TEST(Scenario, HandForceRegulationCompletes) {
 // equals its load, |q_cmd - q| = (|tau| - margin) / Kp_j, tau the joint torque ODE reports.
 TEST(Scenario, SimServoStiffnessIsASaturatedPServo) {
   sim::SceneConfig c;
-  c.urdf_path = hrp4::default_urdf_path();
+  c.robot = test_support::sim_robot(hrp4::default_urdf_path());
   c.table.enabled = false;
   c.box.enabled = false;
   c.servo.stiffness_per_effort_per_rad = 100.0;

@@ -15,6 +15,7 @@
 #include "firmware/state_estimator.hpp"
 #include "hrp4/hrp4.hpp"
 #include "sim/physics_world.hpp"
+#include "sim_robot_fixture.hpp"
 
 namespace {
 
@@ -97,7 +98,7 @@ class EstimatorSim : public ::testing::Test {
   void SetUp() override {
     ASSERT_EQ(hrp4::load_hrp4(model, surfaces), hrp4::LoadStatus::kOk);
     sim::SceneConfig c;
-    c.urdf_path = SIM_HRP4_URDF;
+    c.robot = test_support::sim_robot(SIM_HRP4_URDF);
     c.table.enabled = false;
     c.box.enabled = false;
     ASSERT_EQ(world.create(c), sim::Status::kOk);

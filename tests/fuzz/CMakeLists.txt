@@ -4,8 +4,8 @@
 #   fuzz_can_decode   the CAN protocol decoders (hal_can_protocol), seeds corpus-can/
 #   fuzz_contact_set  the JSON and stabiliplus XML contact-set readers (balance/tools), seeds
 #                     corpus-contact-set/ and the JSON files of tests/data
-#   fuzz_urdf         the URDF loader (wbc/src/urdf_loader.cpp), seeds corpus-urdf/ and
-#                     models/hrp4/hrp4.urdf
+#   fuzz_urdf         the URDF reader and the Model built from it (wbc/src/urdf_document.cpp,
+#                     wbc/src/urdf_loader.cpp), seeds corpus-urdf/ and models/hrp4/hrp4.urdf
 #   fuzz_rsdf         the RSDF surface loader (wbc/src/surfaces.cpp) against models/hrp4,
 #                     seeds corpus-rsdf/ and models/hrp4/hrp4.rsdf
 # Each run is bounded and deterministic (-runs, -seed=1) from its seeds, copied first to a
@@ -110,7 +110,8 @@ add_fuzzer(fuzz_contact_set
   MAX_LEN 4096 SHORT_RUNS 20000)
 
 add_fuzzer(fuzz_urdf
-  SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_urdf.cpp ${_src}/wbc/src/urdf_loader.cpp
+  SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_urdf.cpp ${_src}/wbc/src/urdf_document.cpp
+          ${_src}/wbc/src/urdf_loader.cpp
           ${_src}/wbc/src/model.cpp
   DEPENDS ${_wbc_headers} ${_balance_headers}
   FLAGS ${_reader_flags}
@@ -120,7 +121,7 @@ add_fuzzer(fuzz_urdf
 
 add_fuzzer(fuzz_rsdf
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_rsdf.cpp ${_src}/wbc/src/surfaces.cpp
-          ${_src}/wbc/src/urdf_loader.cpp ${_src}/wbc/src/model.cpp
+          ${_src}/wbc/src/urdf_document.cpp ${_src}/wbc/src/urdf_loader.cpp ${_src}/wbc/src/model.cpp
   DEPENDS ${_wbc_headers} ${_balance_headers}
   FLAGS ${_reader_flags} "-DFUZZ_RSDF_MODEL=\"${_src}/models/hrp4/hrp4.urdf\""
   LIBS ${BALANCE_FUZZ_TINYXML2}

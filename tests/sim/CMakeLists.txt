@@ -2,7 +2,8 @@
 # from models/ (test-only use: sim/ itself depends on no code of ours but hal/).
 function(sim_add_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
-  balance_add_test(${name} SOURCES ${T_SOURCES} LIBS sim_physics ${T_LIBS} LABELS ${T_LABELS})
+  balance_add_test(${name} SOURCES ${T_SOURCES} LIBS sim_physics sim_robot_fixture ${T_LIBS}
+                   LABELS ${T_LABELS})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/models/include
                                              ${PROJECT_SOURCE_DIR}/wbc/include)
   target_compile_definitions(${name} PRIVATE
@@ -22,7 +23,7 @@ endif()
 if(BALANCE_BUILD_BENCH AND NOT CMAKE_CROSSCOMPILING)
   find_package(benchmark REQUIRED)
   add_executable(sim_physics_bench physics_world_bench.cpp)
-  target_link_libraries(sim_physics_bench PRIVATE sim_physics benchmark::benchmark)
+  target_link_libraries(sim_physics_bench PRIVATE sim_physics sim_robot_fixture benchmark::benchmark)
   target_compile_definitions(sim_physics_bench PRIVATE
     SIM_HRP4_URDF="${PROJECT_SOURCE_DIR}/models/hrp4/hrp4.urdf")
   tool_target_options(sim_physics_bench)

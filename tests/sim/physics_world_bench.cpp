@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "sim/physics_world.hpp"
+#include "sim_robot_fixture.hpp"
 
 namespace {
 
@@ -28,7 +29,7 @@ std::vector<double> half_sitting(const sim::PhysicsWorld& w) {
 
 void run(benchmark::State& state, double stiffness, bool wave) {
   sim::SceneConfig c;
-  c.urdf_path = SIM_HRP4_URDF;
+  c.robot = test_support::sim_robot(SIM_HRP4_URDF);
   c.servo.stiffness_per_effort_per_rad = stiffness;
   c.predict_servo_states = state.range(0) != 0;
   sim::PhysicsWorld w;

@@ -13,6 +13,7 @@
 
 #include "alloc_counter.hpp"
 #include "hrp4/hrp4.hpp"
+#include "sim_robot_fixture.hpp"
 #include "wbc/model.hpp"
 #include "wbc/urdf_loader.hpp"
 
@@ -22,7 +23,7 @@ constexpr double kG = 9.81;
 
 sim::SceneConfig hrp4_config() {
   sim::SceneConfig c;
-  c.urdf_path = SIM_HRP4_URDF;
+  c.robot = test_support::sim_robot(SIM_HRP4_URDF);
   return c;
 }
 
@@ -544,11 +545,14 @@ TEST_F(StandingHrp4, StepDoesNotAllocate) {
   }
 }
 
-TEST(Config, RejectsMissingFilesAndFrames) {
+TEST(Config, RejectsBadDescriptionsAndMissingFrames) {
   sim::PhysicsWorld w;
   sim::SceneConfig c = hrp4_config();
-  c.urdf_path = "/nonexistent.urdf";
-  EXPECT_EQ(w.create(c), sim::Status::kFileError);
+  c.robot.joints[3].child_link = static_cast<int>(c.robot.links.size());  // out of range
+  EXPECT_EQ(w.create(c), sim::Status::kBadDescription);
+  c = hrp4_config();
+  c.robot.joints[3].child_link = c.robot.joints[2].child_link;  // a link with two parents
+  EXPECT_EQ(w.create(c), sim::Status::kBadDescription);
   c = hrp4_config();
   c.ft_sensor_frames.push_back("NO_SUCH_FRAME");
   EXPECT_EQ(w.create(c), sim::Status::kBadConfig);

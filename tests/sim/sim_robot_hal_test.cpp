@@ -18,6 +18,7 @@
 
 #include "alloc_counter.hpp"
 #include "hrp4/hrp4.hpp"
+#include "sim_robot_fixture.hpp"
 #include "wbc/model.hpp"
 #include "wbc/urdf_loader.hpp"
 
@@ -31,7 +32,7 @@ constexpr int64_t kPeriodNs = 5'000'000;
 
 sim::SceneConfig hrp4_scene() {
   sim::SceneConfig c;
-  c.urdf_path = SIM_HRP4_URDF;
+  c.robot = test_support::sim_robot(SIM_HRP4_URDF);
   return c;
 }
 

@@ -21,6 +21,7 @@
 #include "hrp4/hrp4.hpp"
 #include "sim/can_emulator/emulator.hpp"
 #include "sim/sim_robot_hal.hpp"
+#include "sim_robot_fixture.hpp"
 
 namespace {
 
@@ -33,7 +34,7 @@ constexpr double kG = 9.81;
 
 sim::SceneConfig scene() {
   sim::SceneConfig c;
-  c.urdf_path = SIM_HRP4_URDF;
+  c.robot = test_support::sim_robot(SIM_HRP4_URDF);
   c.servo.stiffness_per_effort_per_rad = 100.0;  // as the firmware and the emulator program
   return c;
 }

@@ -9,6 +9,7 @@
 
 #include "callgrind_count.hpp"
 #include "sim/physics_world.hpp"
+#include "sim_robot_fixture.hpp"
 
 int main(int argc, char** argv) {
   if (argc != 2 || std::strcmp(argv[1], "sim_substep") != 0) {
@@ -16,7 +17,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   sim::SceneConfig c;
-  c.urdf_path = TIMING_HRP4_URDF;
+  c.robot = test_support::sim_robot(TIMING_HRP4_URDF);
   c.servo.stiffness_per_effort_per_rad = 100.0;
   sim::PhysicsWorld w;
   if (w.create(c) != sim::Status::kOk) return 1;

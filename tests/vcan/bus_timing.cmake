@@ -24,7 +24,7 @@ endif()
 
 if(TARGET hrp4-joint-emulator AND TARGET hal_can_master AND NOT CMAKE_CROSSCOMPILING)
   add_executable(test_can_bus_timing test_can_bus_timing.cpp)
-  target_link_libraries(test_can_bus_timing PRIVATE hal_can_master sim_physics)
+  target_link_libraries(test_can_bus_timing PRIVATE hal_can_master wbc_loaders)
   target_compile_definitions(test_can_bus_timing PRIVATE
     HRP4_JOINT_EMULATOR="$<TARGET_FILE:hrp4-joint-emulator>"
     HRP4_URDF="${PROJECT_SOURCE_DIR}/models/hrp4/hrp4.urdf")

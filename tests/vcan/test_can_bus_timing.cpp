@@ -15,8 +15,9 @@
 // Overruns are reported, not asserted (emulated timings) unless --max-overruns is given.
 // Before the measured run: a warm-up run (qemu's TCG translates each code path on first use)
 // and up to 5 configure / activate tries; the checker checks the capture from the last boot.
-// Joint limits: parsed from the URDF at run time (sim::parse_urdf_file), the same file the
-// emulator reads, so both sides agree on the drives' software limits.
+// Joint limits: read from the URDF at run time (wbc::read_urdf_file, the project's one URDF
+// reader), the same file and reader as the emulator, so both sides agree on the drives' software
+// limits.
 #include <signal.h>
 #include <sys/wait.h>
 #include <time.h>
@@ -36,8 +37,8 @@
 #include "hal/can/canopen.hpp"
 #include "hal/can/socketcan_bus.hpp"
 #include "hal/deadline_timer.hpp"
-#include "sim/urdf_description.hpp"
 #include "vcan_interfaces.hpp"
+#include "wbc/urdf_document.hpp"
 
 namespace {
 
@@ -145,9 +146,10 @@ int main(int argc, char** argv) {
   const auto kPeriodNs = static_cast<int64_t>(period_ms * 1e6 + 0.5);
 
   // The drives' limits from the URDF.
-  sim::UrdfDescription d;
-  if (sim::parse_urdf_file(urdf.c_str(), d) != sim::Status::kOk) {
-    std::fprintf(stderr, "bus-timing: cannot parse %s\n", urdf.c_str());
+  wbc::UrdfDocument d;
+  wbc::UrdfError error;
+  if (wbc::read_urdf_file(urdf.c_str(), d, &error) != wbc::UrdfStatus::kOk) {
+    std::fprintf(stderr, "bus-timing: %s\n", error.message);
     return 2;
   }
   hc::CanMasterConfig mc;
@@ -164,8 +166,8 @@ int main(int argc, char** argv) {
   names.reserve(hc::kLayoutJointCount);
   for (const hc::NodeEntry& e : hc::bus_layout()) {
     if (e.kind != hc::NodeKind::kDrive) continue;
-    const sim::UrdfJoint* j = nullptr;
-    for (const sim::UrdfJoint& u : d.joints)
+    const wbc::UrdfJoint* j = nullptr;
+    for (const wbc::UrdfJoint& u : d.joints)
       if (u.name == e.name) j = &u;
     if (j == nullptr || !j->has_limit) {
       std::fprintf(stderr, "bus-timing: the URDF has no limits for %.*s\n",

@@ -1,9 +1,10 @@
 #pragma once
-// ODE physics of the simulation (no HAL here): the robot read from its URDF, a floor, a table
-// and a box, HRP-4-like stiff position servos and the robot's sensors (encoders, joint torques,
-// force-torque sensors, IMU), stepped at a fixed 1 ms.
+// ODE physics of the simulation (no HAL here): the robot from its description (a plain struct,
+// sim/robot_description.hpp, which the programs fill from the URDF), a floor, a table and a box,
+// HRP-4-like stiff position servos and the robot's sensors (encoders, joint torques, force-torque
+// sensors, IMU), stepped at a fixed 1 ms.
 //
-// Life cycle: create() (configure time: parses the URDF, builds the ODE world, allocates
+// Life cycle: create() (configure time: builds the ODE world from the description, allocates
 // everything, warms ODE's stepping arena up), reset() (posture, soles flat on the floor), then
 // set_joint_commands() / step() / read_sensors() in the loop: those never allocate, never throw.
 // An ODE error (ODE's dError / dDebug, e.g. a failed internal assertion) or a non-finite state
@@ -41,6 +42,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/robot_description.hpp"
 #include "sim/status.hpp"
 
 namespace sim {
@@ -119,7 +121,7 @@ struct SensorConfig {
 };
 
 struct SceneConfig {
-  std::string urdf_path;  // empty: no robot (environment only)
+  RobotDescription robot;  // empty: no robot (environment only)
   double time_step_s = 1.0e-3;
   double gravity_m_s2 = 9.81;
   std::vector<std::string> ft_sensor_frames = {"R_ANKLE_FT", "L_ANKLE_FT", "R_WRIST_FT",
@@ -220,7 +222,8 @@ class PhysicsWorld {
   // joint has none (continuous, or no valid <limit>).
   [[nodiscard]] double joint_lower_limit(int i) const;
   [[nodiscard]] double joint_upper_limit(int i) const;
-  [[nodiscard]] int frame_index(const char* name) const;  // any URDF link; -1 if absent
+  [[nodiscard]] int frame_index(
+      const char* name) const;  // any link of the description; -1 if absent
   [[nodiscard]] int num_ft_sensors() const { return static_cast<int>(fts_.size()); }
   [[nodiscard]] int ft_index(const char* frame_name) const;
   [[nodiscard]] double ft_child_mass(int i) const;  // mass beyond sensor i (kg)

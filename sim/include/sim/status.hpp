@@ -14,8 +14,7 @@ using Quaternion = Eigen::Quaterniond;
 
 enum class Status : uint8_t {
   kOk,
-  kFileError,         // URDF file missing or not XML
-  kParseError,        // malformed URDF element
+  kBadDescription,    // the robot description is not a tree (link indices, parents, root)
   kUnsupportedModel,  // a joint type or FT layout this simulator does not handle
   kBadConfig,         // a configured frame is missing, or a parameter is out of range
   kOdeUnavailable,    // ODE is not the double-precision build, or dInitODE2 failed

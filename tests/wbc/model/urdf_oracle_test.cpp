@@ -264,6 +264,89 @@ TEST_P(UrdfOracle, MatchesUrdfdom) {
       c.label, worst_pos, worst_rot, worst_mass_rel, m.total_mass_kg);
 }
 
+// The reader's document (what the simulator's robot is filled from) against urdfdom: every
+// link in file order with its inertial (mass, origin, inertia as written) and its collision
+// boxes (origin, size), every joint with its type, links, origin, axis and raw <limit>.
+TEST_P(UrdfOracle, DocumentMatchesUrdfdom) {
+  const Case c = cases()[static_cast<std::size_t>(GetParam())];
+  if (!std::filesystem::exists(c.path)) {
+    if (c.shared) GTEST_SKIP() << "shared models not available: " << c.path;
+    FAIL() << "missing " << c.path;
+  }
+  const urdf::ModelInterfaceSharedPtr u = urdf::parseURDFFile(c.path);
+  ASSERT_TRUE(u);
+  wbc::UrdfDocument doc;
+  wbc::UrdfError error;
+  ASSERT_EQ(wbc::read_urdf_file(c.path.c_str(), doc, &error), wbc::UrdfStatus::kOk)
+      << error.message;
+  // File order, from the XML itself (urdfdom keeps maps).
+  tinyxml2::XMLDocument xml;
+  ASSERT_EQ(xml.LoadFile(c.path.c_str()), tinyxml2::XML_SUCCESS);
+  std::vector<std::string> link_order, joint_order;
+  const tinyxml2::XMLElement* robot = xml.FirstChildElement("robot");
+  for (auto* e = robot->FirstChildElement("link"); e; e = e->NextSiblingElement("link"))
+    link_order.emplace_back(e->Attribute("name"));
+  for (auto* e = robot->FirstChildElement("joint"); e; e = e->NextSiblingElement("joint"))
+    joint_order.emplace_back(e->Attribute("name"));
+  ASSERT_EQ(doc.links.size(), link_order.size());
+  ASSERT_EQ(doc.joints.size(), joint_order.size());
+  EXPECT_EQ(doc.links[static_cast<std::size_t>(doc.root_link)].name, u->getRoot()->name);
+  int boxes = 0;
+  for (std::size_t i = 0; i < doc.links.size(); ++i) {
+    const wbc::UrdfLink& l = doc.links[i];
+    ASSERT_EQ(l.name, link_order[i]);
+    const urdf::LinkConstSharedPtr ul = u->getLink(l.name);
+    ASSERT_TRUE(ul);
+    ASSERT_EQ(l.inertial.present, static_cast<bool>(ul->inertial)) << l.name;
+    if (ul->inertial) {
+      const urdf::Inertial& in = *ul->inertial;
+      EXPECT_EQ(l.inertial.mass_kg, in.mass) << l.name;
+      EXPECT_LT((l.inertial.origin.matrix() - to_iso(in.origin).matrix()).norm(), 1e-12) << l.name;
+      Matrix3 i_c;
+      i_c << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+      EXPECT_EQ(l.inertial.inertia_kgm2, i_c) << l.name;
+    }
+    std::vector<const urdf::Collision*> ub;
+    for (const auto& col : ul->collision_array)
+      if (col && col->geometry && col->geometry->type == urdf::Geometry::BOX)
+        ub.push_back(col.get());
+    ASSERT_EQ(l.collision_boxes.size(), ub.size()) << l.name;
+    for (std::size_t k = 0; k < ub.size(); ++k) {
+      const auto& box = static_cast<const urdf::Box&>(*ub[k]->geometry);
+      EXPECT_EQ(l.collision_boxes[k].size_m, Vector3(box.dim.x, box.dim.y, box.dim.z)) << l.name;
+      EXPECT_LT((l.collision_boxes[k].origin.matrix() - to_iso(ub[k]->origin).matrix()).norm(),
+                1e-12)
+          << l.name;
+      ++boxes;
+    }
+  }
+  for (std::size_t i = 0; i < doc.joints.size(); ++i) {
+    const wbc::UrdfJoint& j = doc.joints[i];
+    ASSERT_EQ(j.name, joint_order[i]);
+    const urdf::JointConstSharedPtr uj = u->getJoint(j.name);
+    ASSERT_TRUE(uj);
+    EXPECT_EQ(doc.links[static_cast<std::size_t>(j.parent_link)].name, uj->parent_link_name);
+    EXPECT_EQ(doc.links[static_cast<std::size_t>(j.child_link)].name, uj->child_link_name);
+    EXPECT_EQ(j.movable(), movable(*uj)) << j.name;
+    EXPECT_LT((j.origin.matrix() - to_iso(uj->parent_to_joint_origin_transform).matrix()).norm(),
+              1e-12)
+        << j.name;
+    if (!j.movable()) continue;
+    EXPECT_LT((j.axis - to_vec(uj->axis).normalized()).norm(), 1e-15) << j.name;
+    ASSERT_EQ(j.has_limit, static_cast<bool>(uj->limits)) << j.name;
+    if (uj->limits) {
+      EXPECT_EQ(j.effort, uj->limits->effort) << j.name;
+      EXPECT_EQ(j.velocity, uj->limits->velocity) << j.name;
+      if (j.type != wbc::UrdfJointType::kContinuous) {
+        EXPECT_EQ(j.lower, uj->limits->lower) << j.name;
+        EXPECT_EQ(j.upper, uj->limits->upper) << j.name;
+      }
+    }
+  }
+  std::printf("[%s] document: %zu links, %zu joints, %d collision boxes\n", c.label,
+              doc.links.size(), doc.joints.size(), boxes);
+}
+
 INSTANTIATE_TEST_SUITE_P(Robots, UrdfOracle, ::testing::Values(0, 1, 2),
                          [](const ::testing::TestParamInfo<int>& p) {
                            return std::string(cases()[static_cast<std::size_t>(p.param)].label);

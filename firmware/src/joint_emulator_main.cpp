@@ -1,6 +1,8 @@
 // hrp4-joint-emulator: HRP-4's 34 joint drives, four force-torque sensors and the IMU as
 // CANopen / CiA 402 nodes on four SocketCAN buses, with the ODE physics behind them
 // (sim/README.md, "CAN joint-driver emulator"). Lock-step: one physics period per SYNC.
+// A program of firmware/ (not sim/): it reads the URDF with the project's reader (wbc), which
+// sim/ may not depend on.
 // --plant kinematic: a bus-timing bench instead (drives on a test stand, no robot, no physics).
 #include <signal.h>
 #include <time.h>
@@ -14,12 +16,13 @@
 #include <string>
 #include <vector>
 
+#include "firmware/sim_robot_description.hpp"
 #include "hal/can/batch_io.hpp"  // sendmmsg / recvmmsg: one system call per bus and direction
 #include "hal/can/socketcan_bus.hpp"
 #include "hrp4/data_dir.hpp"
 #include "hrp4/half_sitting.hpp"
 #include "sim/can_emulator/emulator.hpp"
-#include "sim/urdf_description.hpp"
+#include "wbc/urdf_document.hpp"
 
 namespace {
 
@@ -253,20 +256,19 @@ double half_sitting_rad(const char* joint) {
 
 // The bench: the URDF's movable joints (limits, efforts) and mass, no world. 0 or exit code 3.
 int build_bench(const Options& o, sim::canemu::KinematicPlantConfig& bench) {
-  sim::UrdfDescription d;
-  if (const sim::Status s = sim::parse_urdf_file(o.urdf.c_str(), d); s != sim::Status::kOk) {
-    std::fprintf(stderr, "hrp4-joint-emulator: %s: %s\n", o.urdf.c_str(), sim::to_string(s));
+  wbc::UrdfDocument d;
+  wbc::UrdfError error;
+  if (wbc::read_urdf_file(o.urdf.c_str(), d, &error) != wbc::UrdfStatus::kOk) {
+    std::fprintf(stderr, "hrp4-joint-emulator: %s\n", error.message);
     return 3;
   }
-  for (const sim::UrdfLink& l : d.links)
+  for (const wbc::UrdfLink& l : d.links)
     if (l.inertial.present) bench.robot_mass_kg += l.inertial.mass_kg;
-  for (const sim::UrdfJoint& j : d.joints) {
-    if (j.type != sim::UrdfJointType::kRevolute && j.type != sim::UrdfJointType::kPrismatic &&
-        j.type != sim::UrdfJointType::kContinuous)
-      continue;
+  for (const wbc::UrdfJoint& j : d.joints) {
+    if (!j.movable()) continue;
     sim::canemu::KinematicJoint k;
     k.name = j.name;
-    if (j.has_limit && j.type != sim::UrdfJointType::kContinuous && j.lower <= j.upper) {
+    if (j.has_limit && j.type != wbc::UrdfJointType::kContinuous && j.lower <= j.upper) {
       k.lower_rad = j.lower;
       k.upper_rad = j.upper;
     }
@@ -291,7 +293,11 @@ int build_bench(const Options& o, sim::canemu::KinematicPlantConfig& bench) {
 // the scenario's mass, compliant servos; the robot in half-sitting. 0 or exit code 3.
 int build_world(const Options& o, sim::PhysicsWorld& world) {
   sim::SceneConfig scene;
-  scene.urdf_path = o.urdf;
+  wbc::UrdfError error;
+  if (firmware::read_sim_robot(o.urdf.c_str(), scene.robot, &error) != wbc::UrdfStatus::kOk) {
+    std::fprintf(stderr, "hrp4-joint-emulator: %s\n", error.message);
+    return 3;
+  }
   scene.box.enabled = o.scene_name != "table-only";
   scene.box.mass_kg = o.scene_name == "box-7.5kg" ? 7.5 : 12.5;
   scene.servo.stiffness_per_effort_per_rad = o.stiffness;
