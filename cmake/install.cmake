@@ -57,7 +57,9 @@ foreach(_program balance-region hrp4-controller hrp4-joint-emulator)
 endforeach()
 
 # --- Data: share/hrp4_balance/ ----------------------------------------------------------------
-install(DIRECTORY ${PROJECT_SOURCE_DIR}/models/hrp4
+# The robot folders (URDF + RSDF + <name>.robot.xml, hrp4-controller --robot): HRP-4 (ours, the
+# default) and JVRC-1 (BSD-2-Clause, models/jvrc1/README.md).
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/models/hrp4 ${PROJECT_SOURCE_DIR}/models/jvrc1
         DESTINATION ${HRP4_BALANCE_DATA_DESTINATION}/models)
 install(PROGRAMS ${PROJECT_SOURCE_DIR}/scripts/plot-log.py
         DESTINATION ${HRP4_BALANCE_DATA_DESTINATION}/scripts)
@@ -65,7 +67,9 @@ install(PROGRAMS ${PROJECT_SOURCE_DIR}/scripts/plot-log.py
 # find <build>/share/hrp4_balance as an installed program finds <prefix>/share/hrp4_balance.
 set(_mirror ${PROJECT_BINARY_DIR}/share/hrp4_balance)
 file(MAKE_DIRECTORY ${_mirror}/models ${_mirror}/scripts)
-file(CREATE_LINK ${PROJECT_SOURCE_DIR}/models/hrp4 ${_mirror}/models/hrp4 SYMBOLIC)
+foreach(_robot hrp4 jvrc1)
+  file(CREATE_LINK ${PROJECT_SOURCE_DIR}/models/${_robot} ${_mirror}/models/${_robot} SYMBOLIC)
+endforeach()
 file(CREATE_LINK ${PROJECT_SOURCE_DIR}/scripts/plot-log.py ${_mirror}/scripts/plot-log.py
      SYMBOLIC)
 

@@ -7,7 +7,10 @@ target_include_directories(hrp4_data_path PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inc
 rt_target_options(hrp4_data_path)
 
 if(WBC_BUILD_LOADERS)
-  add_library(hrp4_description src/hrp4.cpp)
-  target_link_libraries(hrp4_description PUBLIC hrp4_data_path wbc wbc_loaders)
+  # hrp4/hrp4.hpp (the bundled HRP-4's names and loader) and hrp4/robot_config.hpp (any robot
+  # from a folder: URDF + RSDF + <name>.robot.xml, hrp4-controller --robot DIR).
+  add_library(hrp4_description src/hrp4.cpp src/robot_config.cpp)
+  target_link_libraries(hrp4_description PUBLIC hrp4_data_path wbc wbc_loaders
+                                         PRIVATE tinyxml2::tinyxml2)
   rt_target_options(hrp4_description)
 endif()

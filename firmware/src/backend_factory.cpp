@@ -4,20 +4,29 @@
 #include <vector>
 
 #include "firmware/sim_robot_description.hpp"
-#include "hrp4/hrp4.hpp"
+#include "hal/can/bus_layout.hpp"
+#include "hrp4/robot_config.hpp"
 
 namespace firmware {
 
-LoopStatus SimBackend::create(const LoopConfig& config, const wbc::Model& model) {
+LoopStatus SimBackend::create(const LoopConfig& config, const RobotModel& robot) {
+  const wbc::Model& model = robot.model;
+  const hrp4::RobotConfig& rc = robot.config;
   sim::SceneConfig scene;
   wbc::UrdfError urdf_error;
-  if (read_sim_robot(hrp4::default_urdf_path(), scene.robot, &urdf_error) != wbc::UrdfStatus::kOk) {
+  if (read_sim_robot(rc.urdf_path.c_str(), scene.robot, &urdf_error) != wbc::UrdfStatus::kOk) {
     std::fprintf(stderr, "physics world: %s\n", urdf_error.message);
     return LoopStatus::kModelError;
   }
+  scene.ft_sensor_frames.assign(rc.ft_frames.begin(), rc.ft_frames.end());
+  scene.imu_frame = rc.imu_frame;
+  scene.sole_frames.assign(rc.sole_frames.begin(), rc.sole_frames.end());
+  // The scene where the robot's config puts it (the scenario's targets use the same numbers).
+  scene.table.top_z = rc.scene.table_height_m + config.table_top_offset_m;
+  scene.box.center_m = sim::Vector3(rc.scene.box_side_x_m + 0.5 * scene.box.size_m.x(),
+                                    rc.scene.box_y_m, rc.scene.box_z_m);
   scene.box.mass_kg = config.scenario == ScenarioId::kBoxPushLight ? 7.5 : 12.5;
   scene.servo.stiffness_per_effort_per_rad = config.servo_stiffness_per_effort;
-  scene.table.top_z += config.table_top_offset_m;
   world_ = std::make_unique<sim::PhysicsWorld>();
   if (const sim::Status ss = world_->create(scene); ss != sim::Status::kOk) {
     std::fprintf(stderr, "physics world: %s\n", sim::to_string(ss));
@@ -25,7 +34,7 @@ LoopStatus SimBackend::create(const LoopConfig& config, const wbc::Model& model)
   }
   // Reset to the half-sitting of the model.
   wbc::Configuration q0 = wbc::neutral_configuration(model);
-  if (!hrp4::set_half_sitting(model, q0)) return LoopStatus::kModelError;
+  if (!hrp4::set_half_sitting(model, rc, q0)) return LoopStatus::kModelError;
   std::vector<double> q_world(static_cast<std::size_t>(world_->num_joints()), 0.0);
   for (int j = 0; j < model.n_joints; ++j) {
     const int w = world_->joint_index(model.joint_names[static_cast<std::size_t>(j)].c_str());
@@ -36,7 +45,8 @@ LoopStatus SimBackend::create(const LoopConfig& config, const wbc::Model& model)
     std::fprintf(stderr, "physics world reset: %s\n", sim::to_string(ss));
     return LoopStatus::kSimError;
   }
-  sole_frames_ = {world_->frame_index(hrp4::kRightSole), world_->frame_index(hrp4::kLeftSole)};
+  sole_frames_ = {world_->frame_index(rc.sole_frames[0].c_str()),
+                  world_->frame_index(rc.sole_frames[1].c_str())};
   if (sole_frames_[0] < 0 || sole_frames_[1] < 0) return LoopStatus::kSimError;
   hal_ = std::make_unique<sim::SimRobotHal>(*world_);
   return LoopStatus::kOk;
@@ -55,6 +65,17 @@ wbc::Vector3 SimBackend::base_position_m() const { return world_->base_pose().tr
 
 wbc::Vector3 SimBackend::sole_position_m(int side) const {
   return world_->frame_pose(sole_frames_[static_cast<std::size_t>(side)]).translation();
+}
+
+bool can_backend_supports(const wbc::Model& model) {
+  int drives = 0;
+  for (const hal::can::NodeEntry& e : hal::can::bus_layout()) {
+    if (e.kind != hal::can::NodeKind::kDrive) continue;
+    ++drives;
+    const std::string name(e.name);
+    if (model.find_joint(name.c_str()) < 0) return false;
+  }
+  return drives == model.n_joints;
 }
 
 LoopStatus CanBackend::create(const LoopConfig& config, const wbc::Model& model) {
@@ -103,14 +124,15 @@ BackendPorts BackendInstance::ports() {
   return BackendPorts{};
 }
 
-LoopStatus make_backend(const LoopConfig& config, const wbc::Model& model, BackendInstance& out) {
+LoopStatus make_backend(const LoopConfig& config, const RobotModel& robot, BackendInstance& out) {
   out = BackendInstance{};
   if (config.backend == Backend::kSim) {
     out.sim = std::make_unique<SimBackend>();
-    return out.sim->create(config, model);
+    return out.sim->create(config, robot);
   }
+  if (!can_backend_supports(robot.model)) return LoopStatus::kModelError;
   out.can = std::make_unique<CanBackend>();
-  return out.can->create(config, model);
+  return out.can->create(config, robot.model);
 }
 
 }  // namespace firmware

@@ -92,6 +92,9 @@ std::string usage_text() {
          "  --backend sim|can        HAL backend: the ODE simulation in this process (default)\n"
          "                           or the SocketCAN master (hal/can) on four buses\n"
          "  --can-ifaces \"A B C D\"  the CAN backend's interfaces (default vcan0 .. vcan3)\n"
+         "  --robot DIR              the robot folder DIR/<name>.urdf, .rsdf, .robot.xml with\n"
+         "                           <name> the folder's name (default the bundled models/hrp4;\n"
+         "                           also found under the data directory: models/jvrc1)\n"
          "  --scenario NAME          force-regulation (1), push-box (2, default: 12.5 kg box),\n"
          "                           push-light-box (3: 7.5 kg box)\n"
          "  --log DIR                log to DIR/<scenario>.csv, region snapshots next to it\n"
@@ -144,7 +147,7 @@ CliResult parse_cli(int argc, const char* const* argv, CliOptions& options) {
       continue;
     }
 
-    const bool takes_value = flag == "--backend" || flag == "--can-ifaces" ||
+    const bool takes_value = flag == "--backend" || flag == "--can-ifaces" || flag == "--robot" ||
                              flag == "--scenario" || flag == "--log" || flag == "--summary" ||
                              flag == "--region" || flag == "--duration-s" ||
                              flag == "--servo-kp-per-effort" || flag == "--admittance" ||
@@ -186,6 +189,8 @@ CliResult parse_cli(int argc, const char* const* argv, CliOptions& options) {
       for (const std::string& name : names)
         if (name.size() >= 16) return bad("an interface name is longer than IFNAMSIZ - 1");
       options.loop.can_interfaces = names;
+    } else if (flag == "--robot") {
+      options.loop.robot_dir = value;  // loaded (and checked) by the program
     } else if (flag == "--scenario") {
       if (!parse_scenario_name(value, &options.loop.scenario))
         return bad("expected force-regulation, push-box, push-light-box (or 1, 2, 3)");

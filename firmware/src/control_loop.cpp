@@ -55,6 +55,13 @@ LoopStatus ControlLoop::configure(const LoopConfig& config, const RobotModel& ro
   if (backend.hal == nullptr) return LoopStatus::kHalError;
   config_ = config;
   backend_ = backend;
+  // The robot config's sensor frames (a RobotModel filled by hand keeps the defaults).
+  const hrp4::RobotConfig& rc = robot.config;
+  if (!rc.imu_frame.empty())
+    step_.set_sensor_frames(rc.imu_frame.c_str(),
+                            {rc.sole_frames[0].c_str(), rc.sole_frames[1].c_str()},
+                            {rc.ft_frames[0].c_str(), rc.ft_frames[1].c_str(),
+                             rc.ft_frames[2].c_str(), rc.ft_frames[3].c_str()});
   if (const LoopStatus st = configure_hal_for(robot.model); st != LoopStatus::kOk) return st;
   if (const LoopStatus st = step_.configure(robot.model, robot.surfaces, config);
       st != LoopStatus::kOk)
@@ -62,7 +69,7 @@ LoopStatus ControlLoop::configure(const LoopConfig& config, const RobotModel& ro
   if (const LoopStatus st = start_log(); st != LoopStatus::kOk) return st;
   const double duration =
       config.duration_cap_s > 0.0 ? config.duration_cap_s : scenario_duration_s(config.scenario);
-  ground_truth_.configure(backend.ground_truth);
+  ground_truth_.configure(backend.ground_truth, robot.config.fall_height_m);
   recorder_.configure(config, ground_truth_.available(), duration);
   recorder_.summary().hw_counters = perf_.open() == hal::PerfStatus::kOk;
   recorder_.summary().hw_counters_reason = perf_.reason();

@@ -4,12 +4,6 @@
 #include <limits>
 
 namespace firmware {
-namespace {
-
-// Base (BODY) height below which the robot has fallen (half-sitting: about 0.65 m).
-constexpr double kFallHeight_m = 0.45;
-
-}  // namespace
 
 void GroundTruthTracker::start() {
   if (observer_ == nullptr) return;
@@ -38,7 +32,7 @@ void GroundTruthTracker::observe(const Estimate& estimate, LogRecord& record,
   }
   record.base_height_m = base_z;
   summary.base_height_min_m = std::min(summary.base_height_min_m, base_z);
-  if (base_z < kFallHeight_m) summary.fell = true;
+  if (base_z < fall_height_m_) summary.fell = true;
   record.foot_slip_m = summary.foot_slip_max_m;
 }
 

@@ -139,7 +139,7 @@ int main(int argc, char** argv) {
                  firmware::usage_text().c_str());
     return 2;
   }
-  const firmware::LoopConfig& config = options.loop;
+  firmware::LoopConfig& config = options.loop;
 
   // Output places first: a typo in a path should not cost a whole run.
   std::error_code ec;
@@ -164,8 +164,18 @@ int main(int argc, char** argv) {
   auto robot = std::make_unique<firmware::RobotModel>();
   firmware::BackendInstance backend;
   auto loop = std::make_unique<firmware::ControlLoop>();
-  firmware::LoopStatus st = firmware::load_robot_model(*robot);
-  if (st == firmware::LoopStatus::kOk) st = firmware::make_backend(config, robot->model, backend);
+  // --robot DIR: a folder that does not load is a bad argument (the reason is on stderr), and so
+  // is a robot the CAN backend's bus layout does not cover.
+  if (firmware::load_robot_model(*robot, config.robot_dir) != firmware::LoopStatus::kOk) return 2;
+  if (config.backend == firmware::Backend::kCan && !firmware::can_backend_supports(robot->model)) {
+    std::fprintf(stderr,
+                 "hrp4-controller: --backend can: the CAN bus layout (hal/can/bus_layout.hpp) is "
+                 "HRP-4's; robot '%s' is not supported over CAN\n",
+                 robot->config.name.c_str());
+    return 2;
+  }
+  firmware::apply_robot_scene(*robot, config.scenario_settings);
+  firmware::LoopStatus st = firmware::make_backend(config, *robot, backend);
   if (st == firmware::LoopStatus::kOk) st = loop->run(config, *robot, backend.ports());
   firmware::LoopSummary summary = loop->summary();
   summary.outcome = st;  // configure / activate failures never reach finish()

@@ -1,41 +1,12 @@
 #include "hrp4/hrp4.hpp"
 
-#include <cmath>
 #include <string>
 
 #include "hrp4/data_dir.hpp"
+#include "hrp4/robot_config.hpp"
 #include "wbc/urdf_loader.hpp"
 
 namespace hrp4 {
-namespace {
-
-constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
-
-// Placement of `body` in the base frame: walks the parent chain (a handful of bodies), so it
-// needs no dynamics workspace.
-wbc::Isometry3 body_in_base(const wbc::Model& model, const wbc::VectorJ& joints, int body) {
-  wbc::Isometry3 t = wbc::Isometry3::Identity();
-  while (body > 0) {
-    const wbc::Body& b = model.bodies[body];
-    const double qi = joints[b.joint];
-    wbc::Isometry3 motion = wbc::Isometry3::Identity();
-    if (b.type == wbc::JointType::kRevolute) {
-      motion.linear() = Eigen::AngleAxisd(qi, b.axis).toRotationMatrix();
-    } else {
-      motion.translation() = qi * b.axis;
-    }
-    t = b.parent_to_joint * motion * t;
-    body = b.parent;
-  }
-  return t;
-}
-
-wbc::Isometry3 frame_in_base(const wbc::Model& model, const wbc::VectorJ& joints, int frame) {
-  const wbc::Frame& f = model.frames[frame];
-  return body_in_base(model, joints, f.body) * f.body_to_frame;
-}
-
-}  // namespace
 
 const char* default_urdf_path() {
   static const std::string path = data_path("models/hrp4/hrp4.urdf");
@@ -47,23 +18,11 @@ const char* default_rsdf_path() {
 }
 
 bool set_half_sitting(const wbc::Model& model, wbc::Configuration& q) {
-  const int right = model.find_frame(kRightSole);
-  const int left = model.find_frame(kLeftSole);
-  if (right < 0 || left < 0) return false;
-  q.joint_positions.setZero(model.n_joints);
-  for (const JointAngleDeg& entry : kHalfSitting) {
-    const int j = model.find_joint(entry.joint);
-    if (j < 0) return false;
-    q.joint_positions[j] = entry.degrees * kDegToRad;
-  }
-  const wbc::Isometry3 right_in_base = frame_in_base(model, q.joint_positions, right);
-  const wbc::Isometry3 left_in_base = frame_in_base(model, q.joint_positions, left);
-  // World = base * right_in_base must have identity rotation: base rotation = R^T.
-  const wbc::Matrix3 base_rotation = right_in_base.linear().transpose();
-  const wbc::Vector3 mid = 0.5 * (right_in_base.translation() + left_in_base.translation());
-  q.base_orientation = wbc::Quaternion(base_rotation).normalized();
-  q.base_position_m = -(base_rotation * mid);
-  return true;
+  RobotConfig config;
+  config.sole_frames = {kRightSole, kLeftSole};
+  for (const JointAngleDeg& entry : kHalfSitting)
+    config.half_sitting.push_back(PostureAngle{entry.joint, entry.degrees});
+  return set_half_sitting(model, config, q);
 }
 
 const char* to_string(LoadStatus status) {

@@ -65,6 +65,21 @@ if(TARGET hrp4-controller)
       STDOUT "outcome +completed.*realtime .*summary +${work}/s.json"
       CHECK ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_controller_summary.py
             ${work}/s.json --scenario force-regulation --ticks 200 --log-dir ${work} --plots)
+    # JVRC-1 from its robot folder (--robot, models/jvrc1) in closed loop: it stands, puts its
+    # right palm on the (85 cm) table and regulates 50 N (the ramp in and the hold: 7 s, 1400
+    # ticks, about 12 s of CPU; the full 14.5 s run: RMS 1.83 N, max 5.79 N). No fall, exit 0,
+    # force RMS error <= 1.5 N (0.83 N measured). Label slow, as the closed-loop scenarios.
+    set(work ${CTRL_OUT}/jvrc1_force_regulation)
+    controller_cli_test(jvrc1_force_regulation RC 0 WORK ${work}
+      ARGS --robot models/jvrc1 --scenario force-regulation --duration-s 7 --log ${work}
+           --summary ${work}/s.json
+      STDOUT "outcome +completed after 1400 ticks.*fell +no"
+      CHECK ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_controller_summary.py
+            ${work}/s.json --scenario force-regulation --ticks 1400 --log-dir ${work}
+            --max-right-force-rms-N 1.5)
+    set_tests_properties(cli_controller_jvrc1_force_regulation PROPERTIES LABELS "cli:slow"
+                         COST 15)
+    balance_test_programs(cli:slow hrp4-controller)
   endif()
   controller_cli_test(backend_can RC 1 WORK ${CTRL_OUT}/can
     ARGS --backend can --scenario 1 --duration-s 1 --log ${CTRL_OUT}/can
@@ -78,6 +93,12 @@ if(TARGET hrp4-controller)
   controller_cli_test(bad_scenario RC 2 ARGS --scenario 4 STDERR "--scenario '4'")
   controller_cli_test(bad_number RC 2 ARGS --duration-s 1s STDERR "--duration-s '1s'")
   controller_cli_test(missing_value RC 2 ARGS --scenario 1 --log STDERR "--log needs a value")
+  # --robot (models/README.md): a folder that does not load, and a robot the CAN bus layout does
+  # not cover, are bad arguments, refused before any run.
+  controller_cli_test(robot_missing RC 2 ARGS --robot ${CTRL_OUT}/no-such-robot
+    STDERR "not a robot folder")
+  controller_cli_test(robot_can_unsupported RC 2 ARGS --backend can --robot jvrc1 --duration-s 1
+    STDERR "robot 'jvrc1' is not supported over CAN")
   # Checked before the run: no wasted simulation.
   controller_cli_test(unwritable_summary RC 2 WORK ${CTRL_OUT}/unwritable
     ARGS --duration-s 1 --log ${CTRL_OUT}/unwritable --summary ${CTRL_OUT}/unwritable/no/s.json

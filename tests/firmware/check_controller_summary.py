@@ -2,12 +2,15 @@
 """Checks the --summary JSON of an hrp4-controller run (tests/firmware/CMakeLists.txt).
 
 Usage: check_controller_summary.py SUMMARY --scenario NAME --ticks N --log-dir DIR [--plots]
+                                   [--max-right-force-rms-N F]
 
 Parsed strictly (no NaN / Infinity literals, no duplicate keys) by Python's json module, an
 independent parser. Checks the keys and their types, the values of a short completed run
 (outcome, ticks, no fall, no fault), relations that must hold between fields (sim time = ticks x
 5 ms, realtime_ratio = sim / wall, p50 <= p99 <= max), the log file in DIR, and with --plots the
-PNGs when a python3 with matplotlib exists (the program looks for one the same way).
+PNGs when a python3 with matplotlib exists (the program looks for one the same way). With
+--max-right-force-rms-N: the right hand was force-regulated (some regulated ticks) and the RMS
+of its force error over those ticks is at most F.
 """
 
 import argparse
@@ -74,6 +77,7 @@ def main():
     ap.add_argument("--ticks", type=int, required=True)
     ap.add_argument("--log-dir", required=True)
     ap.add_argument("--plots", action="store_true")
+    ap.add_argument("--max-right-force-rms-N", type=float)
     a = ap.parse_args()
 
     with open(a.summary, "r", encoding="utf-8") as f:
@@ -103,6 +107,12 @@ def main():
     check(s["ticks"] == a.ticks, "ticks %d, expected %d" % (s["ticks"], a.ticks))
     check(s["fault"] is None, "fault %r" % s["fault"])
     check(s["overruns"] >= 0 and s["qp_failures"] >= 0, "negative counts")
+    if a.max_right_force_rms_N is not None:
+        regulated = s.get("force_regulated_ticks", {}).get("right_hand")
+        rms = s["force_rms_error_N"].get("right_hand")
+        check(is_type(regulated, int) and regulated > 0, "right hand regulated ticks %r" % regulated)
+        check(is_type(rms, float) and rms <= a.max_right_force_rms_N,
+              "right hand force RMS error %r N, limit %g N" % (rms, a.max_right_force_rms_N))
     for group in ("force_rms_error_N", "force_max_error_N"):
         for hand in ("right_hand", "left_hand"):
             v = s[group].get(hand, "missing")

@@ -54,6 +54,14 @@ TEST(CliOptions, Backend) {
   EXPECT_EQ(parse_ok({"--backend", "can", "--backend", "sim"}).loop.backend, Backend::kSim);
 }
 
+TEST(CliOptions, RobotFolder) {
+  EXPECT_TRUE(parse_ok({}).loop.robot_dir.empty());  // the bundled HRP-4
+  EXPECT_EQ(parse_ok({"--robot", "models/jvrc1"}).loop.robot_dir, "models/jvrc1");
+  EXPECT_EQ(parse_ok({"--robot=/x/y", "--robot", "z"}).loop.robot_dir, "z");
+  EXPECT_EQ(parse({"--robot"}).result.status, CliStatus::kMissingValue);
+  EXPECT_EQ(parse({"--robot="}).result.status, CliStatus::kMissingValue);
+}
+
 TEST(CliOptions, ScenarioNamesAndAliases) {
   const struct {
     const char* arg;

@@ -16,13 +16,13 @@ struct LoopUnderTest {
 
   [[nodiscard]] LoopStatus configure(const LoopConfig& config) {
     LoopStatus st = load_robot_model(*robot);
-    if (st == LoopStatus::kOk) st = make_backend(config, robot->model, backend);
+    if (st == LoopStatus::kOk) st = make_backend(config, *robot, backend);
     if (st == LoopStatus::kOk) st = loop->configure(config, *robot, backend.ports());
     return st;
   }
   [[nodiscard]] LoopStatus run(const LoopConfig& config) {
     LoopStatus st = load_robot_model(*robot);
-    if (st == LoopStatus::kOk) st = make_backend(config, robot->model, backend);
+    if (st == LoopStatus::kOk) st = make_backend(config, *robot, backend);
     if (st == LoopStatus::kOk) st = loop->run(config, *robot, backend.ports());
     return st;
   }

@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
   auto robot = std::make_unique<firmware::RobotModel>();
   firmware::BackendInstance backend;
   if (firmware::load_robot_model(*robot) != firmware::LoopStatus::kOk ||
-      firmware::make_backend(config, robot->model, backend) != firmware::LoopStatus::kOk) {
+      firmware::make_backend(config, *robot, backend) != firmware::LoopStatus::kOk) {
     std::fprintf(stderr, "no model or no simulation\n");
     return 1;
   }

@@ -29,7 +29,7 @@ int main(int argc, char** argv) {
   firmware::BackendInstance backend;
   firmware::ControlLoop loop;
   if (firmware::load_robot_model(*robot) != firmware::LoopStatus::kOk ||
-      firmware::make_backend(config, robot->model, backend) != firmware::LoopStatus::kOk ||
+      firmware::make_backend(config, *robot, backend) != firmware::LoopStatus::kOk ||
       loop.configure(config, *robot, backend.ports()) != firmware::LoopStatus::kOk ||
       loop.activate() != firmware::LoopStatus::kOk) {
     std::fprintf(stderr, "the loop did not start\n");

@@ -15,6 +15,7 @@
 
 #include "firmware/backend.hpp"
 #include "firmware/loop_config.hpp"
+#include "firmware/robot_model.hpp"
 #include "hal/can/can_robot_hal.hpp"
 #include "sim/physics_world.hpp"
 #include "sim/sim_robot_hal.hpp"
@@ -24,7 +25,8 @@ namespace firmware {
 
 class SimBackend final : public GroundTruthObserver {
  public:
-  [[nodiscard]] LoopStatus create(const LoopConfig& config, const wbc::Model& model);
+  // The robot's URDF (the project's reader), its frames, half-sitting and scene from its config.
+  [[nodiscard]] LoopStatus create(const LoopConfig& config, const RobotModel& robot);
   [[nodiscard]] sim::PhysicsWorld& world() { return *world_; }
   [[nodiscard]] const sim::PhysicsWorld& world() const { return *world_; }
   // Test hooks (sensor-fault injection) and direct reads.
@@ -62,9 +64,13 @@ struct BackendInstance {
   [[nodiscard]] BackendPorts ports();
 };
 
+// The CAN backend's bus layout (hal/can/bus_layout.hpp) is HRP-4's: true when the model's
+// joints are exactly its drives (the bundled HRP-4; not JVRC-1).
+[[nodiscard]] bool can_backend_supports(const wbc::Model& model);
+
 // kOk, kSimError (the scene could not be built; the reason on stderr), kModelError (the model
-// does not fit the backend).
-[[nodiscard]] LoopStatus make_backend(const LoopConfig& config, const wbc::Model& model,
+// does not fit the backend: can_backend_supports for CAN).
+[[nodiscard]] LoopStatus make_backend(const LoopConfig& config, const RobotModel& robot,
                                       BackendInstance& out);
 
 }  // namespace firmware

@@ -2,7 +2,8 @@
 // The hrp4-controller command line, parsed into a LoopConfig plus the options only the program
 // uses (plots, summary file). Pure: no printing, no file-system access; the caller reports.
 //
-//   hrp4-controller [--backend sim|can] [--scenario force-regulation|push-box|push-light-box]
+//   hrp4-controller [--backend sim|can] [--robot DIR]
+//                   [--scenario force-regulation|push-box|push-light-box]
 //                   [--log DIR] [--plots] [--summary FILE] [--realtime] [--region worker|inline]
 //                   [--duration-s S] [--servo-kp-per-effort K] [--admittance A]
 //                   [--no-com-admittance] [--bus-budget] [--help]

@@ -58,6 +58,14 @@ class ControlStep {
   // Configure time: estimator, monitor, controller, scenario, region workspace (and worker).
   [[nodiscard]] LoopStatus configure(const wbc::Model& model, const wbc::SurfaceSet& surfaces,
                                      const LoopConfig& config);
+  // The robot's sensor and sole frames (its robot config), before hal_config() and configure();
+  // the names must outlive the step. Without this call: EstimatorSettings' defaults.
+  void set_sensor_frames(const char* imu_frame, const std::array<const char*, kFootCount>& soles,
+                         const std::array<const char*, hal::kForceSensorCount>& force_sensors) {
+    estimator_settings_.imu_frame = imu_frame;
+    estimator_settings_.sole_frames = soles;
+    estimator_settings_.ft_frames = force_sensors;
+  }
   // What the HAL is configured with: the model's joints, the estimator's sensor frames (before
   // configure() too: the HAL is configured first).
   [[nodiscard]] hal::HalConfig hal_config(const wbc::Model& model, int64_t period_ns) const;

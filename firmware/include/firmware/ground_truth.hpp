@@ -14,8 +14,12 @@ namespace firmware {
 
 class GroundTruthTracker {
  public:
-  // observer: nullptr when the backend has no ground truth.
-  void configure(const GroundTruthObserver* observer) { observer_ = observer; }
+  // observer: nullptr when the backend has no ground truth. fall_height_m: the base height
+  // below which the robot has fallen (the robot config's <fall>).
+  void configure(const GroundTruthObserver* observer, double fall_height_m) {
+    observer_ = observer;
+    fall_height_m_ = fall_height_m;
+  }
   [[nodiscard]] bool available() const { return observer_ != nullptr; }
   [[nodiscard]] double box_x_m() const { return observer_->box_x_m(); }  // available() only
   // Activation: the soles' positions that the slip is measured from.
@@ -25,6 +29,7 @@ class GroundTruthTracker {
 
  private:
   const GroundTruthObserver* observer_ = nullptr;
+  double fall_height_m_ = 0.45;
   std::array<wbc::Vector3, 2> sole_start_m_{wbc::Vector3::Zero(), wbc::Vector3::Zero()};
 };
 

@@ -22,7 +22,7 @@ enum class LoopStatus : uint8_t {
   kOk,
   kDone,        // the scenario finished (or the duration cap was reached)
   kHalFault,    // the HAL reported a fault: deactivated, see fault()
-  kModelError,  // the HRP-4 model or surfaces did not load
+  kModelError,  // the robot's model, surfaces or config did not load (or fit the backend)
   kSimError,    // the physics world could not be created / reset
   kHalError,    // configure / activate / read refused (not a fault)
   kEstimatorError,
@@ -35,6 +35,9 @@ enum class LoopStatus : uint8_t {
 [[nodiscard]] const char* to_string(LoopStatus status);
 
 struct LoopConfig {
+  // The robot's folder (hrp4/robot_config.hpp: <name>.urdf, <name>.rsdf, <name>.robot.xml);
+  // empty: the bundled HRP-4 (share/hrp4_balance/models/hrp4).
+  std::string robot_dir;
   ScenarioId scenario = ScenarioId::kBoxPush;
   Backend backend = Backend::kSim;
   // Pace the loop to the wall clock (absolute 5 ms deadlines, clock_nanosleep); otherwise the

@@ -9,7 +9,7 @@ if(NOT TARGET hrp4_description OR NOT URDFDOM_INCLUDE_DIR OR NOT URDFDOM_MODEL_L
   return()
 endif()
 
-foreach(t hrp4_urdf_test hrp4_rsdf_test hrp4_load_test)
+foreach(t hrp4_urdf_test hrp4_rsdf_test hrp4_load_test robot_config_test)
   wbc_add_test(${t} SOURCES ${t}.cpp
     LIBS hrp4_description wbc_loaders ${URDFDOM_MODEL_LIBRARY} tinyxml2::tinyxml2 LABELS unit)
   target_include_directories(${t} PRIVATE ${URDFDOM_INCLUDE_DIR} ${URDFDOM_HEADERS_DIR}
