@@ -20,7 +20,7 @@ if(TARGET sim_hal AND TARGET wbc_loaders)  # the HAL backend; the URDF loader gi
                LABELS unit)
 endif()
 
-if(BALANCE_BUILD_BENCH AND NOT CMAKE_CROSSCOMPILING)
+if(BALANCE_BUILD_BENCH AND NOT CMAKE_CROSSCOMPILING AND TARGET sim_robot_fixture)
   find_package(benchmark REQUIRED)
   add_executable(sim_physics_bench physics_world_bench.cpp)
   target_link_libraries(sim_physics_bench PRIVATE sim_physics sim_robot_fixture benchmark::benchmark)

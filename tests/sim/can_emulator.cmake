@@ -1,6 +1,6 @@
 # Tests of the CAN joint-driver emulator (sim/can_emulator.cmake): the node logic without sockets,
 # the node set driven through SYNC cycles with the real PhysicsWorld, fault injection.
-if(TARGET sim_can_emulator)
+if(TARGET sim_can_emulator AND TARGET sim_robot_fixture)  # the robot from the URDF reader
   sim_add_test(sim_can_emulator_test
     SOURCES test_can_emulator_drive.cpp test_can_emulator_nodeset.cpp
     LIBS sim_can_emulator sim_hal alloc_counter

@@ -98,7 +98,7 @@ timing_case(can_decoders timing_can can_decoders)
 timing_case(can_read_worst timing_can can_read_worst)
 
 # One ODE substep of the simulator.
-if(TARGET sim_physics)
+if(TARGET sim_physics AND TARGET sim_robot_fixture)  # the robot from the URDF reader
   timing_program(timing_sim SOURCES timing_sim.cpp LIBS sim_physics sim_robot_fixture)
   target_compile_definitions(timing_sim PRIVATE TIMING_HRP4_URDF="${PROJECT_SOURCE_DIR}/models/hrp4/hrp4.urdf")
   timing_case(sim_substep timing_sim REPEAT 2 sim_substep)
