@@ -106,6 +106,15 @@ std::vector<ErrorCase> error_cases() {
       {"bad_rpy",
        robot(base + arm + joint("j1", "revolute", "base", "arm", "<origin rpy=\"0 0 x\"/>")),
        UrdfStatus::kBadNumber, "j1", "<origin rpy"});
+  // Collision boxes are read (the simulator's robot): a size must be three positive lengths.
+  c.push_back({"collision_box_size",
+               robot(base + "<link name=\"boxy\"><collision><geometry><box size=\"0.1 0 "
+                            "0.1\"/></geometry></collision></link>\n"),
+               UrdfStatus::kBadNumber, "boxy", "<link name=\"boxy\""});
+  c.push_back({"collision_origin",
+               robot(base + "<link name=\"boxo\"><collision><origin xyz=\"1 2\"/><geometry><box "
+                            "size=\"1 1 1\"/></geometry></collision></link>\n"),
+               UrdfStatus::kBadNumber, "boxo", "<link name=\"boxo\""});
   c.push_back({"bad_mass", robot(base + link("heavy", "abc")), UrdfStatus::kBadNumber, "heavy",
                "<mass value=\"abc\""});
   c.push_back({"trailing_junk", robot(base + link("junk", "1.5kg")), UrdfStatus::kBadNumber, "junk",
