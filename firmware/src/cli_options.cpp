@@ -81,6 +81,10 @@ void declare(CLI::App& app, CliOptions& o, Pending& p) {
          "--can-ifaces", [&l](const std::string& v) { parse_interfaces(v, l.can_interfaces); },
          "the CAN backend's four interfaces (default \"vcan0 vcan1 vcan2 vcan3\")")
       ->type_name("\"A B C D\"");
+  add_text(app, "--robot", l.robot_dir,
+           "the robot folder DIR/<name>.urdf, .rsdf, .robot.xml with <name> the folder's name "
+           "(default the bundled models/hrp4; also found under the data directory: jvrc1)",
+           "DIR");
   add_choice(app, "--scenario", l.scenario,
              {{"force-regulation", ScenarioId::kHandForce},
               {"push-box", ScenarioId::kBoxPush},

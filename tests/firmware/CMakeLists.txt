@@ -11,7 +11,7 @@ if(TARGET firmware_app)
   # Whole scenarios in closed loop with the simulator (tens of seconds each): not in the
   # sanitizer and cross stages of scripts/test.sh (label slow).
   # COST: seconds per test case on an idle machine (about 1 s per simulated second).
-  balance_add_test(test_scenario SOURCES test_scenario.cpp LIBS firmware_backend LABELS unit slow
+  balance_add_test(test_scenario SOURCES test_scenario.cpp LIBS firmware_backend sim_robot_fixture LABELS unit slow
     COST 15)
   balance_add_test(test_box_push SOURCES test_box_push.cpp LIBS firmware_backend alloc_counter
     LABELS unit slow COST 25)
@@ -66,6 +66,21 @@ if(TARGET hrp4-controller)
       STDOUT "outcome +completed.*realtime .*summary +${work}/s.json"
       CHECK ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_controller_summary.py
             ${work}/s.json --scenario force-regulation --ticks 200 --log-dir ${work} --plots)
+    # JVRC-1 from its robot folder (--robot, models/jvrc1) in closed loop: it stands, puts its
+    # right palm on the (85 cm) table and regulates 50 N (the ramp in and the hold: 7 s, 1400
+    # ticks, about 12 s of CPU; the full 14.5 s run: RMS 1.83 N, max 5.79 N). No fall, exit 0,
+    # force RMS error <= 1.5 N (0.83 N measured). Label slow, as the closed-loop scenarios.
+    set(work ${CTRL_OUT}/jvrc1_force_regulation)
+    controller_cli_test(jvrc1_force_regulation RC 0 WORK ${work}
+      ARGS --robot models/jvrc1 --scenario force-regulation --duration-s 7 --log ${work}
+           --summary ${work}/s.json
+      STDOUT "outcome +completed after 1400 ticks.*fell +no"
+      CHECK ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_controller_summary.py
+            ${work}/s.json --scenario force-regulation --ticks 1400 --log-dir ${work}
+            --max-right-force-rms-N 1.5)
+    set_tests_properties(cli_controller_jvrc1_force_regulation PROPERTIES LABELS "cli:slow"
+                         COST 15)
+    balance_test_programs(cli:slow hrp4-controller)
   endif()
   if(Python3_Interpreter_FOUND)
     # Ctrl-C and SIGTERM end a run between two ticks: exit 130 / 143, the summary written
@@ -113,6 +128,12 @@ if(TARGET hrp4-controller)
     STDERR "--servo-kp-per-effort 'abc': expected a number >= 0")
   controller_cli_test(switch_with_value RC 2 ARGS --realtime=yes STDERR "--realtime takes no value")
   controller_cli_test(equals_value RC 2 ARGS --scenario=9 STDERR "--scenario '9'")
+  # --robot (models/README.md): a folder that does not load, and a robot the CAN bus layout does
+  # not cover, are bad arguments, refused before any run.
+  controller_cli_test(robot_missing RC 2 ARGS --robot ${CTRL_OUT}/no-such-robot
+    STDERR "not a robot folder")
+  controller_cli_test(robot_can_unsupported RC 2 ARGS --backend can --robot jvrc1 --duration-s 1
+    STDERR "robot 'jvrc1' is not supported over CAN")
   # Checked before the run: no wasted simulation.
   controller_cli_test(unwritable_summary RC 2 WORK ${CTRL_OUT}/unwritable
     ARGS --duration-s 1 --log ${CTRL_OUT}/unwritable --summary ${CTRL_OUT}/unwritable/no/s.json
