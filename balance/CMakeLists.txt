@@ -4,6 +4,10 @@ add_library(balance
   src/problem.cpp
   src/lp_solver.cpp
   src/convex_hull3.cpp
+  src/hull_predicates.cpp
+  src/hull_insertion.cpp
+  src/hull_facets.cpp
+  src/hull_check.cpp
   src/lp_projection_sweep.cpp
   src/equilibrium_lp.cpp
   src/polygon2.cpp
