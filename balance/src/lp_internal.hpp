@@ -1,6 +1,6 @@
 #pragma once
-// Internals of the simplex shared by lp_solver.cpp and the parametric (shadow-vertex) sweep.
-// Not a public header.
+// Internals of the simplex shared by lp_solver.cpp, lp_basis.cpp and the parametric (shadow-vertex)
+// sweep. Not a public header.
 #include <cmath>
 #include <cstddef>
 
@@ -32,6 +32,11 @@ inline double column_dot(const LpWorkspace& ws, int j, const double* v) {
   return s;
 }
 
+// The basis and its inverse (lp_basis.cpp).
+// Puts nonbasic variable j on the bound its state names (or the finite one, or 0 if free).
+void place_nonbasic(LpWorkspace& ws, int j);
+// The all-logical basis B = -I (structurals at their lower bounds).
+void set_logical_basis(LpWorkspace& ws);
 void ftran(LpWorkspace& ws, int j, double* out);  // out = B^-1 a_j
 void compute_duals(LpWorkspace& ws);              // dual = B^-T basic_cost
 void compute_basic_values(LpWorkspace& ws);       // x_B from the nonbasic values
@@ -39,6 +44,10 @@ bool refactor(LpWorkspace& ws);                   // recompute B^-1; false if si
 void update_inverse(LpWorkspace& ws, int r, const double* alpha);
 // out = rho^T [A -I] (structural then logical entries), using the row-wise copy of A.
 void row_product(LpWorkspace& ws, const double* rho, double* out);
+// Residual of B alpha = a_q relative to 1 + |alpha|: a cheap accuracy check of the inverse.
+double ftran_residual(const LpWorkspace& ws, int q, const double* alpha, double* tmp);
+
+// The pricing and the ratio test (lp_solver.cpp).
 
 // Moves entering variable q in direction dir (+1 up, -1 down) with the ratio test and pivots
 // (or flips its bound). leave_row (optional) receives the pivot row, -1 for a bound flip.

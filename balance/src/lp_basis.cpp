@@ -1,0 +1,234 @@
+// The simplex's basis and its dense inverse: the logical starting basis, Gauss-Jordan
+// refactorisation, the product-form update after a pivot, and the products with B^-1 (ftran,
+// duals, basic values, row products). The pricing and the ratio test are in lp_solver.cpp.
+#include <cmath>
+#include <cstddef>
+
+#include "lp_internal.hpp"
+
+namespace balance::lp_detail {
+namespace {
+
+double* binv_col(LpWorkspace& ws, int k) {
+  return ws.binv + static_cast<std::size_t>(k) * static_cast<std::size_t>(ws.rows);
+}
+
+}  // namespace
+
+// alpha = B^-1 a_j.
+void ftran(LpWorkspace& ws, int j, double* out) {
+  const int m = ws.rows;
+  for (int i = 0; i < m; ++i) out[i] = 0.0;
+  for_column(ws, j, [&](int r, double a) {
+    const double* col = binv_col(ws, r);
+    for (int i = 0; i < m; ++i) out[i] += a * col[i];
+  });
+}
+
+// y = B^-T c_B.
+void compute_duals(LpWorkspace& ws) {
+  // y_k = sum_i c_B[i] B^-1[i][k]: only the rows with a non-zero basic cost contribute, and in
+  // the balance LPs only a handful of basic variables have a cost.
+  const int m = ws.rows;
+  const std::size_t ms = static_cast<std::size_t>(m);
+  for (int k = 0; k < m; ++k) ws.dual[k] = 0.0;
+  for (int i = 0; i < m; ++i) {
+    const double ci = ws.basic_cost[i];
+    if (ci == 0.0) continue;
+    const double* row = ws.binv + i;
+    for (int k = 0; k < m; ++k) ws.dual[k] += ci * row[static_cast<std::size_t>(k) * ms];
+  }
+}
+
+// x_B = -B^-1 (N x_N): every row satisfies A x - s = 0.
+void compute_basic_values(LpWorkspace& ws) {
+  const int m = ws.rows;
+  const int n = total_vars(ws);
+  for (int i = 0; i < m; ++i) ws.scratch[i] = 0.0;
+  for (int j = 0; j < n; ++j) {
+    if (ws.state[j] == VarState::kBasic) continue;
+    const double xj = ws.x[j];
+    if (xj == 0.0) continue;
+    for_column(ws, j, [&](int r, double a) { ws.scratch[r] += a * xj; });
+  }
+  for (int i = 0; i < m; ++i) ws.alpha[i] = 0.0;
+  for (int k = 0; k < m; ++k) {
+    const double sk = ws.scratch[k];
+    if (sk == 0.0) continue;
+    const double* col = binv_col(ws, k);
+    for (int i = 0; i < m; ++i) ws.alpha[i] -= sk * col[i];
+  }
+  for (int i = 0; i < m; ++i) ws.x[ws.basis[i]] = ws.alpha[i];
+}
+
+void place_nonbasic(LpWorkspace& ws, int j) {
+  const double lo = ws.lower[j], hi = ws.upper[j];
+  if (lo == hi) {
+    ws.state[j] = VarState::kFixed;
+    ws.x[j] = lo;
+  } else if (std::isfinite(lo)) {
+    if (ws.state[j] == VarState::kAtUpper && std::isfinite(hi)) {
+      ws.x[j] = hi;
+    } else {
+      ws.state[j] = VarState::kAtLower;
+      ws.x[j] = lo;
+    }
+  } else if (std::isfinite(hi)) {
+    ws.state[j] = VarState::kAtUpper;
+    ws.x[j] = hi;
+  } else {
+    ws.state[j] = VarState::kFree;
+    ws.x[j] = 0.0;
+  }
+}
+
+void set_logical_basis(LpWorkspace& ws) {
+  const int m = ws.rows;
+  const int n = total_vars(ws);
+  for (int j = 0; j < n; ++j) {
+    ws.basis_position[j] = -1;
+    if (j < ws.cols) {
+      ws.state[j] = VarState::kAtLower;
+      place_nonbasic(ws, j);
+    }
+  }
+  for (int i = 0; i < m; ++i) {
+    const int j = ws.cols + i;
+    ws.basis[i] = j;
+    ws.basis_position[j] = i;
+    ws.state[j] = VarState::kBasic;
+  }
+  // B = -I, so B^-1 = -I.
+  const std::size_t mm = static_cast<std::size_t>(m) * static_cast<std::size_t>(m);
+  for (std::size_t k = 0; k < mm; ++k) ws.binv[k] = 0.0;
+  for (int i = 0; i < m; ++i) binv_col(ws, i)[i] = -1.0;
+  ws.pivots_since_refactor = 0;
+  ws.has_basis = true;
+  ws.needs_refactor = false;
+}
+
+// Gauss-Jordan inversion of the basis matrix with partial pivoting. Returns false if singular.
+bool refactor(LpWorkspace& ws) {
+  const int m = ws.rows;
+  const std::size_t ms = static_cast<std::size_t>(m);
+  double* lu = ws.work_lu;  // column-major B
+  for (std::size_t k = 0; k < ms * ms; ++k) lu[k] = 0.0;
+  for (int i = 0; i < m; ++i) {
+    for_column(ws, ws.basis[i], [&](int r, double a) {
+      lu[static_cast<std::size_t>(r) + ms * static_cast<std::size_t>(i)] += a;
+    });
+  }
+  double* inv = ws.binv;
+  for (std::size_t k = 0; k < ms * ms; ++k) inv[k] = 0.0;
+  for (int i = 0; i < m; ++i) inv[static_cast<std::size_t>(i) * (ms + 1)] = 1.0;
+  // Row operations on [lu | inv] (both column-major), column by column. Bases are sparse
+  // (many logical columns), so each elimination touches only the rows with a non-zero in the
+  // pivot column and the columns with a non-zero in the pivot row.
+  double scale = 0.0;
+  for (std::size_t k = 0; k < ms * ms; ++k) scale = std::fmax(scale, std::fabs(lu[k]));
+  if (scale == 0.0) return m == 0;
+  int* rows_nz = ws.nonzero;
+  int* cols_nz = ws.work_perm_cols;
+  for (int c = 0; c < m; ++c) {
+    const std::size_t cs = static_cast<std::size_t>(c);
+    const double* lcol = lu + ms * cs;
+    int piv = -1;
+    double best = 0.0;
+    for (int r = c; r < m; ++r) {
+      const double v = std::fabs(lcol[r]);
+      if (v > best) {
+        best = v;
+        piv = r;
+      }
+    }
+    if (piv < 0 || best <= 1e-13 * scale) return false;
+    int ncols = 0;
+    for (int k = 0; k < m; ++k) {
+      const std::size_t ks = ms * static_cast<std::size_t>(k);
+      if (piv != c) {
+        double t = lu[cs + ks];
+        lu[cs + ks] = lu[static_cast<std::size_t>(piv) + ks];
+        lu[static_cast<std::size_t>(piv) + ks] = t;
+        t = inv[cs + ks];
+        inv[cs + ks] = inv[static_cast<std::size_t>(piv) + ks];
+        inv[static_cast<std::size_t>(piv) + ks] = t;
+      }
+      if (lu[cs + ks] != 0.0 || inv[cs + ks] != 0.0) cols_nz[ncols++] = k;
+    }
+    const double p = lcol[c];
+    for (int t = 0; t < ncols; ++t) {
+      const std::size_t ks = ms * static_cast<std::size_t>(cols_nz[t]);
+      lu[cs + ks] /= p;
+      inv[cs + ks] /= p;
+    }
+    int nrows = 0;
+    for (int r = 0; r < m; ++r) {
+      if (r == c || lcol[r] == 0.0) continue;
+      ws.scratch[nrows] = lcol[r];
+      rows_nz[nrows++] = r;
+    }
+    for (int t = 0; t < ncols; ++t) {
+      const std::size_t ks = ms * static_cast<std::size_t>(cols_nz[t]);
+      const double lck = lu[cs + ks];
+      const double ick = inv[cs + ks];
+      for (int u = 0; u < nrows; ++u) {
+        const std::size_t ri = static_cast<std::size_t>(rows_nz[u]) + ks;
+        lu[ri] -= ws.scratch[u] * lck;
+        inv[ri] -= ws.scratch[u] * ick;
+      }
+    }
+  }
+  ws.pivots_since_refactor = 0;
+  ws.needs_refactor = false;
+  return true;
+}
+
+// Replaces basic variable at row r by entering variable q, alpha = B^-1 a_q.
+void update_inverse(LpWorkspace& ws, int r, const double* alpha) {
+  const int m = ws.rows;
+  const double ar = alpha[r];
+  // Only the non-zeros of alpha change a column, and only columns with B^-1[r][k] != 0:
+  // block-structured bases keep both sparse.
+  int nnz = 0;
+  for (int i = 0; i < m; ++i)
+    if (alpha[i] != 0.0 && i != r) ws.nonzero[nnz++] = i;
+  for (int k = 0; k < m; ++k) {
+    double* col = binv_col(ws, k);
+    const double v = col[r];
+    if (v == 0.0) continue;
+    const double f = v / ar;
+    for (int t = 0; t < nnz; ++t) col[ws.nonzero[t]] -= f * alpha[ws.nonzero[t]];
+    col[r] = f;
+  }
+  ws.pivots_since_refactor++;
+}
+
+void row_product(LpWorkspace& ws, const double* rho, double* out) {
+  for (int j = 0; j < ws.cols; ++j) out[j] = 0.0;
+  for (int i = 0; i < ws.rows; ++i) {
+    const double ri = rho[i];
+    out[ws.cols + i] = -ri;
+    if (ri == 0.0) continue;
+    for (int k = ws.row_start[i]; k < ws.row_start[i + 1]; ++k)
+      out[ws.row_col[k]] += ri * ws.row_val[k];
+  }
+}
+
+// Residual of B alpha = a_q, relative: a cheap accuracy check of the inverse.
+double ftran_residual(const LpWorkspace& ws, int q, const double* alpha, double* tmp) {
+  const int m = ws.rows;
+  for (int i = 0; i < m; ++i) tmp[i] = 0.0;
+  double norm = 0.0;
+  for (int i = 0; i < m; ++i) {
+    const double ai = alpha[i];
+    norm = std::fmax(norm, std::fabs(ai));
+    if (ai == 0.0) continue;
+    for_column(ws, ws.basis[i], [&](int r, double a) { tmp[r] += a * ai; });
+  }
+  for_column(ws, q, [&](int r, double a) { tmp[r] -= a; });
+  double err = 0.0;
+  for (int i = 0; i < m; ++i) err = std::fmax(err, std::fabs(tmp[i]));
+  return err / (1.0 + norm);
+}
+
+}  // namespace balance::lp_detail
