@@ -6,6 +6,8 @@ include(${PROJECT_SOURCE_DIR}/toolchain/tinyxml2.cmake)
 
 add_library(balance_io STATIC
   contact_set_io.cpp
+  contact_set_json.cpp
+  contact_set_xml.cpp
   svg_writer.cpp
 )
 target_include_directories(balance_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -13,6 +15,11 @@ target_link_libraries(balance_io
   PUBLIC balance
   PRIVATE nlohmann_json::nlohmann_json tinyxml2::tinyxml2)
 tool_target_options(balance_io)
+# GCC 12 reports a false -Wrestrict on `"literal" + std::string` (GCC bug 105651) once the
+# message helpers are inlined across the readers.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(balance_io PRIVATE -Wno-restrict)
+endif()
 
 add_executable(balance-region balance_region_main.cpp)
 target_link_libraries(balance-region PRIVATE balance_io balance)
