@@ -48,6 +48,102 @@ void update_sweep_costs(LpWorkspace& ws, int q, int r) {
   ws.sweep_d2[q] = 0.0;
 }
 
+// The entering choice of one sweep step: variable q (-1: none) moving in direction dir, of
+// class cls (below) with its score and its (a, b) = sign-adjusted (reduced cost, derivative).
+struct SweepChoice {
+  int q = -1, dir = 0, cls = 3;
+  double score = 0.0, a = 0.0, b = 0.0;
+};
+
+SweepChoice choose_entering(const LpWorkspace& ws, double theta, double dual_tol) {
+  const int n = lp_detail::total_vars(ws);
+  const double ct = std::cos(theta), sn = std::sin(theta);
+  // Pick the nonbasic variable whose reduced cost leaves its optimal sign first as theta grows.
+  // Candidates in three classes: 0 = reduced cost already of the wrong sign (enter now,
+  // Dantzig on the violation), 1 = exits at D = 0 (the optimum slides along a polygon edge:
+  // Dantzig on the derivative), 2 = exits at D in (0, pi], the smallest D wins. D is compared
+  // without trigonometry: D is the angle of (-b, a) in the upper half-plane.
+  SweepChoice best;
+  for (int j = 0; j < n; ++j) {
+    const VarState s = ws.state[j];
+    if (s == VarState::kBasic || s == VarState::kFixed) continue;
+    const double d1 = ws.sweep_d1[j], d2 = ws.sweep_d2[j];
+    const double alpha = ct * d1 + sn * d2;  // reduced cost at theta
+    const double beta = -sn * d1 + ct * d2;  // its derivative with respect to theta
+    double a, b;
+    int jdir;
+    if (s == VarState::kFree) {
+      if (std::fabs(alpha) <= dual_tol && std::fabs(beta) <= dual_tol) continue;
+      jdir = (std::fabs(alpha) > dual_tol) ? (alpha < 0.0 ? 1 : -1) : (beta > 0.0 ? -1 : 1);
+      a = -std::fabs(alpha);
+      b = -std::fabs(beta);
+      if (a >= -dual_tol) a = 0.0;
+    } else {
+      const double sigma = (s == VarState::kAtLower) ? 1.0 : -1.0;
+      a = sigma * alpha;  // >= 0 while the basis is optimal
+      b = sigma * beta;
+      jdir = (s == VarState::kAtLower) ? 1 : -1;
+    }
+    int cls;
+    double score = 0.0;
+    if (a < -dual_tol) {
+      cls = 0;
+      score = -a;
+    } else if (a <= dual_tol && b < -dual_tol) {
+      cls = 1;
+      score = -b;
+    } else {
+      if (a <= dual_tol || a * a + b * b <= dual_tol * dual_tol) continue;
+      cls = 2;
+    }
+    if (cls > best.cls) continue;
+    bool better;
+    if (cls < best.cls)
+      better = true;
+    else if (cls < 2)
+      better = score > best.score;
+    else
+      better = a * best.b - best.a * b > 0.0;  // angle(-b, a) < angle(-best.b, best.a)
+    if (!better) continue;
+    best.cls = cls;
+    best.score = score;
+    best.a = a;
+    best.b = b;
+    best.q = j;
+    best.dir = jdir;
+  }
+  return best;
+}
+
+// Appends (xa, xb) to vertices unless it repeats the last one. False (overflow set) if full.
+bool record_vertex(double xa, double xb, Eigen::Vector2d* vertices, int max_vertices,
+                   ProjectionSweepInfo& out) {
+  if (out.vertex_count > 0) {
+    const Eigen::Vector2d& last = vertices[out.vertex_count - 1];
+    const double scale = 1.0 + std::fabs(xa) + std::fabs(xb);
+    if (std::fabs(last.x() - xa) + std::fabs(last.y() - xb) <= 1e-12 * scale) return true;
+  }
+  if (out.vertex_count >= max_vertices) {
+    out.overflow = true;
+    return false;
+  }
+  vertices[out.vertex_count++] = Eigen::Vector2d(xa, xb);
+  return true;
+}
+
+// Drops closing duplicates of the first vertex.
+void drop_closing_duplicates(const Eigen::Vector2d* vertices, ProjectionSweepInfo& out) {
+  while (out.vertex_count > 1) {
+    const Eigen::Vector2d& f = vertices[0];
+    const Eigen::Vector2d& l = vertices[out.vertex_count - 1];
+    if ((f - l).lpNorm<1>() <= 1e-12 * (1.0 + f.lpNorm<1>())) {
+      out.vertex_count--;
+    } else {
+      break;
+    }
+  }
+}
+
 }  // namespace
 
 ProjectionSweepInfo lp_sweep_projection(LpWorkspace& ws, int col_a, int col_b,
@@ -69,90 +165,22 @@ ProjectionSweepInfo lp_sweep_projection(LpWorkspace& ws, int col_a, int col_b,
   }
   compute_sweep_costs(ws, col_a, col_b);
 
-  auto record = [&](double xa, double xb) -> bool {
-    if (out.vertex_count > 0) {
-      const Eigen::Vector2d& last = vertices[out.vertex_count - 1];
-      const double scale = 1.0 + std::fabs(xa) + std::fabs(xb);
-      if (std::fabs(last.x() - xa) + std::fabs(last.y() - xb) <= 1e-12 * scale) return true;
-    }
-    if (out.vertex_count >= max_vertices) {
-      out.overflow = true;
-      return false;
-    }
-    vertices[out.vertex_count++] = Eigen::Vector2d(xa, xb);
-    return true;
-  };
-  (void)record(ws.x[col_a], ws.x[col_b]);
+  (void)record_vertex(ws.x[col_a], ws.x[col_b], vertices, max_vertices, out);
 
   const double two_pi = 2.0 * std::numbers::pi;
   const double dual_tol = st.dual_tolerance;
   double theta = 0.0;
   int degenerate_run = 0;
   int steps = 0;
-  const int n = lp_detail::total_vars(ws);
   while (steps < st.max_iterations) {
-    const double ct = std::cos(theta), sn = std::sin(theta);
-    // Pick the nonbasic variable whose reduced cost leaves its optimal sign first as theta grows.
-    // Candidates in three classes: 0 = reduced cost already of the wrong sign (enter now,
-    // Dantzig on the violation), 1 = exits at D = 0 (the optimum slides along a polygon edge:
-    // Dantzig on the derivative), 2 = exits at D in (0, pi], the smallest D wins. D is compared
-    // without trigonometry: D is the angle of (-b, a) in the upper half-plane.
-    int q = -1, dir = 0, best_class = 3;
-    double best_score = 0.0, best_a = 0.0, best_b = 0.0;
-    for (int j = 0; j < n; ++j) {
-      const VarState s = ws.state[j];
-      if (s == VarState::kBasic || s == VarState::kFixed) continue;
-      const double d1 = ws.sweep_d1[j], d2 = ws.sweep_d2[j];
-      const double alpha = ct * d1 + sn * d2;  // reduced cost at theta
-      const double beta = -sn * d1 + ct * d2;  // its derivative with respect to theta
-      double a, b;
-      int jdir;
-      if (s == VarState::kFree) {
-        if (std::fabs(alpha) <= dual_tol && std::fabs(beta) <= dual_tol) continue;
-        jdir = (std::fabs(alpha) > dual_tol) ? (alpha < 0.0 ? 1 : -1) : (beta > 0.0 ? -1 : 1);
-        a = -std::fabs(alpha);
-        b = -std::fabs(beta);
-        if (a >= -dual_tol) a = 0.0;
-      } else {
-        const double sigma = (s == VarState::kAtLower) ? 1.0 : -1.0;
-        a = sigma * alpha;  // >= 0 while the basis is optimal
-        b = sigma * beta;
-        jdir = (s == VarState::kAtLower) ? 1 : -1;
-      }
-      int cls;
-      double score = 0.0;
-      if (a < -dual_tol) {
-        cls = 0;
-        score = -a;
-      } else if (a <= dual_tol && b < -dual_tol) {
-        cls = 1;
-        score = -b;
-      } else {
-        if (a <= dual_tol || a * a + b * b <= dual_tol * dual_tol) continue;
-        cls = 2;
-      }
-      if (cls > best_class) continue;
-      bool better;
-      if (cls < best_class)
-        better = true;
-      else if (cls < 2)
-        better = score > best_score;
-      else
-        better = a * best_b - best_a * b > 0.0;  // angle(-b, a) < angle(-best_b, best_a)
-      if (!better) continue;
-      best_class = cls;
-      best_score = score;
-      best_a = a;
-      best_b = b;
-      q = j;
-      dir = jdir;
-    }
+    const SweepChoice best = choose_entering(ws, theta, dual_tol);
+    const int q = best.q, dir = best.dir;
     if (q < 0) break;  // no basis change for the rest of the turn: a single-point projection
-    const double delta = best_class == 2 ? std::atan2(best_a, -best_b) : 0.0;
+    const double delta = best.cls == 2 ? std::atan2(best.a, -best.b) : 0.0;
     // Pivots at a full turn only revisit the first edge.
     if (theta + delta >= two_pi - 1e-9) break;
     theta += delta;
-    if (best_class > 0) {
+    if (best.cls > 0) {
       // At a breakpoint the entering reduced cost is zero at theta by definition; what is left
       // of it is rounding (or up to dual_tol for an edge, class 1). Remove it: the pivot divides
       // it by the pivot element, and a tiny pivot turns it into a wrong-sign reduced cost of
@@ -190,7 +218,7 @@ ProjectionSweepInfo lp_sweep_projection(LpWorkspace& ws, int col_a, int col_b,
       lp_detail::compute_basic_values(ws);
       compute_sweep_costs(ws, col_a, col_b);
     }
-    if (!record(ws.x[col_a], ws.x[col_b])) {
+    if (!record_vertex(ws.x[col_a], ws.x[col_b], vertices, max_vertices, out)) {
       out.status = LpStatus::kCapacityExceeded;
       return out;
     }
@@ -199,16 +227,7 @@ ProjectionSweepInfo lp_sweep_projection(LpWorkspace& ws, int col_a, int col_b,
     out.status = LpStatus::kIterationLimit;
     return out;
   }
-  // Drop a closing duplicate of the first vertex.
-  while (out.vertex_count > 1) {
-    const Eigen::Vector2d& f = vertices[0];
-    const Eigen::Vector2d& l = vertices[out.vertex_count - 1];
-    if ((f - l).lpNorm<1>() <= 1e-12 * (1.0 + f.lpNorm<1>())) {
-      out.vertex_count--;
-    } else {
-      break;
-    }
-  }
+  drop_closing_duplicates(vertices, out);
   out.status = LpStatus::kOptimal;
   return out;
 }
