@@ -66,27 +66,15 @@ bool cache_valid(const ConvexHull3& inner, const ConvexHull3& outer, int f,
   return g >= 0 && outer.faces[g].alive && outer.faces[g].generation == data.support_gen[f];
 }
 
-}  // namespace
+// A support half-space n . x <= h as a point of the dual hull around the interior point x_in.
+inline Eigen::Vector3d dual_point(const Eigen::Vector3d& n, double h, const Eigen::Vector3d& x_in) {
+  return n / (h - n.dot(x_in));
+}
 
-RegionStatus compute_projection_region(const RegionSettings& settings, BalanceData& data,
-                                       Region& out) {
-  const ScaledProblem& sp = data.scaled;
-  const int bound_count = com_bound_vertices(data);
-  if (bound_count == 0) return RegionStatus::kEmpty;
-  if (bound_count < 0) return RegionStatus::kInvalidProblem;
-  LpWorkspace& ws = data.joint_lp.ws;
-  int com_col = 0;
-  const LpStatus built = build_joint_lp(sp, ws, &com_col, settings.warm_start);
-  if (built != LpStatus::kOk)
-    return built == LpStatus::kCapacityExceeded ? RegionStatus::kCapacityExceeded
-                                                : RegionStatus::kSolverFailure;
-  // The scaled joint LP is O(1) everywhere, so a primal tolerance of 1e-10 is safe, and it must
-  // stay below the multiplier floors (3e-10..6e-10) for those to break the degeneracy.
-  LpSettings lp_settings;
-  lp_settings.primal_tolerance = 1e-10;
-  SupportSolver lp{ws, com_col, out.stats, lp_settings};
-
-  // Initial directions: the 6 axis directions, then the 8 cube diagonals if still flat.
+// The initial inner hull (support points of the 6 axis directions, then of the 8 cube diagonals
+// if still flat), the interior point x_in (centroid of its vertices) and the initial outer
+// polytope (CoM bounds and the support planes, as dual points).
+RegionStatus initial_polytopes(SupportSolver& lp, BalanceData& data, Eigen::Vector3d* x_in) {
   Eigen::Vector3d* pts = data.vec_scratch.get();
   Halfspace3* planes = data.planes.get();
   int n0 = 0;
@@ -118,26 +106,106 @@ RegionStatus compute_projection_region(const RegionSettings& settings, BalanceDa
   if (hs == HullStatus::kDegenerate) return RegionStatus::kNoInterior;
   if (hs != HullStatus::kOk) return RegionStatus::kSolverFailure;
 
-  // Interior point: centroid of the inner hull's vertices.
-  Eigen::Vector3d x_in = Eigen::Vector3d::Zero();
+  *x_in = Eigen::Vector3d::Zero();
   int nv = 0;
   for (int p = 0; p < inner.point_count; ++p) {
     if (inner.vertex_face[p] < 0) continue;
-    x_in += inner.points[p];
+    *x_in += inner.points[p];
     ++nv;
   }
-  x_in /= nv;
+  *x_in /= nv;
 
-  // Outer polytope: CoM bounds and the initial support planes, as dual points.
   Eigen::Vector3d* dual = data.dual_points.get();
   int nd = 0;
-  auto dual_point = [&](const Eigen::Vector3d& n, double h) -> Eigen::Vector3d {
-    return n / (h - n.dot(x_in));
-  };
-  for (const Halfspace3& b : sp.bounds) dual[nd++] = dual_point(b.normal, b.offset);
-  for (int k = 0; k < n0; ++k) dual[nd++] = dual_point(planes[k].normal, planes[k].offset);
+  for (const Halfspace3& b : data.scaled.bounds) dual[nd++] = dual_point(b.normal, b.offset, *x_in);
+  for (int k = 0; k < n0; ++k) dual[nd++] = dual_point(planes[k].normal, planes[k].offset, *x_in);
   hs = hull_init(outer, dual, nd, 1e-12);
   if (hs != HullStatus::kOk) return RegionStatus::kSolverFailure;
+  return RegionStatus::kOk;
+}
+
+// The inner face with the largest support function (-1 if none is positive) and the paper's
+// measure sum s_i A_i / 3, refreshing stale cache entries. False if a support value is
+// negative beyond rounding (the inner polytope outside the outer one: a bug).
+bool largest_gap_face(const ConvexHull3& inner, const ConvexHull3& outer,
+                      const Eigen::Vector3d& x_in, BalanceData& data, int* face, double* gap,
+                      double* measure_m3) {
+  int best = -1;
+  double best_s = 0.0, measure = 0.0;
+  for (int f = 0; f < inner.face_slots_used; ++f) {
+    if (!inner.faces[f].alive) continue;
+    if (!cache_valid(inner, outer, f, data)) scan_support(inner, outer, f, x_in, data);
+    double s = data.support_value[f];
+    if (s < -1e-7) return false;
+    if (s < 0.0) s = 0.0;
+    measure += s * face_area(inner, f) / 3.0;
+    if (s > best_s) {
+      best_s = s;
+      best = f;
+    }
+  }
+  *face = best;
+  *gap = best_s;
+  *measure_m3 = measure;
+  return true;
+}
+
+// Among the faces the last insertion created (data.int_scratch[0, local_count)), the one with
+// the largest support function above tol, or -1.
+int newest_gap_face(const ConvexHull3& inner, const ConvexHull3& outer, const BalanceData& data,
+                    int local_count, double tol) {
+  int local = -1;
+  double local_s = tol;
+  for (int k = 0; k < local_count; ++k) {
+    const int f = data.int_scratch[k];
+    if (!inner.faces[f].alive || !cache_valid(inner, outer, f, data)) continue;
+    if (data.support_value[f] > local_s) {
+      local_s = data.support_value[f];
+      local = f;
+    }
+  }
+  return local;
+}
+
+// The returned faces merge coplanar triangles (their plane is a facet's mean), so the gap is
+// measured for the returned faces themselves against the outer polytope: a bound for every face.
+void report_face_gap(const ConvexHull3& outer, const Eigen::Vector3d& x_in,
+                     const Eigen::Vector3d& origin_m, Region& out) {
+  for (const Halfspace3& h : out.halfspaces) {
+    double worst = -kInfinity;
+    for (int g = 0; g < outer.face_slots_used; ++g) {
+      if (!outer.faces[g].alive) continue;
+      worst = std::fmax(worst, h.normal.dot(outer_vertex(outer, g, x_in) + origin_m) - h.offset);
+    }
+    out.stats.max_support_gap_m = std::fmax(out.stats.max_support_gap_m, worst);
+  }
+}
+
+}  // namespace
+
+RegionStatus compute_projection_region(const RegionSettings& settings, BalanceData& data,
+                                       Region& out) {
+  const ScaledProblem& sp = data.scaled;
+  const int bound_count = com_bound_vertices(data);
+  if (bound_count == 0) return RegionStatus::kEmpty;
+  if (bound_count < 0) return RegionStatus::kInvalidProblem;
+  LpWorkspace& ws = data.joint_lp.ws;
+  int com_col = 0;
+  const LpStatus built = build_joint_lp(sp, ws, &com_col, settings.warm_start);
+  if (built != LpStatus::kOk)
+    return built == LpStatus::kCapacityExceeded ? RegionStatus::kCapacityExceeded
+                                                : RegionStatus::kSolverFailure;
+  // The scaled joint LP is O(1) everywhere, so a primal tolerance of 1e-10 is safe, and it must
+  // stay below the multiplier floors (3e-10..6e-10) for those to break the degeneracy.
+  LpSettings lp_settings;
+  lp_settings.primal_tolerance = 1e-10;
+  SupportSolver lp{ws, com_col, out.stats, lp_settings};
+
+  ConvexHull3& inner = data.inner.hull;
+  ConvexHull3& outer = data.outer.hull;
+  Eigen::Vector3d x_in;
+  const RegionStatus initial = initial_polytopes(lp, data, &x_in);
+  if (initial != RegionStatus::kOk) return initial;
 
   // The cache is keyed by face slot and generation, which restart with every hull: forget
   // whatever an earlier call left in it.
@@ -153,17 +221,8 @@ RegionStatus compute_projection_region(const RegionSettings& settings, BalanceDa
     // Pick the face with the largest support function; accumulate the paper's measure.
     int best = -1;
     double best_s = 0.0, measure = 0.0;
-    for (int f = 0; f < inner.face_slots_used; ++f) {
-      if (!inner.faces[f].alive) continue;
-      if (!cache_valid(inner, outer, f, data)) scan_support(inner, outer, f, x_in, data);
-      double s = data.support_value[f];
-      if (s < -1e-7) return RegionStatus::kSolverFailure;  // inner outside outer: a bug
-      if (s < 0.0) s = 0.0;
-      measure += s * face_area(inner, f) / 3.0;
-      if (s > best_s) {
-        best_s = s;
-        best = f;
-      }
+    if (!largest_gap_face(inner, outer, x_in, data, &best, &best_s, &measure)) {
+      return RegionStatus::kSolverFailure;
     }
     out.stats.measure = measure;
     out.stats.max_support_gap_m = best_s;
@@ -173,16 +232,7 @@ RegionStatus compute_projection_region(const RegionSettings& settings, BalanceDa
     if (settings.direction_rule == DirectionRule::kNewestFacesFirst && local_count > 0) {
       // Prefer the faces around the newest support point: the LP then starts next to its
       // optimum. The stopping rule is unchanged (the largest gap over all faces).
-      int local = -1;
-      double local_s = tol;
-      for (int k = 0; k < local_count; ++k) {
-        const int f = data.int_scratch[k];
-        if (!inner.faces[f].alive || !cache_valid(inner, outer, f, data)) continue;
-        if (data.support_value[f] > local_s) {
-          local_s = data.support_value[f];
-          local = f;
-        }
-      }
+      const int local = newest_gap_face(inner, outer, data, local_count, tol);
       if (local >= 0) best = local;
     }
     if (iterations >= settings.max_iterations) {
@@ -206,7 +256,7 @@ RegionStatus compute_projection_region(const RegionSettings& settings, BalanceDa
                                                  : RegionStatus::kSolverFailure;
     const double h = d.dot(c);
     HullStatus ho = HullStatus::kInside;
-    if (h - d.dot(x_in) > 0.0) ho = hull_add_point(outer, dual_point(d, h), outer_hint);
+    if (h - d.dot(x_in) > 0.0) ho = hull_add_point(outer, dual_point(d, h, x_in), outer_hint);
     if (ho != HullStatus::kOk && ho != HullStatus::kInside)
       return ho == HullStatus::kCapacityExceeded ? RegionStatus::kCapacityExceeded
                                                  : RegionStatus::kSolverFailure;
@@ -218,16 +268,7 @@ RegionStatus compute_projection_region(const RegionSettings& settings, BalanceDa
   out.stats.iterations = iterations;
   const RegionStatus assembled = region_from_primal_hull(inner, sp.origin_m, data, out);
   if (assembled != RegionStatus::kOk) return assembled;
-  // The returned faces merge coplanar triangles (their plane is a facet's mean), so report the
-  // gap of the returned faces themselves against the outer polytope: a bound for every face.
-  for (const Halfspace3& h : out.halfspaces) {
-    double worst = -kInfinity;
-    for (int g = 0; g < outer.face_slots_used; ++g) {
-      if (!outer.faces[g].alive) continue;
-      worst = std::fmax(worst, h.normal.dot(outer_vertex(outer, g, x_in) + sp.origin_m) - h.offset);
-    }
-    out.stats.max_support_gap_m = std::fmax(out.stats.max_support_gap_m, worst);
-  }
+  report_face_gap(outer, x_in, sp.origin_m, out);
   return result;
 }
 
