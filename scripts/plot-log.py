@@ -109,8 +109,8 @@ def plot_log(plt, meta, c, out_dir, written):
                              squeeze=False)
     for ax, (slot, label) in zip(axes[:, 0], hands):
         shade_active(ax, np_t, c[slot + "_active"], "tab:green")
-        ax.plot(np_t, c[slot + "_target_fn_n"], "--", color="tab:red", label="target")
-        ax.plot(np_t, c[slot + "_meas_fn_n"], color="tab:blue", label="measured")
+        ax.plot(np_t, c[slot + "_target_fn_N"], "--", color="tab:red", label="target")
+        ax.plot(np_t, c[slot + "_meas_fn_N"], color="tab:blue", label="measured")
         ax.set_ylabel(label + " normal force [N]")
         ax.legend(loc="upper right", fontsize=8)
         ax.grid(alpha=0.3)
@@ -222,7 +222,7 @@ def group_snapshots(c):
 def bounds_text(s):
     parts = []
     for slot, _ in HANDS:
-        lo, hi = s[slot + "_fmin_n"], s[slot + "_fmax_n"]
+        lo, hi = s[slot + "_fmin_N"], s[slot + "_fmax_N"]
         if lo != 0.0 or hi != 0.0:
             parts.append("%s [%.3g, %.3g] N" % (slot, lo, hi))
     return ", ".join(parts) if parts else "no hand contact"
@@ -311,7 +311,7 @@ def main():
     os.makedirs(args.out, exist_ok=True)
 
     meta, names, columns = read_csv(args.log)
-    required = ["time_s", "phase", "com_x_m", "rh_target_fn_n", "region_margin_m", "t_total_us"]
+    required = ["time_s", "phase", "com_x_m", "rh_target_fn_N", "region_margin_m", "t_total_us"]
     missing = [n for n in required if n not in columns]
     if missing:
         fail("%s: not a control-loop log (missing columns %s)" % (args.log, ", ".join(missing)))

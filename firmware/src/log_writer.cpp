@@ -99,14 +99,14 @@ void visit_record(const LogRecord& r, V& v) {
     const char* p = kContactSlotNames[k];
     const ContactLog& c = r.contacts[k];
     v.u(p, "active", c.active);
-    v.d(p, "target_fn_n", c.target_normal_force_n);
-    v.d(p, "meas_fn_n", c.measured_normal_force_n);
-    v.d(p, "meas_fx_n", c.measured_force_n[0]);
-    v.d(p, "meas_fy_n", c.measured_force_n[1]);
-    v.d(p, "meas_fz_n", c.measured_force_n[2]);
-    v.d(p, "qp_fx_n", c.qp_force_n[0]);
-    v.d(p, "qp_fy_n", c.qp_force_n[1]);
-    v.d(p, "qp_fz_n", c.qp_force_n[2]);
+    v.d(p, "target_fn_N", c.target_normal_force_N);
+    v.d(p, "meas_fn_N", c.measured_normal_force_N);
+    v.d(p, "meas_fx_N", c.measured_force_N[0]);
+    v.d(p, "meas_fy_N", c.measured_force_N[1]);
+    v.d(p, "meas_fz_N", c.measured_force_N[2]);
+    v.d(p, "qp_fx_N", c.qp_force_N[0]);
+    v.d(p, "qp_fy_N", c.qp_force_N[1]);
+    v.d(p, "qp_fz_N", c.qp_force_N[2]);
     v.d(p, "x_m", c.position_m[0]);
     v.d(p, "y_m", c.position_m[1]);
     v.d(p, "z_m", c.position_m[2]);
@@ -156,8 +156,8 @@ void visit_snapshot(const RegionSnapshot& s, uint64_t index, V& v) {
   v.d("com", "y_m", s.com_m[1]);
   v.d("com", "z_m", s.com_m[2]);
   for (int k = 0; k < kLogContactSlots; ++k) {
-    v.d(kContactSlotNames[k], "fmin_n", s.force_bounds_n[k][0]);
-    v.d(kContactSlotNames[k], "fmax_n", s.force_bounds_n[k][1]);
+    v.d(kContactSlotNames[k], "fmin_N", s.force_bounds_N[k][0]);
+    v.d(kContactSlotNames[k], "fmax_N", s.force_bounds_N[k][1]);
   }
 }
 

@@ -37,7 +37,7 @@ void SummaryRecorder::add_step(const ControlStep& step, const StepResult& result
     const ContactLog& cl = record.contacts[hand_slot(h)];
     if (cl.active == 0 || !scenario.regulated[static_cast<std::size_t>(h)]) continue;
     ContactStats& st = summary_.force_error[static_cast<std::size_t>(h)];
-    const double e = std::abs(cl.target_normal_force_n - cl.measured_normal_force_n);
+    const double e = std::abs(cl.target_normal_force_N - cl.measured_normal_force_N);
     ++st.samples;
     st.sum_sq += e * e;
     st.max_abs = std::max(st.max_abs, e);

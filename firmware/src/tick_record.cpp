@@ -26,11 +26,11 @@ void fill_contacts(const ControlStep& step, LogRecord& record) {
         wbc::frame_placement(model, step.command_kinematics(), frame).linear().col(2);
     const wbc::Vector3& fm = input.measured_forces_N[ci];
     cl.active = 1;
-    cl.target_normal_force_n = is_hand_slot(s) ? scenario.target_force_N[hand_of_slot(s)] : 0.0;
-    cl.measured_normal_force_n = normal.dot(fm);
+    cl.target_normal_force_N = is_hand_slot(s) ? scenario.target_force_N[hand_of_slot(s)] : 0.0;
+    cl.measured_normal_force_N = normal.dot(fm);
     for (int k = 0; k < 3; ++k) {
-      cl.measured_force_n[k] = fm(k);
-      cl.qp_force_n[k] = step.output().contact_forces_N[ci](k);
+      cl.measured_force_N[k] = fm(k);
+      cl.qp_force_N[k] = step.output().contact_forces_N[ci](k);
     }
   }
   for (std::size_t s = 0; s < kContactSlotCount; ++s) {
@@ -100,8 +100,8 @@ void RegionSnapshots::push(const ControlStep& step, uint64_t tick, bool contact_
   for (int c = 0; c < input.contacts.size(); ++c) {
     const int slot = slot_of_frame(step.scenario().surface_frames, input.contacts[c].frame);
     if (slot < 0) continue;
-    s.force_bounds_n[slot][0] = input.contacts[c].min_normal_force_N;
-    s.force_bounds_n[slot][1] = input.contacts[c].max_normal_force_N;
+    s.force_bounds_N[slot][0] = input.contacts[c].min_normal_force_N;
+    s.force_bounds_N[slot][1] = input.contacts[c].max_normal_force_N;
   }
   // The horizontal cross-section's outline: the convex hull of the vertices' x, y (a 3D region
   // of zero-acceleration equilibrium is a vertical prism; its vertices are not one loop).

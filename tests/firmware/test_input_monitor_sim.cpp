@@ -98,7 +98,7 @@ TEST(InputMonitorSim, HealthyHandForceRunRaisesNoFault) {
       const bool regulated = cl.active != 0 && target >= 10.0;
       if (cl.active != 0) expected[k] = {true, regulated ? target : 0.0};
       // A hand in the contact set: its normal force; a free hand: any force counts.
-      normal[k] = cl.active != 0 ? cl.measured_normal_force_n
+      normal[k] = cl.active != 0 ? cl.measured_normal_force_N
                                  : est.hand_contact_force_N[static_cast<std::size_t>(h)].norm();
       if (regulated)
         min_hand_ratio = std::min(min_hand_ratio, normal[k] / expected[k].min_normal_force_N);

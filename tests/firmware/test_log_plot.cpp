@@ -49,7 +49,7 @@ std::string python_with_matplotlib() {
 }
 
 // Right-hand target: ramp to 50 N, cosine down to 17 N and back, ramp to 0 (paper, Sec. V-A).
-double rh_target_n(double t) {
+double rh_target_N(double t) {
   if (t < 2.0) return 0.0;
   if (t < 5.0) return 50.0 * (t - 2.0) / 3.0;
   if (t < 11.0) return 33.5 + 16.5 * std::cos(2.0 * std::numbers::pi * (t - 5.0) / 6.0);
@@ -83,7 +83,7 @@ void write_synthetic_log(const std::string& path) {
     r.time_s = t;
     r.phase = static_cast<uint8_t>(t < 2 ? 0 : t < 5 ? 1 : t < 11 ? 2 : t < 14 ? 3 : 4);
     r.fsm_state = static_cast<uint8_t>(t >= 2 && t < 14);
-    const double target = rh_target_n(t);
+    const double target = rh_target_N(t);
     const bool active = t >= 2.0 && t < 14.0;
     measured += 0.05 * (target - measured);  // first-order force response
     // Admittance: the CoM moves toward the hand when the target exceeds the measurement.
@@ -93,13 +93,13 @@ void write_synthetic_log(const std::string& path) {
     com_y += 0.005 * v_target_y;
     for (auto& c : r.contacts) c.active = 0;
     r.contacts[0].active = r.contacts[1].active = 1;
-    r.contacts[0].measured_normal_force_n = r.contacts[1].measured_normal_force_n =
+    r.contacts[0].measured_normal_force_N = r.contacts[1].measured_normal_force_N =
         0.5 * (9.81 * 40.0 - measured);
     r.contacts[2].active = static_cast<uint8_t>(active);
-    r.contacts[2].target_normal_force_n = target;
-    r.contacts[2].measured_normal_force_n = measured;
-    r.contacts[2].measured_force_n[2] = measured;
-    r.contacts[2].qp_force_n[2] = target;
+    r.contacts[2].target_normal_force_N = target;
+    r.contacts[2].measured_normal_force_N = measured;
+    r.contacts[2].measured_force_N[2] = measured;
+    r.contacts[2].qp_force_N[2] = target;
     r.com_m[0] = com_x;
     r.com_m[1] = com_y;
     r.com_m[2] = 0.78;
@@ -133,8 +133,8 @@ void write_synthetic_log(const std::string& path) {
       s.com_m[0] = com_x;
       s.com_m[1] = com_y;
       s.com_m[2] = 0.78;
-      s.force_bounds_n[2][0] = active ? 0.5 * target : 0.0;
-      s.force_bounds_n[2][1] = active ? 1.5 * target : 0.0;
+      s.force_bounds_N[2][0] = active ? 0.5 * target : 0.0;
+      s.force_bounds_N[2][1] = active ? 1.5 * target : 0.0;
       // Feet region grown toward the hand (x+, y-) as its force bound rises.
       const double grow = active ? 0.3 * target / 50.0 : 0.0;
       const int n = 40;

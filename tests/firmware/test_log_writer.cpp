@@ -69,16 +69,16 @@ std::vector<Column> expected_columns() {
   for (int k = 0; k < 4; ++k) {
     const std::string p = slots[k];
     u(p + "_active", [k](const LogRecord& r) { return r.contacts[k].active; });
-    d(p + "_target_fn_n", [k](const LogRecord& r) { return r.contacts[k].target_normal_force_n; });
-    d(p + "_meas_fn_n", [k](const LogRecord& r) { return r.contacts[k].measured_normal_force_n; });
+    d(p + "_target_fn_N", [k](const LogRecord& r) { return r.contacts[k].target_normal_force_N; });
+    d(p + "_meas_fn_N", [k](const LogRecord& r) { return r.contacts[k].measured_normal_force_N; });
     const char* axes = "xyz";
     for (int a = 0; a < 3; ++a) {
-      d(p + "_meas_f" + axes[a] + "_n",
-        [k, a](const LogRecord& r) { return r.contacts[k].measured_force_n[a]; });
+      d(p + "_meas_f" + axes[a] + "_N",
+        [k, a](const LogRecord& r) { return r.contacts[k].measured_force_N[a]; });
     }
     for (int a = 0; a < 3; ++a) {
-      d(p + "_qp_f" + axes[a] + "_n",
-        [k, a](const LogRecord& r) { return r.contacts[k].qp_force_n[a]; });
+      d(p + "_qp_f" + axes[a] + "_N",
+        [k, a](const LogRecord& r) { return r.contacts[k].qp_force_N[a]; });
     }
     for (int a = 0; a < 3; ++a) {
       d(p + "_" + axes[a] + "_m",
@@ -154,10 +154,10 @@ LogRecord random_record(std::mt19937_64& rng, uint64_t tick) {
   r.fsm_state = static_cast<uint8_t>(rng() % 256);
   for (auto& c : r.contacts) {
     c.active = static_cast<uint8_t>(rng() % 2);
-    c.target_normal_force_n = random_double(rng);
-    c.measured_normal_force_n = random_double(rng);
-    for (double& v : c.measured_force_n) v = random_double(rng);
-    for (double& v : c.qp_force_n) v = random_double(rng);
+    c.target_normal_force_N = random_double(rng);
+    c.measured_normal_force_N = random_double(rng);
+    for (double& v : c.measured_force_N) v = random_double(rng);
+    for (double& v : c.qp_force_N) v = random_double(rng);
   }
   for (int k = 0; k < 4; ++k)
     for (int a = 0; a < 3; ++a) r.contacts[k].position_m[a] = random_double(rng);
@@ -357,8 +357,8 @@ TEST(LogWriter, FormattingReportsATooSmallBuffer) {
   char big[firmware::kMaxLogLineChars];
   // Worst case: every double at 17 digits with sign and exponent still fits the line buffer.
   for (auto& c : r.contacts) {
-    c.target_normal_force_n = c.measured_normal_force_n = -1.2345678901234567e-300;
-    for (int a = 0; a < 3; ++a) c.measured_force_n[a] = c.qp_force_n[a] = -1.2345678901234567e-300;
+    c.target_normal_force_N = c.measured_normal_force_N = -1.2345678901234567e-300;
+    for (int a = 0; a < 3; ++a) c.measured_force_N[a] = c.qp_force_N[a] = -1.2345678901234567e-300;
   }
   EXPECT_GT(firmware::format_log_record(r, 17, big, sizeof(big)), 0u);
 }
@@ -408,7 +408,7 @@ TEST(LogWriter, SnapshotsRoundTripOneLinePerVertex) {
     const int count = k == 0 ? 0 : k == 1 ? 1 : k == 2 ? 256 : static_cast<int>(rng() % 257);
     s.vertex_count = static_cast<uint16_t>(count);
     for (int a = 0; a < 3; ++a) s.com_m[a] = random_double(rng);
-    for (auto& b : s.force_bounds_n) {
+    for (auto& b : s.force_bounds_N) {
       b[0] = random_double(rng);
       b[1] = random_double(rng);
     }
@@ -432,8 +432,8 @@ TEST(LogWriter, SnapshotsRoundTripOneLinePerVertex) {
   ASSERT_TRUE(csv.ok);
   const std::vector<std::string> expected = {
       "snapshot",  "tick",      "time_s",    "label",     "region_seq", "vertex_count", "com_x_m",
-      "com_y_m",   "com_z_m",   "rf_fmin_n", "rf_fmax_n", "lf_fmin_n",  "lf_fmax_n",    "rh_fmin_n",
-      "rh_fmax_n", "lh_fmin_n", "lh_fmax_n", "vertex",    "x_m",        "y_m"};
+      "com_y_m",   "com_z_m",   "rf_fmin_N", "rf_fmax_N", "lf_fmin_N",  "lf_fmax_N",    "rh_fmin_N",
+      "rh_fmax_N", "lh_fmin_N", "lh_fmax_N", "vertex",    "x_m",        "y_m"};
   ASSERT_EQ(csv.columns, expected);
   EXPECT_EQ(csv.meta.at("snapshot_labels"), "contact added;ramp;contact removed");
   EXPECT_EQ(csv.meta.at("snapshots_written"), std::to_string(snaps.size()));
@@ -462,8 +462,8 @@ TEST(LogWriter, SnapshotsRoundTripOneLinePerVertex) {
       EXPECT_EQ(csv.rows[row][5], std::to_string(s.vertex_count));
       for (int a = 0; a < 3; ++a) same(s.com_m[a], num(6 + a));
       for (int b = 0; b < 4; ++b) {
-        same(s.force_bounds_n[b][0], num(9 + 2 * b));
-        same(s.force_bounds_n[b][1], num(10 + 2 * b));
+        same(s.force_bounds_N[b][0], num(9 + 2 * b));
+        same(s.force_bounds_N[b][1], num(10 + 2 * b));
       }
       if (s.vertex_count == 0) {
         EXPECT_EQ(csv.rows[row][17], "-1");

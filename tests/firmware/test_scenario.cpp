@@ -200,7 +200,7 @@ TEST(Scenario, InlineRunsAreDeterministic) {
   for (std::size_t i = 0; i < a.size(); ++i) differing += a[i] == b[i] ? 0 : 1;
   EXPECT_EQ(differing, 0);
   // The timing columns were removed, nothing else (43 + 4 x 11 columns remain).
-  EXPECT_NE(a[0].find("rh_meas_fn_n"), std::string::npos);
+  EXPECT_NE(a[0].find("rh_meas_fn_N"), std::string::npos);
   EXPECT_EQ(a[0].find("_us,"), std::string::npos);
   for (const std::string& p : paths) std::filesystem::remove(p);
 }

@@ -16,15 +16,15 @@ namespace firmware {
 
 // Contact slots (contact_slots.hpp), in this order in every record and CSV.
 inline constexpr int kLogContactSlots = kContactSlotCount;
-// Short names used in the CSV column names ("rh_target_fn_n", ...).
+// Short names used in the CSV column names ("rh_target_fn_N", ...).
 inline constexpr const char* kContactSlotNames[kLogContactSlots] = {"rf", "lf", "rh", "lh"};
 
 struct ContactLog {
   uint8_t active;                  // 1 while the contact is in the contact set
-  double target_normal_force_n;    // admittance target along the contact normal
-  double measured_normal_force_n;  // measured force projected on the contact normal
-  double measured_force_n[3];      // measured contact force, world frame
-  double qp_force_n[3];            // contact force chosen by the whole-body QP, world frame
+  double target_normal_force_N;    // admittance target along the contact normal
+  double measured_normal_force_N;  // measured force projected on the contact normal
+  double measured_force_N[3];      // measured contact force, world frame
+  double qp_force_N[3];            // contact force chosen by the whole-body QP, world frame
   double position_m[3];            // surface frame origin, measured (encoders + estimate)
 };
 
@@ -73,7 +73,7 @@ struct RegionSnapshot {
   uint16_t vertex_count;
   double com_m[3];  // CoM at the snapshot (the polygon is the cross-section at com_m[2])
   // Normal-force bounds (min, max) per contact slot used for this region (both 0 if inactive).
-  double force_bounds_n[kLogContactSlots][2];
+  double force_bounds_N[kLogContactSlots][2];
   double vertices_xy_m[kMaxSnapshotVertices][2];  // counter-clockwise, first vertex_count used
 };
 
