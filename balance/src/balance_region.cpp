@@ -3,13 +3,21 @@
 #include "balance/balance_region.hpp"
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <new>
+#include <type_traits>
 
+#include "balance/workspace_memory.hpp"
 #include "balance_data.hpp"
 #include "cross_section.hpp"
 #include "region_methods.hpp"
 
 namespace balance {
+
+// The workspace lives in the caller's memory and is never destroyed: dropping the memory is
+// all it takes.
+static_assert(std::is_trivially_destructible_v<BalanceData>);
 
 const char* to_string(RegionMethod method) {
   switch (method) {
@@ -43,55 +51,126 @@ const char* to_string(RegionStatus status) {
   return "unknown";
 }
 
-// The workspaces are zeroed here so that every page is touched at configure time: otherwise
-// the first compute_region() call pays the page faults (84 for the 17-point exact region,
-// 254 for the projection method) and runs 30-50 % slower than the next ones.
-bool OwnedLp::create(const LpCapacity& capacity) {
-  const std::size_t bytes = lp_memsize(capacity);
-  memory.reset(new (std::nothrow) std::byte[bytes]());
-  return memory != nullptr && lp_create(capacity, memory.get(), bytes, &ws) == LpStatus::kOk;
-}
-
-bool OwnedHull::create(const HullCapacity& capacity) {
-  const std::size_t bytes = hull_memsize(capacity);
-  memory.reset(new (std::nothrow) std::byte[bytes]());
-  return memory != nullptr && hull_create(capacity, memory.get(), bytes, &hull) == HullStatus::kOk;
-}
-
 namespace {
-template <typename T>
-bool make_array(std::unique_ptr<T[]>& p, int n) {
-  p.reset(new (std::nothrow) T[static_cast<std::size_t>(n)]());  // value-initialised
-  return p != nullptr;
-}
-}  // namespace
 
-void BalanceDataDeleter::operator()(BalanceData* data) const { delete data; }
+// Carves aligned pieces out of [cursor, ...): a counting pass (memsize) and the real one
+// (create) run the same layout.
+struct Carver {
+  std::uintptr_t cursor;
+  std::uintptr_t take(std::size_t bytes) {
+    const std::uintptr_t start = align_workspace(cursor);
+    cursor = start + bytes;
+    return start;
+  }
+};
 
-BalanceDataPtr make_balance_data() {
-  BalanceDataPtr d(new (std::nothrow) BalanceData);
-  if (!d) return nullptr;
+LpCapacity small_lp_capacity() {
   LpCapacity small;
   small.max_rows = 4 + kMaxComBoundRows;
   small.max_cols = kMaxRegionHalfspaces;
   small.max_nonzeros = 4 * kMaxRegionHalfspaces;
-  HullCapacity inner{kMaxHullPoints, 2 * kMaxHullPoints};
-  bool ok = d->joint_lp.create(detail::joint_lp_capacity()) &&
-            d->section_lp.create(detail::section_lp_capacity()) && d->small_lp.create(small) &&
-            d->inner.create(inner) && d->outer.create(inner) && d->cut.create(inner);
-  ok = ok && make_array(d->polygon, kMaxPolygonVertices) &&
-       make_array(d->polygon_tmp, kMaxPolygonVertices + kMaxBoundVertices) &&
-       make_array(d->stack, 4 * kMaxPolygonVertices) && make_array(d->keep, kMaxPolygonVertices) &&
-       make_array(d->bound_vertices, kMaxBoundVertices) &&
-       make_array(d->planes, kMaxRegionHalfspaces) && make_array(d->dual_points, kMaxHullPoints) &&
-       make_array(d->support_value, 2 * kMaxHullPoints) &&
-       make_array(d->support_face, 2 * kMaxHullPoints) &&
-       make_array(d->support_gen, 2 * kMaxHullPoints) &&
-       make_array(d->support_inner_gen, 2 * kMaxHullPoints) &&
-       make_array(d->int_scratch, 8 * kMaxHullPoints) &&
-       make_array(d->vec_scratch, 2 * kMaxHullPoints);
-  if (!ok) return nullptr;
-  return d;
+  return small;
+}
+
+constexpr HullCapacity kHullCapacity{kMaxHullPoints, 2 * kMaxHullPoints};
+
+// Room for n T; with construct, the array of n value-initialised T there.
+template <typename T>
+T* carve_array(Carver& m, int n, bool construct) {
+  const std::uintptr_t start = m.take(sizeof(T) * static_cast<std::size_t>(n));
+  if (!construct) return nullptr;
+  T* p = reinterpret_cast<T*>(start);
+  for (int i = 0; i < n; ++i) new (p + i) T();
+  return p;
+}
+
+// The one layout: the BalanceData object, the LP and hull workspaces, the scratch arrays.
+// d == nullptr: count only. Returns false if an LP or hull workspace refuses its memory.
+bool lay_out(Carver& m, BalanceData* d) {
+  const bool construct = d != nullptr;
+  struct LpPart {
+    LpWorkspace* ws;
+    LpCapacity capacity;
+  };
+  const LpPart lps[3] = {{construct ? &d->joint_lp : nullptr, detail::joint_lp_capacity()},
+                         {construct ? &d->section_lp : nullptr, detail::section_lp_capacity()},
+                         {construct ? &d->small_lp : nullptr, small_lp_capacity()}};
+  bool ok = true;
+  for (const LpPart& lp : lps) {
+    const std::size_t bytes = lp_memsize(lp.capacity);
+    const std::uintptr_t start = m.take(bytes);
+    if (construct) {
+      ok = ok &&
+           lp_create(lp.capacity, reinterpret_cast<void*>(start), bytes, lp.ws) == LpStatus::kOk;
+    }
+  }
+  ConvexHull3* hulls[3] = {construct ? &d->inner : nullptr, construct ? &d->outer : nullptr,
+                           construct ? &d->cut : nullptr};
+  for (ConvexHull3* hull : hulls) {
+    const std::size_t bytes = hull_memsize(kHullCapacity);
+    const std::uintptr_t start = m.take(bytes);
+    if (construct) {
+      ok = ok && hull_create(kHullCapacity, reinterpret_cast<void*>(start), bytes, hull) ==
+                     HullStatus::kOk;
+    }
+  }
+  auto carve = [&](auto BalanceData::*member, int n) {
+    using T = std::remove_pointer_t<std::remove_reference_t<decltype(d->*member)>>;
+    T* p = carve_array<T>(m, n, construct);
+    if (construct) d->*member = p;
+  };
+  carve(&BalanceData::polygon, kMaxPolygonVertices);
+  carve(&BalanceData::polygon_tmp, kMaxPolygonVertices + kMaxBoundVertices);
+  carve(&BalanceData::stack, 4 * kMaxPolygonVertices);
+  carve(&BalanceData::keep, kMaxPolygonVertices);
+  carve(&BalanceData::bound_vertices, kMaxBoundVertices);
+  carve(&BalanceData::planes, kMaxRegionHalfspaces);
+  carve(&BalanceData::dual_points, kMaxHullPoints);
+  carve(&BalanceData::support_value, 2 * kMaxHullPoints);
+  carve(&BalanceData::support_face, 2 * kMaxHullPoints);
+  carve(&BalanceData::support_gen, 2 * kMaxHullPoints);
+  carve(&BalanceData::support_inner_gen, 2 * kMaxHullPoints);
+  carve(&BalanceData::int_scratch, 8 * kMaxHullPoints);
+  carve(&BalanceData::vec_scratch, 2 * kMaxHullPoints);
+  return ok;
+}
+
+}  // namespace
+
+std::size_t balance_data_memsize() {
+  Carver m{0};
+  (void)m.take(sizeof(BalanceData));
+  (void)lay_out(m, nullptr);
+  return static_cast<std::size_t>(m.cursor) +
+         kWorkspaceAlign;  // any alignment of the caller's pointer
+}
+
+// The memory is zeroed here so that every page is touched at configure time: otherwise the
+// first compute_region() call pays the page faults (84 for the 17-point exact region, 254 for
+// the projection method) and runs 30-50 % slower than the next ones.
+BalanceData* balance_data_create(void* memory, std::size_t bytes) {
+  if (memory == nullptr || bytes < balance_data_memsize()) return nullptr;
+  std::memset(memory, 0, bytes);
+  Carver m{reinterpret_cast<std::uintptr_t>(memory)};
+  BalanceData* d = new (reinterpret_cast<void*>(m.take(sizeof(BalanceData)))) BalanceData;
+  return lay_out(m, d) ? d : nullptr;
+}
+
+void BalanceDataDeleter::operator()(BalanceData* data) const {
+  // make_balance_data() put the workspace at the start of its aligned block.
+  free_workspace_memory(data);
+}
+
+BalanceDataPtr make_balance_data() {
+  const std::size_t bytes = balance_data_memsize();
+  void* memory = allocate_workspace_memory(bytes);
+  if (memory == nullptr) return nullptr;
+  BalanceData* d = balance_data_create(memory, bytes);
+  if (d == nullptr) {
+    free_workspace_memory(memory);
+    return nullptr;
+  }
+  return BalanceDataPtr(d);  // d == memory: the block is aligned
 }
 
 ProblemCheck check_region_inputs(const BalanceProblem& problem, RegionMethod method) {

@@ -18,7 +18,7 @@ int com_bound_vertices(BalanceData& data) {
   const ScaledProblem& sp = data.scaled;
   // Bounded iff max and min of every coordinate are finite: an unbounded polytope has a
   // recession direction d != 0, and the coordinate where d is non-zero is then unbounded.
-  LpWorkspace& ws = data.small_lp.ws;
+  LpWorkspace& ws = data.small_lp;
   const int m = sp.bounds.size();
   if (lp_begin(ws, m, 3) != LpStatus::kOk) return -1;
   for (int a = 0; a < 3; ++a) {
@@ -43,7 +43,7 @@ int com_bound_vertices(BalanceData& data) {
     if (info.status == LpStatus::kInfeasible) return 0;
     if (info.status != LpStatus::kOptimal) return -1;
   }
-  return bounds_polytope_vertices(sp.bounds.data(), m, data.bound_vertices.get(), kMaxBoundVertices,
+  return bounds_polytope_vertices(sp.bounds.data(), m, data.bound_vertices, kMaxBoundVertices,
                                   1e-9);
 }
 
@@ -52,8 +52,8 @@ namespace {
 // Half-planes of the projection of the bounds polytope on (e1, e2).
 bool build_clip(BalanceData& data, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2,
                 int bound_count) {
-  Eigen::Vector2d* pts = data.polygon_tmp.get();
-  Eigen::Vector2d* hull = data.polygon.get();
+  Eigen::Vector2d* pts = data.polygon_tmp;
+  Eigen::Vector2d* hull = data.polygon;
   for (int k = 0; k < bound_count; ++k)
     pts[k] = Eigen::Vector2d(e1.dot(data.bound_vertices[k]), e2.dot(data.bound_vertices[k]));
   const int h = convex_hull_2d(pts, bound_count, hull, 1e-12);
@@ -78,7 +78,7 @@ SectionResult compute_cross_section(BalanceData& data, int j, const Eigen::Vecto
     out.status = RegionStatus::kNoInterior;  // the CoM bounds are flat along this projection
     return out;
   }
-  LpWorkspace& ws = data.section_lp.ws;
+  LpWorkspace& ws = data.section_lp;
   int p_col = 0;
   const LpStatus built = build_section_lp(sp, j, e1, e2, data.clip, data.clip_count, ws, &p_col);
   if (built != LpStatus::kOk) {
@@ -98,7 +98,7 @@ SectionResult compute_cross_section(BalanceData& data, int j, const Eigen::Vecto
     return out;
   }
   const ProjectionSweepInfo sweep =
-      lp_sweep_projection(ws, p_col, p_col + 1, data.polygon.get(), kMaxPolygonVertices);
+      lp_sweep_projection(ws, p_col, p_col + 1, data.polygon, kMaxPolygonVertices);
   out.pivots = sweep.pivots;
   if (sweep.status != LpStatus::kOptimal) {
     switch (sweep.status) {
@@ -120,8 +120,8 @@ SectionResult compute_cross_section(BalanceData& data, int j, const Eigen::Vecto
   // Every swept point is an optimum for some direction, so it lies on the polygon's boundary:
   // their convex hull is the polygon. Taking it makes the result immune to the sweep revisiting
   // part of the first edge near the end of the turn (its normal is within rounding of t = 0).
-  Eigen::Vector2d* poly = data.polygon.get();
-  Eigen::Vector2d* tmp = data.polygon_tmp.get();
+  Eigen::Vector2d* poly = data.polygon;
+  Eigen::Vector2d* tmp = data.polygon_tmp;
   for (int k = 0; k < sweep.vertex_count; ++k) tmp[k] = poly[k];
   int n = convex_hull_2d(tmp, sweep.vertex_count, poly, 0.0);
   n = remove_collinear(poly, n, 1e-10);
@@ -130,7 +130,7 @@ SectionResult compute_cross_section(BalanceData& data, int j, const Eigen::Vecto
     out.status = RegionStatus::kNoInterior;
     return out;
   }
-  n = simplify_convex_polygon(poly, n, tolerance_m, data.stack.get(), data.keep.get());
+  n = simplify_convex_polygon(poly, n, tolerance_m, data.stack, data.keep);
   out.vertex_count = n;
   return out;
 }

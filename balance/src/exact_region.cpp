@@ -17,7 +17,7 @@ RegionStatus compute_exact_region(const RegionSettings& settings, BalanceData& d
   const int bound_count = com_bound_vertices(data);
   if (bound_count == 0) return RegionStatus::kEmpty;
   if (bound_count < 0) return RegionStatus::kInvalidProblem;
-  Halfspace3* planes = data.planes.get();
+  Halfspace3* planes = data.planes;
   int plane_count = 0;
   out.stats.max_support_gap_m = settings.tolerance_m;
   for (int j = 0; j < sp.accelerations; ++j) {
@@ -35,7 +35,7 @@ RegionStatus compute_exact_region(const RegionSettings& settings, BalanceData& d
     out.stats.iterations += s.exact_vertex_count;
     if (s.status != RegionStatus::kOk) return s.status;
     if (s.unconstrained) continue;
-    const Eigen::Vector2d* poly = data.polygon.get();
+    const Eigen::Vector2d* poly = data.polygon;
     for (int k = 0; k < s.vertex_count; ++k) {
       const Eigen::Vector2d d = poly[(k + 1) % s.vertex_count] - poly[k];
       const Eigen::Vector2d n2 = Eigen::Vector2d(d.y(), -d.x()).normalized();

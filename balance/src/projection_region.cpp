@@ -75,11 +75,11 @@ inline Eigen::Vector3d dual_point(const Eigen::Vector3d& n, double h, const Eige
 // if still flat), the interior point x_in (centroid of its vertices) and the initial outer
 // polytope (CoM bounds and the support planes, as dual points).
 RegionStatus initial_polytopes(SupportSolver& lp, BalanceData& data, Eigen::Vector3d* x_in) {
-  Eigen::Vector3d* pts = data.vec_scratch.get();
-  Halfspace3* planes = data.planes.get();
+  Eigen::Vector3d* pts = data.vec_scratch;
+  Halfspace3* planes = data.planes;
   int n0 = 0;
-  ConvexHull3& inner = data.inner.hull;
-  ConvexHull3& outer = data.outer.hull;
+  ConvexHull3& inner = data.inner;
+  ConvexHull3& outer = data.outer;
   hull_reset(inner);
   hull_reset(outer);
   HullStatus hs = HullStatus::kDegenerate;
@@ -115,7 +115,7 @@ RegionStatus initial_polytopes(SupportSolver& lp, BalanceData& data, Eigen::Vect
   }
   *x_in /= nv;
 
-  Eigen::Vector3d* dual = data.dual_points.get();
+  Eigen::Vector3d* dual = data.dual_points;
   int nd = 0;
   for (const Halfspace3& b : data.scaled.bounds) dual[nd++] = dual_point(b.normal, b.offset, *x_in);
   for (int k = 0; k < n0; ++k) dual[nd++] = dual_point(planes[k].normal, planes[k].offset, *x_in);
@@ -189,7 +189,7 @@ RegionStatus compute_projection_region(const RegionSettings& settings, BalanceDa
   const int bound_count = com_bound_vertices(data);
   if (bound_count == 0) return RegionStatus::kEmpty;
   if (bound_count < 0) return RegionStatus::kInvalidProblem;
-  LpWorkspace& ws = data.joint_lp.ws;
+  LpWorkspace& ws = data.joint_lp;
   int com_col = 0;
   const LpStatus built = build_joint_lp(sp, ws, &com_col, settings.warm_start);
   if (built != LpStatus::kOk)
@@ -201,8 +201,8 @@ RegionStatus compute_projection_region(const RegionSettings& settings, BalanceDa
   lp_settings.primal_tolerance = 1e-10;
   SupportSolver lp{ws, com_col, out.stats, lp_settings};
 
-  ConvexHull3& inner = data.inner.hull;
-  ConvexHull3& outer = data.outer.hull;
+  ConvexHull3& inner = data.inner;
+  ConvexHull3& outer = data.outer;
   Eigen::Vector3d x_in;
   const RegionStatus initial = initial_polytopes(lp, data, &x_in);
   if (initial != RegionStatus::kOk) return initial;

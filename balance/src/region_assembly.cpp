@@ -36,9 +36,9 @@ RegionStatus region_from_primal_hull(ConvexHull3& hull, const Eigen::Vector3d& s
   // A boundary point that lies on the segment of its neighbours in EVERY face loop it belongs
   // to is not a vertex (it sits on an edge): drop it from all loops at once, so that adjacent
   // faces keep matching edges.
-  int* region_index = data.int_scratch.get();                  // point -> region vertex
-  int* occurrences = data.int_scratch.get() + kMaxHullPoints;  // loops containing the point
-  int* collinear = data.int_scratch.get() + 2 * kMaxHullPoints;
+  int* region_index = data.int_scratch;                  // point -> region vertex
+  int* occurrences = data.int_scratch + kMaxHullPoints;  // loops containing the point
+  int* collinear = data.int_scratch + 2 * kMaxHullPoints;
   for (int p = 0; p < hull.point_count; ++p) region_index[p] = occurrences[p] = collinear[p] = 0;
   for (int f = 0; f < hull.facet_count; ++f) {
     const int a = hull.facet_loop_start[f], n = hull.facet_loop_start[f + 1] - a;
@@ -126,17 +126,17 @@ RegionStatus intersect_halfspaces(const Halfspace3* planes, int count, const Eig
                                   BalanceData& data, Region& out) {
   Eigen::Vector3d x0;
   double radius = 0.0;
-  const RegionStatus cs = chebyshev_ball(planes, count, data.small_lp.ws, &x0, &radius);
+  const RegionStatus cs = chebyshev_ball(planes, count, data.small_lp, &x0, &radius);
   if (cs != RegionStatus::kOk) return cs;
   if (radius <= 1e-7) return RegionStatus::kNoInterior;
   if (count > kMaxHullPoints) return RegionStatus::kCapacityExceeded;
-  Eigen::Vector3d* dual = data.dual_points.get();
+  Eigen::Vector3d* dual = data.dual_points;
   for (int k = 0; k < count; ++k) {
     const double n = planes[k].normal.norm();
     const Eigen::Vector3d u = planes[k].normal / n;
     dual[k] = u / (planes[k].offset / n - u.dot(x0));
   }
-  ConvexHull3& hull = data.cut.hull;
+  ConvexHull3& hull = data.cut;
   hull_reset(hull);
   const HullStatus hs = hull_init(hull, dual, count, 1e-11);
   if (hs == HullStatus::kDegenerate) return RegionStatus::kNoInterior;

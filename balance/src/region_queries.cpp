@@ -21,7 +21,7 @@ RegionStatus chebyshev_center(const Region& region, BalanceData& data, Ball* bal
   Eigen::Vector3d center;
   double radius = 0.0;
   const RegionStatus st = detail::chebyshev_ball(region.halfspaces.data(), region.halfspaces.size(),
-                                                 data.small_lp.ws, &center, &radius);
+                                                 data.small_lp, &center, &radius);
   if (st != RegionStatus::kOk) return st;
   if (region.dimension == 2) center.z() = 0.0;
   ball->center_m = center;

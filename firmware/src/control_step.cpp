@@ -31,7 +31,8 @@ LoopStatus ControlStep::configure(const wbc::Model& model, const wbc::SurfaceSet
   detected_ = MonitorEvent{};
 
   controller_settings_.dt_s = kPeriodS;
-  controller_ = std::make_unique<wbc::ControllerData>();
+  controller_ = wbc::make_controller_data();
+  if (!controller_) return LoopStatus::kControllerError;
   if (wbc::init_controller(model, controller_settings_, *controller_) != wbc::ControllerStatus::kOk)
     return LoopStatus::kControllerError;
   wbc::init_input(model, input_);

@@ -47,7 +47,7 @@ int main(int argc, char** argv) {
   const int ca = rec.channel("wbc.restart_admittance"), cc = rec.channel("wbc.check");
   auto model = std::make_unique<wbc::Model>();
   wbc::SurfaceSet surfaces;
-  auto data = std::make_unique<wbc::ControllerData>();
+  auto data = wbc::make_controller_data();
   auto input = std::make_unique<wbc::ControllerInput>();
   auto output = std::make_unique<wbc::ControllerOutput>();
   auto region = std::make_unique<balance::Region>();

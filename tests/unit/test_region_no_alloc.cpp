@@ -1,4 +1,5 @@
-// compute_region() performs no heap allocation once the workspace exists (make_balance_data()):
+// compute_region() performs no heap allocation once the workspace exists (make_balance_data() or
+// balance_data_create() over caller memory):
 // all three methods on the 17-point stance, a warm-up call then a measured call, counted by the
 // process-wide allocation hook (tests/support/alloc_counter) and by EIGEN_RUNTIME_NO_MALLOC.
 //
@@ -13,7 +14,9 @@ void balance_test_eigen_assert_failed() { ++g_eigen_assert_failures; }
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
+#include <cstddef>
 #include <memory>
+#include <vector>
 
 #include "alloc_counter.hpp"
 #include "balance/balance_region.hpp"
@@ -85,6 +88,38 @@ TEST(RegionNoAlloc, NoAllocationWithoutWarmUpNorOnErrors) {
       EXPECT_EQ(r.allocations, 0u)
           << to_string(m) << " status " << to_string(r.status) << ": " << r.report;
       EXPECT_EQ(r.eigen_failures, 0) << to_string(m);
+    }
+  }
+}
+
+// The workspace over caller memory (balance_data_create): creating it allocates nothing, any
+// alignment of the memory works and gives the region bit for bit the owning helper gives, and
+// too little memory is refused.
+TEST(RegionNoAlloc, CallerMemoryWorkspaceAllocatesNothing) {
+  const std::size_t bytes = balance_data_memsize();
+  ASSERT_GT(bytes, 0u);
+  std::vector<std::byte> memory(bytes + 1);
+  EXPECT_EQ(balance_data_create(nullptr, bytes), nullptr);
+  EXPECT_EQ(balance_data_create(memory.data(), bytes - 1), nullptr);
+  AllocationGuard guard;
+  BalanceData* data = balance_data_create(memory.data() + 1, bytes);  // misaligned on purpose
+  const std::size_t allocations = guard.count();
+  guard.release();
+  ASSERT_NE(data, nullptr);
+  EXPECT_EQ(allocations, 0u) << guard.report();
+
+  BalanceDataPtr owned = make_balance_data();
+  ASSERT_TRUE(owned);
+  const BalanceProblem p = seventeen_point_stance();
+  auto a = std::make_unique<Region>(), b = std::make_unique<Region>();
+  for (RegionMethod m : kMethods) {
+    RegionSettings s;
+    s.tolerance_m = m == RegionMethod::kProjection ? 1e-3 : 1e-5;
+    ASSERT_EQ(compute_region(p, m, s, *data, *a), RegionStatus::kOk) << to_string(m);
+    ASSERT_EQ(compute_region(p, m, s, *owned, *b), RegionStatus::kOk) << to_string(m);
+    ASSERT_EQ(a->vertices.size(), b->vertices.size()) << to_string(m);
+    for (int k = 0; k < a->vertices.size(); ++k) {
+      EXPECT_EQ(a->vertices[k], b->vertices[k]) << to_string(m) << " vertex " << k;
     }
   }
 }

@@ -618,7 +618,7 @@ TEST_F(RegionProperties, FreshWorkspaceContentDoesNotChangeTheProjectionResult) 
   ASSERT_EQ(compute_region(p, RegionMethod::kProjection, s, *a, *clean), RegionStatus::kOk);
   BalanceDataPtr b = make_balance_data();
   ASSERT_TRUE(b);
-  for (int f = 0; f < 2 * kMaxHullPoints; ++f) {  // the arrays' sizes in make_balance_data()
+  for (int f = 0; f < 2 * kMaxHullPoints; ++f) {  // the arrays' sizes in balance_data_create()
     b->support_value[f] = 0.0;
     b->support_face[f] = 1;
     b->support_gen[f] = 1;

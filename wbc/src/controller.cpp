@@ -4,7 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <new>
+#include <type_traits>
 
+#include "balance/workspace_memory.hpp"
 #include "controller_internal.hpp"
 
 namespace wbc {
@@ -129,6 +133,31 @@ Eigen::Matrix3d com_admittance_matrix(const Vector3& r, double mass_kg, double g
       0.0, -r.z() * s, r.y() * s,   //
       0.0, 0.0, 0.0;
   return k;
+}
+
+static_assert(std::is_trivially_destructible_v<ControllerData>,
+              "a workspace over caller memory ends with the memory");
+
+std::size_t controller_data_memsize() {
+  return sizeof(ControllerData) + balance::kWorkspaceAlign;  // any alignment of the memory
+}
+
+ControllerData* controller_data_create(void* memory, std::size_t bytes) {
+  if (memory == nullptr || bytes < controller_data_memsize()) return nullptr;
+  const std::uintptr_t start = balance::align_workspace(reinterpret_cast<std::uintptr_t>(memory));
+  return new (reinterpret_cast<void*>(start)) ControllerData();
+}
+
+void ControllerDataDeleter::operator()(ControllerData* data) const {
+  // make_controller_data() put the workspace at the start of its aligned block.
+  balance::free_workspace_memory(data);
+}
+
+ControllerDataPtr make_controller_data() {
+  const std::size_t bytes = controller_data_memsize();
+  void* memory = balance::allocate_workspace_memory(bytes);
+  if (memory == nullptr) return nullptr;
+  return ControllerDataPtr(controller_data_create(memory, bytes));  // == memory: aligned block
 }
 
 ControllerStatus init_controller(const Model& model, const ControllerSettings& settings,

@@ -112,7 +112,7 @@ class ControlStep {
   ScenarioSurfaces scenario_surfaces_;
   ScenarioMeasurements measured_;
   wbc::ControllerSettings controller_settings_;
-  std::unique_ptr<wbc::ControllerData> controller_;
+  wbc::ControllerDataPtr controller_;
   wbc::ControllerInput input_;  // the command state (q, v) and the task set
   wbc::ControllerOutput output_;
   wbc::Data kinematics_;           // forward kinematics of the command state

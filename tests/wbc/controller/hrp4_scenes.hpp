@@ -40,7 +40,7 @@ struct Hrp4Scene {
   std::unique_ptr<Model> model = std::make_unique<Model>();
   SurfaceSet surfaces;
   ControllerSettings settings;
-  std::unique_ptr<ControllerData> data = std::make_unique<ControllerData>();
+  ControllerDataPtr data = make_controller_data();
   ControllerInput input;
   ControllerOutput output;
   std::unique_ptr<balance::Region> region = std::make_unique<balance::Region>();

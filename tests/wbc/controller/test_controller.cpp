@@ -432,7 +432,7 @@ TEST(Controller, InfeasibleContactsGiveAStatusAndAFiniteHold) {
   // CoM may accelerate upwards.)
   auto weak = std::make_unique<Model>(*s.model);
   for (int j = 0; j < weak->n_joints; ++j) weak->limits[j].effort_max = 0.0;
-  auto data = std::make_unique<ControllerData>();
+  auto data = make_controller_data();
   ASSERT_EQ(init_controller(*weak, s.settings, *data), ControllerStatus::kOk);
   for (auto& c : s.input.contacts) c.max_normal_force_N = 0.0;
   const ControllerStatus st = update(*weak, s.settings, *data, s.input, s.output);

@@ -19,11 +19,14 @@
 // position-controlled robot). If the QP fails, the output is the safe hold (status says why).
 //
 // Model/Data split: `const Model&` and `const ControllerSettings&` are built at configure time;
-// ControllerData is the workspace (allocated once, several MB: keep it on the heap).
+// ControllerData is the workspace (several MB), laid over caller memory by
+// controller_data_create() or owned by make_controller_data() (balance/workspace_memory.hpp).
 #include <Eigen/Core>
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <memory>
 
 #include "balance/fixed_vector.hpp"
 #include "balance/problem.hpp"  // balance::kInfinity
@@ -202,6 +205,20 @@ struct ControllerData {
   int built_contacts = -1;  // contacts of the QP build_qp() built (-1: none)
   std::array<int, kMaxContacts> built_lambda_offset{};
 };
+
+// The workspace over caller memory (the project's convention, balance/workspace_memory.hpp):
+// controller_data_memsize() bytes, any alignment. Returns the value-initialised workspace inside
+// the memory, nullptr if the memory is null or too small; init_controller() then sizes it. It
+// needs no destruction: it ends with the memory.
+[[nodiscard]] std::size_t controller_data_memsize();
+[[nodiscard]] ControllerData* controller_data_create(void* memory, std::size_t bytes);
+// The owning helper for programs: controller_data_create() over memory from the heap (once, at
+// configure time), freed with the pointer. nullptr if out of memory.
+struct ControllerDataDeleter {
+  void operator()(ControllerData* data) const;
+};
+using ControllerDataPtr = std::unique_ptr<ControllerData, ControllerDataDeleter>;
+[[nodiscard]] ControllerDataPtr make_controller_data();
 
 // Configure time: sizes the workspace for the model.
 [[nodiscard]] ControllerStatus init_controller(const Model& model,
