@@ -4,7 +4,7 @@
 // wait_readable make one system call per frame (or per wait), never block (except the bounded
 // wait) and never allocate. Errors are statuses, no exceptions.
 //
-// Receive timestamps: CLOCK_MONOTONIC read right after each read() returns (the time the
+// Receive timestamps: CLOCK_MONOTONIC read right after each recvmsg() returns (the time the
 // frame reached this process, not the kernel's arrival time; SO_TIMESTAMP would give
 // CLOCK_REALTIME, which the loop does not use).
 //
