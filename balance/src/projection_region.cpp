@@ -79,35 +79,21 @@ bool cache_valid(const ConvexHull3& inner, const ConvexHull3& outer, int f,
   return g >= 0 && outer.faces[g].alive && outer.faces[g].generation == data.support_gen[f];
 }
 
-}  // namespace
+// A support half-space n . x <= h as a point of the dual hull around the interior point x_in.
+inline Eigen::Vector3d dual_point(const Eigen::Vector3d& n, double h, const Eigen::Vector3d& x_in) {
+  return n / (h - n.dot(x_in));
+}
 
-RegionStatus compute_projection_region(const RegionSettings& settings, BalanceData& data,
-                                       Region& out) {
-  const ScaledProblem& sp = data.scaled;
-  const int bound_count = com_bound_vertices(data);
-  if (bound_count == 0) return RegionStatus::kEmpty;
-  if (bound_count < 0) return RegionStatus::kInvalidProblem;
-  LpWorkspace& ws = data.joint_lp.ws;
-  int com_col = 0;
-  const LpStatus built = build_joint_lp(sp, ws, &com_col, settings.warm_start);
-  if (built != LpStatus::kOk)
-    return built == LpStatus::kCapacityExceeded ? RegionStatus::kCapacityExceeded
-                                                : RegionStatus::kSolverFailure;
-  // The scaled joint LP is O(1) everywhere, so a primal tolerance of 1e-10 is safe, and it must
-  // stay below the multiplier floors (3e-10..6e-10) for those to break the degeneracy.
-  LpSettings lp_settings;
-  lp_settings.primal_tolerance = 1e-10;
-  SupportSolver lp{ws, com_col, out.stats, lp_settings};
-  PhaseClock clock{settings.phase_clock_us, 0.0};
-  const bool by_volume = settings.measure == ProjectionMeasure::kVolume;
-  VolumeMeasureScratch& vol = data.volume;
-
-  // Initial directions: the 6 axis directions, then the 8 cube diagonals if still flat.
-  Eigen::Vector3d* pts = data.vec_scratch.get();
-  Halfspace3* planes = data.planes.get();
+// The initial inner hull (support points of the 6 axis directions, then of the 8 cube diagonals
+// if still flat), the interior point x_in (centroid of its vertices) and the initial outer
+// polytope (CoM bounds and the support planes, as dual points).
+RegionStatus initial_polytopes(SupportSolver& lp, BalanceData& data, PhaseClock& clock,
+                               RegionStats& stats, Eigen::Vector3d* x_in) {
+  Eigen::Vector3d* pts = data.vec_scratch;
+  Halfspace3* planes = data.planes;
   int n0 = 0;
-  ConvexHull3& inner = data.inner.hull;
-  ConvexHull3& outer = data.outer.hull;
+  ConvexHull3& inner = data.inner;
+  ConvexHull3& outer = data.outer;
   hull_reset(inner);
   hull_reset(outer);
   HullStatus hs = HullStatus::kDegenerate;
@@ -124,7 +110,7 @@ RegionStatus compute_projection_region(const RegionSettings& settings, BalanceDa
       }
       clock.start();
       const RegionStatus st = lp.solve(d, &pts[n0]);
-      clock.stop(&out.stats.solve_us);
+      clock.stop(&stats.solve_us);
       if (st != RegionStatus::kOk) return st;
       planes[n0].normal = d;
       planes[n0].offset = d.dot(pts[n0]);
@@ -133,33 +119,147 @@ RegionStatus compute_projection_region(const RegionSettings& settings, BalanceDa
     clock.start();
     hull_reset(inner);
     hs = hull_init(inner, pts, n0, 1e-8);
-    clock.stop(&out.stats.update_us);
+    clock.stop(&stats.update_us);
   }
   if (hs == HullStatus::kDegenerate) return RegionStatus::kNoInterior;
   if (hs != HullStatus::kOk) return RegionStatus::kSolverFailure;
 
-  // Interior point: centroid of the inner hull's vertices.
-  Eigen::Vector3d x_in = Eigen::Vector3d::Zero();
+  *x_in = Eigen::Vector3d::Zero();
   int nv = 0;
   for (int p = 0; p < inner.point_count; ++p) {
     if (inner.vertex_face[p] < 0) continue;
-    x_in += inner.points[p];
+    *x_in += inner.points[p];
     ++nv;
   }
-  x_in /= nv;
+  *x_in /= nv;
 
-  // Outer polytope: CoM bounds and the initial support planes, as dual points.
-  Eigen::Vector3d* dual = data.dual_points.get();
+  Eigen::Vector3d* dual = data.dual_points;
   int nd = 0;
-  auto dual_point = [&](const Eigen::Vector3d& n, double h) -> Eigen::Vector3d {
-    return n / (h - n.dot(x_in));
-  };
-  for (const Halfspace3& b : sp.bounds) dual[nd++] = dual_point(b.normal, b.offset);
-  for (int k = 0; k < n0; ++k) dual[nd++] = dual_point(planes[k].normal, planes[k].offset);
+  for (const Halfspace3& b : data.scaled.bounds) dual[nd++] = dual_point(b.normal, b.offset, *x_in);
+  for (int k = 0; k < n0; ++k) dual[nd++] = dual_point(planes[k].normal, planes[k].offset, *x_in);
   clock.start();
   hs = hull_init(outer, dual, nd, 1e-12);
-  clock.stop(&out.stats.update_us);
+  clock.stop(&stats.update_us);
   if (hs != HullStatus::kOk) return RegionStatus::kSolverFailure;
+  return RegionStatus::kOk;
+}
+
+// The inner face with the largest support function (-1 if none is positive) and the measure:
+// the paper's sum s_i A_i / 3, or with by_volume V(outer) - V(inner) and in *volume_face the
+// face cutting off the largest outer volume (-1 if none). Refreshes stale cache entries. False
+// if a support value is negative beyond rounding (the inner polytope outside the outer one: a
+// bug).
+bool largest_gap_face(const ConvexHull3& inner, const ConvexHull3& outer,
+                      const Eigen::Vector3d& x_in, bool by_volume, BalanceData& data, int* face,
+                      int* volume_face, double* gap, double* measure_m3) {
+  VolumeMeasureScratch& vol = data.volume;
+  int best = -1, best_by_volume = -1;
+  double best_s = 0.0, measure = 0.0, best_v = 0.0;
+  for (int f = 0; f < inner.face_slots_used; ++f) {
+    if (!inner.faces[f].alive) continue;
+    if (!cache_valid(inner, outer, f, data)) scan_support(inner, outer, f, x_in, data);
+    double s = data.support_value[f];
+    if (s < -1e-7) return false;
+    if (s < 0.0) s = 0.0;
+    if (by_volume) {
+      // The cut-off volume, recomputed when the face is new or the outer change reached it.
+      const HullFace& hf = inner.faces[f];
+      if (vol.cut_inner_gen[f] != hf.generation) {
+        vol.cut_volume[f] =
+            s > 0.0 ? outer_cut_volume(outer, x_in, hf.normal, hf.offset, data.support_face[f], vol)
+                    : 0.0;
+        vol.cut_inner_gen[f] = hf.generation;
+      }
+      if (vol.cut_volume[f] > best_v) {
+        best_v = vol.cut_volume[f];
+        best_by_volume = f;
+      }
+    } else {
+      measure += s * face_area(inner, f) / 3.0;
+    }
+    if (s > best_s) {
+      best_s = s;
+      best = f;
+    }
+  }
+  if (by_volume) measure = outer_polytope_volume(outer, x_in, vol) - hull_volume(inner);
+  *face = best;
+  *volume_face = best_by_volume;
+  *gap = best_s;
+  *measure_m3 = measure;
+  return true;
+}
+
+// After an outer insertion, only the inner faces the removed part of the outer polytope reaches
+// beyond change their cut-off volume: forget those.
+void invalidate_cut_volumes(const ConvexHull3& inner, const ConvexHull3& outer,
+                            const Eigen::Vector3d& x_in, VolumeMeasureScratch& vol) {
+  for (int f = 0; f < inner.face_slots_used; ++f) {
+    if (!inner.faces[f].alive || vol.cut_inner_gen[f] != inner.faces[f].generation) continue;
+    if (outer_change_reaches(outer, x_in, inner.faces[f].normal, inner.faces[f].offset))
+      vol.cut_inner_gen[f] = 0;
+  }
+}
+
+// Among the faces the last insertion created (data.int_scratch[0, local_count)), the one with
+// the largest support function above tol, or -1.
+int newest_gap_face(const ConvexHull3& inner, const ConvexHull3& outer, const BalanceData& data,
+                    int local_count, double tol) {
+  int local = -1;
+  double local_s = tol;
+  for (int k = 0; k < local_count; ++k) {
+    const int f = data.int_scratch[k];
+    if (!inner.faces[f].alive || !cache_valid(inner, outer, f, data)) continue;
+    if (data.support_value[f] > local_s) {
+      local_s = data.support_value[f];
+      local = f;
+    }
+  }
+  return local;
+}
+
+// The returned faces merge coplanar triangles (their plane is a facet's mean), so the gap is
+// measured for the returned faces themselves against the outer polytope: a bound for every face.
+void report_face_gap(const ConvexHull3& outer, const Eigen::Vector3d& x_in,
+                     const Eigen::Vector3d& origin_m, Region& out) {
+  for (const Halfspace3& h : out.halfspaces) {
+    double worst = -kInfinity;
+    for (int g = 0; g < outer.face_slots_used; ++g) {
+      if (!outer.faces[g].alive) continue;
+      worst = std::fmax(worst, h.normal.dot(outer_vertex(outer, g, x_in) + origin_m) - h.offset);
+    }
+    out.stats.max_support_gap_m = std::fmax(out.stats.max_support_gap_m, worst);
+  }
+}
+
+}  // namespace
+
+RegionStatus compute_projection_region(const RegionSettings& settings, BalanceData& data,
+                                       Region& out) {
+  const ScaledProblem& sp = data.scaled;
+  const int bound_count = com_bound_vertices(data);
+  if (bound_count == 0) return RegionStatus::kEmpty;
+  if (bound_count < 0) return RegionStatus::kInvalidProblem;
+  LpWorkspace& ws = data.joint_lp;
+  int com_col = 0;
+  const LpStatus built = build_joint_lp(sp, ws, &com_col, settings.warm_start);
+  if (built != LpStatus::kOk)
+    return built == LpStatus::kCapacityExceeded ? RegionStatus::kCapacityExceeded
+                                                : RegionStatus::kSolverFailure;
+  // The scaled joint LP is O(1) everywhere, so a primal tolerance of 1e-10 is safe, and it must
+  // stay below the multiplier floors (3e-10..6e-10) for those to break the degeneracy.
+  LpSettings lp_settings;
+  lp_settings.primal_tolerance = 1e-10;
+  SupportSolver lp{ws, com_col, out.stats, lp_settings};
+  PhaseClock clock{settings.phase_clock_us, 0.0};
+  const bool by_volume = settings.measure == ProjectionMeasure::kVolume;
+  VolumeMeasureScratch& vol = data.volume;
+
+  ConvexHull3& inner = data.inner;
+  ConvexHull3& outer = data.outer;
+  Eigen::Vector3d x_in;
+  const RegionStatus initial = initial_polytopes(lp, data, clock, out.stats, &x_in);
+  if (initial != RegionStatus::kOk) return initial;
 
   // The cache is keyed by face slot and generation, which restart with every hull: forget
   // whatever an earlier call left in it.
@@ -176,38 +276,14 @@ RegionStatus compute_projection_region(const RegionSettings& settings, BalanceDa
   int local_count = 0;  // faces created by the last insertion (in data.int_scratch)
   RegionStatus result = RegionStatus::kOk;
   for (;;) {
-    // Pick the face with the largest support function; accumulate the paper's measure.
+    // Pick the face with the largest support function; accumulate the measure.
     clock.start();
     int best = -1, best_by_volume = -1;
-    double best_s = 0.0, measure = 0.0, best_v = 0.0;
-    for (int f = 0; f < inner.face_slots_used; ++f) {
-      if (!inner.faces[f].alive) continue;
-      if (!cache_valid(inner, outer, f, data)) scan_support(inner, outer, f, x_in, data);
-      double s = data.support_value[f];
-      if (s < -1e-7) return RegionStatus::kSolverFailure;  // inner outside outer: a bug
-      if (s < 0.0) s = 0.0;
-      if (by_volume) {
-        // The cut-off volume, recomputed when the face is new or the outer change reached it.
-        const HullFace& face = inner.faces[f];
-        if (vol.cut_inner_gen[f] != face.generation) {
-          vol.cut_volume[f] = s > 0.0 ? outer_cut_volume(outer, x_in, face.normal, face.offset,
-                                                         data.support_face[f], vol)
-                                      : 0.0;
-          vol.cut_inner_gen[f] = face.generation;
-        }
-        if (vol.cut_volume[f] > best_v) {
-          best_v = vol.cut_volume[f];
-          best_by_volume = f;
-        }
-      } else {
-        measure += s * face_area(inner, f) / 3.0;
-      }
-      if (s > best_s) {
-        best_s = s;
-        best = f;
-      }
+    double best_s = 0.0, measure = 0.0;
+    if (!largest_gap_face(inner, outer, x_in, by_volume, data, &best, &best_by_volume, &best_s,
+                          &measure)) {
+      return RegionStatus::kSolverFailure;
     }
-    if (by_volume) measure = outer_polytope_volume(outer, x_in, vol) - hull_volume(inner);
     clock.stop(&out.stats.measure_us);
     out.stats.measure = measure;
     out.stats.max_support_gap_m = best_s;
@@ -219,16 +295,7 @@ RegionStatus compute_projection_region(const RegionSettings& settings, BalanceDa
     } else if (settings.direction_rule == DirectionRule::kNewestFacesFirst && local_count > 0) {
       // Prefer the faces around the newest support point: the LP then starts next to its
       // optimum. The stopping rule is unchanged (the largest gap over all faces).
-      int local = -1;
-      double local_s = tol;
-      for (int k = 0; k < local_count; ++k) {
-        const int f = data.int_scratch[k];
-        if (!inner.faces[f].alive || !cache_valid(inner, outer, f, data)) continue;
-        if (data.support_value[f] > local_s) {
-          local_s = data.support_value[f];
-          local = f;
-        }
-      }
+      const int local = newest_gap_face(inner, outer, data, local_count, tol);
       if (local >= 0) best = local;
     }
     if (iterations >= settings.max_iterations) {
@@ -255,7 +322,7 @@ RegionStatus compute_projection_region(const RegionSettings& settings, BalanceDa
                                                  : RegionStatus::kSolverFailure;
     const double h = d.dot(c);
     HullStatus ho = HullStatus::kInside;
-    if (h - d.dot(x_in) > 0.0) ho = hull_add_point(outer, dual_point(d, h), outer_hint);
+    if (h - d.dot(x_in) > 0.0) ho = hull_add_point(outer, dual_point(d, h, x_in), outer_hint);
     clock.stop(&out.stats.update_us);
     if (ho != HullStatus::kOk && ho != HullStatus::kInside)
       return ho == HullStatus::kCapacityExceeded ? RegionStatus::kCapacityExceeded
@@ -266,29 +333,15 @@ RegionStatus compute_projection_region(const RegionSettings& settings, BalanceDa
       if (by_volume) vol.cut_volume[best] = 0.0;
     }
     if (by_volume && ho == HullStatus::kOk) {
-      // Only the faces the removed part of the outer polytope reaches beyond change volume.
       clock.start();
-      for (int f = 0; f < inner.face_slots_used; ++f) {
-        if (!inner.faces[f].alive || vol.cut_inner_gen[f] != inner.faces[f].generation) continue;
-        if (outer_change_reaches(outer, x_in, inner.faces[f].normal, inner.faces[f].offset))
-          vol.cut_inner_gen[f] = 0;
-      }
+      invalidate_cut_volumes(inner, outer, x_in, vol);
       clock.stop(&out.stats.measure_us);
     }
   }
   out.stats.iterations = iterations;
   const RegionStatus assembled = region_from_primal_hull(inner, sp.origin_m, data, out);
   if (assembled != RegionStatus::kOk) return assembled;
-  // The returned faces merge coplanar triangles (their plane is a facet's mean), so report the
-  // gap of the returned faces themselves against the outer polytope: a bound for every face.
-  for (const Halfspace3& h : out.halfspaces) {
-    double worst = -kInfinity;
-    for (int g = 0; g < outer.face_slots_used; ++g) {
-      if (!outer.faces[g].alive) continue;
-      worst = std::fmax(worst, h.normal.dot(outer_vertex(outer, g, x_in) + sp.origin_m) - h.offset);
-    }
-    out.stats.max_support_gap_m = std::fmax(out.stats.max_support_gap_m, worst);
-  }
+  report_face_gap(outer, x_in, sp.origin_m, out);
   return result;
 }
 

@@ -1,16 +1,9 @@
 #include "projection_volume_measure.hpp"
 
 #include <cmath>
-#include <new>
 
 namespace balance::detail {
 namespace {
-
-template <typename T>
-bool make_array(std::unique_ptr<T[]>& p, int n) {
-  p.reset(new (std::nothrow) T[static_cast<std::size_t>(n)]());
-  return p != nullptr;
-}
 
 Eigen::Vector3d primal_vertex(const HullFace& dual_face, const Eigen::Vector3d& x_in) {
   return x_in + dual_face.normal / dual_face.offset;
@@ -49,16 +42,6 @@ Eigen::Vector3d area_vector(const Eigen::Vector3d* q, int n) {
 
 }  // namespace
 
-bool VolumeMeasureScratch::create(int max_faces_, int max_points_) {
-  max_faces = max_faces_;
-  max_points = max_points_;
-  stamp = 0;
-  return make_array(cut_volume, max_faces) && make_array(cut_inner_gen, max_faces) &&
-         make_array(face_mark, max_faces) && make_array(point_mark, max_points) &&
-         make_array(queue, max_faces) && make_array(polygon, max_faces) &&
-         make_array(clipped, max_faces + 1);
-}
-
 double outer_polytope_volume(const ConvexHull3& outer, const Eigen::Vector3d& x_in,
                              VolumeMeasureScratch& s) {
   // Pyramids from x_in over each facet: (1/3) area x (h - a . x_in) = (1/3) area / |p|.
@@ -67,7 +50,7 @@ double outer_polytope_volume(const ConvexHull3& outer, const Eigen::Vector3d& x_
     if (outer.vertex_face[p] < 0) continue;
     const int n = facet_polygon(outer, p, x_in, s);
     if (n < 3) continue;
-    volume += area_vector(s.polygon.get(), n).norm() / (3.0 * outer.points[p].norm());
+    volume += area_vector(s.polygon, n).norm() / (3.0 * outer.points[p].norm());
   }
   return volume;
 }
@@ -113,7 +96,7 @@ double outer_cut_volume(const ConvexHull3& outer, const Eigen::Vector3d& x_in,
       if (m < 3) continue;
       const Eigen::Vector3d a = outer.points[p] / outer.points[p].norm();  // facet's unit normal
       const double h = 1.0 / outer.points[p].norm() - a.dot(r - x_in);     // facet's height over r
-      volume += area_vector(s.clipped.get(), m).norm() * h / 3.0;
+      volume += area_vector(s.clipped, m).norm() * h / 3.0;
     }
   }
   return volume;

@@ -13,25 +13,23 @@
 // height above H_i (the cap on H_i has height 0). No allocation: the scratch is created once.
 #include <Eigen/Core>
 #include <cstdint>
-#include <memory>
 
 #include "balance/convex_hull3.hpp"
 
 namespace balance::detail {
 
 struct VolumeMeasureScratch {
-  std::unique_ptr<double[]> cut_volume;            // per inner face slot
-  std::unique_ptr<std::uint32_t[]> cut_inner_gen;  // inner face generation of that value, 0: none
-  std::unique_ptr<std::uint32_t[]> face_mark;      // per outer face slot
-  std::unique_ptr<std::uint32_t[]> point_mark;     // per outer point
+  // Arrays in the BalanceData block (balance_data_create lays them out).
+  double* cut_volume = nullptr;            // per inner face slot
+  std::uint32_t* cut_inner_gen = nullptr;  // inner face generation of that value, 0: none
+  std::uint32_t* face_mark = nullptr;      // per outer face slot
+  std::uint32_t* point_mark = nullptr;     // per outer point
   std::uint32_t stamp = 0;
-  std::unique_ptr<int[]> queue;                // outer face slots
-  std::unique_ptr<Eigen::Vector3d[]> polygon;  // one facet's ring
-  std::unique_ptr<Eigen::Vector3d[]> clipped;  // that ring clipped by a plane
+  int* queue = nullptr;                // outer face slots
+  Eigen::Vector3d* polygon = nullptr;  // one facet's ring (max_faces)
+  Eigen::Vector3d* clipped = nullptr;  // that ring clipped by a plane (max_faces + 1)
   int max_faces = 0;
   int max_points = 0;
-  // Configure time (allocates); false if out of memory.
-  [[nodiscard]] bool create(int max_faces_, int max_points_);
 };
 
 // Volume of the outer polytope.
