@@ -88,9 +88,12 @@ int main(int argc, char** argv) {
       if (region_event) ++counted_regions;
       if (trace)
         std::fprintf(stderr,
-                     "counted tick %llu contacts %d force_tasks %d region %d qp_iterations %d\n",
+                     "counted tick %llu contacts %d force_tasks %d region %d qp_iterations %d "
+                     "qp %d x %d eq %d in %d active\n",
                      static_cast<unsigned long long>(tick), contacts, force_tasks,
-                     region_event ? 1 : 0, step->output().qp_iterations);
+                     region_event ? 1 : 0, step->output().qp_iterations,
+                     step->output().qp_variables, step->output().qp_equalities,
+                     step->output().qp_inequalities, step->output().qp_active_set);
     } else {
       r = step->run(hal, tick, time_s, true);
     }

@@ -364,13 +364,8 @@ ControllerStatus build_qp(const Model& model, const ControllerSettings& settings
   out.qp_inequalities = mi;
   QpProblem& qp = data.qp;
   if (layout.n > kQpMaxVariables || layout.me > kQpMaxEqualities || mi > kQpMaxInequalities ||
-      !qp.resize(layout.n, layout.me, mi))
+      !qp.resize(layout.n, layout.me, mi))  // resize() zeroes H, g, A_eq, b_eq and C
     return fail(ControllerStatus::kCapacityExceeded, model, data, in, true, out);
-  qp.H.setZero();
-  qp.g.setZero();
-  qp.A_eq.setZero();
-  qp.b_eq.setZero();
-  qp.C.setZero();
 
   // Constraints.
   add_dynamics_rows(model, settings, dyn, in, qp, layout);

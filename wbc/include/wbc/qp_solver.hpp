@@ -57,7 +57,8 @@ struct QpProblem {
   QpMatrixIn C;
   QpVectorIn l, u;
   QpVector x_lower, x_upper;
-  // Sizes every member for (n, me, mi) and sets bounds to +-inf. False above capacity.
+  // Sizes every member for (n, me, mi), zeroes H, g, A_eq, b_eq and C and sets the bounds to
+  // +-inf. False above capacity.
   [[nodiscard]] bool resize(int n_variables, int n_equalities, int n_inequalities);
 };
 
