@@ -143,6 +143,7 @@ ControllerStatus init_controller(const Model& model, const ControllerSettings& s
   data.admittance_contact_frame.fill(-1);
   data.selected_planes.clear();
   data.qp_workspace.active_count = 0;
+  data.warm_layout = QpWarmLayout{};
   const int max_n = model.nv() + kMaxContacts * kMaxPointsPerContact * kEdgesPerPoint;
   if (max_n > kQpMaxVariables) return ControllerStatus::kCapacityExceeded;
   if (!data.qp.resize(max_n, 6 + 6 * kMaxContacts,

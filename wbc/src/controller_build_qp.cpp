@@ -325,6 +325,108 @@ void add_com_admittance_task(const Model& model, Data& dyn, const ControllerInpu
   }
 }
 
+// The layout of the QP just built (for the next tick's warm start).
+void record_layout(const ControllerInput& in, const QpLayout& layout, const ControllerData& data,
+                   int nv, QpWarmLayout& out) {
+  out.contacts = in.contacts.size();
+  out.torque_rows = layout.torque_rows;
+  out.nv = nv;
+  for (int c = 0; c < in.contacts.size(); ++c) {
+    const auto cs = static_cast<std::size_t>(c);
+    out.frame[cs] = in.contacts[c].frame;
+    out.lambda_offset[cs] = layout.lambda_offset[cs];
+    out.lambda_count[cs] = in.contacts[c].points_m.size() * kEdgesPerPoint;
+  }
+  out.planes.clear();
+  for (int i = 0; i < data.selected_planes.size(); ++i)
+    (void)out.planes.push_back(in.region->halfspaces[data.selected_planes[i]]);
+}
+
+// Index of the contact with `frame` in the new QP (-1: gone).
+int contact_of_frame(const ControllerInput& in, int frame) {
+  for (int c = 0; c < in.contacts.size(); ++c)
+    if (in.contacts[c].frame == frame) return c;
+  return -1;
+}
+
+// The previous working set (laid out as `old`) in the new QP's rows and columns: a normal-force
+// row or an edge-weight bound follows its contact (dropped with it, or when its polygon changed),
+// a torque row shifts with the contact count, a balance row follows its plane (the same
+// half-space, exactly; dropped when the region changed or the plane left the selection).
+// Acceleration bounds keep their index. When nothing moved this is the identity: a tick without
+// layout change warm-starts exactly as before.
+void carry_working_set(const ControllerInput& in, const QpLayout& layout,
+                       const ControllerData& data, int nv, const QpWarmLayout& old,
+                       QpWorkspace& w) {
+  int kept = 0;
+  for (int i = 0; i < w.active_count; ++i) {
+    QpActiveConstraint c = w.active[i];
+    int index = -1;
+    switch (c.kind) {
+      case QpConstraintKind::kEquality:
+        index = c.index;  // always re-added from the new QP's equalities: never warm-started
+        break;
+      case QpConstraintKind::kLower:
+      case QpConstraintKind::kUpper: {
+        const int r = c.index;
+        if (r < old.contacts) {
+          index = contact_of_frame(in, old.frame[static_cast<std::size_t>(r)]);
+        } else if (r < old.contacts + old.torque_rows) {
+          if (old.torque_rows == layout.torque_rows) index = r - old.contacts + in.contacts.size();
+        } else {
+          const int p = r - old.contacts - old.torque_rows;
+          if (p >= old.planes.size()) break;
+          const balance::Halfspace3& hs = old.planes[p];
+          for (int k = 0; k < data.selected_planes.size(); ++k) {
+            const balance::Halfspace3& nh = in.region->halfspaces[data.selected_planes[k]];
+            if (nh.offset == hs.offset && nh.normal == hs.normal) {
+              index = in.contacts.size() + layout.torque_rows + k;
+              break;
+            }
+          }
+        }
+        break;
+      }
+      case QpConstraintKind::kBoundLower:
+      case QpConstraintKind::kBoundUpper: {
+        const int j = c.index;
+        if (j < nv) {
+          index = old.nv == nv ? j : -1;
+          break;
+        }
+        for (int p = 0; p < old.contacts; ++p) {
+          const auto ps = static_cast<std::size_t>(p);
+          if (j < old.lambda_offset[ps] || j >= old.lambda_offset[ps] + old.lambda_count[ps])
+            continue;
+          const int nc = contact_of_frame(in, old.frame[ps]);
+          if (nc < 0) break;
+          const auto ns = static_cast<std::size_t>(nc);
+          if (in.contacts[nc].points_m.size() * kEdgesPerPoint != old.lambda_count[ps]) break;
+          index = j - old.lambda_offset[ps] + layout.lambda_offset[ns];
+          break;
+        }
+        break;
+      }
+    }
+    if (index < 0) continue;
+    c.index = index;
+    w.active[kept++] = c;
+  }
+  // A contact that was not in the previous QP starts with its edge weights at zero (its bound):
+  // it ramps in from no force, and a weight that should not be there costs one drop.
+  for (int c = 0; c < in.contacts.size(); ++c) {
+    bool known = false;
+    for (int p = 0; p < old.contacts; ++p)
+      known = known || old.frame[static_cast<std::size_t>(p)] == in.contacts[c].frame;
+    if (known || old.nv == 0) continue;
+    const int off = layout.lambda_offset[static_cast<std::size_t>(c)];
+    const int nl = in.contacts[c].points_m.size() * kEdgesPerPoint;
+    for (int j = 0; j < nl && kept < kQpMaxEqualities + kQpMaxVariables; ++j)
+      w.active[kept++] = {QpConstraintKind::kBoundLower, off + j};
+  }
+  w.active_count = kept;
+}
+
 }  // namespace
 
 ControllerStatus build_qp(const Model& model, const ControllerSettings& settings,
@@ -379,6 +481,9 @@ ControllerStatus build_qp(const Model& model, const ControllerSettings& settings
 
   data.built_contacts = in.contacts.size();
   data.built_lambda_offset = layout.lambda_offset;
+  // The previous working set, moved into this QP's layout (warm start).
+  carry_working_set(in, layout, data, model.nv(), data.warm_layout, data.qp_workspace);
+  record_layout(in, layout, data, model.nv(), data.warm_layout);
   return ControllerStatus::kOk;
 }
 

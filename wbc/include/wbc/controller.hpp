@@ -188,6 +188,19 @@ struct ControllerOutput {
   VectorV v_next;
 };
 
+// Where the rows and columns of the QP the workspace's working set came from were: what
+// build_qp() needs to carry that set over to the next QP when contacts come, go or reorder
+// (torque rows shift, lambda columns move) or balance planes reorder.
+struct QpWarmLayout {
+  int contacts = 0;
+  int torque_rows = 0;
+  int nv = 0;
+  std::array<int, kMaxContacts> frame{};          // contact c: its model frame
+  std::array<int, kMaxContacts> lambda_offset{};  // and its edge-weight columns
+  std::array<int, kMaxContacts> lambda_count{};
+  balance::FixedVector<balance::Halfspace3, kMaxBalancePlanes> planes;  // balance rows, in order
+};
+
 struct ControllerData {
   Data dynamics;
   QpProblem qp;
@@ -201,6 +214,7 @@ struct ControllerData {
   int lambda_count = 0;
   int built_contacts = -1;  // contacts of the QP build_qp() built (-1: none)
   std::array<int, kMaxContacts> built_lambda_offset{};
+  QpWarmLayout warm_layout;  // the layout of the QP behind qp_workspace.active
 };
 
 // Configure time: sizes the workspace for the model.
