@@ -100,7 +100,8 @@ std::string usage_text() {
          "(scripts/plot-log.py, matplotlib)\n"
          "  --summary FILE           write the summary as JSON to FILE\n"
          "  --realtime               pace the loop to the wall clock (5 ms deadlines)\n"
-         "  --region worker|inline   balance region on a worker thread (default) or in the tick\n"
+         "  --region worker|inline|auto  balance region on a worker thread (default), in the\n"
+         "                           tick, or in the tick when its declared worst case fits\n"
          "  --duration-s S           stop after S s of controller time (S > 0)\n"
          "  --servo-kp-per-effort K  sim servo Kp_j = K x effort_j (K >= 0, 0: rigid; default "
          "100)\n"
@@ -199,8 +200,10 @@ CliResult parse_cli(int argc, const char* const* argv, CliOptions& options) {
         options.loop.region_mode = RegionMode::kWorker;
       } else if (value == "inline") {
         options.loop.region_mode = RegionMode::kInline;
+      } else if (value == "auto") {
+        options.loop.region_mode = RegionMode::kAuto;
       } else {
-        return bad("expected worker or inline");
+        return bad("expected worker, inline or auto");
       }
     } else if (flag == "--duration-s") {
       double v = 0.0;

@@ -53,6 +53,8 @@ void SummaryRecorder::add_step(const ControlStep& step, const StepResult& result
   qp_iterations_sum_ += iterations;
   const RegionStats& rs = step.region().stats();
   summary_.region_computations = rs.computations;
+  summary_.region_inline_computations = rs.inline_computations;
+  summary_.regions_superseded = rs.superseded;
   summary_.regions_late = rs.late;
   summary_.region_compute_max_us = rs.compute_max_us;
   const uint64_t age = step.region().age_ticks();
@@ -72,6 +74,8 @@ void SummaryRecorder::add_tick_counts(const hal::PerfSample& counts) {
 void SummaryRecorder::finish(const ControlStep& step) {
   const RegionStats& rs = step.region().stats();
   summary_.region_computations = rs.computations;
+  summary_.region_inline_computations = rs.inline_computations;
+  summary_.regions_superseded = rs.superseded;
   summary_.regions_late = rs.late;
   summary_.region_compute_max_us = rs.compute_max_us;
   if (!tick_us_.empty()) {
@@ -113,7 +117,7 @@ void SummaryRecorder::finish(const ControlStep& step) {
 
 void print_summary(const LoopSummary& s, const LoopConfig& config) {
   std::printf("scenario      %s (region: %s)\n", to_string(config.scenario),
-              config.region_mode == RegionMode::kWorker ? "worker" : "inline");
+              to_string(config.region_mode));
   std::printf("outcome       %s after %llu ticks (%.2f s)\n", to_string(s.outcome),
               static_cast<unsigned long long>(s.ticks), s.time_s);
   if (s.outcome == LoopStatus::kHalFault)
@@ -153,13 +157,22 @@ void print_summary(const LoopSummary& s, const LoopConfig& config) {
                 static_cast<unsigned long long>(s.tick_cycles_max));
   else
     std::printf("tick counters none: %s\n", s.hw_counters_reason.c_str());
-  std::printf("region age    p50 %llu ticks, max %llu ticks; %d ticks older than the newest "
-              "due contact set\n",
-              static_cast<unsigned long long>(s.region_age_p50_ticks),
-              static_cast<unsigned long long>(s.region_age_max_ticks), s.region_stale_ticks);
+  std::printf(
+      "region age    p50 %llu ticks, max %llu ticks; %d ticks older than the newest "
+      "due contact set\n",
+      static_cast<unsigned long long>(s.region_age_p50_ticks),
+      static_cast<unsigned long long>(s.region_age_max_ticks), s.region_stale_ticks);
   if (config.region_mode == RegionMode::kInline)
     std::printf("region inline %d computations, max %.0f us\n", s.region_computations,
                 s.region_compute_max_us);
+  else if (config.region_mode == RegionMode::kAuto)
+    std::printf(
+        "region auto   %d in the tick (max %.0f us), %d from the worker (%d adopted %d "
+        "ticks after submission, %d superseded); %d late\n",
+        s.region_inline_computations, s.region_compute_max_us,
+        s.region_computations - s.region_inline_computations,
+        s.region_computations - s.region_inline_computations - s.regions_superseded,
+        config.region_latency_ticks, s.regions_superseded, s.regions_late);
   else
     std::printf("region worker %d regions adopted %d ticks after submission; %d late\n",
                 s.region_computations, config.region_latency_ticks, s.regions_late);

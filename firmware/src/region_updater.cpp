@@ -5,9 +5,22 @@
 #include <thread>
 
 #include "firmware/contact_slots.hpp"
+#include "firmware/region_inline_bound.hpp"
 #include "firmware/stopwatch.hpp"
 
 namespace firmware {
+
+const char* to_string(RegionMode mode) {
+  switch (mode) {
+    case RegionMode::kWorker:
+      return "worker";
+    case RegionMode::kInline:
+      return "inline";
+    case RegionMode::kAuto:
+      return "auto";
+  }
+  return "unknown";
+}
 
 RegionUpdater::RegionUpdater() = default;
 RegionUpdater::~RegionUpdater() { stop(); }
@@ -16,11 +29,13 @@ bool RegionUpdater::configure(const LoopConfig& config) {
   tolerance_m_ = config.region_tolerance_m;
   every_ticks_ = config.region_every_ticks;
   latency_ticks_ = config.region_latency_ticks;
+  auto_ = config.region_mode == RegionMode::kAuto;
+  inline_budget_ = config.region_inline_budget_instructions;
   problem_ = std::make_unique<balance::BalanceProblem>();
   region_ = std::make_unique<balance::Region>();
   data_ = balance::make_balance_data();
   if (!data_) return false;
-  if (config.region_mode == RegionMode::kWorker) {
+  if (config.region_mode != RegionMode::kInline) {
     worker_ = std::make_unique<balance::RegionWorker>();
     balance::RegionSettings rs;
     rs.tolerance_m = tolerance_m_;
@@ -37,6 +52,14 @@ bool RegionUpdater::start(const wbc::Model& model, const ScenarioState& scenario
                           wbc::Data& kinematics, wbc::ControllerInput& input) {
   if (!worker_) return update_now(model, scenario, true, 0, true, kinematics, input);
   pending_ = deferred_ = false;
+  if (auto_) {
+    if (!build_problem(model, scenario, kinematics, input)) return false;
+    if (fits_inline()) {
+      if (!compute_built(0, input)) return false;
+      worker_region_ = input.region;
+      return update_now(model, scenario, false, 0, true, kinematics, input);
+    }
+  }
   return submit(model, scenario, 0, kinematics, input) &&
          update_now(model, scenario, false, 0, true, kinematics, input) &&
          worker_region_ != nullptr;
@@ -71,10 +94,21 @@ bool RegionUpdater::build_problem(const wbc::Model& model, const ScenarioState& 
                                    *problem_);
 }
 
+bool RegionUpdater::fits_inline() const {
+  const int64_t bound = region_inline_bound(problem_->contacts.size(),
+                                            problem_->com_accelerations_mps2.size(), tolerance_m_);
+  return bound > 0 && bound <= inline_budget_;
+}
+
 bool RegionUpdater::submit(const wbc::Model& model, const ScenarioState& scenario,
                            uint64_t due_tick, wbc::Data& kinematics,
                            const wbc::ControllerInput& input) {
   if (!build_problem(model, scenario, kinematics, input)) return false;
+  submit_built(due_tick);
+  return true;
+}
+
+void RegionUpdater::submit_built(uint64_t due_tick) {
   worker_->submit(*problem_);
   pending_ = true;
   pending_sequence_ = ++submissions_;
@@ -82,15 +116,18 @@ bool RegionUpdater::submit(const wbc::Model& model, const ScenarioState& scenari
   // Built now: latency_ticks_ before its due tick (activation: due at once, at tick 0).
   const auto latency = static_cast<uint64_t>(latency_ticks_);
   pending_built_tick_ = due_tick >= latency ? due_tick - latency : 0;
-  return true;
 }
 
 bool RegionUpdater::compute_inline(const wbc::Model& model, const ScenarioState& scenario,
                                    uint64_t tick, wbc::Data& kinematics,
                                    wbc::ControllerInput& input) {
   ticks_since_ = 0;
-  in_use_built_tick_ = tick;
   if (!build_problem(model, scenario, kinematics, input)) return false;
+  return compute_built(tick, input);
+}
+
+bool RegionUpdater::compute_built(uint64_t tick, wbc::ControllerInput& input) {
+  in_use_built_tick_ = tick;
   balance::RegionSettings rs;
   rs.tolerance_m = tolerance_m_;
   const auto t0 = SteadyClock::now();
@@ -98,6 +135,7 @@ bool RegionUpdater::compute_inline(const wbc::Model& model, const ScenarioState&
       balance::compute_region(*problem_, balance::RegionMethod::kExact, rs, *data_, *region_);
   const double us = us_since(t0);
   ++stats_.computations;
+  ++stats_.inline_computations;
   stats_.compute_max_us = std::max(stats_.compute_max_us, us);
   input.region = st == balance::RegionStatus::kOk ? region_.get() : nullptr;
   ++sequence_;
@@ -118,11 +156,16 @@ bool RegionUpdater::adopt_pending(const wbc::Model& model, const ScenarioState& 
     ++stats_.late;
     return true;
   }
-  worker_region_ = r->status == balance::RegionStatus::kOk ? r : nullptr;
-  in_use_built_tick_ = pending_built_tick_;
-  ++sequence_;
-  ++stats_.computations;
   pending_ = false;
+  ++stats_.computations;
+  // Auto: a region computed in the tick since this one was submitted is newer: keep it.
+  if (pending_built_tick_ < in_use_built_tick_) {
+    ++stats_.superseded;
+  } else {
+    worker_region_ = r->status == balance::RegionStatus::kOk ? r : nullptr;
+    in_use_built_tick_ = pending_built_tick_;
+    ++sequence_;
+  }
   if (!deferred_) return true;
   deferred_ = false;
   return submit(model, scenario, tick + static_cast<uint64_t>(latency_ticks_), kinematics, input);
@@ -138,11 +181,24 @@ bool RegionUpdater::update_now(const wbc::Model& model, const ScenarioState& sce
   return ok;
 }
 
-bool RegionUpdater::update_region(const wbc::Model& model, const ScenarioState& scenario,
-                                  bool due, uint64_t tick, bool may_block,
-                                  wbc::Data& kinematics, wbc::ControllerInput& input) {
+bool RegionUpdater::update_region(const wbc::Model& model, const ScenarioState& scenario, bool due,
+                                  uint64_t tick, bool may_block, wbc::Data& kinematics,
+                                  wbc::ControllerInput& input) {
   if (!worker_) return !due || compute_inline(model, scenario, tick, kinematics, input);
-  if (due) {
+  if (due && auto_) {
+    ticks_since_ = 0;
+    if (!build_problem(model, scenario, kinematics, input)) return false;
+    if (fits_inline()) {
+      const bool ok = compute_built(tick, input);
+      worker_region_ = input.region;
+      deferred_ = false;  // this contact set is newer than the one asked for
+      if (!ok) return false;
+    } else if (pending_) {
+      deferred_ = true;
+    } else {
+      submit_built(tick + static_cast<uint64_t>(latency_ticks_));
+    }
+  } else if (due) {
     ticks_since_ = 0;
     if (pending_) {
       deferred_ = true;

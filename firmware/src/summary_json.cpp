@@ -169,7 +169,7 @@ std::string summary_json(const LoopSummary& s, const LoopConfig& c) {
   w.field_string("outcome", outcome_token(s.outcome));
   w.field_bool("realtime", c.realtime);
   w.field_bool("com_admittance", c.com_admittance);
-  w.field_string("region_mode", c.region_mode == RegionMode::kWorker ? "worker" : "inline");
+  w.field_string("region_mode", to_string(c.region_mode));
   // Without the simulator in this process (the CAN backend) the box and the foot slip are not
   // known here (null; the emulator's own summary has them) and `fell` comes from the estimate.
   w.field_string("ground_truth", s.ground_truth ? "simulator" : "none");
@@ -217,6 +217,8 @@ std::string summary_json(const LoopSummary& s, const LoopConfig& c) {
   w.field_measured("base_height_min_m", s.base_height_min_m, s.base_height_min_m < kUnsetMin);
   w.field_measured("foot_slip_max_m", s.foot_slip_max_m, s.ground_truth);
   w.field_int("region_computations", s.region_computations);
+  w.field_int("region_inline_computations", s.region_inline_computations);
+  w.field_int("regions_superseded", s.regions_superseded);
   w.key("region_age_ticks");
   w.begin_object();
   w.field_int("p50", static_cast<long long>(s.region_age_p50_ticks));
@@ -227,10 +229,8 @@ std::string summary_json(const LoopSummary& s, const LoopConfig& c) {
   w.key("tick_counters");
   w.begin_object();
   w.field_string("status", s.hw_counters ? "ok" : s.hw_counters_reason);
-  w.field_measured("instructions_p50", static_cast<double>(s.tick_instructions_p50),
-                   s.hw_counters);
-  w.field_measured("instructions_max", static_cast<double>(s.tick_instructions_max),
-                   s.hw_counters);
+  w.field_measured("instructions_p50", static_cast<double>(s.tick_instructions_p50), s.hw_counters);
+  w.field_measured("instructions_max", static_cast<double>(s.tick_instructions_max), s.hw_counters);
   w.field_measured("cycles_p50", static_cast<double>(s.tick_cycles_p50), s.hw_counters);
   w.field_measured("cycles_max", static_cast<double>(s.tick_cycles_max), s.hw_counters);
   w.end_object();

@@ -241,4 +241,54 @@ TEST(BoxPush, WorkerRunsAreDeterministic) {
   }
 }
 
+// Auto mode: every region of the push-box run has a declared worst case within the inline
+// budget, so each is computed in the tick that needs it (age 0 on every tick) and the run is the
+// inline mode's, bit for bit; with a budget no declaration fits, every region goes to the
+// worker (age up to its latency). 5.5 s: the right hand's approach, touch (4.5 s) and the start
+// of its force ramp.
+TEST(BoxPush, AutoModeComputesFittingRegionsInTheTick) {
+  const std::string paths[2] = {temp_path("test_box_push_auto.csv"),
+                                temp_path("test_box_push_inline.csv")};
+  const firmware::RegionMode modes[2] = {firmware::RegionMode::kAuto,
+                                         firmware::RegionMode::kInline};
+  for (int k = 0; k < 2; ++k) {
+    firmware::LoopConfig c;
+    c.scenario = firmware::ScenarioId::kBoxPush;
+    c.duration_cap_s = 5.5;
+    c.log_digits = 17;
+    c.log_path = paths[k];
+    c.region_mode = modes[k];
+    firmware::test::LoopUnderTest loop;
+    ASSERT_EQ(loop.run(c), LoopStatus::kDone);
+    const firmware::LoopSummary& s = loop->summary();
+    EXPECT_GT(s.region_computations, 3);
+    EXPECT_EQ(s.region_inline_computations, s.region_computations);
+    EXPECT_EQ(s.region_age_max_ticks, 0u);
+    EXPECT_EQ(s.region_stale_ticks, 0);
+  }
+  const std::vector<std::string> a = log_without_timing(paths[0]);
+  const std::vector<std::string> b = log_without_timing(paths[1]);
+  ASSERT_EQ(a.size(), 1u + 1100u);
+  ASSERT_EQ(a.size(), b.size());
+  int differing = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) differing += a[i] == b[i] ? 0 : 1;
+  EXPECT_EQ(differing, 0);
+  for (const std::string& p : paths) {
+    std::filesystem::remove(p);
+    std::filesystem::remove(firmware::snapshot_path_for(p));
+  }
+  // No declaration fits a budget of 1 instruction: the worker's, with its latency.
+  firmware::LoopConfig c;
+  c.scenario = firmware::ScenarioId::kBoxPush;
+  c.duration_cap_s = 5.5;
+  c.region_mode = firmware::RegionMode::kAuto;
+  c.region_inline_budget_instructions = 1;
+  firmware::test::LoopUnderTest loop;
+  ASSERT_EQ(loop.run(c), LoopStatus::kDone);
+  const firmware::LoopSummary& s = loop->summary();
+  EXPECT_GT(s.region_computations, 1);
+  EXPECT_EQ(s.region_inline_computations, 0);
+  EXPECT_GE(s.region_age_max_ticks, static_cast<uint64_t>(c.region_latency_ticks));
+}
+
 }  // namespace

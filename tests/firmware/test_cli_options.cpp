@@ -122,6 +122,7 @@ TEST(CliOptions, ValueFlags) {
   EXPECT_EQ(o.loop.servo_stiffness_per_effort, 250.0);
   EXPECT_EQ(o.loop.scenario_settings.admittance_mps_per_N, 1e-3);
   EXPECT_EQ(parse_ok({"--region", "worker"}).loop.region_mode, RegionMode::kWorker);
+  EXPECT_EQ(parse_ok({"--region", "auto"}).loop.region_mode, RegionMode::kAuto);
   EXPECT_EQ(parse_ok({"--servo-kp-per-effort", "0"}).loop.servo_stiffness_per_effort, 0.0);
   EXPECT_EQ(parse_ok({"--duration-s=0.25"}).loop.duration_cap_s, 0.25);
   EXPECT_EQ(parse_ok({"--duration-s", "2e-1"}).loop.duration_cap_s, 0.2);

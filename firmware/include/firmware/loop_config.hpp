@@ -13,7 +13,11 @@ namespace firmware {
 inline constexpr int64_t kPeriodNs = 5'000'000;
 inline constexpr double kPeriodS = 0.005;
 
-enum class RegionMode : uint8_t { kWorker, kInline };
+// The balance region: on a worker thread, in the tick, or in the tick whenever the exact
+// method's declared worst case for the contact set fits the tick (region_inline_bound.hpp),
+// on the worker otherwise (kAuto).
+enum class RegionMode : uint8_t { kWorker, kInline, kAuto };
+[[nodiscard]] const char* to_string(RegionMode mode);  // "worker", "inline", "auto"
 // The HAL backend (firmware alone chooses it, backend_factory.hpp): the ODE simulation in this
 // process, or the SocketCAN master of hal/can.
 enum class Backend : uint8_t { kSim, kCan };
@@ -62,6 +66,11 @@ struct LoopConfig {
   // submitted (lock-step: the loop waits for it if the worker is late; realtime: it keeps
   // the previous region and counts a late one), so runs are reproducible bit for bit.
   int region_latency_ticks = 4;
+  // Auto mode: the instructions a region computed in the tick may take (declared worst case
+  // for its contact set, region_inline_bound.hpp): the 5 ms tick at the declared target (1
+  // instruction per cycle at 1.6 GHz: 8.0 M) less 2.4 M for the rest of the tick (its counted
+  // worst case without a region is 1.9 M, tests/timing/README.md).
+  int64_t region_inline_budget_instructions = 5'600'000;
 };
 
 }  // namespace firmware

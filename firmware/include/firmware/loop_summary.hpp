@@ -54,6 +54,8 @@ struct LoopSummary {
   int overruns = 0;              // ticks that missed their deadline (realtime: the wall-clock one)
   double max_lateness_us = 0.0;  // realtime: the worst overrun
   int region_computations = 0;
+  int region_inline_computations = 0;  // of them in the tick (inline, auto)
+  int regions_superseded = 0;          // auto: worker regions a newer inline one replaced
   int regions_late = 0;                // worker, realtime: ticks a due region was not ready
   double region_compute_max_us = 0.0;  // inline mode: the loop's region computation
   // Region age (RegionUpdater::age_ticks) over the ticks: its median, its maximum and the
@@ -94,8 +96,8 @@ class SummaryRecorder {
 
  private:
   LoopSummary summary_;
-  std::vector<double> tick_us_;  // reserved at configure
-  std::vector<hal::PerfSample> tick_counts_;         // reserved at configure
+  std::vector<double> tick_us_;                       // reserved at configure
+  std::vector<hal::PerfSample> tick_counts_;          // reserved at configure
   std::array<uint64_t, kAgeBins> region_age_bins_{};  // last bin: kAgeBins - 1 ticks or older
   double qp_iterations_sum_ = 0.0;
 };

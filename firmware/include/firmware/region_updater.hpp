@@ -1,6 +1,9 @@
 #pragma once
 // The balance region the controller uses, kept up to date from the contact set: computed in the
-// tick (RegionMode::kInline) or on a balance::RegionWorker thread (kWorker).
+// tick (RegionMode::kInline), on a balance::RegionWorker thread (kWorker), or in the tick when
+// the declared worst case of its contact set fits LoopConfig::region_inline_budget_instructions
+// and on the worker otherwise (kAuto; region_inline_bound.hpp). Auto: a worker region submitted
+// before a newer one was computed in the tick is discarded when it arrives.
 //
 // Due: when the contact set changes, and every `every_ticks` ticks while a force bound ramps or
 // a contact moves. Worker: at most one submission in flight, adopted exactly `latency_ticks`
@@ -24,6 +27,8 @@ namespace firmware {
 
 struct RegionStats {
   int computations = 0;         // regions computed (inline) or adopted (worker)
+  int inline_computations = 0;  // of them computed in the tick
+  int superseded = 0;           // auto: worker regions discarded (a newer one computed inline)
   int late = 0;                 // worker, never blocking: ticks a due region was not ready
   double compute_max_us = 0.0;  // inline: the longest computation in the tick
 };
@@ -60,12 +65,17 @@ class RegionUpdater {
                                 uint64_t tick, bool may_block, wbc::Data& kinematics,
                                 wbc::ControllerInput& input);
   // update_now() without the age bookkeeping.
-  [[nodiscard]] bool update_region(const wbc::Model& model, const ScenarioState& scenario,
-                                   bool due, uint64_t tick, bool may_block,
-                                   wbc::Data& kinematics, wbc::ControllerInput& input);
+  [[nodiscard]] bool update_region(const wbc::Model& model, const ScenarioState& scenario, bool due,
+                                   uint64_t tick, bool may_block, wbc::Data& kinematics,
+                                   wbc::ControllerInput& input);
   [[nodiscard]] bool compute_inline(const wbc::Model& model, const ScenarioState& scenario,
                                     uint64_t tick, wbc::Data& kinematics,
                                     wbc::ControllerInput& input);
+  // Inline computation of the problem just built (no build).
+  [[nodiscard]] bool compute_built(uint64_t tick, wbc::ControllerInput& input);
+  // Auto: the declared worst case of the problem just built fits the inline budget.
+  [[nodiscard]] bool fits_inline() const;
+  void submit_built(uint64_t due_tick);
   [[nodiscard]] bool build_problem(const wbc::Model& model, const ScenarioState& scenario,
                                    wbc::Data& kinematics, const wbc::ControllerInput& input);
   [[nodiscard]] bool submit(const wbc::Model& model, const ScenarioState& scenario,
@@ -79,6 +89,8 @@ class RegionUpdater {
   double tolerance_m_ = 1e-3;
   int every_ticks_ = 20;
   int latency_ticks_ = 4;
+  bool auto_ = false;
+  int64_t inline_budget_ = 0;
   std::unique_ptr<balance::BalanceProblem> problem_;
   std::unique_ptr<balance::Region> region_;  // inline mode
   balance::BalanceDataPtr data_;
@@ -91,7 +103,7 @@ class RegionUpdater {
   // Region age: the tick of the newest due request, the tick whose contact set the pending
   // submission and the region in use were built from.
   uint64_t last_due_tick_ = 0, pending_built_tick_ = 0, in_use_built_tick_ = 0, age_ticks_ = 0;
-  const balance::Region* worker_region_ = nullptr;
+  const balance::Region* worker_region_ = nullptr;  // in use (worker and auto modes)
   RegionStats stats_;
 };
 
