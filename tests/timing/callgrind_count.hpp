@@ -14,6 +14,13 @@
 #include <cstdio>
 #include <cstring>
 
+#ifdef TIMING_QEMU_MARKERS
+// Cross builds counted under qemu-user (qemu/insn_count_plugin.c): the plugin counts the guest
+// instructions from the entry of timing_qemu_begin() to the entry of timing_qemu_end().
+extern "C" __attribute__((noinline, used)) inline void timing_qemu_begin() { __asm__ volatile(""); }
+extern "C" __attribute__((noinline, used)) inline void timing_qemu_end() { __asm__ volatile(""); }
+#endif
+
 namespace timing {
 
 [[nodiscard]] inline bool slowed_down(const char* label) {
@@ -53,8 +60,15 @@ void count(const char* label, F&& fn) {
   if (!instrumented()) set_instrumented(true);
   CALLGRIND_ZERO_STATS;
   CALLGRIND_TOGGLE_COLLECT;
+#ifdef TIMING_QEMU_MARKERS
+  timing_qemu_begin();
+#endif
   fn();
   if (twice) fn();
+#ifdef TIMING_QEMU_MARKERS
+  timing_qemu_end();
+  std::fprintf(stderr, "qemu-label %s\n", label);  // after the plugin's "qemu-count <n>"
+#endif
   CALLGRIND_TOGGLE_COLLECT;
   CALLGRIND_DUMP_STATS_AT(label);
 }
