@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 #include <random>
 
 #include "alloc_counter.hpp"
@@ -420,6 +421,42 @@ TEST(Controller, KktOfEveryQpTheScriptBuilt) {
       "primal %.1e, complementarity %.1e\n",
       solved, qp.n, qp.me, qp.mi, s.data->qp_workspace.active_count, worst.stationarity,
       worst.primal, worst.complementarity);
+}
+
+// When the contact set changes, the previous working set is carried into the new QP's rows and
+// columns (build_qp). Oracle: the same QP solved cold (no warm start) in a workspace of its own;
+// the strictly convex QP has one optimum, so both solutions agree to rounding.
+TEST(Controller, WarmStartAcrossContactChangesGivesTheColdSolution) {
+  Hrp4Scene s;
+  ASSERT_TRUE(s.ok);
+  auto cold = std::make_unique<QpWorkspace>();
+  QpSettings cold_settings;
+  cold_settings.warm_start = false;
+  int previous_contacts = -1, changes = 0, warm_iterations = 0, cold_iterations = 0;
+  double worst = 0.0;
+  s.on_tick = [&](const Hrp4Scene& scene, ControllerStatus st) {
+    const int contacts = scene.input.contacts.size();
+    const bool changed = previous_contacts >= 0 && contacts != previous_contacts;
+    previous_contacts = contacts;
+    if (!changed || st != ControllerStatus::kOk) return;
+    ++changes;
+    cold->active_count = 0;
+    ASSERT_EQ(solve_qp(scene.data->qp, cold_settings, *cold), QpStatus::kOptimal);
+    const int n = scene.data->qp.n;
+    const double diff =
+        (cold->x.head(n) - scene.data->qp_workspace.x.head(n)).cwiseAbs().maxCoeff();
+    worst = std::max(worst, diff / (1.0 + cold->x.head(n).cwiseAbs().maxCoeff()));
+    warm_iterations += scene.data->qp_workspace.iterations;
+    cold_iterations += cold->iterations;
+  };
+  EXPECT_EQ(s.run_to(SceneStage::kPushBox), 0);
+  EXPECT_GE(changes, 2);
+  EXPECT_LT(worst, 1e-9);
+  EXPECT_LT(warm_iterations, cold_iterations);
+  std::printf(
+      "%d contact changes: relative difference to the cold solve %.1e; iterations %d "
+      "(warm) vs %d (cold)\n",
+      changes, worst, warm_iterations, cold_iterations);
 }
 
 TEST(Controller, InfeasibleContactsGiveAStatusAndAFiniteHold) {
