@@ -13,12 +13,13 @@ product=(
   python3 python3-dev pybind11-dev python3-numpy python3-matplotlib
 )
 # Only the tests: GoogleTest, the test oracles (never linked into the product: GLPK, qhull,
-# MuJoCo, urdfdom, SciPy), Google Benchmark, the cross build under qemu-user, the fuzzer, the
-# allocation / timing tools and the CAN bus (vcan in User-Mode Linux, candump).
+# MuJoCo, urdfdom, SciPy), Google Benchmark, the cross build under qemu-user (qemu-user: the
+# dynamic build, which loads the A64 instruction-count plugin of tests/timing/qemu), the fuzzer,
+# the allocation / timing tools and the CAN bus (vcan in User-Mode Linux, candump).
 tests=(
   googletest libgtest-dev libbenchmark-dev
   libglpk-dev libqhull-dev libmujoco-dev liburdfdom-dev python3-scipy
-  g++-aarch64-linux-gnu qemu-user-static
+  g++-aarch64-linux-gnu qemu-user-static qemu-user
   clang libclang-rt-14-dev valgrind
   qemu-system-x86 busybox-static xz-utils binutils can-utils iproute2 user-mode-linux
 )
