@@ -106,8 +106,11 @@ void declare(CLI::App& app, CliOptions& o, Pending& p) {
   add_text(app, "--summary", o.summary_path, "write the summary as JSON to FILE", "FILE");
   add_switch(app, "--realtime", l.realtime, "pace the loop to the wall clock (5 ms deadlines)");
   add_choice(app, "--region", l.region_mode,
-             {{"worker", RegionMode::kWorker}, {"inline", RegionMode::kInline}},
-             "balance region on a worker thread (default) or in the tick");
+             {{"worker", RegionMode::kWorker},
+              {"inline", RegionMode::kInline},
+              {"auto", RegionMode::kAuto}},
+             "balance region on a worker thread (default), in the tick, or in the tick when its "
+             "declared worst case fits (region_inline_bound.hpp) and on the worker otherwise");
   add_number(app, "--duration-s", l.duration_cap_s, "stop after S s of controller time", positive())
       ->type_name("S");
   add_number(app, "--servo-kp-per-effort", l.servo_stiffness_per_effort,

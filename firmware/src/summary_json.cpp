@@ -64,7 +64,7 @@ std::string summary_json(const LoopSummary& s, const LoopConfig& c) {
   j["outcome"] = outcome_token(s.outcome);
   j["realtime"] = c.realtime;
   j["com_admittance"] = c.com_admittance;
-  j["region_mode"] = c.region_mode == RegionMode::kWorker ? "worker" : "inline";
+  j["region_mode"] = to_string(c.region_mode);
   // Without the simulator in this process (the CAN backend) the box and the foot slip are not
   // known here (null; the emulator's own summary has them) and `fell` comes from the estimate.
   j["ground_truth"] = s.ground_truth ? "simulator" : "none";
@@ -98,6 +98,8 @@ std::string summary_json(const LoopSummary& s, const LoopConfig& c) {
   j["base_height_min_m"] = measured(s.base_height_min_m, s.base_height_min_m < kUnsetMin);
   j["foot_slip_max_m"] = measured(s.foot_slip_max_m, s.ground_truth);
   j["region_computations"] = s.region_computations;
+  j["region_inline_computations"] = s.region_inline_computations;
+  j["regions_superseded"] = s.regions_superseded;
   j["region_age_ticks"] = {{"p50", s.region_age_p50_ticks},
                            {"max", s.region_age_max_ticks},
                            {"stale_ticks", s.region_stale_ticks}};
