@@ -108,7 +108,7 @@ StepResult ControlStep::run(hal::RobotHal& hal, uint64_t tick, double time_s,
   r.controller = solve();
   r.times.qp_us = us_since(t_qp);
 
-  if (!write(hal)) {
+  if (!write(hal, r.controller)) {
     r.hal_fault = true;
     return r;
   }
@@ -202,11 +202,19 @@ wbc::ControllerStatus ControlStep::solve() {
   return cs;
 }
 
-bool ControlStep::write(hal::RobotHal& hal) {
-  // On a controller failure output_ is the safe hold (q_next = q, v_next = 0).
+bool ControlStep::write(hal::RobotHal& hal, wbc::ControllerStatus status) {
+  // On a controller failure output_ is the safe hold (q_next = q, v_next = 0), and the servos
+  // get no velocity feedforward. Otherwise the command's velocity goes with its position: a
+  // position-only command lags by v / servo gain on each moving joint, unevenly under load,
+  // which strains the closed chain through a held palm (force jumps of 40 N in push-box).
+  const bool ok = status == wbc::ControllerStatus::kOk;
   commands_.count = model_->n_joints;
-  for (int j = 0; j < model_->n_joints; ++j)
-    commands_.position_rad[static_cast<std::size_t>(j)] = output_.q_next.joint_positions[j];
+  commands_.use_velocity_feedforward = ok;
+  for (int j = 0; j < model_->n_joints; ++j) {
+    const auto js = static_cast<std::size_t>(j);
+    commands_.position_rad[js] = output_.q_next.joint_positions[j];
+    commands_.velocity_radps[js] = ok ? output_.v_next(6 + j) : 0.0;
+  }
   return hal.write(commands_) != hal::HalStatus::kFault;
 }
 

@@ -152,7 +152,9 @@ constexpr HandScript kHandScripts[kHandCount] = {
 };
 
 double hand_force(const ScenarioState& st, int hand) {
-  if (hand == kLeft) return st.settings.box_force_N;
+  if (hand == kLeft)
+    return st.id == ScenarioId::kBoxPushLight ? st.settings.light_box_force_N
+                                              : st.settings.box_force_N;
   return st.id == ScenarioId::kHandForce ? st.settings.table_force_N
                                          : st.settings.push_table_force_N;
 }
@@ -168,8 +170,7 @@ struct PhaseTick {
   double force_N = 0.0;  // the hand's force target
   double bound_N = 0.0;  // its max normal-force bound
   bool entering = false;
-  bool after_push = false;  // the previous phase was the push
-  double tau_s = 0.0;       // time in the phase
+  double tau_s = 0.0;  // time in the phase
 };
 
 // The script's inputs of a hand action.
@@ -230,7 +231,7 @@ void ramp_in(ActionContext& a) {
   if (c >= 0) a.in.contacts[c].max_normal_force_N = a.p.bound_N * u;
   a.st.target_force_N[a.p.hs] = a.p.force_N * u;
   a.ev.ramping = a.p.tau_s <= kRampIn_s + 1e-9;
-  a.st.regulated[a.p.hs] = a.p.tau_s > kRampIn_s + 0.25;  // after the ramp's transient
+  a.st.regulated[a.p.hs] = a.p.tau_s > kRampIn_s + 1e-9;  // from the ramp's end
 }
 
 void hold(ActionContext& a) {
@@ -247,9 +248,8 @@ void hold(ActionContext& a) {
     a.ev.contact_set_changed = true;
     a.ev.force_task_restarted = true;
   }
-  // After a push the force is the box's, not the target: regulate from 0.5 s in.
   a.st.target_force_N[a.p.hs] = a.p.force_N;
-  a.st.regulated[a.p.hs] = !(a.p.after_push && a.p.tau_s < 0.5);
+  a.st.regulated[a.p.hs] = true;
 }
 
 void cosine(ActionContext& a) {
@@ -262,11 +262,9 @@ void cosine(ActionContext& a) {
 
 void recentre(ActionContext& a) {
   if (a.p.entering) detail::start_recentring(a.model, a.data, a.measured, a.t_s, a.st);
-  // Both forces stay regulated, but this is a transition (the CoM moves 10 cm): not a
-  // regulated phase for the statistics and the contact monitor (a light box slides away
-  // from the palm while the CoM goes back).
+  // Both forces stay regulated while the CoM goes back.
   a.st.target_force_N[a.p.hs] = a.p.force_N;
-  a.st.regulated = {false, false};
+  a.st.regulated = {true, true};
 }
 
 // The hand's normal becomes a constrained axis whose reference velocity (world +x) follows a
@@ -427,7 +425,6 @@ PhaseTick advance_phase(const wbc::SurfaceSet& surfaces, const ScenarioSurfaces&
   p.bound_N = st.settings.bound_factor * p.force_N;
   p.entering = !st.entered;
   st.entered = true;
-  p.after_push = st.step > 0 && seq[st.step - 1].phase == Phase::kPush;
   p.tau_s = t_s - st.phase_start_s;
   return p;
 }

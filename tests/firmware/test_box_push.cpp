@@ -71,11 +71,13 @@ bool steady(Phase p) { return p == Phase::kRightHold || p == Phase::kLeftHold; }
 // Runs a box scenario to its end, collecting the ground-truth statistics; every tick is under
 // an allocation guard (the control thread's allocations; the worker and the log writer
 // allocate nothing either, their own tests check it).
-RunStats run_box(firmware::ScenarioId id, const std::string& log) {
+RunStats run_box(firmware::ScenarioId id, const std::string& log,
+                 const firmware::ScenarioSettings& settings = {}) {
   RunStats r;
   firmware::test::LoopUnderTest loop;
   firmware::LoopConfig c;
   c.scenario = id;
+  c.scenario_settings = settings;
   c.log_path = log;
   if (loop.configure(c) != LoopStatus::kOk || loop->activate() != LoopStatus::kOk) {
     r.end = LoopStatus::kWrongState;
@@ -188,11 +190,29 @@ TEST(BoxPush, HeavyBoxIsPushed15cm) {
   std::filesystem::remove(firmware::snapshot_path_for(log));
 }
 
-// Scenario 3 (7.5 kg box): the box slides before the 26 N target is reached (kinetic friction
-// 0.24 x 7.5 x 9.81 = 17.7 N), as in the paper's figure 5; the robot still completes upright.
-TEST(BoxPush, LightBoxSlidesBeforeTheTarget) {
-  const std::string log = temp_path("test_box_push_light.csv");
+// Scenario 3 (7.5 kg box) as scripted: the left target scaled to the box weight (15.6 N) is
+// below the box's sliding friction (0.24 x 7.5 x 9.81 = 17.7 N), so the box holds before the
+// push, moves 15 cm, and the steady forces track as in scenario 2.
+TEST(BoxPush, LightBoxHoldsItsScaledTarget) {
+  const std::string log = temp_path("test_box_push_light_scaled.csv");
   const RunStats r = run_box(firmware::ScenarioId::kBoxPushLight, log);
+  expect_completed_upright(r);
+  EXPECT_NEAR(r.box_end_x_m - r.box_start_x_m, kPushDistance_m, kPushTolerance_m);
+  EXPECT_LT(std::abs(r.box_x_before_push_m - r.box_start_x_m), 0.002);
+  EXPECT_LT(r.rms(0), kSteadyForceRms_N);
+  EXPECT_LT(r.rms(1), kSteadyForceRms_N);
+  std::filesystem::remove(log);
+  std::filesystem::remove(firmware::snapshot_path_for(log));
+}
+
+// The paper's scenario 3 (its 26 N left target on the 7.5 kg box): the box slides before the
+// target is reached (kinetic friction 17.7 N), as in the paper's figure 5; the robot still
+// completes upright.
+TEST(BoxPush, LightBoxSlidesBeforeThePapersTarget) {
+  const std::string log = temp_path("test_box_push_light.csv");
+  firmware::ScenarioSettings paper;
+  paper.light_box_force_N = 26.0;
+  const RunStats r = run_box(firmware::ScenarioId::kBoxPushLight, log, paper);
   expect_completed_upright(r);
   EXPECT_GT(r.box_x_before_push_m - r.box_start_x_m, 0.005);
   EXPECT_LT(r.max_left_force_before_push_N, 24.0);

@@ -165,10 +165,10 @@ TEST(Faults, MissingContactIsDetectedAfterItsDebounce) {
   c.table_top_offset_m = -0.03;
   const FaultRun r = run_with_fault(c, 1000, [](firmware::test::LoopUnderTest&) {});
   EXPECT_EQ(r.detected, MonitorFault::kContactLost);
-  // Not before the force is regulated (ramp-in start 4.5 s + 1.25 s: tick 1150) plus the
-  // 40-tick debounce, and soon after.
-  EXPECT_GE(r.detected_tick, 1150 + 40 - 1);
-  EXPECT_LT(r.detected_tick, 1150 + 80);
+  // Not before the force is regulated (the end of the ramp-in's ramp, 4.5 s + 1 s: tick 1100)
+  // plus the 40-tick debounce, and soon after.
+  EXPECT_GE(r.detected_tick, 1100 + 40 - 1);
+  EXPECT_LT(r.detected_tick, 1100 + 80);
   EXPECT_EQ(r.not_ok_ticks, 0);
   EXPECT_GT(r.min_base_z_m, kFallZ_m);
   EXPECT_LT(r.max_slip_m, kMaxSlip_m);

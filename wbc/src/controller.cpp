@@ -141,6 +141,8 @@ ControllerStatus init_controller(const Model& model, const ControllerSettings& s
   data.admittance_filter_mps.fill(0.0);
   data.admittance_reference_m.fill(0.0);
   data.admittance_contact_frame.fill(-1);
+  data.com_admittance_filter_mps.setZero();
+  data.com_admittance_contact_frame = -1;
   data.selected_planes.clear();
   data.qp_workspace.active_count = 0;
   const int max_n = model.nv() + kMaxContacts * kMaxPointsPerContact * kEdgesPerPoint;

@@ -298,8 +298,9 @@ void add_force_admittance_tasks(const Model& model, const ControllerSettings& se
 }
 
 // The paper's CoM admittance task: damping-only CoM velocity task, cd_ref = K (f_tar - f_mes).
-void add_com_admittance_task(const Model& model, Data& dyn, const ControllerInput& in,
-                             QpProblem& qp, ControllerOutput& out) {
+void add_com_admittance_task(const Model& model, const ControllerSettings& settings, Data& dyn,
+                             const ControllerInput& in, ControllerData& data, QpProblem& qp,
+                             ControllerOutput& out) {
   const int nv = model.nv();
   const ComAdmittanceTask& t = in.com_admittance;
   const auto cs = static_cast<std::size_t>(t.contact);
@@ -318,6 +319,14 @@ void add_com_admittance_task(const Model& model, Data& dyn, const ControllerInpu
   Vector3 cd_ref = gain * (t.target_force_N - in.measured_forces_N[cs]);
   const double norm = cd_ref.norm();
   if (norm > t.max_velocity_mps) cd_ref *= t.max_velocity_mps / norm;
+  const int frame = in.contacts[t.contact].frame;
+  if (data.com_admittance_contact_frame != frame) {
+    data.com_admittance_contact_frame = frame;  // a new task starts from rest
+    data.com_admittance_filter_mps.setZero();
+  }
+  const double alpha = settings.dt_s / (std::max(t.filter_time_constant_s, 0.0) + settings.dt_s);
+  data.com_admittance_filter_mps += alpha * (cd_ref - data.com_admittance_filter_mps);
+  cd_ref = data.com_admittance_filter_mps;
   out.com_admittance_velocity_mps = cd_ref;
   for (int i = 0; i < 2; ++i) {
     const double a = t.damping * (cd_ref(i) - dyn.com_velocity_mps(i)) - dyn.com_drift_mps2(i);
@@ -380,7 +389,10 @@ ControllerStatus build_qp(const Model& model, const ControllerSettings& settings
   // Tasks.
   add_motion_tasks(model, settings, dyn, in, data, qp, layout.n);
   add_force_admittance_tasks(model, settings, dyn, in, data, layout, qp, out);
-  if (in.com_admittance.enabled) add_com_admittance_task(model, dyn, in, qp, out);
+  if (in.com_admittance.enabled)
+    add_com_admittance_task(model, settings, dyn, in, data, qp, out);
+  else
+    data.com_admittance_contact_frame = -1;
 
   data.built_contacts = in.contacts.size();
   data.built_lambda_offset = layout.lambda_offset;

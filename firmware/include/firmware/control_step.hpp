@@ -9,8 +9,9 @@
 //             axes) and the monitor of the contacts the script expects
 //   region    RegionUpdater (inline or worker)
 //   QP        wbc::update about the command state, then the monitor of its outcome
-//   write     hal.write of q_next's joints; the command state becomes q_next / v_next (on a
-//             controller failure: the controller's safe hold, v = 0)
+//   write     hal.write of q_next's joints with v_next's as velocity feedforward; the command
+//             state becomes q_next / v_next (on a controller failure: the controller's safe
+//             hold, v = 0, no feedforward)
 // The first fault the input monitor detects is latched (detected()) and the scenario runs its
 // safe behaviour from then on: a reading fault in the same step, a lost contact or a QP failure
 // from the next.
@@ -93,7 +94,7 @@ class ControlStep {
   void measure_contact_forces();
   void monitor_expected_contacts();
   [[nodiscard]] wbc::ControllerStatus solve();
-  [[nodiscard]] bool write(hal::RobotHal& hal);
+  [[nodiscard]] bool write(hal::RobotHal& hal, wbc::ControllerStatus status);
   void advance_command(wbc::ControllerStatus status);
   void latch(MonitorFault fault, const MonitorEvent& event);
 

@@ -33,7 +33,10 @@ struct LoopSummary {
   int fault_hold_ticks = 0;  // run(): ticks the backend cycled with the drives stopped
   uint64_t ticks = 0;
   double time_s = 0.0;
-  std::array<ContactStats, 2> force_error{};  // right / left hand, regulated phases
+  // Right / left hand: |target - estimated normal force| over the ticks the hand is regulated
+  // outside its own ramps (ScenarioState::regulated: from the end of its ramp-in to the start
+  // of its ramp-out, the left hand's push excluded).
+  std::array<ContactStats, 2> force_error{};
   double box_start_x_m = 0.0, box_end_x_m = 0.0;
   double min_margin_m = 1e9;  // command CoM vs the region in use (ticks with a region)
   int ticks_without_region = 0;
@@ -94,8 +97,8 @@ class SummaryRecorder {
 
  private:
   LoopSummary summary_;
-  std::vector<double> tick_us_;  // reserved at configure
-  std::vector<hal::PerfSample> tick_counts_;         // reserved at configure
+  std::vector<double> tick_us_;                       // reserved at configure
+  std::vector<hal::PerfSample> tick_counts_;          // reserved at configure
   std::array<uint64_t, kAgeBins> region_age_bins_{};  // last bin: kAgeBins - 1 ticks or older
   double qp_iterations_sum_ = 0.0;
 };

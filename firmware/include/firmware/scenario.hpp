@@ -11,7 +11,8 @@
 //    the box side (0.40 ahead, 0.30 left, 0.85 high) regulated to 26 N; the box pushed 15 cm
 //    forward; the CoM brought back over the feet (the reach and the push leave it ahead of the
 //    toes, held by the hands); left then right contacts ramped to 0 N and removed.
-//  3 the same with a 7.5 kg box.
+//  3 the same with a 7.5 kg box, the left palm regulated to 15.6 N (26 N scaled by the box
+//    weight: the paper's 26 N is above this box's sliding friction, see light_box_force_N).
 //
 // Pushing: the left contact's normal (surface z = -x world) becomes a constrained axis whose
 // reference velocity (world +x) follows a smooth-step of 15 cm; the admittance task on that
@@ -89,6 +90,11 @@ struct ScenarioSettings {
   double cosine_min_force_N = 17.0;  // scenario 1
   double cosine_period_s = 4.0;
   double box_force_N = 26.0;
+  // Scenario 3's left target: 26 N scaled by the box weight (7.5 / 12.5), the same ratio to
+  // the box's sliding friction as in scenario 2 (the simulator's mu 0.24: 17.7 N for 7.5 kg).
+  // The paper keeps 26 N there, which the light box cannot resist (it slides away, the force
+  // stays at its friction); set 26 to run that variant.
+  double light_box_force_N = 15.6;
   double push_distance_m = 0.15;
   double push_duration_s = 2.5;
   double bound_factor = 2.0;  // max normal-force bound = factor x the largest target
@@ -147,7 +153,8 @@ struct ScenarioState {
   double move_duration_s = 1.0;
   int move_frame = -1;
   double push_start_x_m = 0.0;
-  // Per hand (0 right, 1 left): the force target and whether it is in a regulated phase.
+  // Per hand (0 right, 1 left): the force target and whether it is regulated outside its own
+  // ramps (the summary's force error and the contact monitor count these ticks).
   std::array<double, 2> target_force_N{};
   std::array<bool, 2> regulated{};
   // Hands whose force bound ramps out: the max normal-force bound their region uses (the

@@ -123,6 +123,10 @@ struct ComAdmittanceTask {
   Vector3 target_force_N = Vector3::Zero();  // force on the robot, world axes
   double gain = 1.0;                         // k_ad (dimensionless with the 1/(m g) inside K)
   double max_velocity_mps = 0.05;
+  // First-order low-pass of cd_ref (0: none). The hand force reacts within a tick to the
+  // CoM's acceleration (inertial load on the hand): unfiltered, with servos that track the
+  // command closely (velocity feedforward), this loop oscillated at 12 Hz in scenario 1.
+  double filter_time_constant_s = 0.05;
   double damping = 10.0;  // 1/s
   double weight = 100.0;
 };
@@ -197,6 +201,8 @@ struct ControllerData {
   std::array<double, kMaxForceTasks> admittance_filter_mps{};   // filter state per force task
   std::array<double, kMaxForceTasks> admittance_reference_m{};  // along the normal, world
   std::array<int, kMaxForceTasks> admittance_contact_frame{};   // resets the filter on change
+  Vector3 com_admittance_filter_mps = Vector3::Zero();  // CoM admittance cd_ref filter state
+  int com_admittance_contact_frame = -1;                // resets it on change (-1: task off)
   balance::FixedVector<int, kMaxBalancePlanes> selected_planes;
   int lambda_count = 0;
   int built_contacts = -1;  // contacts of the QP build_qp() built (-1: none)
