@@ -162,9 +162,11 @@ void ControlStep::measure_contact_forces() {
   }
 }
 
-// The contacts the script expects: the feet in the set, the regulated hands at their target.
-// The step acts on a lost contact only.
+// The contacts the script expects: the feet in the set, the regulated hands at their target
+// (not during the recentring: a box that yields, like the light box under the paper's 26 N,
+// slides away from the palm while the CoM goes back). The step acts on a lost contact only.
 void ControlStep::monitor_expected_contacts() {
+  const bool hands_expected = current_phase(scenario_) != Phase::kRecentre;
   std::array<ContactExpectation, kMonitorContactSlots> expected{};
   std::array<double, kMonitorContactSlots> measured_N{};
   for (int c = 0; c < input_.contacts.size(); ++c) {
@@ -178,7 +180,8 @@ void ControlStep::monitor_expected_contacts() {
       expected[s].expected = true;
       expected[s].min_normal_force_N = kFootExpected_N;
     } else if (const std::size_t h = hand_of_slot(s);
-               scenario_.regulated[h] && scenario_.target_force_N[h] >= kHandExpectedMin_N) {
+               hands_expected && scenario_.regulated[h] &&
+               scenario_.target_force_N[h] >= kHandExpectedMin_N) {
       expected[s].expected = true;
       expected[s].min_normal_force_N = scenario_.target_force_N[h];
     }
