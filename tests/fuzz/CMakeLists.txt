@@ -102,7 +102,8 @@ set(_reader_flags -I${_src}/balance/include -I${_src}/wbc/include -I${BALANCE_FU
 
 add_fuzzer(fuzz_contact_set
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_contact_set.cpp
-          ${_src}/balance/tools/contact_set_io.cpp ${_src}/balance/src/problem.cpp
+          ${_src}/balance/tools/contact_set_io.cpp ${_src}/balance/tools/contact_set_json.cpp
+          ${_src}/balance/tools/contact_set_xml.cpp ${_src}/balance/src/problem.cpp
   DEPENDS ${_src}/balance/tools/contact_set_io.hpp ${_balance_headers}
   FLAGS ${_reader_flags} -I${_src}/balance/tools
   LIBS ${BALANCE_FUZZ_TINYXML2}

@@ -23,6 +23,11 @@ struct Outer {
   std::vector<std::byte> memory;
   ConvexHull3 hull;
   VolumeMeasureScratch scratch;
+  // The scratch arrays (in the library they are carved from the BalanceData block).
+  std::vector<double> cut_volume;
+  std::vector<std::uint32_t> cut_inner_gen, face_mark, point_mark;
+  std::vector<int> queue;
+  std::vector<Vector3d> polygon, clipped;
   Vector3d x_in = Vector3d::Zero();
   std::vector<Vector3d> normals;  // the planes n . x <= h
   std::vector<double> offsets;
@@ -32,7 +37,18 @@ struct Outer {
     const balance::HullCapacity cap{512, 1024};
     memory.assign(balance::hull_memsize(cap), std::byte{0});
     ASSERT_EQ(balance::hull_create(cap, memory.data(), memory.size(), &hull), HullStatus::kOk);
-    ASSERT_TRUE(scratch.create(cap.max_faces, cap.max_points));
+    const auto faces = static_cast<std::size_t>(cap.max_faces);
+    cut_volume.assign(faces, 0.0);
+    cut_inner_gen.assign(faces, 0);
+    face_mark.assign(faces, 0);
+    point_mark.assign(static_cast<std::size_t>(cap.max_points), 0);
+    queue.assign(faces, 0);
+    polygon.assign(faces, Vector3d::Zero());
+    clipped.assign(faces + 1, Vector3d::Zero());
+    scratch = VolumeMeasureScratch{cut_volume.data(), cut_inner_gen.data(), face_mark.data(),
+                                   point_mark.data(),  0,                    queue.data(),
+                                   polygon.data(),     clipped.data(),       cap.max_faces,
+                                   cap.max_points};
     x_in = interior;
     normals = n;
     offsets = h;
