@@ -47,9 +47,10 @@ set +e
 "$build/firmware/hrp4-controller" --backend can --can-ifaces "$ifaces" --scenario "$scenario" \
   --log "$out" --summary "$out/summary.json" "$@"
 rc=$?
-# The controller's finalize stops every node (NMT stop): the emulator then writes its summary
-# and exits.
-for _ in $(seq 100); do kill -0 "$emu" 2>/dev/null || break; sleep 0.1; done
+# The controller's finalize closes its buses without stopping the nodes (no NMT stop), so the
+# emulator, lock-step behind the controller's SYNC, has nothing more to run: SIGTERM makes it
+# write its summary and exit. (A grace loop of `sleep 0.1`s waiting for an exit that never came
+# cost 30 s of wall and 13 s of CPU per run in User-Mode Linux, whose fork/exec is slow.)
 kill "$emu" 2>/dev/null
 wait "$emu"
 erc=$?
