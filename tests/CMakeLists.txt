@@ -11,6 +11,8 @@ else()
   find_package(GTest REQUIRED)
 endif()
 include(GoogleTest)
+# Precompiled headers for the test programs (scripts/test.sh; off by default).
+include(${PROJECT_SOURCE_DIR}/cmake/test_build_speed.cmake)
 
 # Where the shared reference data lives (absent in a user's clone: those tests skip).
 get_filename_component(BALANCE_SHARED_DIR ${PROJECT_SOURCE_DIR}/../shared ABSOLUTE)
@@ -50,6 +52,7 @@ function(balance_add_test name)
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE balance GTest::gtest_main ${T_LIBS})
   tool_target_options(${name})
+  balance_test_build_speed(${name})
   # EIGEN_NO_AUTOMATIC_RESIZING: as the real-time libraries (toolchain/flags.cmake), which no
   # longer pass it on to their consumers.
   target_compile_definitions(${name} PRIVATE EIGEN_NO_AUTOMATIC_RESIZING
