@@ -4,8 +4,8 @@
 #
 # BALANCE_TEST_PCH: the test programs of balance_add_test compile with a precompiled header
 # (GoogleTest, Eigen's Core and Geometry, the standard headers the tests use most), built once
-# and reused by every test (REUSE_FROM): parsing those headers is about a third of a test
-# source's compile time. The header only adds includes: a test compiles the same code with it
+# and reused by every test (REUSE_FROM): parsing those headers was a fifth of a test source's
+# compile time (ASan stage: 76 -> 62 s of CPU for 7 test sources; the two headers 17 s). The header only adds includes: a test compiles the same code with it
 # or without it. GCC uses a precompiled header only where the macros it tests are defined the
 # same way, and wbc makes EIGEN_STACK_ALLOCATION_LIMIT public (it also decides which of Eigen's
 # temporaries go on the stack): so there are two, balance_test_pch for the tests that do not
