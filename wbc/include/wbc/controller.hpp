@@ -227,7 +227,7 @@ void init_input(const Model& model, ControllerInput& input);
                                               ControllerOutput& output);
 
 // CoM admittance matrix of eq. comAdmittanceMatrix for a contact at r (relative to the support
-// reference point), with rows in the order of the paper's derivation (see README).
+// reference point), with rows in the order of the paper's derivation (see wbc/README.md).
 [[nodiscard]] Eigen::Matrix3d com_admittance_matrix(const Vector3& contact_position_m,
                                                     double mass_kg, double gravity_mps2,
                                                     double gain);
