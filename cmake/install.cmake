@@ -61,11 +61,14 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/models/hrp4
         DESTINATION ${HRP4_BALANCE_DATA_DESTINATION}/models)
 install(PROGRAMS ${PROJECT_SOURCE_DIR}/scripts/plot-log.py
         DESTINATION ${HRP4_BALANCE_DATA_DESTINATION}/scripts)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/firmware/scenarios/
+        DESTINATION ${HRP4_BALANCE_DATA_DESTINATION}/scenarios FILES_MATCHING PATTERN "*.json")
 # The build tree's mirror (symbolic links to the sources): programs run from the build tree
 # find <build>/share/hrp4_balance as an installed program finds <prefix>/share/hrp4_balance.
 set(_mirror ${PROJECT_BINARY_DIR}/share/hrp4_balance)
 file(MAKE_DIRECTORY ${_mirror}/models ${_mirror}/scripts)
 file(CREATE_LINK ${PROJECT_SOURCE_DIR}/models/hrp4 ${_mirror}/models/hrp4 SYMBOLIC)
+file(CREATE_LINK ${PROJECT_SOURCE_DIR}/firmware/scenarios ${_mirror}/scenarios SYMBOLIC)
 file(CREATE_LINK ${PROJECT_SOURCE_DIR}/scripts/plot-log.py ${_mirror}/scripts/plot-log.py
      SYMBOLIC)
 

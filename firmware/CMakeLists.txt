@@ -46,6 +46,16 @@ if(TARGET sim_hal AND TARGET hrp4_description)
                         hrp4_description)
   rt_target_options(firmware_backend)
 
+  # firmware_scenario_file: the scenario files (JSON, nlohmann-json) read into a
+  # ScenarioScript at configure time; the shipped ones are scenarios/*.json, installed and
+  # mirrored under share/hrp4_balance/scenarios (cmake/install.cmake). Tool flags.
+  find_package(nlohmann_json 3.2 REQUIRED)
+  add_library(firmware_scenario_file src/scenario_file.cpp)
+  target_include_directories(firmware_scenario_file PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(firmware_scenario_file PUBLIC wbc balance hrp4_data_path
+                        PRIVATE nlohmann_json::nlohmann_json)
+  tool_target_options(firmware_scenario_file)
+
   # firmware_cli: the program's command line (parsed into a LoopConfig) and its JSON summary.
   # Not control-path code (run before / after the loop): tool flags.
   add_library(firmware_cli
@@ -53,7 +63,7 @@ if(TARGET sim_hal AND TARGET hrp4_description)
     src/summary_json.cpp
   )
   target_include_directories(firmware_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-  target_link_libraries(firmware_cli PUBLIC firmware_app)
+  target_link_libraries(firmware_cli PUBLIC firmware_app firmware_scenario_file)
   tool_target_options(firmware_cli)
 
   # The command-line program (argument parsing and file-system setup: tool flags). --plots runs

@@ -10,7 +10,7 @@ namespace firmware {
 LoopStatus SimBackend::create(const LoopConfig& config, const wbc::Model& model) {
   sim::SceneConfig scene;
   scene.urdf_path = hrp4::default_urdf_path();
-  scene.box.mass_kg = config.scenario == ScenarioId::kBoxPushLight ? 7.5 : 12.5;
+  scene.box.mass_kg = config.scenario.world.box_mass_kg;
   scene.servo.stiffness_per_effort_per_rad = config.servo_stiffness_per_effort;
   scene.table.top_z += config.table_top_offset_m;
   world_ = std::make_unique<sim::PhysicsWorld>();

@@ -9,16 +9,13 @@
 namespace firmware {
 namespace {
 
-struct ScenarioName {
-  ScenarioId id;
-  std::string_view name;
+// The paper's experiment numbers as aliases of the shipped scenario files.
+struct ScenarioAlias {
   std::string_view alias;
+  std::string_view name;
 };
-constexpr ScenarioName kScenarioNames[] = {
-    {ScenarioId::kHandForce, "force-regulation", "1"},
-    {ScenarioId::kBoxPush, "push-box", "2"},
-    {ScenarioId::kBoxPushLight, "push-light-box", "3"},
-};
+constexpr ScenarioAlias kScenarioAliases[] = {
+    {"1", "force-regulation"}, {"2", "push-box"}, {"3", "push-light-box"}};
 
 // The whole string is one finite number (strtod alone accepts "1x", "nan", "inf").
 bool parse_number(const std::string& s, double* out) {
@@ -59,20 +56,10 @@ const char* to_string(CliStatus status) {
   return "unknown";
 }
 
-const char* scenario_cli_name(ScenarioId id) {
-  for (const ScenarioName& s : kScenarioNames)
-    if (s.id == id) return s.name.data();
-  return "unknown";
-}
-
-bool parse_scenario_name(std::string_view name, ScenarioId* out) {
-  for (const ScenarioName& s : kScenarioNames) {
-    if (name == s.name || name == s.alias) {
-      *out = s.id;
-      return true;
-    }
-  }
-  return false;
+std::string_view resolve_scenario_alias(std::string_view name_or_path) {
+  for (const ScenarioAlias& a : kScenarioAliases)
+    if (name_or_path == a.alias) return a.name;
+  return name_or_path;
 }
 
 const char* backend_name(Backend backend) {
@@ -92,8 +79,9 @@ std::string usage_text() {
          "  --backend sim|can        HAL backend: the ODE simulation in this process (default)\n"
          "                           or the SocketCAN master (hal/can) on four buses\n"
          "  --can-ifaces \"A B C D\"  the CAN backend's interfaces (default vcan0 .. vcan3)\n"
-         "  --scenario NAME          force-regulation (1), push-box (2, default: 12.5 kg box),\n"
-         "                           push-light-box (3: 7.5 kg box)\n"
+         "  --scenario NAME|FILE     a shipped scenario: force-regulation (1), push-box (2,\n"
+         "                           default: 12.5 kg box), push-light-box (3: 7.5 kg box);\n"
+         "                           or a scenario file (a path with '/' or ending in .json)\n"
          "  --log DIR                log to DIR/<scenario>.csv, region snapshots next to it\n"
          "                           (default out/; a value ending in .csv is the file itself)\n"
          "  --plots                  after the run, plot the log into DIR "
@@ -115,6 +103,8 @@ std::string usage_text() {
 CliResult parse_cli(int argc, const char* const* argv, CliOptions& options) {
   bool log_is_file = false;
   std::string log_value;
+  std::string scenario_value = "push-box";
+  double admittance_mps_per_N = 0.0, com_admittance_gain = 0.0;  // 0: the scenario file's
   for (int i = 1; i < argc; ++i) {
     std::string flag = argv[i];
     std::string value;
@@ -187,8 +177,7 @@ CliResult parse_cli(int argc, const char* const* argv, CliOptions& options) {
         if (name.size() >= 16) return bad("an interface name is longer than IFNAMSIZ - 1");
       options.loop.can_interfaces = names;
     } else if (flag == "--scenario") {
-      if (!parse_scenario_name(value, &options.loop.scenario))
-        return bad("expected force-regulation, push-box, push-light-box (or 1, 2, 3)");
+      scenario_value = value;  // read after the flags (load_scenario)
     } else if (flag == "--log") {
       log_value = value;
       log_is_file = ends_with(value, ".csv");
@@ -213,13 +202,23 @@ CliResult parse_cli(int argc, const char* const* argv, CliOptions& options) {
     } else if (flag == "--com-admittance-gain") {
       double v = 0.0;
       if (!parse_number(value, &v) || !(v > 0.0)) return bad("expected a number > 0");
-      options.loop.scenario_settings.com_admittance_gain = v;
+      com_admittance_gain = v;
     } else {  // --admittance
       double v = 0.0;
       if (!parse_number(value, &v) || !(v > 0.0)) return bad("expected a number > 0 (m/s/N)");
-      options.loop.scenario_settings.admittance_mps_per_N = v;
+      admittance_mps_per_N = v;
     }
   }
+
+  // The scenario file, then the flags that override its settings.
+  if (const ScenarioFileResult r =
+          load_scenario(resolve_scenario_alias(scenario_value), options.loop.scenario);
+      r.status != ScenarioFileStatus::kOk)
+    return error(CliStatus::kBadValue, "--scenario '" + scenario_value + "': " + r.message);
+  if (admittance_mps_per_N > 0.0)
+    options.loop.scenario.settings.admittance_mps_per_N = admittance_mps_per_N;
+  if (com_admittance_gain > 0.0)
+    options.loop.scenario.settings.com_admittance_gain = com_admittance_gain;
 
   // The log's name depends on the scenario, which may come after --log.
   if (log_is_file) {
@@ -229,7 +228,7 @@ CliResult parse_cli(int argc, const char* const* argv, CliOptions& options) {
   } else {
     if (!log_value.empty()) options.log_dir = log_value;
     options.loop.log_path = (std::filesystem::path(options.log_dir) /
-                             (std::string(scenario_cli_name(options.loop.scenario)) + ".csv"))
+                             (std::string(options.loop.scenario.name.data()) + ".csv"))
                                 .string();
   }
   return {CliStatus::kOk, {}};

@@ -92,7 +92,7 @@ LoopStatus ControlLoop::start_log() {
   if (config_.log_path.empty()) return LoopStatus::kOk;
   log_ = std::make_unique<LogWriter>();
   LogHeader header;
-  header.scenario = to_string(config_.scenario);
+  header.scenario = config_.scenario.title.data();
   header.backend = backend_label(config_.backend);
   header.period_s = kPeriodS;
   header.phase_names = std::span<const std::string_view>(kPhaseNames.data(), kPhaseNames.size());

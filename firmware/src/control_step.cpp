@@ -37,10 +37,9 @@ LoopStatus ControlStep::configure(const wbc::Model& model, const wbc::SurfaceSet
   wbc::init_input(model, input_);
   wbc::init_data(model, kinematics_);
   wbc::init_data(model, measured_kinematics_);
-  ScenarioSettings scenario_settings = config.scenario_settings;
-  scenario_settings.com_admittance = config.com_admittance;
-  if (!configure_scenario(config.scenario, scenario_settings, surfaces, scenario_,
-                          scenario_surfaces_))
+  ScenarioScript script = config.scenario;
+  script.settings.com_admittance = config.com_admittance;
+  if (!configure_scenario(script, surfaces, scenario_, scenario_surfaces_))
     return LoopStatus::kModelError;
   if (!region_.configure(config)) return LoopStatus::kRegionError;
   return LoopStatus::kOk;

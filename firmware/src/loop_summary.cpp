@@ -112,7 +112,7 @@ void SummaryRecorder::finish(const ControlStep& step) {
 }
 
 void print_summary(const LoopSummary& s, const LoopConfig& config) {
-  std::printf("scenario      %s (region: %s)\n", to_string(config.scenario),
+  std::printf("scenario      %s (region: %s)\n", config.scenario.title.data(),
               config.region_mode == RegionMode::kWorker ? "worker" : "inline");
   std::printf("outcome       %s after %llu ticks (%.2f s)\n", to_string(s.outcome),
               static_cast<unsigned long long>(s.ticks), s.time_s);
@@ -153,10 +153,11 @@ void print_summary(const LoopSummary& s, const LoopConfig& config) {
                 static_cast<unsigned long long>(s.tick_cycles_max));
   else
     std::printf("tick counters none: %s\n", s.hw_counters_reason.c_str());
-  std::printf("region age    p50 %llu ticks, max %llu ticks; %d ticks older than the newest "
-              "due contact set\n",
-              static_cast<unsigned long long>(s.region_age_p50_ticks),
-              static_cast<unsigned long long>(s.region_age_max_ticks), s.region_stale_ticks);
+  std::printf(
+      "region age    p50 %llu ticks, max %llu ticks; %d ticks older than the newest "
+      "due contact set\n",
+      static_cast<unsigned long long>(s.region_age_p50_ticks),
+      static_cast<unsigned long long>(s.region_age_max_ticks), s.region_stale_ticks);
   if (config.region_mode == RegionMode::kInline)
     std::printf("region inline %d computations, max %.0f us\n", s.region_computations,
                 s.region_compute_max_us);

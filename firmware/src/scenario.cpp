@@ -12,38 +12,8 @@
 namespace firmware {
 namespace {
 
-struct Step {
-  Phase phase;
-  double duration_s;
-};
-
-constexpr Step kHandForce[] = {
-    {Phase::kStand, 1.0},       {Phase::kRightApproach, 2.5}, {Phase::kRightDescend, 1.0},
-    {Phase::kRightRampIn, 1.5}, {Phase::kRightHold, 1.0},     {Phase::kRightCosine, 4.0},
-    {Phase::kRightHold, 1.0},   {Phase::kRightRampOut, 1.0},  {Phase::kRightLeave, 1.5},
-    {Phase::kDone, 0.0},
-};
-constexpr Step kBoxPush[] = {
-    {Phase::kStand, 1.0},       {Phase::kRightApproach, 2.5}, {Phase::kRightDescend, 1.0},
-    {Phase::kRightRampIn, 1.5}, {Phase::kRightHold, 0.5},     {Phase::kLeftApproach, 2.5},
-    {Phase::kLeftDescend, 1.0}, {Phase::kLeftRampIn, 1.5},    {Phase::kLeftHold, 1.0},
-    {Phase::kPush, 3.0},        {Phase::kLeftHold, 1.0},      {Phase::kRecentre, 3.0},
-    {Phase::kLeftRampOut, 1.5}, {Phase::kLeftLeave, 1.5},     {Phase::kRightRampOut, 1.5},
-    {Phase::kRightLeave, 1.5},  {Phase::kDone, 0.0},
-};
-
-constexpr double kMoveSettle_s = 0.5;      // a move ends this long before its phase
 constexpr double kRampIn_s = 1.0;          // bound and target ramps
 constexpr double kApproachRiseLead = 2.5;  // approaches reach their height at 1/2.5 of the move
-
-const Step* sequence(ScenarioId id, int* count) {
-  if (id == ScenarioId::kHandForce) {
-    *count = static_cast<int>(std::size(kHandForce));
-    return kHandForce;
-  }
-  *count = static_cast<int>(std::size(kBoxPush));
-  return kBoxPush;
-}
 
 using detail::contact_of;
 using detail::find_contact;
@@ -152,9 +122,7 @@ constexpr HandScript kHandScripts[kHandCount] = {
 };
 
 double hand_force(const ScenarioState& st, int hand) {
-  if (hand == kLeft) return st.settings.box_force_N;
-  return st.id == ScenarioId::kHandForce ? st.settings.table_force_N
-                                         : st.settings.push_table_force_N;
+  return hand == kLeft ? st.settings.box_force_N : st.settings.right_hand_force_N;
 }
 
 // One tick of the current phase, as the hand actions see it.
@@ -405,8 +373,7 @@ void set_force_targets(ScenarioState& st, wbc::ControllerInput& in) {
 // current one.
 PhaseTick advance_phase(const wbc::SurfaceSet& surfaces, const ScenarioSurfaces& si, double t_s,
                         ScenarioState& st) {
-  int n = 0;
-  const Step* seq = sequence(st.id, &n);
+  const auto& seq = st.steps;
   if (!st.entered) {
     st.phase_start_s = t_s;
   } else if (seq[st.step].phase != Phase::kDone &&
@@ -444,32 +411,18 @@ const char* to_string(Phase phase) {
   return i < kPhaseNames.size() ? kPhaseNames[i].data() : "unknown";
 }
 
-const char* to_string(ScenarioId id) {
-  switch (id) {
-    case ScenarioId::kHandForce:
-      return "hand-force";
-    case ScenarioId::kBoxPush:
-      return "box-push-12.5kg";
-    case ScenarioId::kBoxPushLight:
-      return "box-push-7.5kg";
-  }
-  return "unknown";
-}
-
-double scenario_duration_s(ScenarioId id) {
-  int n = 0;
-  const Step* seq = sequence(id, &n);
+double scenario_duration_s(const ScenarioScript& script) {
   double t = 0.0;
-  for (int i = 0; i < n; ++i) t += seq[i].duration_s;
+  for (const ScenarioStep& step : script.steps) t += step.duration_s;
   return t;
 }
 
-bool configure_scenario(ScenarioId id, const ScenarioSettings& settings,
-                        const wbc::SurfaceSet& surfaces, ScenarioState& state,
-                        ScenarioSurfaces& si) {
+bool configure_scenario(const ScenarioScript& script, const wbc::SurfaceSet& surfaces,
+                        ScenarioState& state, ScenarioSurfaces& si) {
   state = ScenarioState{};
-  state.id = id;
-  state.settings = settings;
+  if (script.steps.empty() || script.steps.back().phase != Phase::kDone) return false;
+  state.steps = script.steps;
+  state.settings = script.settings;
   const char* names[kContactSlotCount] = {hrp4::kRightFootSurface, hrp4::kLeftFootSurface,
                                           hrp4::kRightHandSurface, hrp4::kLeftHandSurface};
   for (std::size_t i = 0; i < kContactSlotCount; ++i) {
@@ -502,9 +455,7 @@ void start_scenario(const wbc::SurfaceSet& surfaces, const ScenarioSurfaces& si,
 
 Phase current_phase(const ScenarioState& state) {
   if (state.safe) return state.safe_phase;
-  int n = 0;
-  const Step* seq = sequence(state.id, &n);
-  return seq[std::min(state.step, n - 1)].phase;
+  return state.steps[std::min(state.step, state.steps.size() - 1)].phase;
 }
 
 ScenarioEvents update_scenario(const wbc::Model& model, const wbc::Data& data,

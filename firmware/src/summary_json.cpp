@@ -164,7 +164,7 @@ const char* outcome_token(LoopStatus status) {
 std::string summary_json(const LoopSummary& s, const LoopConfig& c) {
   JsonWriter w;
   w.begin_object();
-  w.field_string("scenario", scenario_cli_name(c.scenario));
+  w.field_string("scenario", c.scenario.name.data());
   w.field_string("backend", backend_name(c.backend));
   w.field_string("outcome", outcome_token(s.outcome));
   w.field_bool("realtime", c.realtime);
@@ -227,10 +227,8 @@ std::string summary_json(const LoopSummary& s, const LoopConfig& c) {
   w.key("tick_counters");
   w.begin_object();
   w.field_string("status", s.hw_counters ? "ok" : s.hw_counters_reason);
-  w.field_measured("instructions_p50", static_cast<double>(s.tick_instructions_p50),
-                   s.hw_counters);
-  w.field_measured("instructions_max", static_cast<double>(s.tick_instructions_max),
-                   s.hw_counters);
+  w.field_measured("instructions_p50", static_cast<double>(s.tick_instructions_p50), s.hw_counters);
+  w.field_measured("instructions_max", static_cast<double>(s.tick_instructions_max), s.hw_counters);
   w.field_measured("cycles_p50", static_cast<double>(s.tick_cycles_p50), s.hw_counters);
   w.field_measured("cycles_max", static_cast<double>(s.tick_cycles_max), s.hw_counters);
   w.end_object();

@@ -22,30 +22,25 @@ int find_frame_task(const wbc::ControllerInput& in, int frame) {
 
 void remove_force_task(wbc::ControllerInput& in, int contact) {
   const int i = find_force_task(in, contact);
-  if (i < 0) return;
-  for (int k = i; k + 1 < in.force_tasks.size(); ++k) in.force_tasks[k] = in.force_tasks[k + 1];
-  in.force_tasks.pop_back();
+  (void)in.force_tasks.erase(i);  // false when absent (i = -1)
 }
 
 void remove_contact(wbc::ControllerInput& in, int frame) {
   const int c = find_contact(in, frame);
   if (c < 0) return;
   remove_force_task(in, c);
-  for (int k = c; k + 1 < in.contacts.size(); ++k) {
-    in.contacts[k] = in.contacts[k + 1];
+  // The measured forces (a plain array, indexed as the contacts) move down with them.
+  for (int k = c; k + 1 < in.contacts.size(); ++k)
     in.measured_forces_N[static_cast<std::size_t>(k)] =
         in.measured_forces_N[static_cast<std::size_t>(k + 1)];
-  }
-  in.contacts.pop_back();
+  (void)in.contacts.erase(c);
   for (int i = 0; i < in.force_tasks.size(); ++i)
     if (in.force_tasks[i].contact > c) --in.force_tasks[i].contact;
 }
 
 void remove_frame_task(wbc::ControllerInput& in, int frame) {
   const int i = find_frame_task(in, frame);
-  if (i < 0) return;
-  for (int k = i; k + 1 < in.frame_tasks.size(); ++k) in.frame_tasks[k] = in.frame_tasks[k + 1];
-  in.frame_tasks.pop_back();
+  (void)in.frame_tasks.erase(i);  // false when absent (i = -1)
 }
 
 wbc::ContactConstraint contact_of(const wbc::Surface& s, double friction) {

@@ -11,17 +11,23 @@ if(TARGET firmware_app)
   # Whole scenarios in closed loop with the simulator (tens of seconds each): not in the
   # sanitizer and cross stages of scripts/test.sh (label slow).
   # COST: seconds per test case on an idle machine (about 1 s per simulated second).
-  balance_add_test(test_scenario SOURCES test_scenario.cpp LIBS firmware_backend LABELS unit slow
+  balance_add_test(test_scenario SOURCES test_scenario.cpp LIBS firmware_backend
+    firmware_scenario_file LABELS unit slow
     COST 15)
   balance_add_test(test_box_push SOURCES test_box_push.cpp LIBS firmware_backend alloc_counter
+    firmware_scenario_file
     LABELS unit slow COST 25)
-  balance_add_test(test_faults SOURCES test_faults.cpp LIBS firmware_backend LABELS unit slow
+  balance_add_test(test_faults SOURCES test_faults.cpp LIBS firmware_backend
+    firmware_scenario_file LABELS unit slow
     COST 15)
 endif()
 
 # hrp4-controller's command line and JSON summary (firmware_cli).
 if(TARGET firmware_cli)
   balance_add_test(test_cli_options SOURCES test_cli_options.cpp LIBS firmware_cli LABELS unit)
+  # The scenario file reader against the shipped files (share/hrp4_balance/scenarios).
+  balance_add_test(test_scenario_file SOURCES test_scenario_file.cpp
+    LIBS firmware_scenario_file nlohmann_json::nlohmann_json LABELS unit)
   # Parsed back by nlohmann::json (independent, strict); it is also what balance-region uses.
   find_package(nlohmann_json 3.2 QUIET)
   if(nlohmann_json_FOUND)

@@ -11,6 +11,6 @@ endif()
 if(TARGET firmware_monitor AND TARGET firmware_app)
   balance_add_test(test_input_monitor_sim
     SOURCES test_input_monitor_sim.cpp
-    LIBS firmware_monitor firmware_backend
+    LIBS firmware_monitor firmware_backend firmware_scenario_file
     LABELS unit slow COST 10)
 endif()

@@ -18,6 +18,7 @@
 #include "balance/region_queries.hpp"
 #include "firmware/control_loop.hpp"
 #include "firmware/scenario.hpp"
+#include "firmware/scenario_file.hpp"
 #include "hrp4/hrp4.hpp"
 #include "test_log_csv.hpp"
 #include "test_loop_setup.hpp"
@@ -71,13 +72,13 @@ bool steady(Phase p) { return p == Phase::kRightHold || p == Phase::kLeftHold; }
 // Runs a box scenario to its end, collecting the ground-truth statistics; every tick is under
 // an allocation guard (the control thread's allocations; the worker and the log writer
 // allocate nothing either, their own tests check it).
-RunStats run_box(firmware::ScenarioId id, const std::string& log) {
+RunStats run_box(const char* scenario, const std::string& log) {
   RunStats r;
   firmware::test::LoopUnderTest loop;
   firmware::LoopConfig c;
-  c.scenario = id;
   c.log_path = log;
-  if (loop.configure(c) != LoopStatus::kOk || loop->activate() != LoopStatus::kOk) {
+  if (firmware::load_scenario(scenario, c.scenario).status != firmware::ScenarioFileStatus::kOk ||
+      loop.configure(c) != LoopStatus::kOk || loop->activate() != LoopStatus::kOk) {
     r.end = LoopStatus::kWrongState;
     return r;
   }
@@ -172,7 +173,7 @@ void expect_completed_upright(const RunStats& r) {
 // along x) moves the CoM along x and barely along y (the paper's figure 4).
 TEST(BoxPush, HeavyBoxIsPushed15cm) {
   const std::string log = temp_path("test_box_push_heavy.csv");
-  const RunStats r = run_box(firmware::ScenarioId::kBoxPush, log);
+  const RunStats r = run_box("push-box", log);
   expect_completed_upright(r);
   EXPECT_NEAR(r.box_end_x_m - r.box_start_x_m, kPushDistance_m, kPushTolerance_m);
   // Before the push the box holds: 26 N is below the static friction (0.24 x 12.5 x 9.81 N).
@@ -192,7 +193,7 @@ TEST(BoxPush, HeavyBoxIsPushed15cm) {
 // 0.24 x 7.5 x 9.81 = 17.7 N), as in the paper's figure 5; the robot still completes upright.
 TEST(BoxPush, LightBoxSlidesBeforeTheTarget) {
   const std::string log = temp_path("test_box_push_light.csv");
-  const RunStats r = run_box(firmware::ScenarioId::kBoxPushLight, log);
+  const RunStats r = run_box("push-light-box", log);
   expect_completed_upright(r);
   EXPECT_GT(r.box_x_before_push_m - r.box_start_x_m, 0.005);
   EXPECT_LT(r.max_left_force_before_push_N, 24.0);
@@ -212,7 +213,8 @@ TEST(BoxPush, WorkerRunsAreDeterministic) {
   int regions = 0;
   for (const std::string& p : paths) {
     firmware::LoopConfig c;
-    c.scenario = firmware::ScenarioId::kBoxPush;
+    EXPECT_EQ(firmware::load_scenario("push-box", c.scenario).status,
+              firmware::ScenarioFileStatus::kOk);
     c.duration_cap_s = 8.0;
     c.log_digits = 17;
     c.log_path = p;

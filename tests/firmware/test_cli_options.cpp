@@ -34,13 +34,13 @@ CliOptions parse_ok(const std::vector<std::string>& args) {
 TEST(CliOptions, Defaults) {
   const CliOptions o = parse_ok({});
   EXPECT_EQ(o.loop.backend, Backend::kSim);
-  EXPECT_EQ(o.loop.scenario, ScenarioId::kBoxPush);
+  EXPECT_STREQ(o.loop.scenario.name.data(), "push-box");
   EXPECT_FALSE(o.loop.realtime);
   EXPECT_TRUE(o.loop.com_admittance);
   EXPECT_EQ(o.loop.region_mode, RegionMode::kWorker);
   EXPECT_EQ(o.loop.duration_cap_s, 0.0);
   EXPECT_EQ(o.loop.servo_stiffness_per_effort, 100.0);
-  EXPECT_EQ(o.loop.scenario_settings.admittance_mps_per_N, ScenarioSettings{}.admittance_mps_per_N);
+  EXPECT_EQ(o.loop.scenario.settings.admittance_mps_per_N, 5e-4);  // the file's
   EXPECT_EQ(o.log_dir, "out");
   EXPECT_EQ(o.loop.log_path, "out/push-box.csv");
   EXPECT_FALSE(o.plots);
@@ -54,31 +54,46 @@ TEST(CliOptions, Backend) {
   EXPECT_EQ(parse_ok({"--backend", "can", "--backend", "sim"}).loop.backend, Backend::kSim);
 }
 
+// The shipped scenario files, by name or alias, and by path; the values are the paper's (its
+// section V: 50 N on the table alone, 37.5 N with a 12.5 kg or 7.5 kg box).
 TEST(CliOptions, ScenarioNamesAndAliases) {
   const struct {
     const char* arg;
-    ScenarioId id;
+    const char* name;
+    double box_mass_kg;
+    double right_force_N;
     const char* log;
   } cases[] = {
-      {"force-regulation", ScenarioId::kHandForce, "out/force-regulation.csv"},
-      {"1", ScenarioId::kHandForce, "out/force-regulation.csv"},
-      {"push-box", ScenarioId::kBoxPush, "out/push-box.csv"},
-      {"2", ScenarioId::kBoxPush, "out/push-box.csv"},
-      {"push-light-box", ScenarioId::kBoxPushLight, "out/push-light-box.csv"},
-      {"3", ScenarioId::kBoxPushLight, "out/push-light-box.csv"},
+      {"force-regulation", "force-regulation", 12.5, 50.0, "out/force-regulation.csv"},
+      {"1", "force-regulation", 12.5, 50.0, "out/force-regulation.csv"},
+      {"push-box", "push-box", 12.5, 37.5, "out/push-box.csv"},
+      {"2", "push-box", 12.5, 37.5, "out/push-box.csv"},
+      {"push-light-box", "push-light-box", 7.5, 37.5, "out/push-light-box.csv"},
+      {"3", "push-light-box", 7.5, 37.5, "out/push-light-box.csv"},
   };
   for (const auto& c : cases) {
     const CliOptions o = parse_ok({"--scenario", c.arg});
-    EXPECT_EQ(o.loop.scenario, c.id) << c.arg;
+    EXPECT_STREQ(o.loop.scenario.name.data(), c.name) << c.arg;
+    EXPECT_EQ(o.loop.scenario.world.box_mass_kg, c.box_mass_kg) << c.arg;
+    EXPECT_EQ(o.loop.scenario.settings.right_hand_force_N, c.right_force_N) << c.arg;
     EXPECT_EQ(o.loop.log_path, c.log) << c.arg;
-    EXPECT_EQ(parse_ok({std::string("--scenario=") + c.arg}).loop.scenario, c.id) << c.arg;
+    EXPECT_STREQ(parse_ok({std::string("--scenario=") + c.arg}).loop.scenario.name.data(), c.name)
+        << c.arg;
   }
-  EXPECT_STREQ(scenario_cli_name(ScenarioId::kHandForce), "force-regulation");
-  EXPECT_STREQ(scenario_cli_name(ScenarioId::kBoxPush), "push-box");
-  EXPECT_STREQ(scenario_cli_name(ScenarioId::kBoxPushLight), "push-light-box");
+  // A path to a file works as the shipped name does.
+  const CliOptions by_path =
+      parse_ok({"--scenario", scenario_file_path("push-light-box"), "--log", "d"});
+  EXPECT_STREQ(by_path.loop.scenario.name.data(), "push-light-box");
+  EXPECT_EQ(by_path.loop.log_path, "d/push-light-box.csv");
   // The last one given wins.
-  EXPECT_EQ(parse_ok({"--scenario", "1", "--scenario", "push-light-box"}).loop.scenario,
-            ScenarioId::kBoxPushLight);
+  EXPECT_EQ(
+      parse_ok({"--scenario", "1", "--scenario", "push-light-box"}).loop.scenario.world.box_mass_kg,
+      7.5);
+  // A file that does not exist: a bad value naming the path.
+  const Parsed missing = parse({"--scenario", "/nonexistent/s.json"});
+  EXPECT_EQ(missing.result.status, CliStatus::kBadValue);
+  EXPECT_NE(missing.result.message.find("/nonexistent/s.json: cannot open"), std::string::npos)
+      << missing.result.message;
 }
 
 TEST(CliOptions, LogDirectory) {
@@ -120,7 +135,13 @@ TEST(CliOptions, ValueFlags) {
   EXPECT_EQ(o.loop.region_mode, RegionMode::kInline);
   EXPECT_EQ(o.loop.duration_cap_s, 1.5);
   EXPECT_EQ(o.loop.servo_stiffness_per_effort, 250.0);
-  EXPECT_EQ(o.loop.scenario_settings.admittance_mps_per_N, 1e-3);
+  EXPECT_EQ(o.loop.scenario.settings.admittance_mps_per_N, 1e-3);
+  // --admittance overrides the file's value whichever order the flags come in.
+  EXPECT_EQ(parse_ok({"--admittance", "2e-3", "--scenario", "1"})
+                .loop.scenario.settings.admittance_mps_per_N,
+            2e-3);
+  EXPECT_EQ(parse_ok({"--com-admittance-gain", "3"}).loop.scenario.settings.com_admittance_gain,
+            3.0);
   EXPECT_EQ(parse_ok({"--region", "worker"}).loop.region_mode, RegionMode::kWorker);
   EXPECT_EQ(parse_ok({"--servo-kp-per-effort", "0"}).loop.servo_stiffness_per_effort, 0.0);
   EXPECT_EQ(parse_ok({"--duration-s=0.25"}).loop.duration_cap_s, 0.25);

@@ -13,6 +13,7 @@
 
 #include "firmware/control_loop.hpp"
 #include "firmware/scenario.hpp"
+#include "firmware/scenario_file.hpp"
 #include "hrp4/hrp4.hpp"
 #include "test_loop_setup.hpp"
 
@@ -103,7 +104,8 @@ FaultRun run_with_fault(const firmware::LoopConfig& config, int inject_tick,
 
 firmware::LoopConfig base_config() {
   firmware::LoopConfig c;
-  c.scenario = firmware::ScenarioId::kHandForce;
+  EXPECT_EQ(firmware::load_scenario("force-regulation", c.scenario).status,
+            firmware::ScenarioFileStatus::kOk);
   return c;
 }
 

@@ -17,6 +17,7 @@
 #include "firmware/control_loop.hpp"
 #include "firmware/input_monitor.hpp"
 #include "firmware/scenario.hpp"
+#include "firmware/scenario_file.hpp"
 #include "test_loop_setup.hpp"
 
 namespace {
@@ -32,7 +33,8 @@ constexpr const char* kSlotNames[4] = {"rf", "lf", "rh", "lh"};
 TEST(InputMonitorSim, HealthyHandForceRunRaisesNoFault) {
   firmware::test::LoopUnderTest loop;
   firmware::LoopConfig config;
-  config.scenario = firmware::ScenarioId::kHandForce;
+  ASSERT_EQ(firmware::load_scenario("force-regulation", config.scenario).status,
+            firmware::ScenarioFileStatus::kOk);
   config.duration_cap_s = 8.0;
   config.region_mode = firmware::RegionMode::kInline;
   ASSERT_EQ(loop.configure(config), LoopStatus::kOk);

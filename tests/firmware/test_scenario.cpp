@@ -16,6 +16,7 @@
 #include "balance/region_queries.hpp"
 #include "firmware/control_loop.hpp"
 #include "firmware/scenario.hpp"
+#include "firmware/scenario_file.hpp"
 #include "hrp4/hrp4.hpp"
 #include "test_log_csv.hpp"
 #include "test_loop_setup.hpp"
@@ -31,7 +32,8 @@ std::string temp_path(const char* name) {
 
 firmware::LoopConfig hand_force_config(const std::string& log) {
   firmware::LoopConfig c;
-  c.scenario = firmware::ScenarioId::kHandForce;
+  EXPECT_EQ(firmware::load_scenario("force-regulation", c.scenario).status,
+            firmware::ScenarioFileStatus::kOk);
   c.region_mode = firmware::RegionMode::kInline;
   c.log_path = log;
   return c;
@@ -45,9 +47,12 @@ constexpr double kForceRmsTolerance_N = 3.0;
 bool regulated_phase(Phase p) { return p == Phase::kRightHold || p == Phase::kRightCosine; }
 
 TEST(Scenario, DurationsAndPhases) {
-  EXPECT_NEAR(firmware::scenario_duration_s(firmware::ScenarioId::kHandForce), 14.5, 1e-12);
-  EXPECT_NEAR(firmware::scenario_duration_s(firmware::ScenarioId::kBoxPush), 25.5, 1e-12);
-  EXPECT_GT(firmware::scenario_duration_s(firmware::ScenarioId::kBoxPush), 20.0);
+  firmware::ScenarioScript hand, box;
+  ASSERT_EQ(firmware::load_scenario("force-regulation", hand).status,
+            firmware::ScenarioFileStatus::kOk);
+  ASSERT_EQ(firmware::load_scenario("push-box", box).status, firmware::ScenarioFileStatus::kOk);
+  EXPECT_NEAR(firmware::scenario_duration_s(hand), 14.5, 1e-12);
+  EXPECT_NEAR(firmware::scenario_duration_s(box), 25.5, 1e-12);
   EXPECT_EQ(firmware::smooth_step(-1.0), 0.0);
   EXPECT_EQ(firmware::smooth_step(2.0), 1.0);
   EXPECT_NEAR(firmware::smooth_step(0.5), 0.5, 1e-15);

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "firmware/scenario_file.hpp"
 #include "firmware/summary_json.hpp"
 
 namespace firmware {
@@ -108,7 +109,7 @@ LoopSummary known_summary() {
 
 TEST(SummaryJson, KnownValuesRoundTrip) {
   LoopConfig c;
-  c.scenario = ScenarioId::kHandForce;
+  ASSERT_EQ(load_scenario("force-regulation", c.scenario).status, ScenarioFileStatus::kOk);
   c.backend = Backend::kCan;
   c.realtime = true;
   c.com_admittance = false;
@@ -170,7 +171,7 @@ TEST(SummaryJson, UnmeasuredValuesAreNullAndNoFault) {
   const LoopConfig c;
   const json j = parse_strict(summary_json(s, c));
   for (const std::string& k : kRequiredKeys) EXPECT_TRUE(j.contains(k)) << k;
-  EXPECT_EQ(j["scenario"], "push-box");
+  EXPECT_EQ(j["scenario"], "");  // a default LoopConfig has read no scenario file
   EXPECT_EQ(j["backend"], "sim");
   EXPECT_EQ(j["outcome"], "ok");
   EXPECT_EQ(j["fell"], false);

@@ -8,6 +8,8 @@
 #                     models/hrp4/hrp4.urdf
 #   fuzz_rsdf         the RSDF surface loader (wbc/src/surfaces.cpp) against models/hrp4,
 #                     seeds corpus-rsdf/ and models/hrp4/hrp4.rsdf
+#   fuzz_scenario_file  the scenario file reader (firmware/src/scenario_file.cpp), seeds
+#                     corpus-scenario/ and firmware/scenarios/
 # Each run is bounded and deterministic (-runs, -seed=1) from its seeds, copied first to a
 # scratch directory so that the checked-in corpora are never modified (run_fuzzer.cmake).
 # Default run: ctest `fuzz_<name>` (label unit:fuzz), a short run. With -DBALANCE_FUZZ_LONG=ON
@@ -126,3 +128,15 @@ add_fuzzer(fuzz_rsdf
   LIBS ${BALANCE_FUZZ_TINYXML2}
   SEEDS ${CMAKE_CURRENT_SOURCE_DIR}/corpus-rsdf ${_src}/models/hrp4
   MAX_LEN 4096 SHORT_RUNS 20000)
+
+# The scenario file reader (firmware/src/scenario_file.cpp); the data-directory lookup it
+# names shipped files with comes along (models/src/data_dir.cpp). Seeds: corpus-scenario/
+# and the shipped firmware/scenarios/.
+file(GLOB _firmware_headers CONFIGURE_DEPENDS ${_src}/firmware/include/firmware/*.hpp)
+add_fuzzer(fuzz_scenario_file
+  SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_scenario_file.cpp
+          ${_src}/firmware/src/scenario_file.cpp ${_src}/models/src/data_dir.cpp
+  DEPENDS ${_firmware_headers} ${_wbc_headers} ${_balance_headers}
+  FLAGS ${_reader_flags} -I${_src}/firmware/include -I${_src}/models/include
+  SEEDS ${CMAKE_CURRENT_SOURCE_DIR}/corpus-scenario ${_src}/firmware/scenarios
+  MAX_LEN 8192 SHORT_RUNS 20000)

@@ -77,17 +77,18 @@ endif()
 # may rename, and only a new recording needs it.
 if(TARGET firmware_backend)
   add_executable(record_push_box EXCLUDE_FROM_ALL record_push_box.cpp)
-  target_link_libraries(record_push_box PRIVATE firmware_backend)
+  target_link_libraries(record_push_box PRIVATE firmware_backend firmware_scenario_file)
   tool_target_options(record_push_box)
   # The HAL stream of the push-box run (data/push_box_hal.rec) for control_tick, run by hand.
   add_executable(record_control_tick EXCLUDE_FROM_ALL record_control_tick.cpp)
-  target_link_libraries(record_control_tick PRIVATE firmware_backend)
+  target_link_libraries(record_control_tick PRIVATE firmware_backend firmware_scenario_file)
   tool_target_options(record_control_tick)
 endif()
 # One whole control tick (firmware::ControlStep::run) over the recorded HAL stream, replayed by
 # ReplayHal (no physics): links the step's library only, no backend.
 if(TARGET firmware_app)
-  timing_program(timing_control_tick SOURCES timing_control_tick.cpp LIBS firmware_app)
+  timing_program(timing_control_tick SOURCES timing_control_tick.cpp LIBS firmware_app
+    firmware_scenario_file)
   timing_case(control_tick timing_control_tick REPEAT 2 control_tick 200)
 endif()
 

@@ -9,6 +9,7 @@
 
 #include "firmware/backend_factory.hpp"
 #include "firmware/control_loop.hpp"
+#include "firmware/scenario_file.hpp"
 #include "recording_hal.hpp"
 
 int main(int argc, char** argv) {
@@ -17,7 +18,11 @@ int main(int argc, char** argv) {
     return 2;
   }
   firmware::LoopConfig config;
-  config.scenario = firmware::ScenarioId::kBoxPush;
+  if (const firmware::ScenarioFileResult r = firmware::load_scenario("push-box", config.scenario);
+      r.status != firmware::ScenarioFileStatus::kOk) {
+    std::fprintf(stderr, "%s\n", r.message.c_str());
+    return 2;
+  }
   config.region_mode = firmware::RegionMode::kInline;  // deterministic, no thread
   auto robot = std::make_unique<firmware::RobotModel>();
   firmware::BackendInstance backend;

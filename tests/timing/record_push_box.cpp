@@ -9,6 +9,7 @@
 #include "controller_input_codec.hpp"
 #include "firmware/backend_factory.hpp"
 #include "firmware/control_loop.hpp"
+#include "firmware/scenario_file.hpp"
 #include "recording.hpp"
 
 namespace {
@@ -24,7 +25,11 @@ int main(int argc, char** argv) {
     return 2;
   }
   firmware::LoopConfig config;
-  config.scenario = firmware::ScenarioId::kBoxPush;
+  if (const firmware::ScenarioFileResult r = firmware::load_scenario("push-box", config.scenario);
+      r.status != firmware::ScenarioFileStatus::kOk) {
+    std::fprintf(stderr, "%s\n", r.message.c_str());
+    return 2;
+  }
   auto robot = std::make_unique<firmware::RobotModel>();
   firmware::BackendInstance backend;
   firmware::ControlLoop loop;

@@ -20,6 +20,7 @@
 #include "callgrind_count.hpp"
 #include "firmware/control_step.hpp"
 #include "firmware/robot_model.hpp"
+#include "firmware/scenario_file.hpp"
 #include "recording.hpp"
 #include "replay_hal.hpp"
 
@@ -50,7 +51,11 @@ int main(int argc, char** argv) {
   if (ce < 0) return 1;
   // The recorder's configuration (record_control_tick.cpp).
   firmware::LoopConfig config;
-  config.scenario = firmware::ScenarioId::kBoxPush;
+  if (const firmware::ScenarioFileResult r = firmware::load_scenario("push-box", config.scenario);
+      r.status != firmware::ScenarioFileStatus::kOk) {
+    std::fprintf(stderr, "%s\n", r.message.c_str());
+    return 2;
+  }
   config.region_mode = firmware::RegionMode::kInline;
   auto robot = std::make_unique<firmware::RobotModel>();
   auto step = std::make_unique<firmware::ControlStep>();

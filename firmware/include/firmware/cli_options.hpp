@@ -1,14 +1,18 @@
 #pragma once
 // The hrp4-controller command line, parsed into a LoopConfig plus the options only the program
-// uses (plots, summary file). Pure: no printing, no file-system access; the caller reports.
+// uses (plots, summary file). No printing; the one file it reads is the scenario file
+// (scenario_file.hpp); the caller reports.
 //
-//   hrp4-controller [--backend sim|can] [--scenario force-regulation|push-box|push-light-box]
+//   hrp4-controller [--backend sim|can] [--scenario NAME|FILE]
 //                   [--log DIR] [--plots] [--summary FILE] [--realtime] [--region worker|inline]
 //                   [--duration-s S] [--servo-kp-per-effort K] [--admittance A]
 //                   [--no-com-admittance] [--bus-budget] [--help]
 //
 // Values follow the flag as the next argument or after '=' (--scenario=push-box). A flag given
-// twice keeps the last value. Scenario aliases: 1, 2, 3 (the paper's experiment numbers).
+// twice keeps the last value. --scenario: a shipped scenario's name (force-regulation,
+// push-box, push-light-box; aliases 1, 2, 3, the paper's experiment numbers) or a scenario
+// file's path; it is read after all flags, then --admittance and --com-admittance-gain
+// override its settings. A file that cannot be read or is bad is kBadValue naming its field.
 // --log DIR puts the log in DIR/<scenario>.csv (the region snapshots next to it, see
 // log_writer.hpp); a value ending in ".csv" is taken as the log file itself (the old form).
 #include <cstdint>
@@ -16,6 +20,7 @@
 #include <string_view>
 
 #include "firmware/loop_config.hpp"
+#include "firmware/scenario_file.hpp"
 
 namespace firmware {
 
@@ -47,10 +52,8 @@ struct CliResult {
 
 [[nodiscard]] std::string usage_text();
 
-// "force-regulation", "push-box", "push-light-box".
-[[nodiscard]] const char* scenario_cli_name(ScenarioId id);
-// The names above or the aliases 1, 2, 3; false otherwise.
-[[nodiscard]] bool parse_scenario_name(std::string_view name, ScenarioId* out);
+// "1", "2", "3" -> "force-regulation", "push-box", "push-light-box"; anything else unchanged.
+[[nodiscard]] std::string_view resolve_scenario_alias(std::string_view name_or_path);
 [[nodiscard]] const char* backend_name(Backend backend);
 
 }  // namespace firmware

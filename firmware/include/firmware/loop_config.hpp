@@ -35,7 +35,9 @@ enum class LoopStatus : uint8_t {
 [[nodiscard]] const char* to_string(LoopStatus status);
 
 struct LoopConfig {
-  ScenarioId scenario = ScenarioId::kBoxPush;
+  // The scenario (read from its file at configure time: scenario_file.hpp); a
+  // default-constructed one has no steps and is refused by configure (kModelError).
+  ScenarioScript scenario;
   Backend backend = Backend::kSim;
   // Pace the loop to the wall clock (absolute 5 ms deadlines, clock_nanosleep); otherwise the
   // simulation runs as fast as it can, in lock-step. Over CAN: the master's real-time cycling
@@ -49,7 +51,6 @@ struct LoopConfig {
   std::string log_path;         // empty: no log
   double duration_cap_s = 0.0;  // > 0: stop after this much controller time
   int log_digits = 9;           // significant digits in the CSV (17: exact)
-  ScenarioSettings scenario_settings;
   // Simulator: a saturated-P servo of Kp_j = this x effort_j N m/rad (see sim::ServoConfig);
   // 0 gives the rigid ODE motor.
   double servo_stiffness_per_effort = 100.0;

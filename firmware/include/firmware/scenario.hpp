@@ -1,17 +1,19 @@
 #pragma once
 // The paper's experiments (section V) as a fixed-size finite-state machine that edits the
 // controller's task set each tick: which contacts exist, their ramped normal-force bounds, the
-// force targets of the regulated hand contacts, and the frame tasks that move the palms.
+// force targets of the regulated hand contacts, and the frame tasks that move the palms. The
+// phase sequence, its durations and every setting come from a scenario file read at configure
+// time (scenario_file.hpp); the shipped ones (firmware/scenarios/) are:
 //
-//  1 right-hand force regulation: stand 1 s; right palm 5 cm above the table at (0.40, -0.30)
-//    facing down, down to the table, contact added (normal axis free, force bound 0 -> max and
-//    target 0 -> 50 N over 1 s), hold, cosine 50 -> 17 -> 50 N, ramp to 0 N, contact removed
-//    (a frame task holds the palm), the palm leaves upwards.
-//  2 box pushing (12.5 kg): the right palm on the table regulated to 37.5 N; the left palm on
+//  force-regulation: stand 1 s; right palm 5 cm above the table at (0.40, -0.30) facing down,
+//    down to the table, contact added (normal axis free, force bound 0 -> max and target
+//    0 -> 50 N over 1 s), hold, cosine 50 -> 17 -> 50 N, ramp to 0 N, contact removed (a frame
+//    task holds the palm), the palm leaves upwards.
+//  push-box (12.5 kg box): the right palm on the table regulated to 37.5 N; the left palm on
 //    the box side (0.40 ahead, 0.30 left, 0.85 high) regulated to 26 N; the box pushed 15 cm
 //    forward; the CoM brought back over the feet (the reach and the push leave it ahead of the
 //    toes, held by the hands); left then right contacts ramped to 0 N and removed.
-//  3 the same with a 7.5 kg box.
+//  push-light-box: the same with a 7.5 kg box.
 //
 // Pushing: the left contact's normal (surface z = -x world) becomes a constrained axis whose
 // reference velocity (world +x) follows a smooth-step of 15 cm; the admittance task on that
@@ -34,14 +36,13 @@
 #include <cstdint>
 #include <string_view>
 
+#include "balance/fixed_vector.hpp"
 #include "wbc/controller.hpp"
 #include "wbc/dynamics.hpp"
 #include "wbc/model.hpp"
 #include "wbc/surfaces.hpp"
 
 namespace firmware {
-
-enum class ScenarioId : uint8_t { kHandForce = 1, kBoxPush = 2, kBoxPushLight = 3 };
 
 enum class Phase : uint8_t {
   kStand,
@@ -73,56 +74,84 @@ inline constexpr std::array<std::string_view, kPhaseCount> kPhaseNames = {
     "push",         "recentre",       "left_ramp_out", "left_leave",    "right_ramp_out",
     "right_leave",  "done",           "safe_recentre", "safe_release",  "safe_hold"};
 [[nodiscard]] const char* to_string(Phase phase);
-[[nodiscard]] const char* to_string(ScenarioId id);
 
 // Hand indices (0 right, 1 left), as EstimatorState / Estimate::hand_contact_force_N.
+// Every value comes from the scenario file (scenario_file.hpp: one JSON key per field, all
+// required); the zeros here are only what a default-constructed struct holds.
 struct ScenarioSettings {
-  double table_height_m = 0.70;
-  double right_x_m = 0.40, right_y_m = -0.30;  // palm target on the table
-  double box_side_x_m = 0.40, box_y_m = 0.30, box_z_m = 0.85;
-  double approach_offset_m = 0.05;   // above the table / before the box side
-  double box_standoff_m = 0.0;       // the left descend ends at the box side with zero velocity
-                                     // (the real palm lags the command by ~1 cm under load, so a
-                                     // standoff leaves a gap the admittance closes only slowly)
-  double table_force_N = 50.0;       // scenario 1
-  double push_table_force_N = 37.5;  // scenarios 2 and 3
-  double cosine_min_force_N = 17.0;  // scenario 1
-  double cosine_period_s = 4.0;
-  double box_force_N = 26.0;
-  double push_distance_m = 0.15;
-  double push_duration_s = 2.5;
-  double bound_factor = 2.0;  // max normal-force bound = factor x the largest target
-  double friction = 0.5;      // palm contacts (the simulator's robot-table / robot-box mu)
-  double foot_friction = 0.7;
+  double table_height_m = 0.0;
+  double right_x_m = 0.0, right_y_m = 0.0;  // palm target on the table
+  double box_side_x_m = 0.0, box_y_m = 0.0, box_z_m = 0.0;
+  double approach_offset_m = 0.0;   // above the table / before the box side
+  double box_standoff_m = 0.0;      // where the left descend ends before the box side (the real
+                                    // palm lags the command by ~1 cm under load, so a standoff
+                                    // leaves a gap the admittance closes only slowly)
+  double right_hand_force_N = 0.0;  // the right hand's regulated force (on the table)
+  double cosine_min_force_N = 0.0;  // kRightCosine: target cosine right_hand_force_N -> this
+  double cosine_period_s = 0.0;
+  double box_force_N = 0.0;  // the left hand's regulated force (on the box)
+  double push_distance_m = 0.0;
+  double push_duration_s = 0.0;
+  double bound_factor = 0.0;  // max normal-force bound = factor x the largest target
+  double friction = 0.0;      // palm contacts (the simulator's robot-table / robot-box mu)
+  double foot_friction = 0.0;
   // Admittance of the regulated contacts (see wbc::ForceAdmittanceTask).
-  double admittance_mps_per_N = 5e-4;
+  double admittance_mps_per_N = 0.0;
   // The paper's CoM admittance task (wbc::ComAdmittanceTask) on the current regulated hand.
+  // com_admittance is not in the file: it is LoopConfig::com_admittance.
   bool com_admittance = true;
-  double com_admittance_gain = 1.0;  // k_ad
+  double com_admittance_gain = 0.0;  // k_ad
   // Push: feedback on the measured palm advance (1/s) and its velocity clamp (m/s).
-  double push_feedback_per_s = 2.0;
-  double push_max_velocity_mps = 0.15;
+  double push_feedback_per_s = 0.0;
+  double push_max_velocity_mps = 0.0;
   // Region of a ramp-out: force bound this far ahead of the ramp (covers the recompute period
   // and the worker's latency).
-  double ramp_out_region_lead_s = 0.2;
+  double ramp_out_region_lead_s = 0.0;
   // Recentring before the hands leave (box scenarios): the CoM goes from where the push left it
   // (well ahead of the toes, held by the hands) to above the feet centre, plus this offset
   // forward, in recentre_duration_s, then stays there.
-  double recentre_duration_s = 2.5;
-  double recentre_forward_offset_m = 0.02;
-  double recentre_stiffness = 10.0, recentre_damping = 6.3, recentre_weight = 1000.0;
+  double recentre_duration_s = 0.0;
+  double recentre_forward_offset_m = 0.0;
+  double recentre_stiffness = 0.0, recentre_damping = 0.0, recentre_weight = 0.0;
   // Safe mode: recentring and release durations.
-  double safe_recentre_s = 2.5, safe_release_s = 3.0;
+  double safe_recentre_s = 0.0, safe_release_s = 0.0;
   // ... and during the release the palms back off along their normal this far (position only:
   // the force sensors may be what failed).
-  double safe_retreat_m = 0.02;
+  double safe_retreat_m = 0.0;
   // ... and the hold lasts this long before the scenario reports done (the loop: kSafeStop).
-  double safe_hold_s = 1.0;
+  double safe_hold_s = 0.0;
   // Damping-only CoM task when neither the recentring nor the CoM admittance runs.
-  double com_damping_per_s = 10.0, com_damping_weight = 100.0;
+  double com_damping_per_s = 0.0, com_damping_weight = 0.0;
   // Frame tasks moving the palms.
-  double frame_stiffness = 200.0, frame_damping = 28.3;
-  double leave_distance_m = 0.10;
+  double frame_stiffness = 0.0, frame_damping = 0.0;
+  double leave_distance_m = 0.0;
+};
+
+// One phase of the script and how long it lasts.
+struct ScenarioStep {
+  Phase phase = Phase::kDone;
+  double duration_s = 0.0;
+};
+inline constexpr int kScenarioStepCapacity = 32;
+inline constexpr std::size_t kScenarioNameCapacity = 48;
+// A palm move (approach, descend, leave) ends this long before its phase, so those phases last
+// longer than this (the scenario reader checks it).
+inline constexpr double kMoveSettle_s = 0.5;
+
+// The simulated world the scenario is written for (the simulation backend builds it; the
+// controller never reads it).
+struct ScenarioWorld {
+  double box_mass_kg = 0.0;
+};
+
+// A whole scenario, as read from its file at configure time (scenario_file.hpp): the phase
+// sequence (ending with kDone, which the reader appends), the settings and the world.
+struct ScenarioScript {
+  std::array<char, kScenarioNameCapacity> name{};   // the file's "name" (push-box), for logs
+  std::array<char, kScenarioNameCapacity> title{};  // the log header and summary title
+  balance::FixedVector<ScenarioStep, kScenarioStepCapacity> steps;
+  ScenarioSettings settings;
+  ScenarioWorld world;
 };
 
 // What changed this tick (the loop schedules the region and the logs from it).
@@ -135,7 +164,7 @@ struct ScenarioEvents {
 
 struct ScenarioState {
   // Configure-time constants.
-  ScenarioId id = ScenarioId::kBoxPush;
+  balance::FixedVector<ScenarioStep, kScenarioStepCapacity> steps;  // ends with kDone
   ScenarioSettings settings;
   std::array<int, 4> surface_frames{-1, -1, -1, -1};  // ContactSlot order: rf, lf, rh, lh
   // Run state.
@@ -183,11 +212,10 @@ struct ScenarioSurfaces {
   std::array<int, 4> index{-1, -1, -1, -1};
 };
 
-// Configure time: resolves the surfaces, sets the foot contacts and the posture target
-// (= q, the posture at activation) in `input`. False when a surface is missing.
-[[nodiscard]] bool configure_scenario(ScenarioId id, const ScenarioSettings& settings,
-                                      const wbc::SurfaceSet& surfaces, ScenarioState& state,
-                                      ScenarioSurfaces& surface_index);
+// Configure time: copies the script's steps and settings and resolves the surfaces.
+// False when a surface is missing or the script has no kDone at its end.
+[[nodiscard]] bool configure_scenario(const ScenarioScript& script, const wbc::SurfaceSet& surfaces,
+                                      ScenarioState& state, ScenarioSurfaces& surface_index);
 void start_scenario(const wbc::SurfaceSet& surfaces, const ScenarioSurfaces& si,
                     ScenarioState& state, wbc::ControllerInput& input);
 
@@ -209,7 +237,7 @@ void enter_safe_mode(const wbc::Model& model, const wbc::Data& data,
 
 [[nodiscard]] Phase current_phase(const ScenarioState& state);
 // Total scripted duration (s).
-[[nodiscard]] double scenario_duration_s(ScenarioId id);
+[[nodiscard]] double scenario_duration_s(const ScenarioScript& script);
 
 // Smooth 0 -> 1 over [0, 1] (C1 smooth-step), clamped.
 [[nodiscard]] double smooth_step(double u);
