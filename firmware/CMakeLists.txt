@@ -24,6 +24,7 @@ if(TARGET sim_hal AND TARGET hrp4_description)
     src/scenario_com.cpp
     src/scenario_safe.cpp
     src/scenario.cpp
+    src/perturbation.cpp
     src/robot_model.cpp
     src/region_updater.cpp
     src/control_step.cpp

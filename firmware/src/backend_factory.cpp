@@ -1,11 +1,42 @@
 #include "firmware/backend_factory.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <vector>
 
 #include "hrp4/hrp4.hpp"
 
 namespace firmware {
+namespace {
+
+// The world part of a --perturb draw (perturbation.hpp) into the scene.
+void apply_perturbation(const Perturbation& p, sim::SceneConfig& scene) {
+  scene.box.mass_kg = p.box_mass_kg;
+  scene.contact.mu_box_table *= p.box_friction_scale;
+  scene.contact.mu_box_floor *= p.box_friction_scale;
+  // The table moves; the box stands on it and moves with it.
+  scene.table.top_z += p.table_dz_m;
+  scene.table.x_min += p.table_dx_m;
+  scene.table.x_max += p.table_dx_m;
+  scene.table.y_min += p.table_dy_m;
+  scene.table.y_max += p.table_dy_m;
+  scene.box.center_m += sim::Vector3(p.table_dx_m, p.table_dy_m, p.table_dz_m);
+  sim::SensorConfig& s = scene.sensors;
+  s.velocity_noise_rad_s = p.noise_scale * kNominalNoise.velocity_rad_s;
+  s.torque_noise_Nm = p.noise_scale * kNominalNoise.torque_Nm;
+  s.ft_force_noise_N = p.noise_scale * kNominalNoise.ft_force_N;
+  s.ft_torque_noise_Nm = p.noise_scale * kNominalNoise.ft_torque_Nm;
+  s.gyro_noise_rad_s = p.noise_scale * kNominalNoise.gyro_rad_s;
+  s.accel_noise_m_s2 = p.noise_scale * kNominalNoise.accel_m_s2;
+  s.seed = p.seed;
+  for (std::size_t i = 0; i < p.ft_bias_N.size() && i < s.ft_force_bias_N.size(); ++i)
+    s.ft_force_bias_N[i] = p.ft_bias_N[i];
+  for (std::size_t j = 0; j < p.encoder_offset_counts.size() && j < s.encoder_offset_counts.size();
+       ++j)
+    s.encoder_offset_counts[j] = p.encoder_offset_counts[j];
+}
+
+}  // namespace
 
 LoopStatus SimBackend::create(const LoopConfig& config, const wbc::Model& model) {
   sim::SceneConfig scene;
@@ -13,6 +44,8 @@ LoopStatus SimBackend::create(const LoopConfig& config, const wbc::Model& model)
   scene.box.mass_kg = config.scenario.world.box_mass_kg;
   scene.servo.stiffness_per_effort_per_rad = config.servo_stiffness_per_effort;
   scene.table.top_z += config.table_top_offset_m;
+  const Perturbation& p = config.perturbation;
+  if (p.enabled) apply_perturbation(p, scene);
   world_ = std::make_unique<sim::PhysicsWorld>();
   if (const sim::Status ss = world_->create(scene); ss != sim::Status::kOk) {
     std::fprintf(stderr, "physics world: %s\n", sim::to_string(ss));
@@ -34,6 +67,17 @@ LoopStatus SimBackend::create(const LoopConfig& config, const wbc::Model& model)
   sole_frames_ = {world_->frame_index(hrp4::kRightSole), world_->frame_index(hrp4::kLeftSole)};
   if (sole_frames_[0] < 0 || sole_frames_[1] < 0) return LoopStatus::kSimError;
   hal_ = std::make_unique<sim::SimRobotHal>(*world_);
+  if (p.enabled) {
+    hal_->set_sensor_latency(p.extra_latency_ticks > 0);
+    std::array<sim::SimRobotHal::Push, kPushCount> pushes;
+    for (std::size_t i = 0; i < pushes.size(); ++i) {
+      pushes[i].start_ns = std::llround(p.pushes[i].start_s * 1e9);
+      pushes[i].duration_ns = std::llround(p.pushes[i].duration_s * 1e9);
+      pushes[i].force_N = sim::Vector3(p.pushes[i].force_N[0], p.pushes[i].force_N[1], 0.0);
+    }
+    // The floating base: the URDF's root link, the world's frame 0.
+    if (!hal_->set_pushes(0, pushes.data(), kPushCount)) return LoopStatus::kSimError;
+  }
   return LoopStatus::kOk;
 }
 

@@ -95,6 +95,8 @@ std::string usage_text() {
          "  --admittance A           force admittance in m/s/N (A > 0, default 5e-4)\n"
          "  --no-com-admittance      without the CoM admittance task (paper, section IV-B)\n"
          "  --com-admittance-gain K  its k_ad (K > 0, default 1)\n"
+         "  --perturb SEED           a randomized world and hand targets drawn from SEED\n"
+         "                           (0 .. 2^63-1; ranges: firmware/perturbation.hpp)\n"
          "  --bus-budget             print the CAN buses' worst-case load per 5 ms cycle and exit\n"
          "  --help                   this text\n"
          "Exit code: 0 completed, 1 fault or failure, 2 bad arguments.\n";
@@ -105,6 +107,8 @@ CliResult parse_cli(int argc, const char* const* argv, CliOptions& options) {
   std::string log_value;
   std::string scenario_value = "push-box";
   double admittance_mps_per_N = 0.0, com_admittance_gain = 0.0;  // 0: the scenario file's
+  bool perturb = false;
+  uint64_t perturb_seed = 0;
   for (int i = 1; i < argc; ++i) {
     std::string flag = argv[i];
     std::string value;
@@ -138,7 +142,7 @@ CliResult parse_cli(int argc, const char* const* argv, CliOptions& options) {
                              flag == "--scenario" || flag == "--log" || flag == "--summary" ||
                              flag == "--region" || flag == "--duration-s" ||
                              flag == "--servo-kp-per-effort" || flag == "--admittance" ||
-                             flag == "--com-admittance-gain";
+                             flag == "--com-admittance-gain" || flag == "--perturb";
     if (!takes_value) {
       if (flag.rfind('-', 0) == 0)
         return error(CliStatus::kUnknownOption, "unknown option " + flag);
@@ -199,6 +203,15 @@ CliResult parse_cli(int argc, const char* const* argv, CliOptions& options) {
       double v = 0.0;
       if (!parse_number(value, &v) || !(v >= 0.0)) return bad("expected a number >= 0");
       options.loop.servo_stiffness_per_effort = v;
+    } else if (flag == "--perturb") {
+      char* end = nullptr;
+      errno = 0;
+      const unsigned long long seed = std::strtoull(value.c_str(), &end, 10);
+      if (value.find_first_not_of("0123456789") != std::string::npos || errno == ERANGE ||
+          end != value.c_str() + value.size() || seed > 9223372036854775807ULL)
+        return bad("expected an integer seed >= 0");
+      perturb = true;
+      perturb_seed = seed;
     } else if (flag == "--com-admittance-gain") {
       double v = 0.0;
       if (!parse_number(value, &v) || !(v > 0.0)) return bad("expected a number > 0");
@@ -219,6 +232,16 @@ CliResult parse_cli(int argc, const char* const* argv, CliOptions& options) {
     options.loop.scenario.settings.admittance_mps_per_N = admittance_mps_per_N;
   if (com_admittance_gain > 0.0)
     options.loop.scenario.settings.com_admittance_gain = com_admittance_gain;
+  if (perturb) {
+    // The world part goes to the backend; the hand targets move in the scenario's plan.
+    Perturbation& p = options.loop.perturbation;
+    p = draw_perturbation(perturb_seed, scenario_duration_s(options.loop.scenario));
+    ScenarioSettings& s = options.loop.scenario.settings;
+    s.right_x_m += p.right_target_dx_m;
+    s.right_y_m += p.right_target_dy_m;
+    s.box_y_m += p.left_target_dy_m;
+    s.box_z_m += p.left_target_dz_m;
+  }
 
   // The log's name depends on the scenario, which may come after --log.
   if (log_is_file) {

@@ -116,6 +116,23 @@ void print_summary(const LoopSummary& s, const LoopConfig& config) {
               config.region_mode == RegionMode::kWorker ? "worker" : "inline");
   std::printf("outcome       %s after %llu ticks (%.2f s)\n", to_string(s.outcome),
               static_cast<unsigned long long>(s.ticks), s.time_s);
+  if (const Perturbation& p = config.perturbation; p.enabled) {
+    std::printf(
+        "perturb       seed %llu: box %.2f kg, friction x%.3f; table dz %+.1f dx %+.1f dy %+.1f "
+        "mm; noise x%.2f; latency +%d tick\n",
+        static_cast<unsigned long long>(p.seed), p.box_mass_kg, p.box_friction_scale,
+        1e3 * p.table_dz_m, 1e3 * p.table_dx_m, 1e3 * p.table_dy_m, p.noise_scale,
+        p.extra_latency_ticks);
+    std::printf("perturb       targets right %+.1f %+.1f mm, left %+.1f %+.1f mm; FT z bias",
+                1e3 * p.right_target_dx_m, 1e3 * p.right_target_dy_m, 1e3 * p.left_target_dy_m,
+                1e3 * p.left_target_dz_m);
+    for (const auto& b : p.ft_bias_N) std::printf(" %+.2f", b[2]);
+    std::printf(" N\n");
+    for (const BasePush& push : p.pushes)
+      std::printf("perturb       push %.1f N at %.2f s for %.1f s (%+.1f, %+.1f N)\n",
+                  std::hypot(push.force_N[0], push.force_N[1]), push.start_s, push.duration_s,
+                  push.force_N[0], push.force_N[1]);
+  }
   if (s.outcome == LoopStatus::kHalFault)
     std::printf(
         "fault         device %s index %d reason %s at %.3f s (detail 0x%x); drives stopped "

@@ -32,6 +32,17 @@ class JsonWriter {
     out_ += depth_ == 0 ? "\n}" : "}";
     fresh_ = false;
   }
+  void begin_array() {
+    separator();
+    out_ += "[";
+    ++depth_;
+    fresh_ = true;
+  }
+  void end_array() {
+    --depth_;
+    out_ += "]";
+    fresh_ = false;
+  }
   void string(std::string_view s) {
     separator();
     quoted(s);
@@ -266,6 +277,49 @@ std::string summary_json(const LoopSummary& s, const LoopConfig& c) {
     w.null();
   }
   w.field_int("regions_late", s.regions_late);
+  // --perturb: the draw (perturbation.hpp), or null.
+  w.key("perturbation");
+  if (const Perturbation& p = c.perturbation; p.enabled) {
+    w.begin_object();
+    w.field_int("seed", static_cast<long long>(p.seed));
+    w.field("box_mass_kg", p.box_mass_kg);
+    w.field("box_friction_scale", p.box_friction_scale);
+    w.field("table_dz_m", p.table_dz_m);
+    w.field("table_dx_m", p.table_dx_m);
+    w.field("table_dy_m", p.table_dy_m);
+    w.field("noise_scale", p.noise_scale);
+    w.field_int("extra_latency_ticks", p.extra_latency_ticks);
+    w.key("ft_bias_N");
+    w.begin_array();
+    for (const auto& sensor : p.ft_bias_N) {
+      w.begin_array();
+      for (const double b : sensor) w.number(b);
+      w.end_array();
+    }
+    w.end_array();
+    w.key("encoder_offset_counts");
+    w.begin_array();
+    for (const int counts : p.encoder_offset_counts) w.integer(counts);
+    w.end_array();
+    w.key("pushes");
+    w.begin_array();
+    for (const BasePush& push : p.pushes) {
+      w.begin_object();
+      w.field("start_s", push.start_s);
+      w.field("duration_s", push.duration_s);
+      w.field("force_x_N", push.force_N[0]);
+      w.field("force_y_N", push.force_N[1]);
+      w.end_object();
+    }
+    w.end_array();
+    w.field("right_target_dx_m", p.right_target_dx_m);
+    w.field("right_target_dy_m", p.right_target_dy_m);
+    w.field("left_target_dy_m", p.left_target_dy_m);
+    w.field("left_target_dz_m", p.left_target_dz_m);
+    w.end_object();
+  } else {
+    w.null();
+  }
   w.end_object();
   w.out() += '\n';
   return std::move(w.out());

@@ -102,7 +102,9 @@ void PhysicsWorld::read_sensors(SensorReadings& out) {
                          ? 2.0 * M_PI / static_cast<double>(sc.encoder_counts_per_rev)
                          : 0.0;
   for (int j = 0; j < num_joints(); ++j) {
-    const double q = joint_position(j) + noise(sc.encoder_noise_rad);
+    double q = joint_position(j) + noise(sc.encoder_noise_rad);
+    if (const int offset = sc.encoder_offset_counts[static_cast<std::size_t>(j)]; offset != 0)
+      q += offset * res;
     out.position_rad[j] = res > 0.0 ? std::nearbyint(q / res) * res : q;
     out.velocity_rad_s[j] = joint_velocity(j) + noise(sc.velocity_noise_rad_s);
     out.torque_Nm[j] = joint_torque_[j] + noise(sc.torque_noise_Nm);
@@ -112,6 +114,10 @@ void PhysicsWorld::read_sensors(SensorReadings& out) {
     out.ft[i] = ft_true_[i];
     for (int k = 0; k < 3; ++k) {
       out.ft[i].force_N[k] += noise(sc.ft_force_noise_N);
+      if (const double bias =
+              sc.ft_force_bias_N[static_cast<std::size_t>(i)][static_cast<std::size_t>(k)];
+          bias != 0.0)
+        out.ft[i].force_N[k] += bias;
       out.ft[i].torque_Nm[k] += noise(sc.ft_torque_noise_Nm);
     }
   }

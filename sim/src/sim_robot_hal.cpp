@@ -1,10 +1,11 @@
 #include "sim/sim_robot_hal.hpp"
 
 #include <algorithm>
-#include <limits>
 #include <climits>
 #include <cmath>
+#include <limits>
 #include <span>
+#include <utility>
 
 namespace sim {
 
@@ -116,9 +117,43 @@ hal::HalStatus SimRobotHal::activate() {
 
 void SimRobotHal::sample_if_new() {
   const int64_t step = world_.step_count();
-  if (step == sample_step_) return;  // same instant: same sample, same stamps
-  world_.read_sensors(sample_);
-  sample_step_ = step;
+  if (!latent_) {
+    if (step == sample_step_) return;  // same instant: same sample, same stamps
+    world_.read_sensors(sample_);
+    sample_step_ = step;
+    return;
+  }
+  if (step == newest_step_) return;
+  world_.read_sensors(newest_);
+  if (newest_step_ < 0 || sample_step_ < 0) {  // nothing older yet: the first one is shown
+    sample_ = newest_;
+    sample_step_ = step;
+  } else {
+    std::swap(sample_, newest_);  // the held-back sample is shown, the fresh one held
+    std::swap(sample_step_, newest_step_);
+  }
+  newest_step_ = step;
+}
+
+bool SimRobotHal::set_pushes(int frame, const Push* pushes, int count) {
+  if (count < 0 || count > kMaxPushes || frame < 0) return false;
+  push_frame_ = frame;
+  push_count_ = count;
+  for (int i = 0; i < count; ++i) pushes_[idx(i)] = pushes[i];
+  return true;
+}
+
+void SimRobotHal::apply_pushes() {
+  const int64_t now = now_ns();
+  int active = -1;
+  for (int i = 0; i < push_count_; ++i) {
+    const Push& p = pushes_[idx(i)];
+    if (now >= p.start_ns && now < p.start_ns + p.duration_ns) active = i;
+  }
+  if (active == active_push_) return;
+  active_push_ = active;
+  const Vector3 force = active >= 0 ? pushes_[idx(active)].force_N : Vector3::Zero();
+  (void)world_.set_external_force(kPushSlot, push_frame_, Vector3::Zero(), force);
 }
 
 hal::HalStatus SimRobotHal::read(hal::Readings& r) {
@@ -259,6 +294,7 @@ hal::HalStatus SimRobotHal::wait_for_tick(int64_t deadline_ns) {
   if (deadline_ns < now)
     return st == hal::LifecycleState::kFault ? hal::HalStatus::kFault
                                              : hal::HalStatus::kDeadlineMiss;
+  if (push_count_ > 0) apply_pushes();
   // Up to the first substep boundary at or after the deadline.
   int64_t n = (deadline_ns - now + step_ns_ - 1) / step_ns_;
   while (n > 0) {
@@ -283,6 +319,7 @@ hal::HalStatus SimRobotHal::clear_fault() {
   if (lifecycle_.state() != hal::LifecycleState::kFault) return hal::HalStatus::kWrongState;
   if (world_.status() != Status::kOk || injected_cause_) return hal::HalStatus::kFault;
   sample_step_ = -1;  // the world may have been reset: resample
+  newest_step_ = -1;
   return lifecycle_.on_fault_cleared();
 }
 

@@ -22,6 +22,10 @@ if(TARGET firmware_app)
     COST 15)
 endif()
 
+if(TARGET firmware_app)
+  balance_add_test(test_perturbation SOURCES test_perturbation.cpp LIBS firmware_app LABELS unit)
+endif()
+
 # hrp4-controller's command line and JSON summary (firmware_cli).
 if(TARGET firmware_cli)
   balance_add_test(test_cli_options SOURCES test_cli_options.cpp LIBS firmware_cli LABELS unit)
@@ -72,6 +76,29 @@ if(TARGET hrp4-controller)
       CHECK ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_controller_summary.py
             ${work}/s.json --scenario force-regulation --ticks 200 --log-dir ${work} --plots)
   endif()
+  # Randomized worlds (--perturb, scripts/perturb-sweep.py for the full sweep): 3 seeds of each
+  # scenario, cut short after the first contact (force-regulation, 8 s) or the push
+  # (box scenarios, 16.5 s) to stay cheap; no fall, no QP failure, the CoM in the region,
+  # completed or a safe stop with its reason. Label closed-loop (about 2 CPU-minutes in all).
+  if(Python3_Interpreter_FOUND)
+    foreach(_scenario force-regulation push-box push-light-box)
+      set(_duration 16.5)
+      if(_scenario STREQUAL "force-regulation")
+        set(_duration 8)
+      endif()
+      foreach(_seed 1 2 3)
+        set(work ${CTRL_OUT}/perturb-${_scenario}-${_seed})
+        controller_cli_test(perturb_${_scenario}_${_seed} RC "0|1" WORK ${work}
+          ARGS --scenario ${_scenario} --perturb ${_seed} --duration-s ${_duration} --log ${work}
+               --summary ${work}/s.json
+          STDOUT "perturb +seed ${_seed}:"
+          CHECK ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_perturbed_run.py
+                ${work}/s.json --seed ${_seed})
+        set_tests_properties(cli_controller_perturb_${_scenario}_${_seed} PROPERTIES
+          LABELS closed-loop)
+      endforeach()
+    endforeach()
+  endif()
   controller_cli_test(backend_can RC 1 WORK ${CTRL_OUT}/can
     ARGS --backend can --scenario 1 --duration-s 1 --log ${CTRL_OUT}/can
     STDERR "HAL \\(can backend\\) configure: ")
@@ -82,6 +109,10 @@ if(TARGET hrp4-controller)
   controller_cli_test(unknown_flag RC 2 ARGS --scenario 1 --frobnicate
     STDERR "unknown option --frobnicate")
   controller_cli_test(bad_scenario RC 2 ARGS --scenario 4 STDERR "--scenario '4'")
+  controller_cli_test(bad_scenario_file RC 2
+    ARGS --scenario ${CMAKE_CURRENT_SOURCE_DIR}/../fuzz/corpus-scenario/negative-friction.json
+    STDERR "negative-friction.json: settings.friction: expected a number > 0")
+  controller_cli_test(bad_perturb_seed RC 2 ARGS --perturb -1 STDERR "--perturb '-1'")
   controller_cli_test(bad_number RC 2 ARGS --duration-s 1s STDERR "--duration-s '1s'")
   controller_cli_test(missing_value RC 2 ARGS --scenario 1 --log STDERR "--log needs a value")
   # Checked before the run: no wasted simulation.

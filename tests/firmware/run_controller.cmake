@@ -1,5 +1,5 @@
 # Runs hrp4-controller once and checks its command-line contract (like tests/cli/run_cli.cmake):
-#   cmake -DEXE=... -DARGS="a|b|c" -DEXPECT_RC=N [-DWORK_DIR=d] [-DSTDERR_REGEX=re]
+#   cmake -DEXE=... -DARGS="a|b|c" -DEXPECT_RC=N[|M] [-DWORK_DIR=d] [-DSTDERR_REGEX=re]
 #         [-DSTDOUT_REGEX=re] [-DCHECK="python|script|args..."] -P run_controller.cmake
 # WORK_DIR is emptied first. The exit code must be EXPECT_RC (a crash is not a number); with
 # exit code 2 (bad arguments) or a run that could not start, stdout is empty and stderr says
@@ -17,7 +17,9 @@ execute_process(COMMAND "${EXE}" ${args}
 
 set(report "command: ${EXE} ${args}\nexit: ${rc}\n--- stdout ---\n${out}\n--- stderr ---\n${err}")
 
-if(NOT "${rc}" STREQUAL "${EXPECT_RC}")
+# EXPECT_RC may list several codes: "0|1" (a perturbed run completes or stops safely).
+string(REPLACE "|" ";" expect_rcs "${EXPECT_RC}")
+if(NOT "${rc}" IN_LIST expect_rcs)
   message(FATAL_ERROR "expected exit code ${EXPECT_RC}\n${report}")
 endif()
 if(NOT rc EQUAL 0 AND NOT "${out}" MATCHES "^scenario ")

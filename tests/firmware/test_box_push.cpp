@@ -149,7 +149,7 @@ RunStats run_box(const char* scenario, const std::string& log) {
       "true steady force RMS right %.2f N left %.2f N; worst margin %.1f mm; base min %.3f m; "
       "slip %.2f mm; QP failures %d; allocations %zu; tick p50 %.0f p99 %.0f max %.0f us; "
       "left CoM admittance |vx| %.4f |vy| %.4f m/s summed over %d ticks; realtime %.2fx\n",
-      firmware::to_string(id), r.ticks, 1e3 * (r.box_end_x_m - r.box_start_x_m),
+      scenario, r.ticks, 1e3 * (r.box_end_x_m - r.box_start_x_m),
       1e3 * (r.box_x_before_push_m - r.box_start_x_m), r.max_left_force_before_push_N, r.rms(0),
       r.rms(1), 1e3 * r.worst_margin_m, r.min_base_z_m, 1e3 * r.max_slip_m, r.qp_failures,
       r.allocations, s.tick_p50_us, s.tick_p99_us, s.tick_max_us, r.left_admittance_abs_v[0],

@@ -96,6 +96,24 @@ TEST(CliOptions, ScenarioNamesAndAliases) {
       << missing.result.message;
 }
 
+// --perturb: the draw of the seed, its hand-target offsets added to the file's plan.
+TEST(CliOptions, Perturb) {
+  EXPECT_FALSE(parse_ok({}).loop.perturbation.enabled);
+  const CliOptions o = parse_ok({"--perturb", "12", "--scenario", "push-box"});
+  const CliOptions nominal = parse_ok({"--scenario", "push-box"});
+  const Perturbation& p = o.loop.perturbation;
+  EXPECT_TRUE(p.enabled);
+  EXPECT_EQ(p.seed, 12u);
+  EXPECT_EQ(o.loop.scenario.settings.right_x_m,
+            nominal.loop.scenario.settings.right_x_m + p.right_target_dx_m);
+  EXPECT_EQ(o.loop.scenario.settings.box_z_m,
+            nominal.loop.scenario.settings.box_z_m + p.left_target_dz_m);
+  // The table height the scenario believes stays the nominal one.
+  EXPECT_EQ(o.loop.scenario.settings.table_height_m, 0.70);
+  for (const char* bad : {"-1", "1.5", "x", "9223372036854775808", ""})
+    EXPECT_NE(parse({"--perturb", bad}).result.status, CliStatus::kOk) << bad;
+}
+
 TEST(CliOptions, LogDirectory) {
   // The file name follows the scenario, whichever order the flags come in.
   CliOptions o = parse_ok({"--log", "/tmp/runs", "--scenario", "force-regulation"});

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <string>
 
+#include "firmware/perturbation.hpp"
 #include "firmware/scenario.hpp"
 
 namespace firmware {
@@ -63,6 +64,9 @@ struct LoopConfig {
   // submitted (lock-step: the loop waits for it if the worker is late; realtime: it keeps
   // the previous region and counts a late one), so runs are reproducible bit for bit.
   int region_latency_ticks = 4;
+  // --perturb SEED: the world part is the simulation backend's (backend_factory.cpp); the
+  // controller part is already in `scenario` (the CLI applied it). Reported in the summary.
+  Perturbation perturbation;
 };
 
 }  // namespace firmware

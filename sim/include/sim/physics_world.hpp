@@ -116,6 +116,11 @@ struct SensorConfig {
   double gyro_noise_rad_s = 0.0;
   double accel_noise_m_s2 = 0.0;
   uint64_t seed = 0x5eed'0001ULL;
+  // Calibration errors: a constant offset of whole encoder counts per joint (world joint
+  // order; needs encoder_counts_per_rev > 0) and a constant bias on each FT force axis
+  // (sensor axes, SceneConfig::ft_sensor_frames order).
+  std::array<int, kMaxJoints> encoder_offset_counts{};
+  std::array<std::array<double, 3>, kMaxFtSensors> ft_force_bias_N{};
 };
 
 struct SceneConfig {

@@ -82,6 +82,23 @@ class SimRobotHal final : public hal::RobotHal {
   void inject_sensor_fault(SensorTarget target, int index, SensorFault fault,
                            double magnitude = 0.0);
 
+  // World perturbations (firmware's --perturb): read() presents the sample of the previous
+  // control period's instant (with its own, older stamps) instead of the current one; and
+  // horizontal pushes on a frame of the world (the base), each a constant world force over
+  // [start_ns, start_ns + duration_ns), applied from the wait_for_tick() that starts inside
+  // it (period granularity). Configure time; external force slot kPushSlot is used.
+  struct Push {
+    int64_t start_ns = 0;
+    int64_t duration_ns = 0;
+    Vector3 force_N = Vector3::Zero();
+  };
+  static constexpr int kMaxPushes = 4;
+  static constexpr int kPushSlot = kMaxExternalForces - 1;
+  void set_sensor_latency(bool one_period_late) { latent_ = one_period_late; }
+  // False (nothing changed) when more than kMaxPushes or a negative frame (a frame the world
+  // does not have makes the pushes no-ops: set_external_force refuses it).
+  [[nodiscard]] bool set_pushes(int frame, const Push* pushes, int count);
+
   [[nodiscard]] int64_t step_ns() const { return step_ns_; }
   [[nodiscard]] int64_t period_ns() const { return period_ns_; }
   [[nodiscard]] int joint_count() const { return joint_count_; }
@@ -112,6 +129,16 @@ class SimRobotHal final : public hal::RobotHal {
   // The current sample and the world step count it was taken at (-1: none).
   SensorReadings sample_;
   int64_t sample_step_ = -1;
+  // Sensor latency: the newest sample, held back one period, and the step it was taken at.
+  bool latent_ = false;
+  SensorReadings newest_;
+  int64_t newest_step_ = -1;
+  // Pushes.
+  int push_frame_ = -1;
+  int push_count_ = 0;
+  std::array<Push, kMaxPushes> pushes_{};
+  int active_push_ = -1;
+  void apply_pushes();
   bool injected_cause_ = false;
   // Injected sensor fault.
   SensorTarget fault_target_ = SensorTarget::kImu;
