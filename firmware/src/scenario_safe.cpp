@@ -2,6 +2,7 @@
 #include "scenario_safe.hpp"
 
 #include <algorithm>
+#include <array>
 
 #include "firmware/contact_slots.hpp"
 #include "firmware/scenario.hpp"
@@ -18,7 +19,28 @@ void enter_safe_mode(const wbc::Model& model, const wbc::Data& data,
   st.safe_phase = Phase::kSafeRecentre;
   st.safe_start_s = t_s;
   st.move_frame = -1;
+  // A palm that was moving free (approach, descent, leave) may be what hit something (a table
+  // higher or nearer than the plan believes): it is held where the encoders put it, lifted by
+  // safe_retreat_m, rather than left to the posture task, which would drag it back through
+  // the obstacle.
+  std::array<bool, kHandCount> free_moving{};
+  for (int h = 0; h < kHandCount; ++h) {
+    const int frame = st.surface_frames[hand_slot(h)];
+    free_moving[static_cast<std::size_t>(h)] =
+        detail::find_contact(in, frame) < 0 && detail::find_frame_task(in, frame) >= 0;
+  }
   in.frame_tasks.clear();
+  for (int h = 0; h < kHandCount; ++h) {
+    if (!free_moving[static_cast<std::size_t>(h)]) continue;
+    wbc::FrameTask task;
+    task.frame = st.surface_frames[hand_slot(h)];
+    task.target = wbc::frame_placement(model, data, task.frame);
+    task.target.translation() = measured.palm_m[static_cast<std::size_t>(h)];
+    task.target.translation().z() += st.settings.safe_retreat_m;
+    task.stiffness = st.settings.frame_stiffness;
+    task.damping = st.settings.frame_damping;
+    (void)in.frame_tasks.push_back(task);
+  }
   in.force_tasks.clear();
   in.com_admittance.enabled = false;
   // Hands in contact keep their place: every axis constrained, at rest.

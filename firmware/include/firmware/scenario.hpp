@@ -230,7 +230,8 @@ void start_scenario(const wbc::SurfaceSet& surfaces, const ScenarioSurfaces& si,
 // After a detected fault: the script stops and the safe behaviour starts at `t_s` (see
 // Phase::kSafe*): regulated hands stop regulating and keep their place, the CoM goes over the
 // feet (safe_recentre_s), then the hands' force bounds ramp to 0 (safe_release_s) and the
-// hand contacts are removed, the palms held by frame tasks. Idempotent.
+// hand contacts are removed, the palms held by frame tasks. A palm that was moving free (a
+// frame task, no contact) is held where the encoders put it, safe_retreat_m higher. Idempotent.
 void enter_safe_mode(const wbc::Model& model, const wbc::Data& data,
                      const ScenarioMeasurements& measured, double t_s, ScenarioState& state,
                      wbc::ControllerInput& input);
