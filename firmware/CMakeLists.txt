@@ -59,6 +59,7 @@ if(TARGET sim_hal AND TARGET hrp4_description)
     src/scenario_com.cpp
     src/scenario_safe.cpp
     src/scenario.cpp
+    src/perturbation.cpp
     src/robot_model.cpp
     src/region_updater.cpp
     src/control_step.cpp
@@ -81,17 +82,26 @@ if(TARGET sim_hal AND TARGET hrp4_description)
                         hrp4_description firmware_sim_robot)
   rt_target_options(firmware_backend)
 
+  # firmware_scenario_file: the scenario files (JSON, nlohmann-json) read into a
+  # ScenarioScript at configure time; the shipped ones are scenarios/*.json, installed and
+  # mirrored under share/hrp4_balance/scenarios (cmake/install.cmake). Tool flags.
+  find_package(nlohmann_json 3.2 REQUIRED)
+  add_library(firmware_scenario_file src/scenario_file.cpp)
+  target_include_directories(firmware_scenario_file PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(firmware_scenario_file PUBLIC wbc balance hrp4_data_path
+                        PRIVATE nlohmann_json::nlohmann_json)
+  tool_target_options(firmware_scenario_file)
+
   # firmware_cli: the program's command line (parsed into a LoopConfig, CLI11 through
   # program_cli) and its JSON summary. Not control-path code (run before / after the loop): tool
   # flags (exceptions: CLI11 and nlohmann-json throw).
   include(${PROJECT_SOURCE_DIR}/cli/program_cli.cmake)
-  find_package(nlohmann_json 3.2 REQUIRED)
   add_library(firmware_cli
     src/cli_options.cpp
     src/summary_json.cpp
   )
   target_include_directories(firmware_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-  target_link_libraries(firmware_cli PUBLIC firmware_app PRIVATE program_cli
+  target_link_libraries(firmware_cli PUBLIC firmware_app firmware_scenario_file PRIVATE program_cli
                         nlohmann_json::nlohmann_json)
   tool_target_options(firmware_cli)
 

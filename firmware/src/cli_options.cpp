@@ -9,16 +9,13 @@
 namespace firmware {
 namespace {
 
-struct ScenarioName {
-  ScenarioId id;
-  std::string_view name;
+// The paper's experiment numbers as aliases of the shipped scenario files.
+struct ScenarioAlias {
   std::string_view alias;
+  std::string_view name;
 };
-constexpr ScenarioName kScenarioNames[] = {
-    {ScenarioId::kHandForce, "force-regulation", "1"},
-    {ScenarioId::kBoxPush, "push-box", "2"},
-    {ScenarioId::kBoxPushLight, "push-light-box", "3"},
-};
+constexpr ScenarioAlias kScenarioAliases[] = {
+    {"1", "force-regulation"}, {"2", "push-box"}, {"3", "push-light-box"}};
 
 bool ends_with(std::string_view s, std::string_view suffix) {
   return s.size() >= suffix.size() && s.substr(s.size() - suffix.size()) == suffix;
@@ -55,11 +52,15 @@ constexpr const char* kFooter =
     "the safe behaviour, the summary is still written); 2 bad arguments (also an output place\n"
     "that cannot be created); 130 interrupted by SIGINT, 143 by SIGTERM.";
 
-// What the flags write besides `options` (the log's name depends on the scenario, which may
-// come after --log).
+// What the flags write besides `options`: the scenario is read after all flags (the log's name
+// depends on it, and --admittance, --com-admittance-gain and --perturb apply on top of it).
 struct Pending {
   std::string log_value;
   bool bus_budget = false;
+  std::string scenario = "push-box";
+  double admittance_mps_per_N = 0.0;  // 0: the scenario file's
+  double com_admittance_gain = 0.0;   // 0: the scenario file's
+  long long perturb_seed = -1;        // < 0: no --perturb
 };
 
 // The option table: one line per flag.
@@ -85,16 +86,16 @@ void declare(CLI::App& app, CliOptions& o, Pending& p) {
            "the robot folder DIR/<name>.urdf, .rsdf, .robot.xml with <name> the folder's name "
            "(default the bundled models/hrp4; also found under the data directory: jvrc1)",
            "DIR");
-  add_choice(app, "--scenario", l.scenario,
-             {{"force-regulation", ScenarioId::kHandForce},
-              {"push-box", ScenarioId::kBoxPush},
-              {"push-light-box", ScenarioId::kBoxPushLight},
-              {"1", ScenarioId::kHandForce},
-              {"2", ScenarioId::kBoxPush},
-              {"3", ScenarioId::kBoxPushLight}},
-             "force-regulation (1), push-box (2, default: 12.5 kg box), push-light-box (3: "
-             "7.5 kg box)",
-             {"force-regulation", "push-box", "push-light-box", "1", "2", "3"});
+  add_text(app, "--scenario", p.scenario,
+           "a shipped scenario (share/hrp4_balance/scenarios): force-regulation (1), push-box "
+           "(2, default: 12.5 kg box), push-light-box (3: 7.5 kg box); or a scenario file "
+           "(scenario_file.hpp)",
+           "NAME|FILE");
+  add_number(app, "--perturb", p.perturb_seed,
+             "a randomized world and hand targets drawn from SEED (ranges: "
+             "firmware/perturbation.hpp)",
+             non_negative())
+      ->type_name("SEED");
   add_text(app, "--log", p.log_value,
            "log to DIR/<scenario>.csv, region snapshots next to it (default out/)", "DIR");
   add_choice(app, "--log-format", l.log_format,
@@ -116,13 +117,13 @@ void declare(CLI::App& app, CliOptions& o, Pending& p) {
   add_number(app, "--servo-kp-per-effort", l.servo_stiffness_per_effort,
              "sim servo Kp_j = K x effort_j in 1/rad (0: rigid; default 100)", non_negative())
       ->type_name("K");
-  add_number(app, "--admittance", l.scenario_settings.admittance_mps_per_N,
-             "force admittance in m/s/N (default 5e-4)", positive())
+  add_number(app, "--admittance", p.admittance_mps_per_N,
+             "force admittance in m/s/N (default: the scenario file's, 5e-4)", positive())
       ->type_name("A");
   add_switch(app, "--no-com-admittance", l.com_admittance,
              "without the CoM admittance task (paper, section IV-B)", false);
-  add_number(app, "--com-admittance-gain", l.scenario_settings.com_admittance_gain,
-             "its k_ad (default 1)", positive())
+  add_number(app, "--com-admittance-gain", p.com_admittance_gain,
+             "its k_ad (default: the scenario file's, 1)", positive())
       ->type_name("K");
   add_number(app, "--table-top-offset", l.table_top_offset_m,
              "sim fault injection: the table top M m above its scripted height (a contact the "
@@ -171,20 +172,10 @@ const char* to_string(CliStatus status) {
   return "unknown";
 }
 
-const char* scenario_cli_name(ScenarioId id) {
-  for (const ScenarioName& s : kScenarioNames)
-    if (s.id == id) return s.name.data();
-  return "unknown";
-}
-
-bool parse_scenario_name(std::string_view name, ScenarioId* out) {
-  for (const ScenarioName& s : kScenarioNames) {
-    if (name == s.name || name == s.alias) {
-      *out = s.id;
-      return true;
-    }
-  }
-  return false;
+std::string_view resolve_scenario_alias(std::string_view name_or_path) {
+  for (const ScenarioAlias& a : kScenarioAliases)
+    if (name_or_path == a.alias) return a.name;
+  return name_or_path;
 }
 
 const char* backend_name(Backend backend) {
@@ -229,6 +220,21 @@ CliResult parse_cli(int argc, const char* const* argv, CliOptions& options) {
     return {CliStatus::kBadValue,
             "--log-format 'plotjuggler': --plots reads the annotated log (its metadata)"};
 
+  // The scenario file, then the flags that override its settings.
+  LoopConfig& l = options.loop;
+  if (const ScenarioFileResult r = load_scenario(resolve_scenario_alias(p.scenario), l.scenario);
+      r.status != ScenarioFileStatus::kOk)
+    return {CliStatus::kBadValue, "--scenario '" + p.scenario + "': " + r.message};
+  if (p.admittance_mps_per_N > 0.0)
+    l.scenario.settings.admittance_mps_per_N = p.admittance_mps_per_N;
+  if (p.com_admittance_gain > 0.0) l.scenario.settings.com_admittance_gain = p.com_admittance_gain;
+  if (p.perturb_seed >= 0) {
+    // The world part goes to the backend; the hand targets move in the scenario's plan.
+    l.perturbation =
+        draw_perturbation(static_cast<uint64_t>(p.perturb_seed), scenario_duration_s(l.scenario));
+    apply_perturbation_targets(l.perturbation, l.scenario.settings);
+  }
+
   if (ends_with(p.log_value, ".csv")) {
     const std::filesystem::path file(p.log_value);
     options.log_dir = file.has_parent_path() ? file.parent_path().string() : std::string(".");
@@ -236,7 +242,7 @@ CliResult parse_cli(int argc, const char* const* argv, CliOptions& options) {
   } else {
     if (!p.log_value.empty()) options.log_dir = p.log_value;
     options.loop.log_path = (std::filesystem::path(options.log_dir) /
-                             (std::string(scenario_cli_name(options.loop.scenario)) + ".csv"))
+                             (std::string(options.loop.scenario.name.data()) + ".csv"))
                                 .string();
   }
   return {CliStatus::kOk, {}};

@@ -264,7 +264,10 @@ int main(int argc, char** argv) {
                  robot->config.name.c_str());
     return 2;
   }
-  firmware::apply_robot_scene(*robot, config.scenario_settings);
+  // The robot's scene geometry replaces the scenario file's (robot_model.hpp); --perturb's
+  // hand-target offsets stay on top of it.
+  firmware::apply_robot_scene(*robot, config.scenario.settings);
+  firmware::apply_perturbation_targets(config.perturbation, config.scenario.settings);
   firmware::LoopStatus st = firmware::make_backend(config, *robot, backend);
   if (st == firmware::LoopStatus::kOk) {
     install_stop_handlers();

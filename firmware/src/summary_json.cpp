@@ -23,6 +23,38 @@ Json measured_int(Int v, bool is_measured) {
   return is_measured ? Json(v) : Json(nullptr);
 }
 
+// --perturb: the draw (perturbation.hpp), or null.
+Json perturbation_json(const Perturbation& p) {
+  if (!p.enabled) return nullptr;
+  Json j;
+  j["seed"] = p.seed;
+  j["box_mass_kg"] = number(p.box_mass_kg);
+  j["box_friction_scale"] = number(p.box_friction_scale);
+  j["table_dz_m"] = number(p.table_dz_m);
+  j["table_dx_m"] = number(p.table_dx_m);
+  j["table_dy_m"] = number(p.table_dy_m);
+  j["noise_scale"] = number(p.noise_scale);
+  j["extra_latency_ticks"] = p.extra_latency_ticks;
+  j["ft_bias_N"] = Json::array();
+  for (const auto& sensor : p.ft_bias_N) {
+    Json axes = Json::array();
+    for (const double b : sensor) axes.push_back(number(b));
+    j["ft_bias_N"].push_back(axes);
+  }
+  j["encoder_offset_counts"] = p.encoder_offset_counts;
+  j["pushes"] = Json::array();
+  for (const BasePush& push : p.pushes)
+    j["pushes"].push_back({{"start_s", number(push.start_s)},
+                           {"duration_s", number(push.duration_s)},
+                           {"force_x_N", number(push.force_N[0])},
+                           {"force_y_N", number(push.force_N[1])}});
+  j["right_target_dx_m"] = number(p.right_target_dx_m);
+  j["right_target_dy_m"] = number(p.right_target_dy_m);
+  j["left_target_dy_m"] = number(p.left_target_dy_m);
+  j["left_target_dz_m"] = number(p.left_target_dz_m);
+  return j;
+}
+
 }  // namespace
 
 const char* outcome_token(LoopStatus status) {
@@ -59,7 +91,7 @@ const char* outcome_token(LoopStatus status) {
 
 std::string summary_json(const LoopSummary& s, const LoopConfig& c) {
   Json j;
-  j["scenario"] = scenario_cli_name(c.scenario);
+  j["scenario"] = c.scenario.name.data();
   j["backend"] = backend_name(c.backend);
   j["outcome"] = outcome_token(s.outcome);
   j["realtime"] = c.realtime;
@@ -137,6 +169,7 @@ std::string summary_json(const LoopSummary& s, const LoopConfig& c) {
     j["detected_fault"] = nullptr;
   }
   j["regions_late"] = s.regions_late;
+  j["perturbation"] = perturbation_json(c.perturbation);
   // Invalid UTF-8 in a string (a log path) is replaced, not thrown on.
   return j.dump(2, ' ', false, Json::error_handler_t::replace) + '\n';
 }

@@ -19,7 +19,7 @@ endif()
 if(TARGET firmware_backend)
   # Run by hand to regenerate the data file (it runs the whole push-box simulation).
   add_executable(record_contact_sets EXCLUDE_FROM_ALL record_contact_sets.cpp)
-  target_link_libraries(record_contact_sets PRIVATE firmware_backend)
+  target_link_libraries(record_contact_sets PRIVATE firmware_backend firmware_scenario_file)
   tool_target_options(record_contact_sets)
 endif()
 

@@ -31,12 +31,13 @@ int main(int argc, char** argv) {
     return 2;
   }
   firmware::LoopConfig config;
-  config.scenario = firmware::ScenarioId::kBoxPush;
   auto robot = std::make_unique<firmware::RobotModel>();
   firmware::BackendInstance backend;
   firmware::ControlLoop loop;
-  if (firmware::load_robot_model(*robot) != firmware::LoopStatus::kOk ||
-      firmware::make_backend(config, robot->model, backend) != firmware::LoopStatus::kOk ||
+  if (firmware::load_scenario("push-box", config.scenario).status !=
+          firmware::ScenarioFileStatus::kOk ||
+      firmware::load_robot_model(*robot) != firmware::LoopStatus::kOk ||
+      firmware::make_backend(config, *robot, backend) != firmware::LoopStatus::kOk ||
       loop.configure(config, *robot, backend.ports()) != firmware::LoopStatus::kOk ||
       loop.activate() != firmware::LoopStatus::kOk) {
     std::fprintf(stderr, "the loop did not start\n");

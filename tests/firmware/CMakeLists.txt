@@ -11,18 +11,28 @@ if(TARGET firmware_app)
   # Whole scenarios in closed loop with the simulator (tens of seconds each): not in the
   # sanitizer and cross stages of scripts/test.sh (label slow).
   # COST: seconds per test case on an idle machine (about 1 s per simulated second).
-  balance_add_test(test_scenario SOURCES test_scenario.cpp LIBS firmware_backend sim_robot_fixture LABELS unit slow
+  balance_add_test(test_scenario SOURCES test_scenario.cpp LIBS firmware_backend sim_robot_fixture
+    firmware_scenario_file LABELS unit slow
     COST 15)
   balance_add_test(test_box_push SOURCES test_box_push.cpp LIBS firmware_backend alloc_counter
+    firmware_scenario_file
     LABELS unit slow COST 25)
-  balance_add_test(test_faults SOURCES test_faults.cpp LIBS firmware_backend LABELS unit slow
+  balance_add_test(test_faults SOURCES test_faults.cpp LIBS firmware_backend
+    firmware_scenario_file LABELS unit slow
     COST 15)
+endif()
+
+if(TARGET firmware_app)
+  balance_add_test(test_perturbation SOURCES test_perturbation.cpp LIBS firmware_app LABELS unit)
 endif()
 
 # hrp4-controller's command line and JSON summary (firmware_cli).
 if(TARGET firmware_cli)
   balance_add_test(test_cli_options SOURCES test_cli_options.cpp LIBS firmware_cli program_cli
     LABELS unit)
+  # The scenario file reader against the shipped files (share/hrp4_balance/scenarios).
+  balance_add_test(test_scenario_file SOURCES test_scenario_file.cpp
+    LIBS firmware_scenario_file nlohmann_json::nlohmann_json LABELS unit)
   # Parsed back by nlohmann::json (independent, strict); it is also what balance-region uses.
   find_package(nlohmann_json 3.2 QUIET)
   if(nlohmann_json_FOUND)
@@ -109,6 +119,29 @@ if(TARGET hrp4-controller)
             ${work}/s.json contact_lost)
     set_tests_properties(cli_controller_detected_fault PROPERTIES LABELS "cli;slow")
   endif()
+  # Randomized worlds (--perturb, scripts/perturb-sweep.py for the full sweep): 3 seeds of each
+  # scenario, cut short after the first contact (force-regulation, 8 s) or the push
+  # (box scenarios, 16.5 s) to stay cheap; no fall, no QP failure, the CoM in the region,
+  # completed or a safe stop with its reason. Label closed-loop (about 2 CPU-minutes in all).
+  if(Python3_Interpreter_FOUND)
+    foreach(_scenario force-regulation push-box push-light-box)
+      set(_duration 16.5)
+      if(_scenario STREQUAL "force-regulation")
+        set(_duration 8)
+      endif()
+      foreach(_seed 1 2 3)
+        set(work ${CTRL_OUT}/perturb-${_scenario}-${_seed})
+        controller_cli_test(perturb_${_scenario}_${_seed} RC "0|1" WORK ${work}
+          ARGS --scenario ${_scenario} --perturb ${_seed} --duration-s ${_duration} --log ${work}
+               --summary ${work}/s.json
+          STDOUT "perturb +seed ${_seed}:"
+          CHECK ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_perturbed_run.py
+                ${work}/s.json --seed ${_seed})
+        set_tests_properties(cli_controller_perturb_${_scenario}_${_seed} PROPERTIES
+          LABELS closed-loop)
+      endforeach()
+    endforeach()
+  endif()
   controller_cli_test(backend_can RC 1 WORK ${CTRL_OUT}/can
     ARGS --backend can --scenario 1 --duration-s 1 --log ${CTRL_OUT}/can
     STDERR "HAL \\(can backend\\) configure: ")
@@ -119,6 +152,10 @@ if(TARGET hrp4-controller)
   controller_cli_test(unknown_flag RC 2 ARGS --scenario 1 --frobnicate
     STDERR "unknown option --frobnicate")
   controller_cli_test(bad_scenario RC 2 ARGS --scenario 4 STDERR "--scenario '4'")
+  controller_cli_test(bad_scenario_file RC 2
+    ARGS --scenario ${CMAKE_CURRENT_SOURCE_DIR}/../fuzz/corpus-scenario/negative-friction.json
+    STDERR "negative-friction.json: settings.friction: expected a number > 0")
+  controller_cli_test(bad_perturb_seed RC 2 ARGS --perturb -1 STDERR "--perturb '-1'")
   controller_cli_test(bad_number RC 2 ARGS --duration-s 1s STDERR "--duration-s '1s'")
   controller_cli_test(missing_value RC 2 ARGS --scenario 1 --log STDERR "--log needs a value")
   controller_cli_test(version RC 0 ARGS --version STDOUT "^hrp4-controller ${PROJECT_VERSION}\n$")

@@ -18,6 +18,7 @@
 #include "balance/region_queries.hpp"
 #include "firmware/control_loop.hpp"
 #include "firmware/scenario.hpp"
+#include "firmware/scenario_file.hpp"
 #include "hrp4/hrp4.hpp"
 #include "test_log_csv.hpp"
 #include "test_loop_setup.hpp"
@@ -71,15 +72,16 @@ bool steady(Phase p) { return p == Phase::kRightHold || p == Phase::kLeftHold; }
 // Runs a box scenario to its end, collecting the ground-truth statistics; every tick is under
 // an allocation guard (the control thread's allocations; the worker and the log writer
 // allocate nothing either, their own tests check it).
-RunStats run_box(firmware::ScenarioId id, const std::string& log,
-                 const firmware::ScenarioSettings& settings = {}) {
+// box_force_N > 0 replaces the file's left-hand target.
+RunStats run_box(const char* scenario, const std::string& log, double box_force_N = 0.0) {
   RunStats r;
   firmware::test::LoopUnderTest loop;
   firmware::LoopConfig c;
-  c.scenario = id;
-  c.scenario_settings = settings;
   c.log_path = log;
-  if (loop.configure(c) != LoopStatus::kOk || loop->activate() != LoopStatus::kOk) {
+  const bool loaded =
+      firmware::load_scenario(scenario, c.scenario).status == firmware::ScenarioFileStatus::kOk;
+  if (box_force_N > 0.0) c.scenario.settings.box_force_N = box_force_N;
+  if (!loaded || loop.configure(c) != LoopStatus::kOk || loop->activate() != LoopStatus::kOk) {
     r.end = LoopStatus::kWrongState;
     return r;
   }
@@ -150,7 +152,7 @@ RunStats run_box(firmware::ScenarioId id, const std::string& log,
       "true steady force RMS right %.2f N left %.2f N; worst margin %.1f mm; base min %.3f m; "
       "slip %.2f mm; QP failures %d; allocations %zu; tick p50 %.0f p99 %.0f max %.0f us; "
       "left CoM admittance |vx| %.4f |vy| %.4f m/s summed over %d ticks; realtime %.2fx\n",
-      firmware::to_string(id), r.ticks, 1e3 * (r.box_end_x_m - r.box_start_x_m),
+      scenario, r.ticks, 1e3 * (r.box_end_x_m - r.box_start_x_m),
       1e3 * (r.box_x_before_push_m - r.box_start_x_m), r.max_left_force_before_push_N, r.rms(0),
       r.rms(1), 1e3 * r.worst_margin_m, r.min_base_z_m, 1e3 * r.max_slip_m, r.qp_failures,
       r.allocations, s.tick_p50_us, s.tick_p99_us, s.tick_max_us, r.left_admittance_abs_v[0],
@@ -174,7 +176,7 @@ void expect_completed_upright(const RunStats& r) {
 // along x) moves the CoM along x and barely along y (the paper's figure 4).
 TEST(BoxPush, HeavyBoxIsPushed15cm) {
   const std::string log = temp_path("test_box_push_heavy.csv");
-  const RunStats r = run_box(firmware::ScenarioId::kBoxPush, log);
+  const RunStats r = run_box("push-box", log);
   expect_completed_upright(r);
   EXPECT_NEAR(r.box_end_x_m - r.box_start_x_m, kPushDistance_m, kPushTolerance_m);
   // Before the push the box holds: 26 N is below the static friction (0.24 x 12.5 x 9.81 N).
@@ -195,7 +197,7 @@ TEST(BoxPush, HeavyBoxIsPushed15cm) {
 // push, moves 15 cm, and the steady forces track as in scenario 2.
 TEST(BoxPush, LightBoxHoldsItsScaledTarget) {
   const std::string log = temp_path("test_box_push_light_scaled.csv");
-  const RunStats r = run_box(firmware::ScenarioId::kBoxPushLight, log);
+  const RunStats r = run_box("push-light-box", log);
   expect_completed_upright(r);
   EXPECT_NEAR(r.box_end_x_m - r.box_start_x_m, kPushDistance_m, kPushTolerance_m);
   EXPECT_LT(std::abs(r.box_x_before_push_m - r.box_start_x_m), 0.002);
@@ -210,9 +212,7 @@ TEST(BoxPush, LightBoxHoldsItsScaledTarget) {
 // completes upright.
 TEST(BoxPush, LightBoxSlidesBeforeThePapersTarget) {
   const std::string log = temp_path("test_box_push_light.csv");
-  firmware::ScenarioSettings paper;
-  paper.light_box_force_N = 26.0;
-  const RunStats r = run_box(firmware::ScenarioId::kBoxPushLight, log, paper);
+  const RunStats r = run_box("push-light-box", log, 26.0);
   expect_completed_upright(r);
   EXPECT_GT(r.box_x_before_push_m - r.box_start_x_m, 0.005);
   EXPECT_LT(r.max_left_force_before_push_N, 24.0);
@@ -232,7 +232,8 @@ TEST(BoxPush, WorkerRunsAreDeterministic) {
   int regions = 0;
   for (const std::string& p : paths) {
     firmware::LoopConfig c;
-    c.scenario = firmware::ScenarioId::kBoxPush;
+    EXPECT_EQ(firmware::load_scenario("push-box", c.scenario).status,
+              firmware::ScenarioFileStatus::kOk);
     c.duration_cap_s = 8.0;
     c.log_digits = 17;
     c.log_path = p;
@@ -273,7 +274,8 @@ TEST(BoxPush, AutoModeComputesFittingRegionsInTheTick) {
                                          firmware::RegionMode::kInline};
   for (int k = 0; k < 2; ++k) {
     firmware::LoopConfig c;
-    c.scenario = firmware::ScenarioId::kBoxPush;
+    ASSERT_EQ(firmware::load_scenario("push-box", c.scenario).status,
+              firmware::ScenarioFileStatus::kOk);
     c.duration_cap_s = 5.5;
     c.log_digits = 17;
     c.log_path = paths[k];
@@ -299,7 +301,8 @@ TEST(BoxPush, AutoModeComputesFittingRegionsInTheTick) {
   }
   // No declaration fits a budget of 1 instruction: the worker's, with its latency.
   firmware::LoopConfig c;
-  c.scenario = firmware::ScenarioId::kBoxPush;
+  ASSERT_EQ(firmware::load_scenario("push-box", c.scenario).status,
+            firmware::ScenarioFileStatus::kOk);
   c.duration_cap_s = 5.5;
   c.region_mode = firmware::RegionMode::kAuto;
   c.region_inline_budget_instructions = 1;

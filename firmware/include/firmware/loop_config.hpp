@@ -7,6 +7,7 @@
 #include <string>
 
 #include "firmware/log_format.hpp"
+#include "firmware/perturbation.hpp"
 #include "firmware/scenario.hpp"
 
 namespace firmware {
@@ -45,7 +46,10 @@ struct LoopConfig {
   // The robot's folder (hrp4/robot_config.hpp: <name>.urdf, <name>.rsdf, <name>.robot.xml);
   // empty: the bundled HRP-4 (share/hrp4_balance/models/hrp4).
   std::string robot_dir;
-  ScenarioId scenario = ScenarioId::kBoxPush;
+  // The scenario (read from its file at configure time: scenario_file.hpp; main then applies
+  // the robot's scene on top, robot_model.hpp); a default-constructed one has no steps and is
+  // refused by configure (kModelError).
+  ScenarioScript scenario;
   Backend backend = Backend::kSim;
   // Pace the loop to the wall clock (absolute 5 ms deadlines, clock_nanosleep); otherwise the
   // simulation runs as fast as it can, in lock-step. Over CAN: the master's real-time cycling
@@ -60,7 +64,6 @@ struct LoopConfig {
   double duration_cap_s = 0.0;                   // > 0: stop after this much controller time
   int log_digits = 9;                            // significant digits in the CSV (17: exact)
   LogFormat log_format = LogFormat::kAnnotated;  // see log_format.hpp
-  ScenarioSettings scenario_settings;
   // Simulator: a saturated-P servo of Kp_j = this x effort_j N m/rad (see sim::ServoConfig);
   // 0 gives the rigid ODE motor.
   double servo_stiffness_per_effort = 100.0;
@@ -81,6 +84,9 @@ struct LoopConfig {
   // instruction per cycle at 1.6 GHz: 8.0 M) less 2.4 M for the rest of the tick (its counted
   // worst case without a region is 1.9 M, tests/timing/README.md).
   int64_t region_inline_budget_instructions = 5'600'000;
+  // --perturb SEED: the world part is the simulation backend's (backend_factory.cpp); the
+  // controller part is already in `scenario` (the CLI applied it). Reported in the summary.
+  Perturbation perturbation;
 };
 
 }  // namespace firmware

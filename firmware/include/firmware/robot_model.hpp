@@ -22,7 +22,9 @@ struct RobotModel {
 // "jvrc1"); empty: the bundled HRP-4.
 [[nodiscard]] LoopStatus load_robot_model(RobotModel& robot, const std::string& dir = {});
 
-// The scenario's scene placement for this robot (its config's <scene>) into `settings`.
+// The scenario's scene placement for this robot (its config's <scene>: table height, right palm
+// target, box side) into `settings`, over the scenario file's values (the robot file wins for
+// the scene geometry; the rest of the file's settings are kept).
 void apply_robot_scene(const RobotModel& robot, ScenarioSettings& settings);
 
 }  // namespace firmware
