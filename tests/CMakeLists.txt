@@ -96,12 +96,11 @@ if(NOT CMAKE_CROSSCOMPILING AND NOT BALANCE_SANITIZE)
 endif()
 # Source-size lint (label lint, < 1 s): no non-test source file in balance/ wbc/ hal/ sim/
 # firmware/ models/ python/ over 600 lines, no function over 120 (issue 14; a brace-counting
-# heuristic, scripts/check-source-size.py). firmware/src/cli_options.cpp is left out while its
-# parser is being rewritten (parse_cli: 122 lines).
+# heuristic, scripts/check-source-size.py).
 if(NOT CMAKE_CROSSCOMPILING)
   find_package(Python3 COMPONENTS Interpreter REQUIRED)
   add_test(NAME lint_source_size
     COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/check-source-size.py
-            ${PROJECT_SOURCE_DIR} --exclude firmware/src/cli_options.cpp)
+            ${PROJECT_SOURCE_DIR})
   set_tests_properties(lint_source_size PROPERTIES LABELS lint)
 endif()
