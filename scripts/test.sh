@@ -31,16 +31,17 @@ timed() {
 # documentation advises: the stage's build took 760 s of CPU against 1027 s at -O2, its tests
 # 279 s against 249 s) and its debug information is -g1 (line tables and function names: what
 # the sanitizers' stack traces print).
-# Every stage compiles its test programs with precompiled headers (BALANCE_TEST_PCH,
-# cmake/test_build_speed.cmake: the same code, less parsing).
+# The sanitizer stage compiles its test programs with precompiled headers (BALANCE_TEST_PCH,
+# cmake/test_build_speed.cmake: the same code, less parsing). Not the -O3 stages: with the
+# header precompiled, GCC 12 raises a false -Wstringop-overflow in tests/wbc/model at -O3.
 #     dir            ctest -L   ctest -LE    CMake options
-host=(build          ""         ""           -DCMAKE_BUILD_TYPE=Release -DBALANCE_TEST_PCH=ON)
+host=(build          ""         ""           -DCMAKE_BUILD_TYPE=Release)
 asan=(build-asan     "unit|cli" "slow|fuzz|noalloc" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBALANCE_TEST_PCH=ON
       "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG"
       -DBALANCE_SANITIZE=address,undefined -DBALANCE_BUILD_BENCH=OFF)
 # aarch64 with GCC's default there, FMA contraction (-ffp-contract=fast: what a robot's own
 # build gets; the QP's Givens rotations are guarded for it).
-aarch64=(build-aarch64 unit     slow         -DCMAKE_BUILD_TYPE=Release -DBALANCE_TEST_PCH=ON
+aarch64=(build-aarch64 unit     slow         -DCMAKE_BUILD_TYPE=Release
          -DCMAKE_TOOLCHAIN_FILE=toolchain/aarch64-linux-gnu.cmake -DBALANCE_FP_CONTRACT=fast
          -DBALANCE_BUILD_TOOLS=OFF
          -DWBC_BUILD_LOADERS=OFF -DBALANCE_ORACLE_TESTS=OFF -DBALANCE_BUILD_BENCH=OFF)
