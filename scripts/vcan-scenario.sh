@@ -39,7 +39,7 @@ if [ "${VCAN_CANDUMP:-1}" != 0 ] && command -v candump >/dev/null; then
   pids+=($!)
 fi
 # shellcheck disable=SC2086  # EMULATOR_ARGS: words on purpose (fault injection flags)
-"$build/sim/hrp4-joint-emulator" --can-ifaces "$ifaces" --scenario "$scenario" \
+"$build/firmware/hrp4-joint-emulator" --can-ifaces "$ifaces" --scenario "$scenario" \
   --summary "$out/emulator.json" ${EMULATOR_ARGS:-} &
 emu=$!
 pids+=($emu)

@@ -379,10 +379,11 @@ TEST(EmulatorOverVcan, FaultInjectionsShowOnTheBus) {
   }
   const std::string json = s.stop();
   ASSERT_FALSE(json.empty());
-  EXPECT_NE(json.find("\"dropped\": 1, \"duplicated\": 1, \"corrupted\": 1, \"delayed\": 1, "
-                      "\"flood_frames\": 20"),
-            std::string::npos)
-      << json;
+  // One injection of each kind (the summary is indented JSON: one key per line).
+  for (const char* key : {"\"dropped\": 1,", "\"duplicated\": 1,", "\"corrupted\": 1,",
+                          "\"delayed\": 1,", "\"flood_frames\": 20"}) {
+    EXPECT_NE(json.find(key), std::string::npos) << key << "\n" << json;
+  }
   EXPECT_NE(json.find("\"faults_raised\": 1,"), std::string::npos) << json;
 }
 
