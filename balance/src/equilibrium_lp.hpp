@@ -40,7 +40,7 @@ struct ScaledProblem {
   bool use_static = false;
 };
 
-// Fills sp from a checked problem. acceleration_override: use a single zero acceleration.
+// Fills sp from a checked problem. static_only: a single zero acceleration (w = -g / |g|).
 void scale_problem(const BalanceProblem& problem, bool static_only, ScaledProblem* sp);
 
 [[nodiscard]] inline bool needs_normal_row(const ScaledProblem& sp, int i) {
@@ -48,8 +48,8 @@ void scale_problem(const BalanceProblem& problem, bool static_only, ScaledProble
 }
 
 // Joint LP of the projection method: all accelerations' multipliers, then the 3 CoM columns.
-// Returns kOk; com_col receives the index of c_x (c_y, c_z follow). keep_basis: warm start
-// from the workspace's previous basis when the shape is unchanged.
+// Returns kOk or the first LP-builder error; com_col receives the index of c_x (c_y, c_z follow).
+// keep_basis: warm start from the workspace's previous basis when the shape is unchanged.
 [[nodiscard]] LpStatus build_joint_lp(const ScaledProblem& sp, LpWorkspace& ws, int* com_col,
                                       bool keep_basis = false);
 

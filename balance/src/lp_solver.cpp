@@ -138,8 +138,9 @@ StepResult pivot_entering(LpWorkspace& ws, const LpSettings& st, int q, int dir,
   }
 
   // Ratio test (Harris two-pass). Basic i moves by delta_i = -dir * alpha_i per unit step.
-  // Phase 1 lets an infeasible basic variable pass through its violated bound (it is limited
-  // only by its other bound), so the sum of infeasibilities never increases.
+  // Phase 1 stops an infeasible basic variable at the bound it violates (it becomes feasible
+  // there) and does not limit one moving away (ratio_bound), so the sum of infeasibilities
+  // never increases.
   const double tol = st.primal_tolerance;
   const double range_q = ws.upper[q] - ws.lower[q];  // inf for free / one-sided
   double t_relaxed = range_q;

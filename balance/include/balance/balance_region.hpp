@@ -13,7 +13,7 @@ namespace balance {
 struct BalanceData;  // workspace: LPs, hulls, polygons; sized from the compiled capacities
 
 // The workspace over caller memory, HPIPM style like every workspace here (lp_memsize /
-// lp_create, hull_memsize / hull_create): balance_data_memsize() bytes (about 20 MB), any
+// lp_create, hull_memsize / hull_create): balance_data_memsize() bytes (about 13 MB), any
 // alignment. Returns the workspace (inside the memory), nullptr if the memory is null or too
 // small. It needs no destruction: it ends with the memory.
 [[nodiscard]] std::size_t balance_data_memsize();
@@ -31,7 +31,7 @@ using BalanceDataPtr = std::unique_ptr<BalanceData, BalanceDataDeleter>;
 [[nodiscard]] ProblemCheck check_region_inputs(const BalanceProblem& problem, RegionMethod method);
 
 // kStaticPolygon ignores the accelerations (CoM acceleration zero), needs gravity along -z,
-// and clips the polygon by the x, y extent of the CoM bounds.
+// and clips the polygon by the projection of the CoM bounds on the x, y plane.
 [[nodiscard]] RegionStatus compute_region(const BalanceProblem& problem, RegionMethod method,
                                           const RegionSettings& settings, BalanceData& data,
                                           Region& out);

@@ -89,7 +89,7 @@ struct ConvexHull3 {
   int* removed_faces = nullptr;           // max_faces
   HullFace* removed_face_data = nullptr;  // max_faces
   int removed_count = 0;
-  int* new_faces = nullptr;  // max_faces, in horizon order (new_faces[k] is next to k +- 1)
+  int* new_faces = nullptr;  // max_faces + 2, in horizon order (new_faces[k] is next to k +- 1)
   int new_count = 0;
 
   // Planar facets, written by hull_facets() and valid until the hull changes. Facet k is made
@@ -112,9 +112,9 @@ struct ConvexHull3 {
   std::uint32_t* point_mark = nullptr;  // max_points
   std::uint32_t stamp = 0;
   int* queue = nullptr;          // 3 * max_faces + 3 (BFS, facet growth)
-  int* horizon_face = nullptr;   // max_faces: visible face owning horizon edge k
-  int* horizon_edge = nullptr;   // max_faces: edge index in that face
-  int* horizon_order = nullptr;  // max_faces: horizon edges in loop order
+  int* horizon_face = nullptr;   // max_faces + 2: visible face owning horizon edge k
+  int* horizon_edge = nullptr;   // max_faces + 2: edge index in that face
+  int* horizon_order = nullptr;  // max_faces + 2: horizon edges in loop order
   int horizon_count = 0;
   int* point_link = nullptr;    // max_points: horizon / boundary edge starting at a point
   int* point_degree = nullptr;  // max_points: boundary edges at a point (facets), face counts

@@ -9,8 +9,9 @@
 // and starts as the logical basis. Phase 1 minimises the sum of bound violations of the basic
 // variables (composite simplex), so a solve can start from ANY previous basis: when only the
 // costs changed the previous optimal basis stays primal feasible and phase 1 takes no pivot.
-// Anti-cycling: Harris two-pass ratio test with bounded shifts, and Bland's rule after a run
-// of degenerate pivots. The basis inverse is kept dense and refactorised periodically.
+// Anti-cycling: Harris two-pass ratio test (bounds relaxed by the primal tolerance, a negative
+// step taken as 0), and Bland's rule after a run of degenerate pivots. The basis inverse is kept
+// dense and refactorised periodically.
 //
 // Nothing here allocates or throws after lp_create().
 #include <cstddef>
