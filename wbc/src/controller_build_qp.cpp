@@ -359,11 +359,11 @@ int contact_of_frame(const ControllerInput& in, int frame) {
 }
 
 // The previous working set (laid out as `old`) in the new QP's rows and columns: a normal-force
-// row or an edge-weight bound follows its contact (dropped with it, or when its polygon changed),
-// a torque row shifts with the contact count, a balance row follows its plane (the same
-// half-space, exactly; dropped when the region changed or the plane left the selection).
-// Acceleration bounds keep their index. When nothing moved this is the identity: a tick without
-// layout change warm-starts exactly as before.
+// row or an edge-weight bound follows its contact (dropped with it; a bound also when the
+// contact's point count changed), a torque row shifts with the contact count, a balance row follows
+// its plane (the same half-space, exactly; dropped when the region changed or the plane left the
+// selection). Acceleration bounds keep their index. When nothing moved this is the identity: a tick
+// without layout change warm-starts exactly as before.
 void carry_working_set(const ControllerInput& in, const QpLayout& layout,
                        const ControllerData& data, int nv, const QpWarmLayout& old,
                        QpWorkspace& w) {

@@ -1,5 +1,5 @@
 #pragma once
-// Internal to wbc_loaders: the number and orientation syntax the URDF (urdf_loader.cpp) and
+// Internal to wbc_loaders: the number and orientation syntax the URDF (urdf_document.cpp) and
 // RSDF (surfaces.cpp) readers share. Configure time only.
 #include <Eigen/Geometry>
 #include <cmath>

@@ -4,13 +4,13 @@
 // Decision variables x = [qdd (nv); lambda], lambda >= 0 the weights of the linearised
 // friction-cone edges of every contact point (4 edges per point, n.g = 1 so the normal force
 // of a contact is the sum of its weights). Per cycle:
-//   constraints  floating-base dynamics (6 rows)           M_b qdd + h_b = sum J_b^T G lambda
-//                contact motion (per constrained axis)       J qdd + Jd qd = a_ref
-//                normal-force bounds (ramped by the caller)  fmin <= sum lambda <= fmax
-//                torque limits                               |M_j qdd + h_j - J_j^T G lambda| <=
-//                tau_max joint position / velocity dampers           bounds on qdd balance region
-//                planes with a velocity damper (nearest within the activation distance first) a .
-//                cdd <= (xi (d - ds)/(di - ds) - a . cd)/dt
+//   constraints  floating-base dynamics (6 rows)    M_b qdd + h_b = sum J_b^T G lambda
+//                contact motion (constrained axes)  J qdd + Jd qd = a_ref
+//                normal-force bounds (caller ramps) fmin <= sum lambda <= fmax
+//                torque limits                      |M_j qdd + h_j - J_j^T G lambda| <= tau_max
+//                joint position / velocity dampers  bounds on qdd
+//                balance region planes, damped      a . cdd <= (xi (d - ds)/(di - ds) - a . cd)/dt
+//                  (nearest within the activation distance first)
 //   tasks        posture, CoM (optional), frame poses, contact-force admittance (the surface
 //                moves along its normal in proportion to the force error), the paper's CoM
 //                admittance task (damping-only CoM velocity task, eq. comAdmittance1), force
@@ -19,7 +19,7 @@
 // position-controlled robot). If the QP fails, the output is the safe hold (status says why).
 //
 // Model/Data split: `const Model&` and `const ControllerSettings&` are built at configure time;
-// ControllerData is the workspace (several MB), laid over caller memory by
+// ControllerData is the workspace (about 1.6 MB), laid over caller memory by
 // controller_data_create() or owned by make_controller_data() (balance/workspace_memory.hpp).
 #include <Eigen/Core>
 #include <array>

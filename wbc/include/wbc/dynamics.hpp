@@ -17,7 +17,7 @@ enum class DynamicsStatus : uint8_t {
   kOk,
   kNanInput,       // a non-finite entry in q, v or a
   kBadSize,        // q / v / a do not have the model's sizes
-  kBadQuaternion,  // base orientation norm far from 1 (|n - 1| > 1e-6 is renormalised; > 1e-3
+  kBadQuaternion,  // base orientation norm far from 1 (always renormalised; |n - 1| > 1e-3
                    // rejected)
   kBadIndex,       // frame or joint index out of range
 };

@@ -110,9 +110,8 @@ struct QpWorkspace {
   int j_first[kQpMaxVariables] = {};
   int j_rows[kQpMaxVariables] = {};
   int l_first[kQpMaxVariables] = {};
-  int h_col_end[kQpMaxVariables] = {};
-  int support[kQpMaxVariables] = {};  // nonzero positions of a Householder vector  // rows >
-                                      // h_col_end[j] - 1 of column j of H are zero
+  int h_col_end[kQpMaxVariables] = {};  // rows >= h_col_end[j] of column j of H are zero
+  int support[kQpMaxVariables] = {};    // nonzero positions of a Householder vector
   // Initial working set (equalities + usable warm-start constraints) in processing order, and
   // the support width of each normal (the sort key).
   QpActiveConstraint initial[2 * kQpMaxEqualities + kQpMaxVariables];

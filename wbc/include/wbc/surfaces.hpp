@@ -16,7 +16,7 @@ inline constexpr int kMaxSurfacePoints = 8;
 // the environment applies on the robot (a sole's z points up, into the foot).
 struct Surface {
   Name name;
-  int frame = -1;  // model frame at the surface centre (created by the loader: "<name>")
+  int frame = -1;  // model frame at the surface origin (created by the loader: "<name>")
   balance::FixedVector<Eigen::Vector2d, kMaxSurfacePoints> points_m;  // polygon, surface frame
 };
 
