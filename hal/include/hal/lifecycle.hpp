@@ -10,7 +10,7 @@ class Lifecycle {
   [[nodiscard]] LifecycleState state() const { return state_; }
   [[nodiscard]] const Fault& fault() const { return fault_; }
 
-  // Each returns kOk and moves, or kWrongState and stays.
+  // Each returns kOk and moves, or kWrongState and stays (on_activated: kFault from Fault).
   [[nodiscard]] HalStatus on_configured();     // Unconfigured -> Inactive
   [[nodiscard]] HalStatus on_activated();      // Inactive -> Active
   [[nodiscard]] HalStatus on_deactivated();    // Active -> Inactive

@@ -20,9 +20,9 @@
 //  * read(): the last closed cycle's sample, stamped with the cycle's time (the same sample
 //    until the next cycle); kFault in kFault (readings untouched). Before any cycle after
 //    configure(): kOk with joints.count = 0 and every sensor invalid.
-//  * write(): hal::check_commands with the joints' limits; the targets (counts), velocity and
-//    torque offsets (per mille) take effect at the next cycle. Conversion failure (e.g. a torque
-//    offset beyond the wire's range): kBadCommand, nothing applied.
+//  * write(): hal::check_commands with the joints' limits; the targets (counts), velocity
+//    (counts/s) and torque (per mille) offsets take effect at the next cycle. Conversion
+//    failure (e.g. a torque offset beyond the wire's range): kBadCommand, nothing applied.
 //  * Clock: lock-step: cycles x period since configure() (like the simulation); real time:
 //    CLOCK_MONOTONIC (a cycle's sample is stamped when its SYNC was sent).
 //  * Joints not named by the controller: their drives (expected unless
