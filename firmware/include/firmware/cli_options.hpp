@@ -3,7 +3,8 @@
 // uses (plots, summary file). No printing; the one file it reads is the scenario file
 // (scenario_file.hpp); the caller reports.
 //
-//   hrp4-controller [--backend sim|can] [--robot DIR] [--scenario NAME|FILE] [--perturb SEED]
+//   hrp4-controller [--backend sim|can] [--can-ifaces "A B C D"] [--robot DIR]
+//                   [--scenario NAME|FILE] [--perturb SEED]
 //                   [--log DIR] [--log-format annotated|plotjuggler] [--plots]
 //                   [--summary FILE] [--realtime] [--region worker|inline|auto]
 //                   [--duration-s S] [--servo-kp-per-effort K] [--admittance A]

@@ -40,7 +40,7 @@ struct StepTimes {
 };
 
 struct StepResult {
-  bool hal_fault = false;  // read or write refused: the step stopped there
+  bool hal_fault = false;  // read refused or write answered kFault: the step stopped there
   // kOk / kNoFootContact: a new estimate; otherwise the previous estimate stays (the input
   // monitor reports such readings: NaN, invalid, stale, bad IMU).
   EstimatorStatus estimator = EstimatorStatus::kOk;

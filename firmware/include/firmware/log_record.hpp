@@ -38,18 +38,19 @@ struct LogRecord {
   double command_com_m[3];            // CoM of the command state (the one the planes bound)
   double com_velocity_mps[3];         // estimated CoM velocity
   double com_target_velocity_mps[3];  // CoM admittance task's target velocity
-  // Balance region in use this tick (computed by the region thread).
+  // Balance region in use this tick (from the worker thread, or computed in the tick).
   uint16_t region_faces;
   uint16_t region_vertices;
   uint32_t region_sequence;  // increments each time a new region is adopted
-  double region_margin_m;    // signed distance of the CoM to the region boundary, > 0 inside
+  double region_margin_m;    // signed margin of the command CoM in the region, > 0 inside
   // Whole-body QP and controller outcome (the enums' underlying values).
   uint8_t qp_status;
   uint16_t qp_iterations;
   uint16_t qp_active_set;
   uint8_t controller_status;
-  // Compute time of this tick's parts, microseconds (region: the loop's share, i.e. fetching
-  // the latest region and building its constraint; the region itself runs on its own thread).
+  // Compute time of this tick's parts, microseconds (region: RegionUpdater::update, i.e.
+  // building the contact set's problem and submitting / adopting the worker's region, plus the
+  // computation itself when the region is computed in the tick: inline, auto).
   double estimate_us;
   double region_us;
   double qp_us;  // QP build + solve

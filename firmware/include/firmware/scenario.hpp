@@ -186,7 +186,7 @@ struct ScenarioState {
   std::array<double, 2> target_force_N{};
   std::array<bool, 2> regulated{};
   // Hands whose force bound ramps out: the max normal-force bound their region uses (the
-  // ramp's bound ramp_out_region_lead_s ahead); infinity when no ramp-out.
+  // ramp's bound ramp_out_region_lead_s ahead); kNoBound (1e300) when no ramp-out.
   std::array<double, 2> hand_region_bound_N{kNoBound, kNoBound};
   static constexpr double kNoBound = 1e300;
   // Safe mode (enter_safe_mode): the time it started and the hands' bounds when it did.
