@@ -11,7 +11,7 @@ target_include_directories(hal PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_D
 target_link_libraries(hal PUBLIC Eigen3::Eigen)
 rt_target_options(hal)
 
-# The CAN backend (issue 5): the CANopen / CiA 402 protocol (pure encode / decode, state
+# The CAN backend: the CANopen / CiA 402 protocol (pure encode / decode, state
 # machines, bus layout and budget) and the SocketCAN bus and master. Each part in its own file.
 include(${CMAKE_CURRENT_SOURCE_DIR}/can_protocol.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/socketcan.cmake)

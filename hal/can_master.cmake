@@ -1,4 +1,4 @@
-# hal_can_master: the CAN backend of the HAL (issue 5): hal::can::CanRobotHal over four SocketCAN
+# hal_can_master: the CAN backend of the HAL: hal::can::CanRobotHal over four SocketCAN
 # buses, CANopen / CiA 402 cyclic synchronous position, with its pure parts (per-cycle
 # freshness, heartbeat consumer, SDO client, SI <-> wire conversions) in their own files.
 add_library(hal_can_master

@@ -1,4 +1,4 @@
-# The SocketCAN bus layer (issue 5): one non-blocking CAN_RAW / CAN FD socket per bus, frame
+# The SocketCAN bus layer: one non-blocking CAN_RAW / CAN FD socket per bus, frame
 # conversions, error-frame decoding and the fixed-capacity frame queues. Depends on nothing of
 # ours and links nothing but libc.
 # batch_io: sendmmsg / recvmmsg, one system call per bus and direction (~80 us each under

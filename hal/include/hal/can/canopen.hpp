@@ -109,7 +109,7 @@ enum class NmtState : uint8_t {
 
 // ---- SYNC (COB-ID 0x080, 1 byte: counter 1..240) ---------------------------------------------
 
-// Synchronous counter overflow value (object 0x1019), as fixed by the protocol decisions.
+// Synchronous counter overflow value (object 0x1019), as fixed by hal/can/PROTOCOL.md.
 inline constexpr uint8_t kSyncCounterOverflow = 240;
 
 [[nodiscard]] constexpr bool is_valid_sync_counter(int counter) {

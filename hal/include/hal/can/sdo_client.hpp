@@ -1,6 +1,6 @@
 #pragma once
 // The master's expedited SDO client (one transfer at a time per node) and the configuration
-// plan each node gets before NMT start (the cycle spec's step 3). Pure: the caller sends the
+// plan each node gets before NMT start (hal/can/PROTOCOL.md, SDO). Pure: the caller sends the
 // request frame, feeds what arrives and enforces the timeout.
 #include <cstdint>
 #include <span>
@@ -67,7 +67,7 @@ struct DriveSdoParams {
 inline constexpr int kDriveSdoPlanLength = 7;
 inline constexpr int kSensorSdoPlanLength = 1;
 
-// The drive's downloads in the order the spec gives (rated torque, software limits min / max,
+// The drive's downloads in this order (rated torque, software limits min / max,
 // following error window, producer heartbeat, consumer heartbeat, modes of operation = CSP).
 // Returns the count written, or -1 when `out` is too small or the node id is invalid.
 [[nodiscard]] int drive_sdo_plan(const DriveSdoParams& params, std::span<SdoRequest> out);
