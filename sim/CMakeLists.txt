@@ -30,6 +30,6 @@ target_include_directories(sim_hal PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOUR
 target_link_libraries(sim_hal PUBLIC hal sim_physics)
 rt_target_options(sim_hal)
 
-# The emulated HRP-4 CAN nodes (issue 5): joint drives, force-torque and IMU nodes on the bus,
+# The emulated HRP-4 CAN nodes: joint drives, force-torque and IMU nodes on the bus,
 # with this physics behind them. In its own file.
 include(${CMAKE_CURRENT_SOURCE_DIR}/can_emulator.cmake)

@@ -1,4 +1,4 @@
-# The emulated HRP-4 CAN nodes (issue 5). sim_can_emulator: the pure node logic (CiA 402 drives,
+# The emulated HRP-4 CAN nodes. sim_can_emulator: the pure node logic (CiA 402 drives,
 # FT / IMU nodes, the node set on the four buses with the physics behind it, fault injection),
 # frames in / frames out, no sockets. The executable that runs it on four SocketCAN interfaces,
 # hrp4-joint-emulator, is built in firmware/ (it reads the URDF with wbc's reader).

@@ -1,6 +1,6 @@
 // Stepping of the ODE world: reset, commands, servos, contacts, the substep and its checks.
-// Construction (create(): the URDF tree into ODE bodies) is physics_world_build.cpp; the
-// sensors and the ground truth are physics_world_sensors.cpp.
+// Construction (create(): the robot description's tree into ODE bodies) is
+// physics_world_build.cpp; the sensors and the ground truth are physics_world_sensors.cpp.
 #include "sim/physics_world.hpp"
 
 #include <ode/ode.h>

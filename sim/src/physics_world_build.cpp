@@ -48,7 +48,7 @@ struct Piece {
 
 // Cuts a link's equivalent uniform box (principal axes of `inertia`, one along `n`) by the plane
 // through `p` with normal `n`; `near` gets the part on the side of `origin`. Fractions are
-// clamped to [2 %, 98 %] so that both ODE bodies keep a mass.
+// clamped to [2 %, 98 %] so that neither piece is empty.
 bool split_box(double m, const Vector3& com, const Matrix3& inertia, const Vector3& p,
                const Vector3& n, const Vector3& origin, Piece& near, Piece& far) {
   if (m <= 0.0) return false;

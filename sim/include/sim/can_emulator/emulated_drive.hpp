@@ -1,6 +1,6 @@
 #pragma once
-// One emulated CiA 402 joint drive in cyclic synchronous position mode (hal/can/PROTOCOL.md,
-// /tmp/cycle_spec.md): NMT + SDO server + RPDO1 latch at SYNC + the CiA 402 state machine
+// One emulated CiA 402 joint drive in cyclic synchronous position mode (hal/can/PROTOCOL.md):
+// NMT + SDO server + RPDO1 latch at SYNC + the CiA 402 state machine
 // (hal/can/cia402.hpp) + software position limits + following error + TPDO1 feedback + EMCY.
 // Pure logic: the caller feeds frames and the physics sample, and gets frames in its queue and a
 // servo set-point for the next physics step. No allocation, no exceptions.

@@ -1,7 +1,7 @@
 #pragma once
-// The emulated HRP-4 node set (issue 5): the 34 CiA 402 joint drives, the four force-torque
+// The emulated HRP-4 node set: the 34 CiA 402 joint drives, the four force-torque
 // sensor nodes and the IMU node on the four buses of hal/can/bus_layout.hpp, with a
-// sim::PhysicsWorld behind them, lock-step on SYNC (/tmp/cycle_spec.md):
+// sim::PhysicsWorld behind them, lock-step on SYNC (hal/can/PROTOCOL.md, "One control cycle"):
 //   on_frame() for every received frame (NMT, SDO, RPDO1, heartbeat, SYNC; answers go out at
 //   once), and when SYNC has arrived on all four buses (cycle_due()), run_cycle(): every drive
 //   latches its RPDO1 for the bus's counter k and applies it, the physics advances one period

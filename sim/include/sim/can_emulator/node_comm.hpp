@@ -14,11 +14,11 @@ namespace sim::canemu {
 using hal::can::CanFrame;
 using hal::can::FrameQueue;
 
-// CiA 402 error code "reference limit" (target outside the software position limits). Not among
-// the hal::can::kEmcy* constants yet.
+// CiA 402 error code "reference limit" (target outside the software position limits): the
+// emulator's own, not one of the hal::can::kEmcy* constants.
 inline constexpr uint16_t kEmcyPositionLimit = 0x8612;
 
-inline constexpr int64_t kCyclePeriod_ms = 5;  // one SYNC period (proto_decisions.md)
+inline constexpr int64_t kCyclePeriod_ms = 5;  // one SYNC period (hal/can/PROTOCOL.md)
 
 // One object value as the SDO server sees it.
 enum class ObjectType : uint8_t { kU8, kI8, kU16, kI16, kU32, kI32 };
