@@ -21,8 +21,9 @@ enum class UrdfStatus : uint8_t {
   kXmlError,  // not well-formed XML
   kNoRobot,   // no <robot> element
   kNoLinks,
-  kMissingInertia,  // a moving body whose (merged) mass or inertia is zero / not SPD
-  kBadInertia,      // negative mass, non-symmetric or indefinite inertia, triangle inequality
+  kMissingInertia,  // <inertial> without <mass> / <inertia>, or a moving body whose (merged)
+                    // mass or inertia is zero (or indefinite)
+  kBadInertia,      // negative mass, indefinite inertia, triangle inequality (beyond tolerance)
   kBadNumber,       // an attribute that does not parse as the numbers it must hold
   kUnknownLink,     // a joint names a parent or child link that does not exist
   kDuplicateName,
