@@ -58,6 +58,8 @@ const char* to_string(LoopStatus s) {
       return "wrong state";
     case LoopStatus::kInterrupted:
       return "interrupted";
+    case LoopStatus::kMonitorError:
+      return "input monitor error";
   }
   return "unknown";
 }
@@ -125,9 +127,10 @@ LoopStatus ControlLoop::start_log() {
   header.fsm_state_names = std::span<const std::string_view>(kFsmNames, std::size(kFsmNames));
   header.snapshot_labels =
       std::span<const std::string_view>(kSnapshotLabels, std::size(kSnapshotLabels));
-  NameTable qp_names{}, controller_names{}, fault_names{};  // copied by start()
+  NameTable qp_names{}, controller_names{}, estimator_names{}, fault_names{};  // copied by start()
   header.qp_status_names = value_names<wbc::QpStatus>(qp_names);
   header.controller_status_names = value_names<wbc::ControllerStatus>(controller_names);
+  header.estimator_status_names = value_names<EstimatorStatus>(estimator_names);
   header.detected_fault_names = value_names<MonitorFault>(fault_names);
   LogWriterConfig lc;
   lc.format = config_.log_format;

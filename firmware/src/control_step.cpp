@@ -27,7 +27,7 @@ LoopStatus ControlStep::configure(const wbc::Model& model, const wbc::SurfaceSet
     return LoopStatus::kEstimatorError;
   monitor_settings_.joint_count = model.n_joints;
   if (configure_monitor(monitor_settings_, monitor_) != MonitorStatus::kOk)
-    return LoopStatus::kEstimatorError;
+    return LoopStatus::kMonitorError;
   detected_ = MonitorEvent{};
 
   controller_settings_.dt_s = kPeriodS;

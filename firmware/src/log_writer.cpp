@@ -151,6 +151,8 @@ void visit_record(const LogRecord& r, V& v) {
   v.u("qp", "active_set", r.qp_active_set);
   v.e(nullptr, "controller_status", r.controller_status,
       [](const LogEnumNames& n) { return n.controller_status; });
+  v.e(nullptr, "estimator_status", r.estimator_status,
+      [](const LogEnumNames& n) { return n.estimator_status; });
   v.d("t", "estimate_us", r.estimate_us);
   v.d("t", "region_us", r.region_us);
   v.d("t", "qp_us", r.qp_us);
@@ -356,16 +358,24 @@ LogStatus LogWriter::start(std::string_view path, const LogHeader& header,
 // Owned copies of the header's enum names (configure time: allocates), and the views into them
 // the writer thread formats rows with.
 const LogEnumNames* LogWriter::copy_names(const LogHeader& h) {
-  const std::span<const std::string_view> lists[] = {
-      h.phase_names,          h.fsm_state_names, h.qp_status_names, h.controller_status_names,
-      h.detected_fault_names, h.snapshot_labels};
+  const std::span<const std::string_view> lists[] = {h.phase_names,
+                                                     h.fsm_state_names,
+                                                     h.qp_status_names,
+                                                     h.controller_status_names,
+                                                     h.estimator_status_names,
+                                                     h.detected_fault_names,
+                                                     h.snapshot_labels};
   names_storage_.clear();
   for (const auto& list : lists)
     for (const std::string_view n : list) names_storage_.emplace_back(n);
   name_views_.assign(names_storage_.begin(), names_storage_.end());
-  std::span<const std::string_view>* fields[] = {&names_.phase,          &names_.fsm_state,
-                                                 &names_.qp_status,      &names_.controller_status,
-                                                 &names_.detected_fault, &names_.snapshot_label};
+  std::span<const std::string_view>* fields[] = {&names_.phase,
+                                                 &names_.fsm_state,
+                                                 &names_.qp_status,
+                                                 &names_.controller_status,
+                                                 &names_.estimator_status,
+                                                 &names_.detected_fault,
+                                                 &names_.snapshot_label};
   std::size_t at = 0;
   for (std::size_t k = 0; k < std::size(lists); ++k) {
     *fields[k] = std::span<const std::string_view>(name_views_.data() + at, lists[k].size());

@@ -73,6 +73,7 @@ void fill_step_record(const ControlStep& step, const StepResult& result, uint64_
   record.qp_iterations = static_cast<uint16_t>(output.qp_iterations);
   record.qp_active_set = static_cast<uint16_t>(output.qp_active_set);
   record.controller_status = static_cast<uint8_t>(result.controller);
+  record.estimator_status = static_cast<uint8_t>(result.estimator);
   record.estimate_us = result.times.estimate_us;
   record.region_us = result.times.region_us;
   record.qp_us = result.times.qp_us;

@@ -26,7 +26,7 @@ REQUIRED = {
     "scenario": str, "backend": str, "outcome": str, "fell": bool,
     "box_displacement_m": float, "force_rms_error_N": dict, "force_max_error_N": dict,
     "min_margin_m": float, "com_outside_region_ticks": int, "tick_us": dict,
-    "qp_failures": int, "ticks": int, "overruns": int, "sim_time_s": float,
+    "qp_failures": int, "estimator_degraded_ticks": int, "ticks": int, "overruns": int, "sim_time_s": float,
     "wall_time_s": float, "realtime_ratio": float, "base_height_min_m": float,
     "foot_slip_max_m": float, "fault": type(None),
 }
@@ -107,6 +107,10 @@ def main():
     check(s["ticks"] == a.ticks, "ticks %d, expected %d" % (s["ticks"], a.ticks))
     check(s["fault"] is None, "fault %r" % s["fault"])
     check(s["overruns"] >= 0 and s["qp_failures"] >= 0, "negative counts")
+    # A nominal run always has a foot down and valid, fresh readings, but for tick 0: it reads
+    # the sample the activation's last settle tick already consumed (stale, estimate kept).
+    check(s["estimator_degraded_ticks"] <= 1,
+          "estimator degraded on %r ticks" % s["estimator_degraded_ticks"])
     if a.max_right_force_rms_N is not None:
         regulated = s.get("force_regulated_ticks", {}).get("right_hand")
         rms = s["force_rms_error_N"].get("right_hand")

@@ -22,8 +22,15 @@ if len(body) != ticks:
     errors.append(f"{len(body)} rows, expected {ticks}")
 named = {"phase": {"stand"}, "fsm_state": {"active"}, "qp_status": {"optimal"},
          "controller_status": {"ok"}, "detected_fault": {"none"}}
+# Tick 0 reads the sample the activation's last settle tick already consumed (no physics step
+# between them): the estimator calls it stale and keeps that estimate. Every later tick is fresh.
+named["estimator_status"] = {"ok"}
+if body and body[0][head.index("estimator_status")] not in ("ok", "stale readings"):
+    errors.append(f"estimator_status at tick 0: {body[0][head.index('estimator_status')]}")
+body_after_first = body[1:]
 for name, allowed in named.items():
-    values = {r[head.index(name)] for r in body}
+    rows_checked = body_after_first if name == "estimator_status" else body
+    values = {r[head.index(name)] for r in rows_checked}
     if not values <= allowed:
         errors.append(f"{name}: {sorted(values)}, expected {sorted(allowed)}")
 for r in body:

@@ -109,6 +109,7 @@ std::vector<Column> expected_columns() {
   u("qp_iterations", [](const LogRecord& r) { return r.qp_iterations; });
   u("qp_active_set", [](const LogRecord& r) { return r.qp_active_set; });
   u("controller_status", [](const LogRecord& r) { return r.controller_status; });
+  u("estimator_status", [](const LogRecord& r) { return r.estimator_status; });
   d("t_estimate_us", [](const LogRecord& r) { return r.estimate_us; });
   d("t_region_us", [](const LogRecord& r) { return r.region_us; });
   d("t_qp_us", [](const LogRecord& r) { return r.qp_us; });
@@ -175,6 +176,7 @@ LogRecord random_record(std::mt19937_64& rng, uint64_t tick) {
   r.qp_iterations = static_cast<uint16_t>(rng());
   r.qp_active_set = static_cast<uint16_t>(rng());
   r.controller_status = static_cast<uint8_t>(rng());
+  r.estimator_status = static_cast<uint8_t>(rng());
   r.estimate_us = random_double(rng);
   r.region_us = random_double(rng);
   r.qp_us = random_double(rng);

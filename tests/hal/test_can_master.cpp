@@ -193,7 +193,7 @@ TEST(SdoPlan, DriveConfigurationInTheSpecsOrderWithHandComputedValues) {
   ASSERT_EQ(make_drive_channel(4, spec, cfg, ch), ProtocolStatus::kOk);
   EXPECT_DOUBLE_EQ(ch.rated_torque_Nm, 50.0);
   std::array<SdoRequest, kDriveSdoPlanLength> plan{};
-  ASSERT_EQ(drive_sdo_plan(ch.sdo, plan), 7);
+  ASSERT_EQ(drive_sdo_plan(ch.sdo, plan), 11);
   struct Want {
     uint16_t index;
     uint8_t sub;
@@ -201,11 +201,14 @@ TEST(SdoPlan, DriveConfigurationInTheSpecsOrderWithHandComputedValues) {
     uint32_t value;
   };
   // -1 rad = -41721.5 counts -> -41722; 1.3 rad -> 54238; 0.1 rad window -> 4172.
-  const Want want[7] = {{0x6076, 0, 4, 50000}, {0x607D, 1, 4, static_cast<uint32_t>(-41722)},
-                        {0x607D, 2, 4, 54238}, {0x6065, 0, 4, 4172},
-                        {0x1017, 0, 2, 100},   {0x1016, 1, 4, 0x007F00FA},
-                        {0x6060, 0, 1, 8}};
-  for (int i = 0; i < 7; ++i) {
+  // Quick stop option 6, interpolation period 5 x 10^-3 s (-3 = 0xFD), SYNC counter 1..240.
+  const Want want[11] = {{0x6076, 0, 4, 50000}, {0x607D, 1, 4, static_cast<uint32_t>(-41722)},
+                         {0x607D, 2, 4, 54238}, {0x6065, 0, 4, 4172},
+                         {0x605A, 0, 2, 6},     {0x60C2, 1, 1, 5},
+                         {0x60C2, 2, 1, 0xFD},  {0x1019, 0, 1, 240},
+                         {0x1017, 0, 2, 100},   {0x1016, 1, 4, 0x007F00FA},
+                         {0x6060, 0, 1, 8}};
+  for (int i = 0; i < 11; ++i) {
     EXPECT_EQ(plan[i].node_id, 4);
     EXPECT_EQ(plan[i].kind, SdoRequestKind::kDownload);
     EXPECT_EQ(plan[i].index, want[i].index) << i;
@@ -218,10 +221,13 @@ TEST(SdoPlan, DriveConfigurationInTheSpecsOrderWithHandComputedValues) {
   ASSERT_EQ(c.start(plan[1], f), ProtocolStatus::kOk);
   expect_payload(f, {0x23, 0x7D, 0x60, 0x01, 0x06, 0x5D, 0xFF, 0xFF});  // 0xFFFF5D06
   c = SdoClient{};
-  ASSERT_EQ(c.start(plan[5], f), ProtocolStatus::kOk);
+  ASSERT_EQ(c.start(plan[9], f), ProtocolStatus::kOk);
   expect_payload(f, {0x23, 0x16, 0x10, 0x01, 0xFA, 0x00, 0x7F, 0x00});
   c = SdoClient{};
-  ASSERT_EQ(c.start(plan[6], f), ProtocolStatus::kOk);
+  ASSERT_EQ(c.start(plan[6], f), ProtocolStatus::kOk);  // expedited, 1 byte
+  expect_payload(f, {0x2F, 0xC2, 0x60, 0x02, 0xFD, 0x00, 0x00, 0x00});
+  c = SdoClient{};
+  ASSERT_EQ(c.start(plan[10], f), ProtocolStatus::kOk);
   expect_payload(f, {0x2F, 0x60, 0x60, 0x00, 0x08, 0x00, 0x00, 0x00});
 
   std::array<SdoRequest, 1> one{};
@@ -356,6 +362,11 @@ TEST(CanRobotHalConfigure, JointWithoutLimitsOrBadSizesAreBadConfig) {
   EXPECT_EQ(hal.configure(none), HalStatus::kBadConfig);  // zero joints
   cfg.joint_count = 1;
   cfg.period_ns = 0;
+  EXPECT_EQ(hal.configure(cfg), HalStatus::kBadConfig);
+  // The drives' interpolation period (0x60C2) is whole milliseconds, at most 255.
+  cfg.period_ns = 2'500'000;
+  EXPECT_EQ(hal.configure(cfg), HalStatus::kBadConfig);
+  cfg.period_ns = 256'000'000;
   EXPECT_EQ(hal.configure(cfg), HalStatus::kBadConfig);
 }
 

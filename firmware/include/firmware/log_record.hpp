@@ -48,6 +48,9 @@ struct LogRecord {
   uint16_t qp_iterations;
   uint16_t qp_active_set;
   uint8_t controller_status;
+  // The state estimator's status this tick (EstimatorStatus; not ok: the estimate was not
+  // updated, or only partly, see state_estimator.hpp).
+  uint8_t estimator_status;
   // Compute time of this tick's parts, microseconds (region: the loop's share, i.e. fetching
   // the latest region and building its constraint; the region itself runs on its own thread).
   double estimate_us;

@@ -18,8 +18,8 @@
 // LogFormat::kPlotJuggler (LogWriterConfig::format): the same two files with no "#" line at
 // all (one header line, then the rows: what PlotJuggler's CSV loader and other plain CSV
 // readers expect) and the enum columns (phase, fsm_state, qp_status, controller_status,
-// detected_fault, label) as their names from LogHeader (the number when a name is missing).
-// scripts/plot-log.py reads the default, annotated format (it needs the metadata).
+// estimator_status, detected_fault, label) as their names from LogHeader (the number when a name is
+// missing). scripts/plot-log.py reads the default, annotated format (it needs the metadata).
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
@@ -65,13 +65,14 @@ struct LogHeader {
   // Names of the other enum columns, for LogFormat::kPlotJuggler (empty: numbers).
   std::span<const std::string_view> qp_status_names;          // index = LogRecord::qp_status
   std::span<const std::string_view> controller_status_names;  // LogRecord::controller_status
+  std::span<const std::string_view> estimator_status_names;   // LogRecord::estimator_status
   std::span<const std::string_view> detected_fault_names;     // LogRecord::detected_fault
 };
 
 // The names an enum column is written with (kPlotJuggler); an empty span: the number.
 struct LogEnumNames {
-  std::span<const std::string_view> phase, fsm_state, qp_status, controller_status, detected_fault,
-      snapshot_label;
+  std::span<const std::string_view> phase, fsm_state, qp_status, controller_status,
+      estimator_status, detected_fault, snapshot_label;
 };
 
 struct LogWriterConfig {

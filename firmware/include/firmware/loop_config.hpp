@@ -38,7 +38,8 @@ enum class LoopStatus : uint8_t {
   kLogError,         // the log writer did not start
   kSafeStop,         // the input monitor detected a fault; the safe behaviour ran to its end
   kWrongState,
-  kInterrupted,  // LoopConfig::stop_request was raised (SIGINT / SIGTERM): ended between ticks
+  kInterrupted,   // LoopConfig::stop_request was raised (SIGINT / SIGTERM): ended between ticks
+  kMonitorError,  // the input monitor's settings were refused (configure_monitor)
 };
 [[nodiscard]] const char* to_string(LoopStatus status);
 

@@ -41,6 +41,9 @@ struct LoopSummary {
   double min_margin_m = 1e9;  // command CoM vs the region in use (ticks with a region)
   int ticks_without_region = 0;
   int qp_failures = 0;
+  // Ticks whose estimate() did not return kOk (no foot contact, a stale, non-finite or invalid
+  // reading: the estimate was held or only partly updated); the log has the status per tick.
+  int estimator_degraded_ticks = 0;
   // Falls and slips (ground truth of the simulator, for the summary and tests only). Without
   // it (the CAN backend: the simulator is another process) `fell` is judged from the estimated
   // base height and the box and the slip are unknown (the emulator reports them).

@@ -7,6 +7,7 @@
 //    "force_rms_error_N": {"right_hand", "left_hand"}, "force_max_error_N": {...},
 //    "force_regulated_ticks": {...}, "min_margin_m", "ticks_without_region",
 //    "com_outside_region_ticks", "tick_us": {"p50", "p99", "max"}, "qp_failures",
+//    "estimator_degraded_ticks",
 //    "qp_iterations": {"mean", "max"}, "ticks", "overruns", "sim_time_s", "wall_time_s",
 //    "realtime_ratio", "base_height_min_m", "foot_slip_max_m", "region_computations",
 //    "log_path", "log_records_dropped",
@@ -18,7 +19,7 @@
 // region, base_height_min_m with no tick, realtime_ratio with no wall time.
 // "outcome" is a stable token: ok, completed, hal_fault, safe_stop, model_error, sim_error,
 // hal_error, estimator_error, controller_error, region_error, log_error, wrong_state,
-// interrupted (SIGINT / SIGTERM).
+// interrupted (SIGINT / SIGTERM), monitor_error.
 #include <string>
 
 #include "firmware/loop_config.hpp"

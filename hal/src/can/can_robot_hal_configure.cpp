@@ -74,7 +74,10 @@ hal::HalStatus CanRobotHal::configure(const hal::HalConfig& config) {
 hal::HalStatus CanRobotHal::map_joint_names(
     const hal::HalConfig& config, std::array<int, kLayoutNodeCount>& controller_of_layout) {
   ConfigureError& err = configure_error_;
-  if (config.period_ns <= 0 || config.joint_count < 1 ||
+  // The drives' interpolation period (0x60C2) is a whole number of ms, 1..255.
+  constexpr int64_t kNsPerMs = 1'000'000;
+  if (config.period_ns <= 0 || config.period_ns % kNsPerMs != 0 ||
+      config.period_ns > 255 * kNsPerMs || config.joint_count < 1 ||
       config.joint_count > std::min(hal::kMaxJoints, kLayoutJointCount)) {
     err.step = ConfigureStep::kNames;
     return hal::HalStatus::kBadConfig;
@@ -136,6 +139,7 @@ hal::HalStatus CanRobotHal::build_node_slots(
         err.joint_index = ctrl;
         return hal::HalStatus::kBadConfig;
       }
+      s.drive.sdo.interpolation_period_ms = static_cast<uint8_t>(config.period_ns / 1'000'000);
       if (ctrl >= 0) {
         controller_slot_[idx(ctrl)] = slot_count_;
         position_min_rad_[idx(ctrl)] = spec->lower_rad;

@@ -94,10 +94,15 @@ int drive_sdo_plan(const DriveSdoParams& p, std::span<SdoRequest> out) {
   out[2] =
       download(n, kObjSoftwarePositionLimit, 2, 4, static_cast<uint32_t>(p.position_max_counts));
   out[3] = download(n, kObjFollowingErrorWindow, 0, 4, p.following_error_window_counts);
-  out[4] = download(n, kObjProducerHeartbeat, 0, 2, p.producer_heartbeat_ms);
-  out[5] = download(n, kObjConsumerHeartbeat, 1, 4,
+  out[4] = download(n, kObjQuickStopOption, 0, 2,
+                    static_cast<uint16_t>(p.quick_stop_option));  // i16, two's complement
+  out[5] = download(n, kObjInterpolationPeriod, 1, 1, p.interpolation_period_ms);
+  out[6] = download(n, kObjInterpolationPeriod, 2, 1, static_cast<uint8_t>(int8_t{-3}));
+  out[7] = download(n, kObjSyncCounterOverflow, 0, 1, kSyncCounterOverflow);
+  out[8] = download(n, kObjProducerHeartbeat, 0, 2, p.producer_heartbeat_ms);
+  out[9] = download(n, kObjConsumerHeartbeat, 1, 4,
                     (static_cast<uint32_t>(p.consumer_node_id) << 16) | p.consumer_heartbeat_ms);
-  out[6] = download(n, kObjModesOfOperation, 0, 1, kModeCyclicSynchronousPosition);
+  out[10] = download(n, kObjModesOfOperation, 0, 1, kModeCyclicSynchronousPosition);
   return kDriveSdoPlanLength;
 }
 

@@ -52,6 +52,9 @@ inline constexpr uint16_t kObjFollowingErrorWindow = 0x6065;   // :00 u32 counts
 inline constexpr uint16_t kObjProducerHeartbeat = 0x1017;      // :00 u16 ms
 inline constexpr uint16_t kObjConsumerHeartbeat = 0x1016;      // :01 u32 node << 16 | ms
 inline constexpr uint16_t kObjModesOfOperation = 0x6060;       // :00 i8
+inline constexpr uint16_t kObjQuickStopOption = 0x605A;        // :00 i16
+inline constexpr uint16_t kObjInterpolationPeriod = 0x60C2;    // :01 u8 value, :02 i8 exponent
+inline constexpr uint16_t kObjSyncCounterOverflow = 0x1019;    // :00 u8
 
 struct DriveSdoParams {
   uint8_t node_id = 0;
@@ -62,13 +65,21 @@ struct DriveSdoParams {
   uint16_t producer_heartbeat_ms = 100;
   uint8_t consumer_node_id = 0x7F;  // the master
   uint16_t consumer_heartbeat_ms = 250;
+  // CSP interpolation period = the master's cycle, in ms (0x60C2:01, with :02 = -3).
+  uint8_t interpolation_period_ms = 5;
+  // 6: the quick stop ramps down and the drive stays in Quick stop active, holding, which the
+  // master's fault stop relies on (cia402.hpp, QuickStopBehaviour).
+  int16_t quick_stop_option = 6;
 };
 
-inline constexpr int kDriveSdoPlanLength = 7;
+inline constexpr int kDriveSdoPlanLength = 11;
 inline constexpr int kSensorSdoPlanLength = 1;
 
 // The drive's downloads in the order the spec gives (rated torque, software limits min / max,
-// following error window, producer heartbeat, consumer heartbeat, modes of operation = CSP).
+// following error window, quick stop option, interpolation period value / exponent, SYNC
+// counter overflow, producer heartbeat, consumer heartbeat, modes of operation = CSP last).
+// None of these may be left to the drive's defaults: a drive whose 0x1019 is 0 expects SYNC
+// without the counter this master sends.
 // Returns the count written, or -1 when `out` is too small or the node id is invalid.
 [[nodiscard]] int drive_sdo_plan(const DriveSdoParams& params, std::span<SdoRequest> out);
 // A sensor node's downloads: the producer heartbeat time only.
