@@ -409,8 +409,8 @@ TEST(CanMasterVcan, ConfigureActivateAndHundredLockStepCycles) {
   CanRobotHal& hal = rig.hal;
   const HalConfig& cfg = rig.cfg;
 
-  // Configuration reached every node: 7 downloads per drive, 1 per sensor, spec values.
-  EXPECT_EQ(nodes.sdo_writes(0, 4), 7u);
+  // Configuration reached every node: 11 downloads per drive, 1 per sensor, spec values.
+  EXPECT_EQ(nodes.sdo_writes(0, 4), 11u);
   EXPECT_EQ(nodes.sdo_writes(3, kImuNodeId), 1u);
   EXPECT_EQ(nodes.sdo_writes(1, kFtSensorNodeId), 1u);
   EXPECT_EQ(nodes.sdo_value(2, 3, 0x6076, 0), 50000u);
@@ -418,6 +418,10 @@ TEST(CanMasterVcan, ConfigureActivateAndHundredLockStepCycles) {
   EXPECT_EQ(nodes.sdo_value(2, 3, 0x607D, 2), 54238u);
   EXPECT_EQ(nodes.sdo_value(2, 3, 0x1016, 1), 0x007F00FAu);
   EXPECT_EQ(nodes.sdo_value(2, 3, 0x6060, 0), 8u);
+  EXPECT_EQ(nodes.sdo_value(2, 3, 0x605A, 0), 6u);
+  EXPECT_EQ(nodes.sdo_value(2, 3, 0x60C2, 1), 5u);  // the HAL period, 5 ms
+  EXPECT_EQ(nodes.sdo_value(2, 3, 0x60C2, 2), 0xFDu);
+  EXPECT_EQ(nodes.sdo_value(2, 3, 0x1019, 0), 240u);
   // Activation took shutdown, switch on, enable (and the first cycle to learn positions).
   EXPECT_LE(hal.stats().cycles, 6u);
   EXPECT_EQ(nodes.drive_state(3, 11), Cia402State::kOperationEnabled);
