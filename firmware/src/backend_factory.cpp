@@ -59,6 +59,8 @@ LoopStatus SimBackend::create(const LoopConfig& config, const RobotModel& robot)
                                     rc.scene.box_y_m, rc.scene.box_z_m);
   scene.box.mass_kg = config.scenario.world.box_mass_kg;
   scene.servo.stiffness_per_effort_per_rad = config.servo_stiffness_per_effort;
+  // The FT sensors average over the control period, as a real sensor's anti-alias filter does.
+  scene.sensors.ft_average_substeps = static_cast<int>(std::lround(kPeriodS / scene.time_step_s));
   const Perturbation& p = config.perturbation;
   if (p.enabled) apply_perturbation(p, scene);
   world_ = std::make_unique<sim::PhysicsWorld>();

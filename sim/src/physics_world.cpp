@@ -198,6 +198,7 @@ Status PhysicsWorld::reset(std::span<const double> q_rad) {
   for (ExternalForce& e : external_) e = ExternalForce{};
   box_force_ = Vector3::Zero();
   for (FtReading& f : ft_true_) f = FtReading{};
+  ft_window_next_ = ft_window_count_ = 0;
   for (FtInfo& ft : fts_) {
     ft.far_velocity = Vector3::Zero();  // at rest
     ft.far_angular_momentum = Vector3::Zero();

@@ -479,7 +479,8 @@ Status PhysicsWorld::create_world() {
   if (!(dt > 0.0) || !(config.contact.stiffness_N_per_m > 0.0) ||
       !(config.contact.damping_N_s_per_m >= 0.0) || !(config.servo.gain_per_s >= 0.0) ||
       config.servo.gain_per_s * dt >= 2.0 || !(config.box.mass_kg > 0.0) ||
-      config.box.size_m.minCoeff() <= 0.0)
+      config.box.size_m.minCoeff() <= 0.0 || config.sensors.ft_average_substeps < 1 ||
+      config.sensors.ft_average_substeps > kMaxFtAverageSubsteps)
     return Status::kBadConfig;
 
   dWorldID world = dWorldCreate();

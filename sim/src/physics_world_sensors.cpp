@@ -3,6 +3,7 @@
 // from the stepping (physics_world.cpp) and by the user; never allocates.
 #include <ode/ode.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -79,10 +80,25 @@ void PhysicsWorld::compute_ft() {
       f += e.force;
       tau += (e.applied_point - s0).cross(e.force);
     }
-    // The reading is that wrench (the far side's on the robot side), in sensor axes now.
+    // That wrench (the far side's on the robot side), in sensor axes now, into the window.
     const Matrix3 rs = r1 * ft.in_ref.linear();
-    ft_true_[i].force_N = rs.transpose() * f;
-    ft_true_[i].torque_Nm = rs.transpose() * tau;
+    FtReading& w = ft_window_[i][static_cast<std::size_t>(ft_window_next_)];
+    w.force_N = rs.transpose() * f;
+    w.torque_Nm = rs.transpose() * tau;
+  }
+  // The reading: the mean over the window.
+  const int window = config_.sensors.ft_average_substeps;
+  ft_window_next_ = (ft_window_next_ + 1) % window;
+  ft_window_count_ = std::min(ft_window_count_ + 1, window);
+  for (std::size_t i = 0; i < fts_.size(); ++i) {
+    Vector3 f = Vector3::Zero(), tau = Vector3::Zero();
+    for (int k = 0; k < ft_window_count_; ++k) {
+      f += ft_window_[i][static_cast<std::size_t>(k)].force_N;
+      tau += ft_window_[i][static_cast<std::size_t>(k)].torque_Nm;
+    }
+    const double n = static_cast<double>(ft_window_count_);
+    ft_true_[i].force_N = f / n;
+    ft_true_[i].torque_Nm = tau / n;
   }
 }
 

@@ -1,11 +1,12 @@
 // Tests of sim::PhysicsWorld against physical invariants and analytic answers: a standing
 // HRP-4 (statics: weight on the ankle sensors, IMU at rest), Coulomb friction of the box,
-// the wrist FT sensor under a known force, encoder quantization, the servo's closed form,
-// determinism, fault handling and no allocation in the loop.
+// the wrist FT sensor under a known force and its averaging window, encoder quantization, the
+// servo's closed form, determinism, fault handling and no allocation in the loop.
 #include "sim/physics_world.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <memory>
@@ -458,6 +459,56 @@ TEST_F(StandingHrp4, AnkleSensorsCarryTheFloorForceMinusTheFeetWeight) {
   std::printf("ankle FT sum vs floor force - feet weight: max |error| %.3g N\n", worst);
 }
 
+// The anti-alias window: a world whose FT sensors average 5 substeps reads the mean of the
+// last 5 substeps' readings of the same world without a window (the physics is the same, bit for
+// bit: the readings do not act on it), here under a command stepped every 5 ms, as the control
+// loop sends it, whose palm and feet forces swing within each period.
+TEST(FtAverage, ReadingIsTheMeanOfTheLastSubstepsReadings) {
+  sim::SceneConfig c = hrp4_config();
+  sim::PhysicsWorld plain, averaged;
+  ASSERT_EQ(plain.create(c), sim::Status::kOk);
+  c.sensors.ft_average_substeps = 5;
+  ASSERT_EQ(averaged.create(c), sim::Status::kOk);
+  const std::vector<double> q0 = half_sitting(plain);
+  ASSERT_EQ(plain.reset(q0), sim::Status::kOk);
+  ASSERT_EQ(averaged.reset(q0), sim::Status::kOk);
+  std::vector<double> cmd = q0;
+  const int sp = plain.joint_index("R_SHOULDER_P");
+  const int n = plain.num_ft_sensors();
+  std::vector<std::vector<sim::FtReading>> history;  // per substep, per sensor (plain world)
+  double worst = 0.0, swing = 0.0;
+  for (int k = 0; k < 1000; ++k) {
+    if (k % 5 == 0) cmd[sp] = q0[sp] - 0.4 * std::sin(2.0 * M_PI * 1.0 * k * 1e-3);
+    ASSERT_EQ(plain.set_joint_commands(cmd), sim::Status::kOk);
+    ASSERT_EQ(averaged.set_joint_commands(cmd), sim::Status::kOk);
+    ASSERT_EQ(plain.step(1), sim::Status::kOk);
+    ASSERT_EQ(averaged.step(1), sim::Status::kOk);
+    history.emplace_back();
+    for (int i = 0; i < n; ++i) history.back().push_back(plain.ft_true(i));
+    const int window = std::min(5, k + 1);  // fewer right after reset()
+    for (int i = 0; i < n; ++i) {
+      Eigen::Vector3d f = Eigen::Vector3d::Zero(), t = Eigen::Vector3d::Zero();
+      for (int m = 0; m < window; ++m) {
+        f += history[history.size() - 1 - m][i].force_N;
+        t += history[history.size() - 1 - m][i].torque_Nm;
+      }
+      const sim::FtReading r = averaged.ft_true(i);
+      worst = std::max({worst, (r.force_N - f / window).norm(), (r.torque_Nm - t / window).norm()});
+      if (k >= 5)
+        swing = std::max(
+            swing, (history.back()[i].force_N - history[history.size() - 2][i].force_N).norm());
+    }
+    sim::SensorReadings readings;
+    averaged.read_sensors(readings);  // the HAL's reading is the averaged one
+    for (int i = 0; i < n; ++i)
+      ASSERT_EQ(readings.ft[i].force_N, averaged.ft_true(i).force_N) << k << " " << i;
+  }
+  EXPECT_EQ(plain.joint_position(sp), averaged.joint_position(sp));  // same physics
+  EXPECT_LT(worst, 1e-9);
+  EXPECT_GT(swing, 1.0);  // the substep readings do swing: the window has something to average
+  std::printf("largest substep-to-substep FT swing %.3g N; mean vs window %.3g\n", swing, worst);
+}
+
 TEST(Determinism, SameCommandsGiveBitIdenticalStates) {
   sim::SceneConfig c = hrp4_config();
   c.sensors.encoder_noise_rad = 1e-4;
@@ -562,6 +613,11 @@ TEST(Config, RejectsBadDescriptionsAndMissingFrames) {
   c = hrp4_config();
   c.servo.gain_per_s = 5000.0;  // gain * dt >= 2: the discrete servo would diverge
   EXPECT_EQ(w.create(c), sim::Status::kBadConfig);
+  for (int window : {0, sim::kMaxFtAverageSubsteps + 1}) {
+    c = hrp4_config();
+    c.sensors.ft_average_substeps = window;
+    EXPECT_EQ(w.create(c), sim::Status::kBadConfig) << window;
+  }
   c = hrp4_config();
   ASSERT_EQ(w.create(c), sim::Status::kOk);
   EXPECT_EQ(w.step(1), sim::Status::kNotReady);

@@ -49,8 +49,9 @@ namespace sim {
 
 inline constexpr int kMaxJoints = 64;
 inline constexpr int kMaxFtSensors = 8;
-inline constexpr int kMaxContacts = 128;       // contact joints per substep (all pairs)
-inline constexpr int kMaxContactsPerPair = 8;  // dCollide result size for one geom pair
+inline constexpr int kMaxFtAverageSubsteps = 16;  // SensorConfig::ft_average_substeps at most
+inline constexpr int kMaxContacts = 128;          // contact joints per substep (all pairs)
+inline constexpr int kMaxContactsPerPair = 8;     // dCollide result size for one geom pair
 inline constexpr int kMaxExternalForces = 8;
 inline constexpr int kMaxBodies = kMaxJoints + 1;  // robot bodies: the root, one per joint
 
@@ -123,6 +124,12 @@ struct SensorConfig {
   // (sensor axes, SceneConfig::ft_sensor_frames order).
   std::array<int, kMaxJoints> encoder_offset_counts{};
   std::array<std::array<double, 3>, kMaxFtSensors> ft_force_bias_N{};
+  // The FT readings (and ft_true()) are the mean wrench over the last this many substeps
+  // (1 to kMaxFtAverageSubsteps; fewer right after reset()), as a real sensor's anti-alias
+  // filter averages the strain between two samples. 1: the last substep's wrench alone, which
+  // samples the contact forces' substep-to-substep swing (the servo targets step every control
+  // period) at one phase of it. HRP-4's scene uses its control period (5 ms: 5).
+  int ft_average_substeps = 1;
 };
 
 struct SceneConfig {
@@ -249,6 +256,7 @@ class PhysicsWorld {
   [[nodiscard]] double joint_position(int i) const;
   [[nodiscard]] double joint_velocity(int i) const;
   [[nodiscard]] double joint_torque(int i) const { return joint_torque_[i]; }
+  // Noiseless FT reading i: the mean over SensorConfig::ft_average_substeps substeps.
   [[nodiscard]] FtReading ft_true(int i) const { return ft_true_[i]; }
   [[nodiscard]] Isometry3 box_pose() const;
   [[nodiscard]] Vector3 box_linear_velocity() const;
@@ -369,7 +377,10 @@ class PhysicsWorld {
   std::array<double, kMaxJoints> q_cmd_{};
   std::array<double, kMaxJoints> qd_ff_{};
   std::array<double, kMaxJoints> joint_torque_{};
-  std::array<FtReading, kMaxFtSensors> ft_true_{};
+  std::array<FtReading, kMaxFtSensors> ft_true_{};  // the mean over the window below
+  // Each sensor's wrench of the last substeps (a ring, newest at ft_window_next_ - 1).
+  std::array<std::array<FtReading, kMaxFtAverageSubsteps>, kMaxFtSensors> ft_window_{};
+  int ft_window_next_ = 0, ft_window_count_ = 0;
   struct ExternalForce {
     bool active = false;
     int frame = -1;
