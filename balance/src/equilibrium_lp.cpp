@@ -242,6 +242,9 @@ LpCapacity joint_lp_capacity() {
   c.max_rows = kMaxJointLpRows;
   c.max_cols = kMaxJointLpCols;
   c.max_nonzeros = (kMaxJointLpCols - 3) * 7 + 3 * (3 * kMaxAccelerations + kMaxComBoundRows);
+  // With one acceleration its force and moment rows are dense (pricing runs over them as rows);
+  // with several, each block's rows touch only that block's columns and none is dense.
+  c.max_dense_rows = 6;
   return c;
 }
 
@@ -250,6 +253,7 @@ LpCapacity section_lp_capacity() {
   c.max_rows = 6 + kMaxContactPoints + 64;
   c.max_cols = kMaxGenerators + 2;
   c.max_nonzeros = kMaxGenerators * 7 + 2 * (3 + 64);
+  c.max_dense_rows = 6;  // the force and moment rows: every multiplier has a non-zero there
   return c;
 }
 

@@ -183,34 +183,80 @@ bool refactor(LpWorkspace& ws) {
   return true;
 }
 
-// Replaces basic variable at row r by entering variable q, alpha = B^-1 a_q.
+// Replaces basic variable at row r by entering variable q, alpha = B^-1 a_q: B^-1 <- E B^-1
+// with the eta matrix E (identity but column r, -alpha_i / alpha_r and 1 / alpha_r there).
 void update_inverse(LpWorkspace& ws, int r, const double* alpha) {
   const int m = ws.rows;
   const double ar = alpha[r];
-  // Only the non-zeros of alpha change a column, and only columns with B^-1[r][k] != 0:
-  // block-structured bases keep both sparse.
+  // Only the non-zeros of alpha change a column, and only columns with B^-1[r][k] != 0. With
+  // a dense alpha (the usual case in the balance LPs) the columns are updated by a plain
+  // contiguous loop, which the compiler vectorises; a sparse one by its index list.
   int nnz = 0;
   for (int i = 0; i < m; ++i)
     if (alpha[i] != 0.0 && i != r) ws.nonzero[nnz++] = i;
+  const bool dense = 2 * nnz >= m;
   for (int k = 0; k < m; ++k) {
     double* col = binv_col(ws, k);
     const double v = col[r];
     if (v == 0.0) continue;
     const double f = v / ar;
-    for (int t = 0; t < nnz; ++t) col[ws.nonzero[t]] -= f * alpha[ws.nonzero[t]];
+    if (dense) {
+      for (int i = 0; i < m; ++i) col[i] -= f * alpha[i];
+    } else {
+      for (int t = 0; t < nnz; ++t) col[ws.nonzero[t]] -= f * alpha[ws.nonzero[t]];
+    }
     col[r] = f;
   }
   ws.pivots_since_refactor++;
 }
 
-void row_product(LpWorkspace& ws, const double* rho, double* out) {
-  for (int j = 0; j < ws.cols; ++j) out[j] = 0.0;
-  for (int i = 0; i < ws.rows; ++i) {
-    const double ri = rho[i];
-    out[ws.cols + i] = -ri;
-    if (ri == 0.0) continue;
-    for (int k = ws.row_start[i]; k < ws.row_start[i + 1]; ++k)
-      out[ws.row_col[k]] += ri * ws.row_val[k];
+void price_columns(const LpWorkspace& ws, const double* v, double* out) {
+  const int n = ws.cols;
+  const int* col_start = ws.col_start;
+  const int* row_index = ws.row_index;
+  const double* value = ws.value;
+  const VarState* state = ws.state;
+  if (ws.dense_rows == 0) {
+    for (int j = 0; j < n; ++j) {
+      if (state[j] == VarState::kBasic) continue;
+      double s = 0.0;
+      for (int k = col_start[j]; k < col_start[j + 1]; ++k) s += value[k] * v[row_index[k]];
+      out[j] = s;
+    }
+    return;
+  }
+  // Two rows per pass: half the loads and stores of out. The additions stay in row order.
+  const std::size_t ns = static_cast<std::size_t>(n);
+  const double* dense = ws.dense_value;
+  int d = 0;
+  if (ws.dense_rows >= 2) {
+    const double v0 = v[ws.dense_row[0]], v1 = v[ws.dense_row[1]];
+    const double* r0 = dense;
+    const double* r1 = dense + ns;
+    for (int j = 0; j < n; ++j) out[j] = (0.0 + r0[j] * v0) + r1[j] * v1;
+    d = 2;
+  } else {
+    const double v0 = v[ws.dense_row[0]];
+    for (int j = 0; j < n; ++j) out[j] = 0.0 + dense[j] * v0;
+    d = 1;
+  }
+  for (; d + 1 < ws.dense_rows; d += 2) {
+    const double va = v[ws.dense_row[d]], vb = v[ws.dense_row[d + 1]];
+    const double* ra = dense + static_cast<std::size_t>(d) * ns;
+    const double* rb = ra + ns;
+    for (int j = 0; j < n; ++j) out[j] = (out[j] + ra[j] * va) + rb[j] * vb;
+  }
+  if (d < ws.dense_rows) {
+    const double vd = v[ws.dense_row[d]];
+    const double* row = dense + static_cast<std::size_t>(d) * ns;
+    for (int j = 0; j < n; ++j) out[j] += row[j] * vd;
+  }
+  const int* sparse_start = ws.sparse_start;
+  for (int j = 0; j < n; ++j) {
+    if (state[j] == VarState::kBasic) continue;
+    double s = out[j];
+    for (int k = sparse_start[j]; k < col_start[j + 1]; ++k) s += value[k] * v[row_index[k]];
+    out[j] = s;
   }
 }
 

@@ -42,8 +42,10 @@ void compute_duals(LpWorkspace& ws);              // dual = B^-T basic_cost
 void compute_basic_values(LpWorkspace& ws);       // x_B from the nonbasic values
 bool refactor(LpWorkspace& ws);                   // recompute B^-1; false if singular
 void update_inverse(LpWorkspace& ws, int r, const double* alpha);
-// out = rho^T [A -I] (structural then logical entries), using the row-wise copy of A.
-void row_product(LpWorkspace& ws, const double* rho, double* out);
+// out[j] = v . a_j for every nonbasic structural column j (the dense rows as contiguous row
+// loops, then each column's other entries; the same summation order as column_dot). The
+// entries of basic columns are left unspecified.
+void price_columns(const LpWorkspace& ws, const double* v, double* out);
 // Residual of B alpha = a_q relative to 1 + |alpha|: a cheap accuracy check of the inverse.
 double ftran_residual(const LpWorkspace& ws, int q, const double* alpha, double* tmp);
 

@@ -8,7 +8,6 @@
 namespace balance {
 namespace {
 
-using lp_detail::column_dot;
 using lp_detail::StepResult;
 
 // Reduced costs of the two objectives min -x_a and min -x_b for the current basis.
@@ -19,33 +18,17 @@ void compute_sweep_costs(LpWorkspace& ws, int col_a, int col_b) {
   for (int o = 0; o < 2; ++o) {
     for (int i = 0; i < ws.rows; ++i) ws.basic_cost[i] = ws.basis[i] == cols[o] ? -1.0 : 0.0;
     lp_detail::compute_duals(ws);
+    lp_detail::price_columns(ws, ws.dual, ws.pivot_row);
     double* d = targets[o];
     for (int j = 0; j < n; ++j) {
       if (ws.state[j] == VarState::kBasic) {
         d[j] = 0.0;
         continue;
       }
-      d[j] = (j == cols[o] ? -1.0 : 0.0) - column_dot(ws, j, ws.dual);
+      const double aty = j < ws.cols ? ws.pivot_row[j] : -ws.dual[j - ws.cols];
+      d[j] = (j == cols[o] ? -1.0 : 0.0) - aty;
     }
   }
-}
-
-// After a pivot on row r (inverse already updated): d_j -= d_q * (row r of B^-1) . a_j.
-void update_sweep_costs(LpWorkspace& ws, int q, int r) {
-  const int m = ws.rows;
-  const int n = lp_detail::total_vars(ws);
-  for (int k = 0; k < m; ++k)
-    ws.rho[k] = ws.binv[r + static_cast<std::size_t>(k) * static_cast<std::size_t>(m)];
-  const double d1q = ws.sweep_d1[q], d2q = ws.sweep_d2[q];
-  lp_detail::row_product(ws, ws.rho, ws.pivot_row);
-  for (int j = 0; j < n; ++j) {
-    if (ws.state[j] == VarState::kBasic || ws.state[j] == VarState::kFixed) continue;
-    const double t = ws.pivot_row[j];
-    ws.sweep_d1[j] -= d1q * t;
-    ws.sweep_d2[j] -= d2q * t;
-  }
-  ws.sweep_d1[q] = 0.0;
-  ws.sweep_d2[q] = 0.0;
 }
 
 // The entering choice of one sweep step: variable q (-1: none) moving in direction dir, of
@@ -55,62 +38,104 @@ struct SweepChoice {
   double score = 0.0, a = 0.0, b = 0.0;
 };
 
+// Nonbasic, non-fixed variable j with reduced costs (d1, d2) as a candidate at angle (ct, sn)
+// = (cos theta, sin theta). Pick the variable whose reduced cost leaves its optimal sign first
+// as theta grows. Candidates in three classes: 0 = reduced cost already of the wrong sign
+// (enter now, Dantzig on the violation), 1 = exits at D = 0 (the optimum slides along a
+// polygon edge: Dantzig on the derivative), 2 = exits at D in (0, pi], the smallest D wins. D
+// is compared without trigonometry: D is the angle of (-b, a) in the upper half-plane.
+inline void consider(int j, VarState s, double d1, double d2, double ct, double sn, double dual_tol,
+                     SweepChoice& best) {
+  const double alpha = ct * d1 + sn * d2;  // reduced cost at theta
+  const double beta = -sn * d1 + ct * d2;  // its derivative with respect to theta
+  double a, b;
+  int jdir;
+  if (s == VarState::kFree) {
+    if (std::fabs(alpha) <= dual_tol && std::fabs(beta) <= dual_tol) return;
+    jdir = (std::fabs(alpha) > dual_tol) ? (alpha < 0.0 ? 1 : -1) : (beta > 0.0 ? -1 : 1);
+    a = -std::fabs(alpha);
+    b = -std::fabs(beta);
+    if (a >= -dual_tol) a = 0.0;
+  } else {
+    const bool at_lower = s == VarState::kAtLower;
+    a = at_lower ? alpha : -alpha;  // >= 0 while the basis is optimal
+    b = at_lower ? beta : -beta;
+    jdir = at_lower ? 1 : -1;
+  }
+  int cls;
+  double score = 0.0;
+  if (a > dual_tol) {
+    // The common case: optimal now, a breakpoint ahead. Compared with the best class-2
+    // candidate only (a better class wins anyway).
+    if (best.cls < 2 || (best.cls == 2 && a * best.b - best.a * b <= 0.0)) return;
+    cls = 2;
+  } else if (a < -dual_tol) {
+    cls = 0;
+    score = -a;
+  } else if (b < -dual_tol) {
+    cls = 1;
+    score = -b;
+  } else {
+    return;
+  }
+  if (cls > best.cls) return;
+  if (cls == best.cls && cls < 2 && !(score > best.score)) return;
+  best.cls = cls;
+  best.score = score;
+  best.a = a;
+  best.b = b;
+  best.q = j;
+  best.dir = jdir;
+}
+
 SweepChoice choose_entering(const LpWorkspace& ws, double theta, double dual_tol) {
   const int n = lp_detail::total_vars(ws);
   const double ct = std::cos(theta), sn = std::sin(theta);
-  // Pick the nonbasic variable whose reduced cost leaves its optimal sign first as theta grows.
-  // Candidates in three classes: 0 = reduced cost already of the wrong sign (enter now,
-  // Dantzig on the violation), 1 = exits at D = 0 (the optimum slides along a polygon edge:
-  // Dantzig on the derivative), 2 = exits at D in (0, pi], the smallest D wins. D is compared
-  // without trigonometry: D is the angle of (-b, a) in the upper half-plane.
   SweepChoice best;
   for (int j = 0; j < n; ++j) {
     const VarState s = ws.state[j];
     if (s == VarState::kBasic || s == VarState::kFixed) continue;
-    const double d1 = ws.sweep_d1[j], d2 = ws.sweep_d2[j];
-    const double alpha = ct * d1 + sn * d2;  // reduced cost at theta
-    const double beta = -sn * d1 + ct * d2;  // its derivative with respect to theta
-    double a, b;
-    int jdir;
-    if (s == VarState::kFree) {
-      if (std::fabs(alpha) <= dual_tol && std::fabs(beta) <= dual_tol) continue;
-      jdir = (std::fabs(alpha) > dual_tol) ? (alpha < 0.0 ? 1 : -1) : (beta > 0.0 ? -1 : 1);
-      a = -std::fabs(alpha);
-      b = -std::fabs(beta);
-      if (a >= -dual_tol) a = 0.0;
-    } else {
-      const double sigma = (s == VarState::kAtLower) ? 1.0 : -1.0;
-      a = sigma * alpha;  // >= 0 while the basis is optimal
-      b = sigma * beta;
-      jdir = (s == VarState::kAtLower) ? 1 : -1;
-    }
-    int cls;
-    double score = 0.0;
-    if (a < -dual_tol) {
-      cls = 0;
-      score = -a;
-    } else if (a <= dual_tol && b < -dual_tol) {
-      cls = 1;
-      score = -b;
-    } else {
-      if (a <= dual_tol || a * a + b * b <= dual_tol * dual_tol) continue;
-      cls = 2;
-    }
-    if (cls > best.cls) continue;
-    bool better;
-    if (cls < best.cls)
-      better = true;
-    else if (cls < 2)
-      better = score > best.score;
-    else
-      better = a * best.b - best.a * b > 0.0;  // angle(-b, a) < angle(-best.b, best.a)
-    if (!better) continue;
-    best.cls = cls;
-    best.score = score;
-    best.a = a;
-    best.b = b;
-    best.q = j;
-    best.dir = jdir;
+    consider(j, s, ws.sweep_d1[j], ws.sweep_d2[j], ct, sn, dual_tol, best);
+  }
+  return best;
+}
+
+// After a pivot on row r (inverse already updated): d_j -= d_q * (row r of B^-1) . a_j, fused
+// with the next entering choice at theta (one pass over the variables instead of two).
+SweepChoice update_costs_and_choose(LpWorkspace& ws, int q, int r, double theta, double dual_tol) {
+  const int m = ws.rows;
+  const int cols = ws.cols;
+  double* rho = ws.rho;
+  for (int k = 0; k < m; ++k)
+    rho[k] = ws.binv[r + static_cast<std::size_t>(k) * static_cast<std::size_t>(m)];
+  const double d1q = ws.sweep_d1[q], d2q = ws.sweep_d2[q];
+  ws.sweep_d1[q] = 0.0;
+  ws.sweep_d2[q] = 0.0;
+  const double ct = std::cos(theta), sn = std::sin(theta);
+  double* d1 = ws.sweep_d1;
+  double* d2 = ws.sweep_d2;
+  const VarState* state = ws.state;
+  const double* pivot_row = ws.pivot_row;
+  lp_detail::price_columns(ws, rho, ws.pivot_row);
+  SweepChoice best;
+  for (int j = 0; j < cols; ++j) {
+    const VarState s = state[j];
+    if (s == VarState::kBasic || s == VarState::kFixed) continue;
+    const double t = pivot_row[j];
+    const double v1 = d1[j] - d1q * t, v2 = d2[j] - d2q * t;
+    d1[j] = v1;
+    d2[j] = v2;
+    consider(j, s, v1, v2, ct, sn, dual_tol, best);
+  }
+  for (int i = 0; i < m; ++i) {
+    const int j = cols + i;
+    const VarState s = state[j];
+    if (s == VarState::kBasic || s == VarState::kFixed) continue;
+    const double t = -rho[i];
+    const double v1 = d1[j] - d1q * t, v2 = d2[j] - d2q * t;
+    d1[j] = v1;
+    d2[j] = v2;
+    consider(j, s, v1, v2, ct, sn, dual_tol, best);
   }
   return best;
 }
@@ -172,8 +197,11 @@ ProjectionSweepInfo lp_sweep_projection(LpWorkspace& ws, int col_a, int col_b,
   double theta = 0.0;
   int degenerate_run = 0;
   int steps = 0;
+  SweepChoice next;  // the choice made with the last cost update, if valid
+  bool have_next = false;
   while (steps < st.max_iterations) {
-    const SweepChoice best = choose_entering(ws, theta, dual_tol);
+    const SweepChoice best = have_next ? next : choose_entering(ws, theta, dual_tol);
+    have_next = false;
     const int q = best.q, dir = best.dir;
     if (q < 0) break;  // no basis change for the rest of the turn: a single-point projection
     const double delta = best.cls == 2 ? std::atan2(best.a, -best.b) : 0.0;
@@ -209,8 +237,12 @@ ProjectionSweepInfo lp_sweep_projection(LpWorkspace& ws, int col_a, int col_b,
       return out;
     }
     out.pivots++;
-    if (leave >= 0) update_sweep_costs(ws, q, leave);
-    if (ws.pivots_since_refactor >= st.refactor_interval) {
+    if (ws.pivots_since_refactor < st.refactor_interval) {
+      if (leave >= 0) {
+        next = update_costs_and_choose(ws, q, leave, theta, dual_tol);
+        have_next = true;
+      }
+    } else {
       if (!lp_detail::refactor(ws)) {
         out.status = LpStatus::kNumericalFailure;
         return out;

@@ -93,33 +93,40 @@ StepResult iterate(LpWorkspace& ws, const LpSettings& st, bool phase1, bool blan
   // iteration: with few costed basic variables the duals cost O(m) and the pass O(nnz), which
   // measured as fast as maintaining the reduced costs with the pivot row (and partial pricing
   // gained 4 % for 40 % more pivots).
+  price_columns(ws, ws.dual, ws.pivot_row);
   int q = -1;
   double best = 0.0;
   int dir = 0;
-  for (int j = 0; j < n; ++j) {
-    const VarState s = ws.state[j];
-    if (s == VarState::kBasic) continue;
-    const double cj = phase1 ? 0.0 : (j < ws.cols ? ws.cost[j] : 0.0);
-    const double d = cj - column_dot(ws, j, ws.dual);
+  const double tol = st.dual_tolerance;
+  // Returns true to stop (Bland: the first candidate).
+  auto consider = [&](int j, VarState s, double d) {
     ws.reduced[j] = d;  // fixed columns too: their reduced cost is part of the answer
-    if (s == VarState::kFixed) continue;
-    int dj = 0;
-    if ((s == VarState::kAtLower || s == VarState::kFree) && d < -st.dual_tolerance)
+    int dj;
+    if (d < -tol && (s == VarState::kAtLower || s == VarState::kFree))
       dj = +1;
-    else if ((s == VarState::kAtUpper || s == VarState::kFree) && d > st.dual_tolerance)
+    else if (d > tol && (s == VarState::kAtUpper || s == VarState::kFree))
       dj = -1;
-    if (dj == 0) continue;
+    else
+      return false;
     const double score = std::fabs(d);
-    if (bland) {
-      q = j;
-      dir = dj;
-      break;
-    }
-    if (score > best) {
+    if (bland || score > best) {
       best = score;
       q = j;
       dir = dj;
     }
+    return bland;
+  };
+  const int cols = ws.cols;
+  bool stop = false;
+  for (int j = 0; j < cols && !stop; ++j) {
+    const VarState s = ws.state[j];
+    if (s == VarState::kBasic) continue;
+    stop = consider(j, s, (phase1 ? 0.0 : ws.cost[j]) - ws.pivot_row[j]);
+  }
+  for (int j = cols; j < n && !stop; ++j) {
+    const VarState s = ws.state[j];
+    if (s == VarState::kBasic) continue;
+    stop = consider(j, s, ws.dual[j - cols]);
   }
   if (q < 0) return StepResult::kOptimal;
   return pivot_entering(ws, st, q, dir, phase1, bland, degenerate_run, nullptr);
@@ -279,16 +286,17 @@ void lay_out(const LpCapacity& c, Carver& k, LpWorkspace* ws) {
   ws->reduced = k.take<double>(v);
   ws->sweep_d1 = k.take<double>(v);
   ws->sweep_d2 = k.take<double>(v);
-  ws->row_start = k.take<int>(r + 1);
-  ws->row_col = k.take<int>(z);
-  ws->row_val = k.take<double>(z);
+  const std::size_t d = static_cast<std::size_t>(c.max_dense_rows);
+  ws->dense_row = k.take<int>(d);
+  ws->dense_value = k.take<double>(d * n);
+  ws->sparse_start = k.take<int>(n);
   ws->pivot_row = k.take<double>(v);
   ws->nonzero = k.take<int>(r);
   ws->work_perm_cols = k.take<int>(r);
 }
 
 bool capacity_ok(const LpCapacity& c) {
-  return c.max_rows >= 0 && c.max_cols >= 0 && c.max_nonzeros >= 0;
+  return c.max_rows >= 0 && c.max_cols >= 0 && c.max_nonzeros >= 0 && c.max_dense_rows >= 0;
 }
 
 }  // namespace
@@ -310,6 +318,7 @@ LpStatus lp_create(const LpCapacity& c, void* memory, std::size_t bytes, LpWorks
   ws->max_rows = c.max_rows;
   ws->max_cols = c.max_cols;
   ws->max_nonzeros = c.max_nonzeros;
+  ws->max_dense_rows = c.max_dense_rows;
   lay_out(c, k, ws);
   if (!k.ok) return LpStatus::kCapacityExceeded;
   ws->col_start[0] = 0;
@@ -367,20 +376,84 @@ LpStatus lp_set_row_bounds(LpWorkspace& ws, int row, double lower, double upper)
   return LpStatus::kOk;
 }
 
-LpStatus lp_end(LpWorkspace& ws) {
-  if (ws.cols_added != ws.cols) return LpStatus::kInvalidInput;
-  // Row-wise copy of A (counting sort by row).
-  for (int i = 0; i <= ws.rows; ++i) ws.row_start[i] = 0;
-  for (int k = 0; k < ws.nonzeros; ++k) ws.row_start[ws.row_index[k] + 1]++;
-  for (int i = 0; i < ws.rows; ++i) ws.row_start[i + 1] += ws.row_start[i];
-  for (int i = 0; i < ws.rows; ++i) ws.nonzero[i] = ws.row_start[i];
-  for (int j = 0; j < ws.cols; ++j) {
-    for (int k = ws.col_start[j]; k < ws.col_start[j + 1]; ++k) {
-      const int slot = ws.nonzero[ws.row_index[k]]++;
-      ws.row_col[slot] = j;
-      ws.row_val[slot] = ws.value[k];
+namespace {
+
+// Picks the dense rows (a non-zero in at least half of the columns, the first max_dense_rows
+// of them), copies them row-major and moves each column's dense-row entries to its front (in
+// row order), so that a column's sum over its entries runs in the same order as the dense
+// products. No dense rows if a column repeats a row more often than the scratch can hold.
+void build_dense_rows(LpWorkspace& ws) {
+  ws.dense_rows = 0;
+  const int m = ws.rows, n = ws.cols;
+  for (int j = 0; j < n; ++j) ws.sparse_start[j] = ws.col_start[j];
+  if (ws.max_dense_rows == 0 || n < 16) return;
+  int* slot = ws.nonzero;  // per row: non-zero count, then its dense index or -1
+  for (int i = 0; i < m; ++i) slot[i] = 0;
+  for (int k = 0; k < ws.nonzeros; ++k) slot[ws.row_index[k]]++;
+  for (int j = 0; j < n; ++j)
+    if (ws.col_start[j + 1] - ws.col_start[j] > m) return;
+  for (int i = 0; i < m; ++i) {
+    const bool dense = 2 * slot[i] >= n && ws.dense_rows < ws.max_dense_rows;
+    slot[i] = dense ? ws.dense_rows : -1;
+    if (dense) ws.dense_row[ws.dense_rows++] = i;
+  }
+  if (ws.dense_rows == 0) return;
+  const std::size_t ns = static_cast<std::size_t>(n);
+  for (std::size_t k = 0; k < static_cast<std::size_t>(ws.dense_rows) * ns; ++k)
+    ws.dense_value[k] = 0.0;
+  int* tmp_row = ws.work_perm_cols;  // m entries: a column has at most m here
+  double* tmp_val = ws.scratch;
+  for (int j = 0; j < n; ++j) {
+    const int a = ws.col_start[j], b = ws.col_start[j + 1];
+    // One pass: the dense values, and whether the column is already in the wanted order (the
+    // usual case: columns are added row by row).
+    bool ordered = true, seen_sparse = false;
+    int last_dense_row = -1, dense_count = 0;
+    for (int k = a; k < b; ++k) {
+      const int r = ws.row_index[k];
+      const int d = slot[r];
+      if (d < 0) {
+        seen_sparse = true;
+        continue;
+      }
+      ws.dense_value[static_cast<std::size_t>(d) * ns + static_cast<std::size_t>(j)] += ws.value[k];
+      if (seen_sparse || r <= last_dense_row) ordered = false;
+      last_dense_row = r;
+      ++dense_count;
+    }
+    ws.sparse_start[j] = a + dense_count;
+    if (ordered) continue;
+    // Reorder: dense entries first (sorted by row), then the others in their order.
+    int c = 0;
+    for (int pass = 0; pass < 2; ++pass) {
+      for (int k = a; k < b; ++k) {
+        if ((slot[ws.row_index[k]] >= 0) != (pass == 0)) continue;
+        tmp_row[c] = ws.row_index[k];
+        tmp_val[c++] = ws.value[k];
+      }
+    }
+    for (int u = 1; u < dense_count; ++u) {
+      for (int t = u; t > 0 && tmp_row[t - 1] > tmp_row[t]; --t) {
+        const int r = tmp_row[t];
+        tmp_row[t] = tmp_row[t - 1];
+        tmp_row[t - 1] = r;
+        const double v = tmp_val[t];
+        tmp_val[t] = tmp_val[t - 1];
+        tmp_val[t - 1] = v;
+      }
+    }
+    for (int t = 0; t < c; ++t) {
+      ws.row_index[a + t] = tmp_row[t];
+      ws.value[a + t] = tmp_val[t];
     }
   }
+}
+
+}  // namespace
+
+LpStatus lp_end(LpWorkspace& ws) {
+  if (ws.cols_added != ws.cols) return LpStatus::kInvalidInput;
+  build_dense_rows(ws);
   ws.structure_final = true;
   return LpStatus::kOk;
 }

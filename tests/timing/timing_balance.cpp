@@ -92,7 +92,8 @@ struct SupportLp {
 bool build_support_lp(const balance::BalanceProblem& p, SupportLp& lp) {
   const int sides = p.friction_sides, points = p.contacts.size();
   const int rows = 6 + points, cols = points * sides + 3;
-  const balance::LpCapacity cap{rows, cols, cols * 7};
+  // Dense force and moment rows, as the library's own support LPs (joint_lp_capacity).
+  const balance::LpCapacity cap{rows, cols, cols * 7, 6};
   lp.memory.resize(balance::lp_memsize(cap));
   if (balance::lp_create(cap, lp.memory.data(), lp.memory.size(), &lp.ws) !=
           balance::LpStatus::kOk ||

@@ -38,6 +38,10 @@ struct LpCapacity {
   int max_rows = 0;
   int max_cols = 0;
   int max_nonzeros = 0;
+  // Rows kept also as dense row-major copies (the rows with a non-zero in at least half of the
+  // columns, up to this many): products y^T A over all columns (pricing, pivot rows) then run
+  // as contiguous vectorised loops over those rows. 0: none.
+  int max_dense_rows = 0;
 };
 
 struct LpSettings {
@@ -87,10 +91,12 @@ struct LpWorkspace {
   double* work_lu = nullptr;      // max_rows * max_rows, refactorisation scratch
   double* sweep_d1 = nullptr;     // max_cols + max_rows: reduced costs of the two sweep objectives
   double* sweep_d2 = nullptr;
-  // Row-wise copy of A (built by lp_end) for the pivot row rho^T A, which is sparse when rho is.
-  int* row_start = nullptr;       // max_rows + 1
-  int* row_col = nullptr;         // max_nonzeros
-  double* row_val = nullptr;      // max_nonzeros
+  // Dense rows (built by lp_end): each column's entries in those rows come first, in row order.
+  int max_dense_rows = 0;
+  int dense_rows = 0;             // how many rows are dense in the current LP
+  int* dense_row = nullptr;       // max_dense_rows: their indices, increasing
+  double* dense_value = nullptr;  // max_dense_rows * max_cols: row d at dense_value + d * cols
+  int* sparse_start = nullptr;    // max_cols: first entry of column j not in a dense row
   double* pivot_row = nullptr;    // max_cols + max_rows: rho^T [A -I]
   int* nonzero = nullptr;         // max_rows: indices of the non-zeros of alpha
   int* work_perm_cols = nullptr;  // max_rows: refactorisation scratch
