@@ -251,12 +251,13 @@ void price_columns(const LpWorkspace& ws, const double* v, double* out) {
     const double* row = dense + static_cast<std::size_t>(d) * ns;
     for (int j = 0; j < n; ++j) out[j] += row[j] * vd;
   }
-  const int* sparse_start = ws.sparse_start;
-  for (int j = 0; j < n; ++j) {
-    if (state[j] == VarState::kBasic) continue;
-    double s = out[j];
-    for (int k = sparse_start[j]; k < col_start[j + 1]; ++k) s += value[k] * v[row_index[k]];
-    out[j] = s;
+  // The other entries row by row (each column's in row order, as column_dot), skipping the
+  // rows where v is zero.
+  for (int i = 0; i < ws.rows; ++i) {
+    const double vi = v[i];
+    if (vi == 0.0) continue;
+    for (int k = ws.sparse_row_start[i]; k < ws.sparse_row_start[i + 1]; ++k)
+      out[ws.sparse_col[k]] += ws.sparse_val[k] * vi;
   }
 }
 

@@ -290,6 +290,9 @@ void lay_out(const LpCapacity& c, Carver& k, LpWorkspace* ws) {
   ws->dense_row = k.take<int>(d);
   ws->dense_value = k.take<double>(d * n);
   ws->sparse_start = k.take<int>(n);
+  ws->sparse_row_start = k.take<int>(r + 1);
+  ws->sparse_col = k.take<int>(z);
+  ws->sparse_val = k.take<double>(z);
   ws->pivot_row = k.take<double>(v);
   ws->nonzero = k.take<int>(r);
   ws->work_perm_cols = k.take<int>(r);
@@ -445,6 +448,21 @@ void build_dense_rows(LpWorkspace& ws) {
     for (int t = 0; t < c; ++t) {
       ws.row_index[a + t] = tmp_row[t];
       ws.value[a + t] = tmp_val[t];
+    }
+  }
+  // Row-wise copy of the other entries (counting sort by row; columns in increasing order).
+  int* start = ws.sparse_row_start;
+  for (int i = 0; i <= m; ++i) start[i] = 0;
+  for (int j = 0; j < n; ++j)
+    for (int k = ws.sparse_start[j]; k < ws.col_start[j + 1]; ++k) start[ws.row_index[k] + 1]++;
+  for (int i = 0; i < m; ++i) start[i + 1] += start[i];
+  int* fill = ws.nonzero;  // slot no longer needed
+  for (int i = 0; i < m; ++i) fill[i] = start[i];
+  for (int j = 0; j < n; ++j) {
+    for (int k = ws.sparse_start[j]; k < ws.col_start[j + 1]; ++k) {
+      const int at = fill[ws.row_index[k]]++;
+      ws.sparse_col[at] = j;
+      ws.sparse_val[at] = ws.value[k];
     }
   }
 }

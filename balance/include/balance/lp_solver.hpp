@@ -97,13 +97,17 @@ struct LpWorkspace {
   int* dense_row = nullptr;       // max_dense_rows: their indices, increasing
   double* dense_value = nullptr;  // max_dense_rows * max_cols: row d at dense_value + d * cols
   int* sparse_start = nullptr;    // max_cols: first entry of column j not in a dense row
-  double* pivot_row = nullptr;    // max_cols + max_rows: rho^T [A -I]
-  int* nonzero = nullptr;         // max_rows: indices of the non-zeros of alpha
-  int* work_perm_cols = nullptr;  // max_rows: refactorisation scratch
-  int cols_added = 0;             // columns added since lp_begin
-  bool has_basis = false;         // a basis exists that matches the current dimensions
-  bool structure_final = false;   // lp_end() was called after the last lp_begin()
-  bool needs_refactor = false;    // coefficients changed under a kept basis
+  // The entries not in a dense row, row-wise (only when there are dense rows).
+  int* sparse_row_start = nullptr;  // max_rows + 1
+  int* sparse_col = nullptr;        // max_nonzeros
+  double* sparse_val = nullptr;     // max_nonzeros
+  double* pivot_row = nullptr;      // max_cols + max_rows: rho^T [A -I]
+  int* nonzero = nullptr;           // max_rows: indices of the non-zeros of alpha
+  int* work_perm_cols = nullptr;    // max_rows: refactorisation scratch
+  int cols_added = 0;               // columns added since lp_begin
+  bool has_basis = false;           // a basis exists that matches the current dimensions
+  bool structure_final = false;     // lp_end() was called after the last lp_begin()
+  bool needs_refactor = false;      // coefficients changed under a kept basis
   int pivots_since_refactor = 0;
   LpInfo last;
 };
