@@ -130,6 +130,11 @@ void declare(CLI::App& app, CliOptions& o, Pending& p) {
              "script expects where there is none)",
              program_cli::closed(-0.5, 0.5))
       ->type_name("M");
+  add_number(
+      app, "--repeat", o.repeat,
+      "run the scenario N times back to back in this process, each from a fresh start "
+      "(sim backend; one line per run, the summary of the last; logs DIR/<scenario>.run<k>.csv)",
+      program_cli::closed(1, 1e6));
   add_switch(app, "--bus-budget", p.bus_budget,
              "print the CAN buses' worst-case load per 5 ms cycle and exit");
 }
@@ -219,6 +224,11 @@ CliResult parse_cli(int argc, const char* const* argv, CliOptions& options) {
   if (options.plots && options.loop.log_format != LogFormat::kAnnotated)
     return {CliStatus::kBadValue,
             "--log-format 'plotjuggler': --plots reads the annotated log (its metadata)"};
+
+  if (options.repeat > 1 && options.loop.backend != Backend::kSim)
+    return {CliStatus::kBadValue,
+            "--repeat " + std::to_string(options.repeat) +
+                ": only with --backend sim (the emulated drives' world does not restart)"};
 
   // The scenario file, then the flags that override its settings.
   LoopConfig& l = options.loop;

@@ -6,6 +6,7 @@
 // directory or summary file that cannot be created), 128 + signal number when SIGINT (130) or
 // SIGTERM (143) ended the run (between two ticks: log flushed, summary printed and written).
 #include <fcntl.h>
+#include <malloc.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -199,6 +200,36 @@ void print_extra(const firmware::LoopSummary& s) {
         s.com_outside_region_ticks);
 }
 
+// The process's resident set (VmRSS of /proc/self/status) in kB; -1 where there is none.
+long resident_kb() {
+  std::FILE* f = std::fopen("/proc/self/status", "r");
+  if (f == nullptr) return -1;
+  char line[256];
+  long kb = -1;
+  while (std::fgets(line, sizeof line, f) != nullptr)
+    if (std::sscanf(line, "VmRSS: %ld kB", &kb) == 1) break;
+  std::fclose(f);
+  return kb;
+}
+
+// --repeat: one line per run, for soak runs (scripts/soak.py reads it): the outcome, the
+// deadline and log figures, the estimator's base position error against the simulator at the
+// run's last tick, and the process's memory (resident set; bytes the allocator has handed out
+// and not got back, glibc's mallinfo2: its arena and its mmap-ed blocks) with this run's loop and
+// backend still alive.
+void print_run_line(int run, int runs, const firmware::ControlLoop& loop, firmware::LoopStatus st) {
+  const firmware::LoopSummary& s = loop.summary();
+  const struct mallinfo2 heap = mallinfo2();
+  std::printf(
+      "run %d/%d: outcome %s sim_s %.3f wall_s %.3f ticks %llu overruns %d tick_max_us %.1f "
+      "log_dropped %llu fell %d base_error_end_mm %.3f rss_kB %ld heap_in_use_B %zu\n",
+      run, runs, firmware::to_string(st), s.time_s, s.wall_time_s,
+      static_cast<unsigned long long>(s.ticks), s.overruns, s.tick_max_us,
+      static_cast<unsigned long long>(s.log_records_dropped), s.fell ? 1 : 0,
+      1e3 * loop.last_record().base_position_error_m, resident_kb(), heap.uordblks + heap.hblkhd);
+  std::fflush(stdout);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -252,8 +283,6 @@ int main(int argc, char** argv) {
   // The model, the backend it chose, and the loop over that backend. The loop's workspace is
   // large (controller, regions): on the heap.
   auto robot = std::make_unique<firmware::RobotModel>();
-  firmware::BackendInstance backend;
-  auto loop = std::make_unique<firmware::ControlLoop>();
   // --robot DIR: a folder that does not load is a bad argument (the reason is on stderr), and so
   // is a robot the CAN backend's bus layout does not cover.
   if (firmware::load_robot_model(*robot, config.robot_dir) != firmware::LoopStatus::kOk) return 2;
@@ -268,14 +297,32 @@ int main(int argc, char** argv) {
   // hand-target offsets stay on top of it.
   firmware::apply_robot_scene(*robot, config.scenario.settings);
   firmware::apply_perturbation_targets(config.perturbation, config.scenario.settings);
-  firmware::LoopStatus st = firmware::make_backend(config, *robot, backend);
-  if (st == firmware::LoopStatus::kOk) {
-    install_stop_handlers();
+  install_stop_handlers();
+  // --repeat N: each run from a fresh start (a new backend, its world at the scenario's start,
+  // and a new loop) in this process; the last one is summarised. A run that does not complete
+  // ends the series. (The scenarios cannot be chained: each script starts from half-sitting
+  // with the table and the box where the robot's scene puts them.)
+  firmware::BackendInstance backend;
+  std::unique_ptr<firmware::ControlLoop> loop;
+  firmware::LoopStatus st = firmware::LoopStatus::kOk;
+  const std::string log_path = config.log_path;
+  for (int run = 1; run <= options.repeat; ++run) {
+    // Each run its own log: DIR/<scenario>.run<k>.csv (its region snapshots next to it).
+    if (options.repeat > 1 && !log_path.empty())
+      config.log_path =
+          log_path.substr(0, log_path.size() - 4) + ".run" + std::to_string(run) + ".csv";
+    loop.reset();
+    backend = firmware::BackendInstance{};
+    loop = std::make_unique<firmware::ControlLoop>();
+    st = firmware::make_backend(config, *robot, backend);
+    if (st != firmware::LoopStatus::kOk) break;
     ProgressLine progress(loop->progress(), config.duration_cap_s > 0.0
                                                 ? config.duration_cap_s
                                                 : firmware::scenario_duration_s(config.scenario));
     st = loop->run(config, *robot, backend.ports());
     progress.stop();
+    if (options.repeat > 1) print_run_line(run, options.repeat, *loop, st);
+    if (st != firmware::LoopStatus::kDone) break;
   }
   firmware::LoopSummary summary = loop->summary();
   summary.outcome = st;  // configure / activate failures never reach finish()

@@ -142,6 +142,18 @@ if(TARGET hrp4-controller)
       endforeach()
     endforeach()
   endif()
+  # The soak script (scripts/soak.py; its 10-minute form is the script's default) on a short
+  # span: each scenario twice in one process (--repeat 2), cut at 0.5 s, the three processes
+  # side by side; memory, estimator, deadline, log and run-to-run sameness checks. About 4 s of
+  # CPU: label soak, in the default run.
+  if(Python3_Interpreter_FOUND)
+    add_test(NAME soak_short
+      COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/soak.py
+              --controller $<TARGET_FILE:hrp4-controller> --sim-s 3 --run-s 0.5 --parallel
+              --out ${CTRL_OUT}/soak)
+    set_tests_properties(soak_short PROPERTIES LABELS soak TIMEOUT 300)
+    balance_test_programs(soak hrp4-controller)
+  endif()
   controller_cli_test(backend_can RC 1 WORK ${CTRL_OUT}/can
     ARGS --backend can --scenario 1 --duration-s 1 --log ${CTRL_OUT}/can
     STDERR "HAL \\(can backend\\) configure: ")

@@ -123,6 +123,20 @@ TEST(CliOptions, Perturb) {
     EXPECT_NE(parse({"--perturb", bad}).result.status, CliStatus::kOk) << bad;
 }
 
+// --repeat: a whole number of runs, at least 1 (the default), and only on the simulation (the
+// emulated drives' world over CAN does not restart between runs).
+TEST(CliOptions, Repeat) {
+  EXPECT_EQ(parse_ok({}).repeat, 1);
+  EXPECT_EQ(parse_ok({"--repeat", "8"}).repeat, 8);
+  EXPECT_EQ(parse_ok({"--repeat=3", "--repeat", "5"}).repeat, 5);
+  EXPECT_EQ(parse_ok({"--backend", "can", "--repeat", "1"}).repeat, 1);
+  for (const char* bad : {"0", "-2", "1.5", "x", "", "1e7"})
+    EXPECT_NE(parse({"--repeat", bad}).result.status, CliStatus::kOk) << bad;
+  const Parsed over_can = parse({"--backend", "can", "--repeat", "2"});
+  EXPECT_EQ(over_can.result.status, CliStatus::kBadValue);
+  EXPECT_NE(over_can.result.message.find("--repeat"), std::string::npos) << over_can.result.message;
+}
+
 TEST(CliOptions, LogDirectory) {
   // The file name follows the scenario, whichever order the flags come in.
   CliOptions o = parse_ok({"--log", "/tmp/runs", "--scenario", "force-regulation"});
@@ -182,10 +196,11 @@ TEST(CliOptions, Help) {
   EXPECT_EQ(parse({"-h"}).result.status, CliStatus::kHelp);
   EXPECT_EQ(parse({"--scenario", "1", "--help"}).result.status, CliStatus::kHelp);
   const std::string usage = usage_text();
-  for (const char* flag : {"--backend", "--scenario", "--log", "--plots", "--summary", "--realtime",
-                           "--region", "--duration-s", "--servo-kp-per-effort", "--admittance",
-                           "--no-com-admittance", "--help", "--can-ifaces", "--com-admittance-gain",
-                           "--bus-budget", "force-regulation", "push-box", "push-light-box"})
+  for (const char* flag :
+       {"--backend", "--scenario", "--log", "--plots", "--summary", "--realtime", "--region",
+        "--duration-s", "--servo-kp-per-effort", "--admittance", "--no-com-admittance", "--help",
+        "--can-ifaces", "--com-admittance-gain", "--bus-budget", "--repeat", "force-regulation",
+        "push-box", "push-light-box"})
     EXPECT_NE(usage.find(flag), std::string::npos) << flag;
 }
 

@@ -8,7 +8,7 @@
 //                   [--summary FILE] [--realtime] [--region worker|inline|auto]
 //                   [--duration-s S] [--servo-kp-per-effort K] [--admittance A]
 //                   [--no-com-admittance] [--com-admittance-gain K] [--table-top-offset M]
-//                   [--bus-budget] [--help] [--version]
+//                   [--repeat N] [--bus-budget] [--help] [--version]
 //
 // On CLI11 with the conventions of all three programs (cli/program_cli.hpp): values follow the
 // flag as the next argument or after '=' (--scenario=push-box), a flag given twice keeps the
@@ -46,6 +46,11 @@ struct CliOptions {
   std::string log_dir = "out";
   bool plots = false;        // run scripts/plot-log.py into log_dir after the run
   std::string summary_path;  // empty: no JSON summary
+  // --repeat N: the scenario N times back to back in one process (sim backend only), each from
+  // a fresh start (a new simulated world and loop); run k logs to DIR/<scenario>.run<k>.csv, the
+  // summary and its JSON are the last run's, and the program prints one line per run. For soak
+  // runs (scripts/soak.py).
+  int repeat = 1;
 };
 
 struct CliResult {
