@@ -23,7 +23,7 @@ import sys
 
 TIMING_KEYS = re.compile(
     r"^(tick_us(\..*)?|wall_time_s|realtime_ratio|tick_counters(\..*)?|max_lateness_us|"
-    r"region_compute_max_us|wall_s|.*_wall_s|.*\.wall_s)$")
+    r"region_compute_max_us|cycle_cost_us(\..*)?|wall_s|.*_wall_s|.*\.wall_s)$")
 IGNORED_KEYS = re.compile(r"^log_path$")
 TIMING_COLUMN = re.compile(r"^t_.*_us$")
 
@@ -41,11 +41,18 @@ def compare_json(a_path, b_path):
     a = flatten(json.load(open(a_path)))
     b = flatten(json.load(open(b_path)))
     skipped = sorted(k for k in set(a) | set(b) if TIMING_KEYS.match(k) or IGNORED_KEYS.match(k))
-    keys = sorted(k for k in set(a) | set(b) if k not in skipped)
-    diffs = [f"  {k}: {a.get(k, '<missing>')} vs {b.get(k, '<missing>')}"
-             for k in keys if a.get(k) != b.get(k)]
-    print(f"{os.path.basename(a_path)}: {len(keys) - len(diffs)} of {len(keys)} keys identical"
-          f" (left out: {', '.join(skipped) or 'none'})")
+    keys = sorted(k for k in set(a) & set(b) if k not in skipped)
+    # A key one side's writer does not have (the summary gained fields between versions) is
+    # listed, and is not a difference of behaviour.
+    only = {side: sorted(k for k in set(x) - set(y) if k not in skipped)
+            for side, x, y in (("A", a, b), ("B", b, a))}
+    diffs = [f"  {k}: {a[k]} vs {b[k]}" for k in keys if a[k] != b[k]]
+    print(f"{os.path.basename(a_path)}: {len(keys) - len(diffs)} of {len(keys)} common keys "
+          f"identical (left out: {', '.join(skipped) or 'none'})")
+    for side, ks in only.items():
+        if ks:
+            print(f"  only in {side}: " + ", ".join(f"{k}={(a if side == 'A' else b)[k]}"
+                                                  for k in ks))
     for d in diffs:
         print(d)
     return not diffs
