@@ -10,7 +10,9 @@ side with --parallel (the same work in a third of the wall time on a machine wit
 
   memory     the process's resident set (VmRSS), sampled from /proc every --sample-s while it
              runs, and the allocator's bytes in use (mallinfo2) at each run's end: neither may
-             grow after the first run (RSS by more than --rss-slack-kb)
+             grow after the first run (RSS by more than --rss-slack-kb, the bytes in use by more
+             than --heap-slack-b); the program returns the freed pages between runs
+             (malloc_trim), so a run's resident set does not carry the last's
   estimator  |estimated - simulated base position| at each run's last tick (the program's
              line) and its maximum over the run (the log's base_error_m): no growth from run to
              run, and under --base-error-mm
@@ -150,8 +152,11 @@ def judge(res, args):
     later = [kb for t, kb in rss if t > first_end]
     rss_first = runs[0]["rss_kB"]
     rss_growth = (max(later) - rss_first) if later else 0
+    # The allocator's bytes in use at the runs' ends move by a few hundred bytes either way (a
+    # worker thread may get the main arena in one run and another arena in the next): a leak is
+    # the last run above the smaller of the first two by more than --heap-slack-b.
     heap = [r["heap_in_use_B"] for r in runs]
-    heap_growth = max(heap[1:]) - heap[0] if len(heap) > 1 else 0
+    heap_growth = heap[-1] - min(heap[:2])
     ends = [r["base_error_end_mm"] for r in runs]
     fig = {
         "scenario": res["scenario"],
@@ -165,6 +170,7 @@ def judge(res, args):
         "rss_samples": len(rss),
         "heap_first_B": heap[0],
         "heap_growth_B": heap_growth,
+        "heap_spread_B": max(heap) - min(heap),
         "base_end_mm_first": ends[0],
         "base_end_mm_last": ends[-1],
         "base_end_mm_max": max(ends),
@@ -187,7 +193,7 @@ def judge(res, args):
         fails.append(f"{fig['falls']} falls")
     if rss_growth > args.rss_slack_kb:
         fails.append(f"RSS grew {rss_growth} kB after the first run")
-    if heap_growth > 0:
+    if heap_growth > args.heap_slack_b:
         fails.append(f"heap in use grew {heap_growth} B after the first run")
     if fig["base_max_mm"] > args.base_error_mm:
         fails.append(f"base estimate off by {fig['base_max_mm']:.2f} mm")
@@ -220,6 +226,8 @@ def main():
     ap.add_argument("--sample-s", type=float, default=1.0, help="RSS sampling period")
     ap.add_argument("--rss-slack-kb", type=int, default=256,
                     help="RSS growth after the first run still accepted (page-granular noise)")
+    ap.add_argument("--heap-slack-b", type=int, default=4096,
+                    help="growth of the allocator's bytes in use from the first runs to the last")
     ap.add_argument("--base-error-mm", type=float, default=20.0)
     ap.add_argument("--base-drift-mm", type=float, default=1.0,
                     help="spread of the base error at the runs' ends")
@@ -256,7 +264,7 @@ def main():
             figs.append(fig)
         all_fails += [f"{res['scenario']}: {f}" for f in fails]
     cols = [("scenario", "{}"), ("runs", "{}"), ("sim_s", "{:.1f}"), ("wall_s", "{:.1f}"),
-            ("rss_first_kB", "{}"), ("rss_last_kB", "{}"), ("rss_growth_kB", "{}"), ("heap_growth_B", "{}"),
+            ("rss_first_kB", "{}"), ("rss_last_kB", "{}"), ("rss_growth_kB", "{}"), ("heap_growth_B", "{}"), ("heap_spread_B", "{}"),
             ("base_end_mm_first", "{:.3f}"), ("base_end_mm_last", "{:.3f}"),
             ("base_end_mm_spread", "{:.3f}"), ("base_max_mm", "{:.2f}"), ("overruns", "{}"),
             ("ticks_over_5ms", "{}"), ("tick_max_us", "{:.0f}"), ("log_dropped", "{}"),
@@ -275,7 +283,7 @@ def main():
     if args.json:
         with open(args.json, "w") as f:
             json.dump({"figures": figs, "failures": all_fails, "sim_s": total_sim,
-                       "wall_s": total_wall}, f, indent=2)
+                       "wall_s": total_wall, "raw": results}, f, indent=2)
     for f in all_fails:
         print("soak: FAIL", f)
     print("soak:", "PASS" if not all_fails else "FAIL")

@@ -214,9 +214,9 @@ long resident_kb() {
 
 // --repeat: one line per run, for soak runs (scripts/soak.py reads it): the outcome, the
 // deadline and log figures, the estimator's base position error against the simulator at the
-// run's last tick, and the process's memory (resident set; bytes the allocator has handed out
-// and not got back, glibc's mallinfo2: its arena and its mmap-ed blocks) with this run's loop and
-// backend still alive.
+// run's last tick, and the process's memory with this run's loop and backend still alive: the
+// resident set, and the bytes the allocator has handed out and not got back (glibc's mallinfo2:
+// the main arena, where the main thread's configure allocates, and the mmap-ed blocks).
 void print_run_line(int run, int runs, const firmware::ControlLoop& loop, firmware::LoopStatus st) {
   const firmware::LoopSummary& s = loop.summary();
   const struct mallinfo2 heap = mallinfo2();
@@ -313,6 +313,10 @@ int main(int argc, char** argv) {
           log_path.substr(0, log_path.size() - 4) + ".run" + std::to_string(run) + ".csv";
     loop.reset();
     backend = firmware::BackendInstance{};
+    // The previous run's freed blocks back to the system: glibc keeps freed pages resident, and
+    // the next run's workspace, placed elsewhere in the heap, would touch other pages, so each
+    // run's resident set would add to the last's without one more byte allocated.
+    if (run > 1) (void)malloc_trim(0);
     loop = std::make_unique<firmware::ControlLoop>();
     st = firmware::make_backend(config, *robot, backend);
     if (st != firmware::LoopStatus::kOk) break;
