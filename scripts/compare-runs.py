@@ -8,10 +8,12 @@ scripts/vcan-scenario.sh write them: summary.json, <scenario>.csv, <scenario>.re
 over CAN, emulator.json (the simulator's ground truth). Compared:
   * the JSON files key by key (nested keys flattened to a.b.c), every key but the timing ones
     (TIMING_KEYS: wall clock, tick times, hardware counters) and log_path (where the log was
-    written): values as JSON texts, i.e. numbers at the full precision the writer used;
+    written): values as JSON texts, i.e. numbers at the full precision the writer used; where
+    one writer printed fewer digits (older summaries: 9), at that precision, listed apart; keys
+    only one side's writer has are listed, not counted as differences;
   * the CSV logs line by line: the '#' metadata lines and the header byte for byte, and in every
     record every field byte for byte but the timing columns (t_*_us: wall-clock durations of the
-    tick's parts).
+    tick's parts); a column renamed in case only (a unit suffix _n -> _N) is the same column.
 Prints what was compared, what was left out, and every difference (the first few of a column);
 exit 0 when identical, 1 when not, 2 when a file is missing from one side only.
 """
@@ -37,6 +39,22 @@ def flatten(value, prefix=""):
     return {prefix[:-1]: json.dumps(value)}
 
 
+def significant_digits(text):
+    mantissa = text.lower().split("e")[0].lstrip("-").replace(".", "").lstrip("0")
+    return len(mantissa)
+
+
+def same_at(a_text, b_text):
+    """Two JSON numbers the same at the shorter text's precision (an older summary writer
+    printed 9 significant digits, the newer the shortest text that reads back exactly)."""
+    try:
+        a, b = float(a_text), float(b_text)
+    except ValueError:
+        return False
+    n = max(1, min(significant_digits(a_text), significant_digits(b_text)))
+    return f"{a:.{n}g}" == f"{b:.{n}g}"
+
+
 def compare_json(a_path, b_path):
     a = flatten(json.load(open(a_path)))
     b = flatten(json.load(open(b_path)))
@@ -46,7 +64,11 @@ def compare_json(a_path, b_path):
     # listed, and is not a difference of behaviour.
     only = {side: sorted(k for k in set(x) - set(y) if k not in skipped)
             for side, x, y in (("A", a, b), ("B", b, a))}
-    diffs = [f"  {k}: {a[k]} vs {b[k]}" for k in keys if a[k] != b[k]]
+    diffs = [f"  {k}: {a[k]} vs {b[k]}" for k in keys if a[k] != b[k] and not same_at(a[k], b[k])]
+    rounded = [k for k in keys if a[k] != b[k] and same_at(a[k], b[k])]
+    if rounded:
+        print(f"  {len(rounded)} numbers equal at the shorter text's significant digits (one "
+              f"writer printed fewer): " + ", ".join(f"{k}={a[k]}|{b[k]}" for k in rounded))
     print(f"{os.path.basename(a_path)}: {len(keys) - len(diffs)} of {len(keys)} common keys "
           f"identical (left out: {', '.join(skipped) or 'none'})")
     for side, ks in only.items():
@@ -71,10 +93,14 @@ def compare_csv(a_path, b_path, max_shown=5):
         print(f"{os.path.basename(a_path)}: metadata lines differ")
     rows_a = [line for line in a_lines if not line.startswith(b"#") and line]
     rows_b = [line for line in b_lines if not line.startswith(b"#") and line]
-    if not rows_a or not rows_b or rows_a[0] != rows_b[0]:
+    if not rows_a or not rows_b or rows_a[0].lower() != rows_b[0].lower():
         print(f"{os.path.basename(a_path)}: the header lines differ")
         return False
     header = rows_a[0].decode().split(",")
+    renamed = [f"{x}->{y}" for x, y in zip(header, rows_b[0].decode().split(",")) if x != y]
+    if renamed:  # a unit suffix's spelling (_n -> _N): the same column, its values compared
+        print(f"{os.path.basename(a_path)}: {len(renamed)} columns renamed in case only: "
+              + ", ".join(renamed[:4]) + (", ..." if len(renamed) > 4 else ""))
     skip = [i for i, name in enumerate(header) if TIMING_COLUMN.match(name)]
     keep = [i for i in range(len(header)) if i not in skip]
     if len(rows_a) != len(rows_b):
