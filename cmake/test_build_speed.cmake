@@ -1,4 +1,4 @@
-# Build-time savings for the test programs (scripts/test.sh turns them on; off by default, so a
+# Build-time savings for the test stages (scripts/test.sh turns them on; off by default, so a
 # developer's ccache build is unchanged: ccache does not cache a compilation that uses a
 # precompiled header unless told to be sloppy about it).
 #
@@ -92,3 +92,22 @@ function(balance_test_build_speed target)
                                              CALL _balance_test_use_pch [[${target}]])")
   endif()
 endfunction()
+
+# BALANCE_UNITY_BUILD: the multi-source libraries below compile as CMake unity sources (their
+# .cpp files #included into translation units of up to 8), so the headers they share (Eigen above
+# all) are parsed, instantiated and, under the sanitizers, instrumented once per unit instead of
+# once per file (ASan + UBSan at -O1, 8 of balance's sources: 27.8 -> 11.8 s of CPU). Only for
+# the sanitizer stage (scripts/test.sh): it changes which code the optimiser sees together, so
+# the -O3 builds, whose instruction counts tests/timing/budgets.json holds, stay one object per
+# source. Not in the list: hal_can_protocol, hal_can_master and sim_physics, whose sources
+# define helpers of the same name in their anonymous namespaces (a unit would see both).
+option(BALANCE_UNITY_BUILD "Compile the multi-source libraries as unity sources" OFF)
+set(BALANCE_UNITY_TARGETS balance balance_io wbc wbc_loaders hal hal_socketcan hrp4_description
+    sim_hal sim_can_emulator firmware_app firmware_cli hrp4_joint_emulator_cli)
+if(BALANCE_UNITY_BUILD)
+  foreach(_target ${BALANCE_UNITY_TARGETS})
+    if(TARGET ${_target})
+      set_target_properties(${_target} PROPERTIES UNITY_BUILD ON)
+    endif()
+  endforeach()
+endif()

@@ -33,10 +33,14 @@ timed() {
 # the sanitizers' stack traces print).
 # The sanitizer stage compiles its test programs with precompiled headers (BALANCE_TEST_PCH,
 # cmake/test_build_speed.cmake: the same code, less parsing). Not the -O3 stages: with the
-# header precompiled, GCC 12 raises a false -Wstringop-overflow in tests/wbc/model at -O3.
+# header precompiled, GCC 12 raises a false -Wstringop-overflow in tests/wbc/model at -O3 (and
+# there it saved nothing measurable: test_wbc_dynamics 36-38 s of CPU either way). The stage's
+# multi-source libraries compile as unity sources (BALANCE_UNITY_BUILD, same file: a few large
+# translation units instead of one per source).
 #     dir            ctest -L   ctest -LE    CMake options
 host=(build          ""         ""           -DCMAKE_BUILD_TYPE=Release)
 asan=(build-asan     "unit|cli" "slow|fuzz|noalloc" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBALANCE_TEST_PCH=ON
+      -DBALANCE_UNITY_BUILD=ON
       "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG"
       -DBALANCE_SANITIZE=address,undefined -DBALANCE_BUILD_BENCH=OFF)
 # aarch64 with GCC's default there, FMA contraction (-ffp-contract=fast: what a robot's own
