@@ -8,6 +8,9 @@
 #        [controller flags...]
 # VCAN_CANDUMP=0: no candump.log (for runs whose capture nobody reads: in User-Mode Linux candump's
 # one system call per frame is ~40 % of a fault run's CPU time).
+# VCAN_CANDUMP_FRAMES=N: candump stops after N frames (all buses together): the capture covers the
+# boot and the first cycles only, the run goes on without candump's cost (check the capture with
+# check_candump.py --truncated).
 set -euo pipefail
 build=$1 scenario=$2 out=$3
 shift 3
@@ -35,7 +38,9 @@ if [ "${VCAN_CANDUMP:-1}" != 0 ] && command -v candump >/dev/null; then
   # into the log (tests/vcan/check_candump.py fails on them: a lossy capture proves nothing).
   # nice -15: candump reads one frame per system call and must drain the sockets as the frames
   # come, also on a single loaded CPU (User-Mode Linux), or the buffers overflow over minutes.
-  nice -n -15 candump -L -d -r 4194304 $ifaces > "$out/candump.log" &
+  count=()
+  [ "${VCAN_CANDUMP_FRAMES:-0}" -gt 0 ] && count=(-n "$VCAN_CANDUMP_FRAMES")
+  nice -n -15 candump -L -d -r 4194304 "${count[@]}" $ifaces > "$out/candump.log" &
   pids+=($!)
 fi
 # shellcheck disable=SC2086  # EMULATOR_ARGS: words on purpose (fault injection flags)

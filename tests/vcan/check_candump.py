@@ -294,7 +294,8 @@ def analyse_bus(bus, frames, args):
                 problems.append("PDO of unknown node 0x%02x" % n)
         # The last cycle's TPDO window runs to the end of the capture; a run that ended
         # before it (no frame after the last SYNC) is not a missing-feedback error.
-        last_unanswered = c == len(syncs) - 1 and not win[c + 1]
+        # A capture cut by a frame count (--truncated) ends anywhere in the last cycle.
+        last_unanswered = c == len(syncs) - 1 and (getattr(args, "truncated", False) or not win[c + 1])
         if problems and not last_unanswered:
             incomplete.append({"cycle": c, "counter": k, "t": tsync, "problems": problems})
         checked += 1
@@ -600,6 +601,9 @@ def main():
     ap.add_argument("--expect-period-ms", type=float, default=None)
     ap.add_argument("--max-jitter-ms", type=float, default=None)
     ap.add_argument("--lockstep", action="store_true")
+    ap.add_argument("--truncated", action="store_true",
+                    help="the capture was cut by a frame count (candump -n): its last cycle may "
+                         "be partial on every bus")
     ap.add_argument("--min-cycles", type=int, default=None,
                     help="fail when a bus has fewer checked cycles")
     ap.add_argument("--buses", default="vcan0,vcan1,vcan2,vcan3",

@@ -12,11 +12,16 @@ echo "== in-process ($scenario)"
 "$build/firmware/hrp4-controller" --scenario "$scenario" --log "$out/sim" \
   --summary "$out/sim/summary.json" | tail -n 4
 echo "== over the CAN bus ($scenario)"
-bash "$src/toolchain/vcan-uml.sh" --ifaces "vcan0 vcan1 vcan2 vcan3" --timeout 1500 -- \
+# The capture covers the boot, the activation and the first ~1000 cycles (80000 frames, ~79 a
+# cycle): the cycle structure is the same on every cycle, and without candump for the rest of
+# the run the test costs about a third less (in User-Mode Linux every frame candump reads is a
+# wake-up and a system call). The summaries compare the whole run.
+VCAN_CANDUMP_FRAMES=80000 \
+  bash "$src/toolchain/vcan-uml.sh" --ifaces "vcan0 vcan1 vcan2 vcan3" --timeout 1500 -- \
   bash "$src/scripts/vcan-scenario.sh" "$build" "$scenario" "$out/can"
 echo "== comparison"
 python3 "$src/tests/vcan/check_can_scenario.py" "$out/sim/summary.json" "$out/can/summary.json" \
   "$out/can/emulator.json"
 echo "== the candump capture (lock-step: every node's PDOs each cycle, bus load vs the budget)"
-python3 "$src/tests/vcan/check_candump.py" --lockstep --min-cycles 5000 \
+python3 "$src/tests/vcan/check_candump.py" --lockstep --truncated --min-cycles 950 \
   --json "$out/can/candump_report.json" "$out/can/candump.log"
