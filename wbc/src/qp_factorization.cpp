@@ -140,8 +140,7 @@ void GiSolver::unconstrained_minimiser() {
 
 // d = J^T n for the normal n of c (a row gather plus n dot products over the rows where both
 // the column of J and n may be nonzero, or one row of J for a bound).
-void GiSolver::compute_d(QpActiveConstraint c) {
-  double* d = w_.d.data();
+void GiSolver::compute_d(QpActiveConstraint c, double* d) {
   if (is_bound(c.kind)) {
     const double sign = c.kind == QpConstraintKind::kBoundLower ? 1.0 : -1.0;
     for (int j = 0; j < n_; ++j) d[j] = sign * w_.J(c.index, j);

@@ -113,7 +113,8 @@ class GiSolver {
   double rhs(QpActiveConstraint c) const;
   double dot_normal(QpActiveConstraint c, const double* v) const;
   int support_width(QpActiveConstraint c) const;
-  void compute_d(QpActiveConstraint c);
+  void compute_d(QpActiveConstraint c, double* d);
+  void compute_d(QpActiveConstraint c) { compute_d(c, w_.d.data()); }
   bool prepare_step(QpActiveConstraint c, double* d2sq);
   void take_step(double t, double* u_plus);
   void add(QpActiveConstraint c, double multiplier);
@@ -125,6 +126,8 @@ class GiSolver {
   // qp_initial_set.cpp: equalities and the warm-start set.
   bool usable_warm(QpActiveConstraint c) const;
   bool block_initial_set(int warm_count);
+  double initial_residual(QpActiveConstraint c) const;
+  bool add_wide_batch(const QpActiveConstraint* batch, int count, double* res);
   QpStatus sequential_initial_set(int warm_count);
   // qp_solver.cpp: the iterations.
   bool select_violated(QpActiveConstraint* c);

@@ -66,7 +66,18 @@ bool GiSolver::block_initial_set(int warm_count) {
   }
   double* res = w_.r_step.data();  // b - N^T x0 per working-set entry
   const double tol = s_.dependency_tolerance;
+  // The wide normals (over more than half the variables, sorted last: the floating-base
+  // dynamics rows, over every block) fill J: after the first of their reflectors the columns of
+  // J are full. They are added in batches (add_wide_batch) instead of one reflector at a time.
+  int wide_begin = count;
+  while (wide_begin > 0 && 2 * width[wide_begin - 1] > n_) --wide_begin;
   for (int i = 0; i < count; ++i) {
+    if (i >= wide_begin && count - i >= 2) {
+      const int k = count - i < QpWorkspace::kWideBatch ? count - i : QpWorkspace::kWideBatch;
+      if (!add_wide_batch(list + i, k, res)) return false;
+      i += k - 1;
+      continue;
+    }
     const QpActiveConstraint c = list[i];
     compute_d(c);
     const double* d = w_.d.data();
@@ -76,25 +87,7 @@ bool GiSolver::block_initial_set(int warm_count) {
       if (c.kind == QpConstraintKind::kEquality) return false;
       continue;
     }
-    double nx = 0.0;
-    switch (c.kind) {
-      case QpConstraintKind::kEquality:
-        nx = ax[c.index];
-        break;
-      case QpConstraintKind::kLower:
-        nx = cx[c.index];
-        break;
-      case QpConstraintKind::kUpper:
-        nx = -cx[c.index];
-        break;
-      case QpConstraintKind::kBoundLower:
-        nx = x0[c.index];
-        break;
-      case QpConstraintKind::kBoundUpper:
-        nx = -x0[c.index];
-        break;
-    }
-    res[q_] = rhs(c) - nx;
+    res[q_] = rhs(c) - initial_residual(c);
     add_householder(c, s2);
   }
   for (int i = 0; i < count; ++i) {
@@ -119,6 +112,137 @@ bool GiSolver::block_initial_set(int warm_count) {
     const double v = u[j] / rj[j];
     u[j] = v;
     if (j > 0) axpy(-v, rj, u, j);
+  }
+  return true;
+}
+
+// n^T x0 of c from the products block_initial_set computed (w_.ax, w_.cx; x0 in w_.x).
+double GiSolver::initial_residual(QpActiveConstraint c) const {
+  switch (c.kind) {
+    case QpConstraintKind::kEquality:
+      return w_.ax[c.index];
+    case QpConstraintKind::kLower:
+      return w_.cx[c.index];
+    case QpConstraintKind::kUpper:
+      return -w_.cx[c.index];
+    case QpConstraintKind::kBoundLower:
+      return w_.x[c.index];
+    case QpConstraintKind::kBoundUpper:
+      return -w_.x[c.index];
+  }
+  return 0.0;
+}
+
+// Adds `count` (<= kWideBatch) wide normals to the working set at once, as add_householder
+// would one by one but in compact WY form (Schreiber and Van Loan, 1989): all d = J^T n are
+// computed first, on J before any of them fills it; the reflectors P_r = I - tau_r v_r v_r^T
+// (no column swap: the normals are dense anyway) are found and applied to the batch's
+// remaining d only (O(n) each); then J <- J P_1 ... P_k = J - (J V T) V^T in one rank-k
+// product, instead of k rank-1 passes over the filled J. A dependent normal is skipped as in
+// the sequential pass; a dependent equality returns false.
+bool GiSolver::add_wide_batch(const QpActiveConstraint* batch, int count, double* res) {
+  const int n = n_;
+  const int q0 = q_;
+  double* dd = w_.wide_d.data();
+  double* vv = w_.wide_v.data();
+  double* ww = w_.wide_w.data();
+  const std::ptrdiff_t ld = kQpMaxVariables;  // leading dimension of the batch matrices
+  auto& t = w_.wide_t;
+  for (int m = 0; m < count; ++m) compute_d(batch[m], dd + m * ld);
+  const double tol = s_.dependency_tolerance;
+  int r = 0;  // reflectors so far; reflector r acts on columns q0 + r ..
+  unsigned flipped = 0;
+  for (int m = 0; m < count; ++m) {
+    const QpActiveConstraint c = batch[m];
+    double* e = dd + m * ld;
+    const int q = q_;
+    const double s1 = q > 0 ? ConstMap(e, q).squaredNorm() : 0.0;
+    const double s2 = q < n ? ConstMap(e + q, n - q).squaredNorm() : 0.0;
+    if (!(s2 > tol * tol * (s1 + s2)) || s2 == 0.0) {
+      if (c.kind == QpConstraintKind::kEquality) return false;
+      continue;
+    }
+    res[q] = rhs(c) - initial_residual(c);
+    const double x1 = e[q];
+    const double norm = std::sqrt(s2);
+    const double alpha = x1 > 0.0 ? -norm : norm;
+    const double tau = 1.0 / (alpha * (alpha - x1));  // 2 / |v|^2
+    double* v = vv + r * ld;
+    for (int i = q0; i < q; ++i) v[i] = 0.0;
+    v[q] = x1 - alpha;
+    for (int i = q + 1; i < n; ++i) v[i] = e[i];
+    // The remaining normals of the batch: f <- P_r f.
+    for (int m2 = m + 1; m2 < count; ++m2) {
+      double* f = dd + m2 * ld;
+      const double sf = tau * dot(v + q, f + q, n - q);
+      axpy(-sf, v + q, f + q, n - q);
+    }
+    // T(0:r, r) = -tau T(0:r, 0:r) V(:, 0:r)^T v, T(r, r) = tau.
+    for (int s = 0; s < r; ++s) t(s, r) = dot(vv + s * ld + q, v + q, n - q);
+    for (int s = 0; s < r; ++s) {
+      double sum = 0.0;
+      for (int k = s; k < r; ++k) sum += t(s, k) * t(k, r);
+      t(s, r) = -tau * sum;
+    }
+    t(r, r) = tau;
+    // Positive diagonal of R: column q of J changes sign (after the product below; P_r' for
+    // r' > r leaves column q alone, so the order does not matter).
+    double h = alpha;
+    if (h < 0.0) {
+      h = -h;
+      flipped |= 1u << r;
+      for (int m2 = m + 1; m2 < count; ++m2) dd[m2 * ld + q] = -dd[m2 * ld + q];
+    }
+    double* d = w_.d.data();
+    for (int i = 0; i < q; ++i) d[i] = e[i];
+    d[q] = h;
+    add(c, 0.0);
+    ++r;
+  }
+  if (r == 0) return true;
+  // Columns q0.. of J where V has a nonzero row, and the rows they span.
+  int lo = n, hi = 0;
+  for (int j = q0; j < n; ++j) {
+    bool touched = false;
+    for (int s = 0; s < r && !touched; ++s) touched = vv[s * ld + j] != 0.0;
+    w_.support[j] = touched ? 1 : 0;
+    if (!touched) continue;
+    if (jfirst(j) < lo) lo = jfirst(j);
+    if (jend(j) > hi) hi = jend(j);
+  }
+  if (hi <= lo) return true;
+  // W = J V over the block-structured columns (each over its own rows), then W <- W T.
+  for (int s = 0; s < r; ++s)
+    for (int i = lo; i < hi; ++i) ww[s * ld + i] = 0.0;
+  for (int j = q0; j < n; ++j) {
+    if (w_.support[j] == 0 || jend(j) <= jfirst(j)) continue;
+    const double* jc = jcol(j);
+    for (int s = 0; s < r; ++s) {
+      const double a = vv[s * ld + j];
+      if (a != 0.0) axpy(a, jc + jfirst(j), ww + s * ld + jfirst(j), jend(j) - jfirst(j));
+    }
+  }
+  for (int s = r - 1; s >= 0; --s) {
+    double* wc = ww + s * ld;
+    for (int i = lo; i < hi; ++i) wc[i] *= t(s, s);
+    for (int k = 0; k < s; ++k) axpy(t(k, s), ww + k * ld + lo, wc + lo, hi - lo);
+  }
+  // J(lo:hi, q0:n) -= W V(q0:n, :)^T: one rank-r product.
+  using Strided = Eigen::Map<Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
+  using ConstStrided = Eigen::Map<const Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
+  Strided jm(jcol(q0) + lo, hi - lo, n - q0, Eigen::OuterStride<>(n));
+  const ConstStrided wm(ww + lo, hi - lo, r, Eigen::OuterStride<>(ld));
+  const ConstStrided vm(vv + q0, n - q0, r, Eigen::OuterStride<>(ld));
+  jm.noalias() -= wm * vm.transpose();
+  for (int j = q0; j < n; ++j) {
+    if (w_.support[j] == 0) continue;
+    w_.j_first[j] = lo;
+    w_.j_rows[j] = hi;
+  }
+  for (int s = 0; s < r; ++s) {
+    if ((flipped & (1u << s)) == 0) continue;
+    double* jq = jcol(q0 + s);
+    for (int i = jfirst(q0 + s); i < jend(q0 + s); ++i) jq[i] = -jq[i];
   }
   return true;
 }

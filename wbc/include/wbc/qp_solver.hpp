@@ -117,6 +117,11 @@ struct QpWorkspace {
   // the support width of each normal (the sort key).
   QpActiveConstraint initial[2 * kQpMaxEqualities + kQpMaxVariables];
   int initial_width[2 * kQpMaxEqualities + kQpMaxVariables] = {};
+  // The initial set's wide normals in batches (compact WY form of their reflectors):
+  // d = J^T n of each, the reflector vectors V, W = J V T and the triangular factor T.
+  static constexpr int kWideBatch = 16;
+  Eigen::Matrix<double, kQpMaxVariables, kWideBatch> wide_d, wide_v, wide_w;
+  Eigen::Matrix<double, kWideBatch, kWideBatch> wide_t;
 };
 
 // Sign convention of the multipliers (KKT): H x + g = A_eq^T y_eq + C^T z_in + z_bound, with
