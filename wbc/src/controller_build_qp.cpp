@@ -475,8 +475,15 @@ ControllerStatus build_qp(const Model& model, const ControllerSettings& settings
   out.qp_inequalities = mi;
   QpProblem& qp = data.qp;
   if (layout.n > kQpMaxVariables || layout.me > kQpMaxEqualities || mi > kQpMaxInequalities ||
-      !qp.resize(layout.n, layout.me, mi))  // resize() zeroes H, g, A_eq, b_eq and C
+      !qp.resize(layout.n, layout.me, mi, false))  // zeroes H, g, b_eq; not A_eq, C
     return fail(ControllerStatus::kCapacityExceeded, model, data, in, true, out);
+  // A_eq and C: only the entries the rows below do not write are zeroed (the dynamics rows of
+  // A_eq and the torque rows of C are written whole): the lambda columns of the contact-motion
+  // rows, the normal-force rows, the lambda columns of the balance rows.
+  const int nv = model.nv();
+  if (layout.me > 6) qp.A_eq.block(6, nv, layout.me - 6, layout.n - nv).setZero();
+  qp.C.topRows(in.contacts.size()).setZero();
+  qp.C.bottomRows(data.selected_planes.size()).rightCols(layout.n - nv).setZero();
 
   // Constraints.
   add_dynamics_rows(model, settings, dyn, in, qp, layout);

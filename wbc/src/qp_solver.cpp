@@ -31,7 +31,7 @@ const char* to_string(QpStatus status) {
   return "unknown";
 }
 
-bool QpProblem::resize(int n_variables, int n_equalities, int n_inequalities) {
+bool QpProblem::resize(int n_variables, int n_equalities, int n_inequalities, bool zero_rows) {
   if (n_variables < 0 || n_variables > kQpMaxVariables || n_equalities < 0 ||
       n_equalities > kQpMaxEqualities || n_inequalities < 0 ||
       n_inequalities > kQpMaxInequalities) {
@@ -42,9 +42,14 @@ bool QpProblem::resize(int n_variables, int n_equalities, int n_inequalities) {
   mi = n_inequalities;
   H.setZero(n, n);
   g.setZero(n);
-  A_eq.setZero(me, n);
+  if (zero_rows) {
+    A_eq.setZero(me, n);
+    C.setZero(mi, n);
+  } else {
+    A_eq.resize(me, n);
+    C.resize(mi, n);
+  }
   b_eq.setZero(me);
-  C.setZero(mi, n);
   l.setConstant(mi, -balance::kInfinity);
   u.setConstant(mi, balance::kInfinity);
   x_lower.setConstant(n, -balance::kInfinity);

@@ -58,8 +58,10 @@ struct QpProblem {
   QpVectorIn l, u;
   QpVector x_lower, x_upper;
   // Sizes every member for (n, me, mi), zeroes H, g, A_eq, b_eq and C and sets the bounds to
-  // +-inf. False above capacity.
-  [[nodiscard]] bool resize(int n_variables, int n_equalities, int n_inequalities);
+  // +-inf. False above capacity. With zero_rows = false, A_eq and C are sized but not zeroed
+  // (for a caller that writes every entry of them itself).
+  [[nodiscard]] bool resize(int n_variables, int n_equalities, int n_inequalities,
+                            bool zero_rows = true);
 };
 
 struct QpSettings {
