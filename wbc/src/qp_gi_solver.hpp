@@ -17,7 +17,9 @@
 // its block structure, and each column of J carries the row range outside which it is zero, so
 // products and rotations skip the zero blocks. The initial working set (equalities and the
 // warm-start set) is built in one pass with one Householder reflector per constraint, narrowest
-// normals first (they only mix columns of J inside their block), and x, u in closed form.
+// normals first (they only mix columns of J inside their block), the wide ones (over more than
+// half the variables, last) as one batch of reflectors in compact WY form, and x, u in closed
+// form.
 //
 // Files: qp_factorization.cpp (Cholesky, J = L^-T, the rotations and reflectors of adds and
 // drops), qp_initial_set.cpp (equalities and warm start), qp_solver.cpp (the active-set loop,
