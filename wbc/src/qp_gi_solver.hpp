@@ -17,7 +17,9 @@
 // its block structure, and each column of J carries the row range outside which it is zero, so
 // products and rotations skip the zero blocks. The initial working set (equalities and the
 // warm-start set) is built in one pass with one Householder reflector per constraint, narrowest
-// normals first (they only mix columns of J inside their block), and x, u in closed form.
+// normals first (they only mix columns of J inside their block), the wide ones (over more than
+// half the variables, last) as one batch of reflectors in compact WY form, and x, u in closed
+// form.
 //
 // Files: qp_factorization.cpp (Cholesky, J = L^-T, the rotations and reflectors of adds and
 // drops), qp_initial_set.cpp (equalities and warm start), qp_solver.cpp (the active-set loop,
@@ -113,7 +115,8 @@ class GiSolver {
   double rhs(QpActiveConstraint c) const;
   double dot_normal(QpActiveConstraint c, const double* v) const;
   int support_width(QpActiveConstraint c) const;
-  void compute_d(QpActiveConstraint c);
+  void compute_d(QpActiveConstraint c, double* d);
+  void compute_d(QpActiveConstraint c) { compute_d(c, w_.d.data()); }
   bool prepare_step(QpActiveConstraint c, double* d2sq);
   void take_step(double t, double* u_plus);
   void add(QpActiveConstraint c, double multiplier);
@@ -125,6 +128,8 @@ class GiSolver {
   // qp_initial_set.cpp: equalities and the warm-start set.
   bool usable_warm(QpActiveConstraint c) const;
   bool block_initial_set(int warm_count);
+  double initial_residual(QpActiveConstraint c) const;
+  bool add_wide_batch(const QpActiveConstraint* batch, int count, double* res);
   QpStatus sequential_initial_set(int warm_count);
   // qp_solver.cpp: the iterations.
   bool select_violated(QpActiveConstraint* c);

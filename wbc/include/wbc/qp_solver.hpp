@@ -58,8 +58,10 @@ struct QpProblem {
   QpVectorIn l, u;
   QpVector x_lower, x_upper;
   // Sizes every member for (n, me, mi), zeroes H, g, A_eq, b_eq and C and sets the bounds to
-  // +-inf. False above capacity.
-  [[nodiscard]] bool resize(int n_variables, int n_equalities, int n_inequalities);
+  // +-inf. False above capacity. With zero_rows = false, A_eq and C are sized but not zeroed
+  // (for a caller that writes every entry of them itself).
+  [[nodiscard]] bool resize(int n_variables, int n_equalities, int n_inequalities,
+                            bool zero_rows = true);
 };
 
 struct QpSettings {
@@ -116,6 +118,11 @@ struct QpWorkspace {
   // the support width of each normal (the sort key).
   QpActiveConstraint initial[2 * kQpMaxEqualities + kQpMaxVariables];
   int initial_width[2 * kQpMaxEqualities + kQpMaxVariables] = {};
+  // The initial set's wide normals in batches (compact WY form of their reflectors):
+  // d = J^T n of each, the reflector vectors V, W = J V T and the triangular factor T.
+  static constexpr int kWideBatch = 16;
+  Eigen::Matrix<double, kQpMaxVariables, kWideBatch> wide_d, wide_v, wide_w;
+  Eigen::Matrix<double, kWideBatch, kWideBatch> wide_t;
 };
 
 // Sign convention of the multipliers (KKT): H x + g = A_eq^T y_eq + C^T z_in + z_bound, with
