@@ -28,11 +28,17 @@ RegionStatus chebyshev_ball(const Halfspace3* planes, int count, LpWorkspace& ws
 
 RegionStatus region_from_primal_hull(ConvexHull3& hull, const Eigen::Vector3d& shift,
                                      BalanceData& data, Region& out) {
-  // Faces are the hull's planar facets at the hull's own tolerance (its eps, 1e-8 of the
-  // points' extent, is above the support points' noise from the multiplier floors); a larger
-  // merging tolerance was tried and makes non-convex facets.
+  // Faces are the hull's planar facets at the hull's own tolerance: a triangle joins a facet
+  // when its three vertices are within eps (1e-8 of the points' extent, above the support
+  // points' noise from the multiplier floors) of the seed's plane; a larger merging tolerance
+  // was tried and makes non-convex facets. No angle test: a triangle of height H whose vertices
+  // are within eps of the plane has a normal known only to eps / H, so an angle test rejects
+  // small coplanar triangles (3 nm of noise over a 2 mm high triangle is 1.2e-6 rad) and leaves
+  // them as notches in the merged face's outline (stances 1723 and 6941 of the family test).
   const double eps = hull.eps;
-  if (hull_facets(hull, 1e-6, false) != HullStatus::kOk) return RegionStatus::kSolverFailure;
+  constexpr double kDistanceTestOnly = 3.14159265358979323846;  // angle tolerance: any angle
+  if (hull_facets(hull, kDistanceTestOnly, false) != HullStatus::kOk)
+    return RegionStatus::kSolverFailure;
   // A boundary point that lies on the segment of its neighbours in EVERY face loop it belongs
   // to is not a vertex (it sits on an edge): drop it from all loops at once, so that adjacent
   // faces keep matching edges.

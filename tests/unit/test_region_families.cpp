@@ -184,5 +184,40 @@ TEST(RegionFamilies, EveryFamilyAndMethodAgainstTheOracle) {
       total_ms);
 }
 
+// Regression test (issue 12): stances 1723 (step) and 6941 (knee or thigh) gave projection
+// regions whose merged face outline was dented (a vertex 2.2 mm and 1.0 mm inside the chord of
+// its neighbours). The support points of a face of Y are coplanar only to a few nm (the
+// multiplier floors), so a small triangle of that face (2 mm high) had a normal 1.2e-6 rad off
+// the face's, failed hull_facets()' 1e-6 angle test although its vertices were within the
+// hull's eps of the plane, and stayed a separate face inside the big face's outline. The class:
+// the same stances at other tolerances and cone sides (other support points, same faces).
+TEST(RegionFamilies, ProjectionFaceOutlinesConvexWithNoisyCoplanarSupportPoints) {
+  auto data = make_balance_data();
+  ASSERT_TRUE(data);
+  auto region = std::make_unique<Region>();
+  for (const int i : {1723, 6941}) {
+    FamilyStance s = make_family_stance(kSeed, i);
+    for (const int sides : {8, 6, 16}) {
+      s.problem.friction_sides = sides;
+      Oracle y(s.problem, false);  // Y of these linearised cones
+      ASSERT_FALSE(y.empty());
+      for (const double tol : {1e-3, 3e-4, 3e-3}) {
+        RegionSettings settings;
+        settings.tolerance_m = tol;
+        const RegionStatus st =
+            compute_region(s.problem, RegionMethod::kProjection, settings, *data, *region);
+        const std::string text = "stance " + std::to_string(i) + ", " + std::to_string(sides) +
+                                 " sides, tolerance " + std::to_string(tol);
+        ASSERT_EQ(st, RegionStatus::kOk) << text;
+        double max_dent = 0.0;
+        EXPECT_EQ(check_region_structure(*region, kSlack, 1e-4, &max_dent), "") << text;
+        // A convex outline up to the hull's eps (1e-8 of the extent), not merely up to 0.1 mm.
+        EXPECT_LE(max_dent, 1e-7) << text;
+        for (const Vector3d& v : region->vertices) EXPECT_LE(y.distance(v, false), kSlack) << text;
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace balance::test
