@@ -26,6 +26,39 @@ RegionStatus chebyshev_ball(const Halfspace3* planes, int count, LpWorkspace& ws
   return *radius < 0.0 ? RegionStatus::kEmpty : RegionStatus::kOk;
 }
 
+namespace {
+
+// Whether facet f's loop turns right somewhere by more than eps (a vertex farther than eps
+// inside the chord of its neighbours, in the facet's plane).
+bool facet_dented(const ConvexHull3& hull, int f, double eps) {
+  const int a = hull.facet_loop_start[f], n = hull.facet_loop_start[f + 1] - a;
+  const Eigen::Vector3d& normal = hull.facet_normal[f];
+  for (int k = 0; k < n; ++k) {
+    const Eigen::Vector3d& p0 = hull.points[hull.facet_loop[a + (k + n - 1) % n]];
+    const Eigen::Vector3d& p1 = hull.points[hull.facet_loop[a + k]];
+    const Eigen::Vector3d& p2 = hull.points[hull.facet_loop[a + (k + 1) % n]];
+    const double chord = (p2 - p0).norm();
+    const double turn = normal.dot((p1 - p0).cross(p2 - p1));
+    if (chord > 0.0 && -turn > eps * chord) return true;
+  }
+  return false;
+}
+
+// The output faces: a planar facet (index >= 0), or one triangle of a dented facet (slot
+// -1 - index). A face's boundary loop, its vertices counter-clockwise seen from outside.
+struct FaceLoop {
+  const int* index;
+  int n;
+};
+inline FaceLoop face_loop(const ConvexHull3& hull, int face) {
+  if (face >= 0)
+    return {hull.facet_loop + hull.facet_loop_start[face],
+            hull.facet_loop_start[face + 1] - hull.facet_loop_start[face]};
+  return {hull.faces[-1 - face].v, 3};
+}
+
+}  // namespace
+
 RegionStatus region_from_primal_hull(ConvexHull3& hull, const Eigen::Vector3d& shift,
                                      BalanceData& data, Region& out) {
   // Faces are the hull's planar facets at the hull's own tolerance: a triangle joins a facet
@@ -39,19 +72,33 @@ RegionStatus region_from_primal_hull(ConvexHull3& hull, const Eigen::Vector3d& s
   constexpr double kDistanceTestOnly = 3.14159265358979323846;  // angle tolerance: any angle
   if (hull_facets(hull, kDistanceTestOnly, false) != HullStatus::kOk)
     return RegionStatus::kSolverFailure;
-  // A boundary point that lies on the segment of its neighbours in EVERY face loop it belongs
-  // to is not a vertex (it sits on an edge): drop it from all loops at once, so that adjacent
-  // faces keep matching edges.
   int* region_index = data.int_scratch;                  // point -> region vertex
   int* occurrences = data.int_scratch + kMaxHullPoints;  // loops containing the point
   int* collinear = data.int_scratch + 2 * kMaxHullPoints;
-  for (int p = 0; p < hull.point_count; ++p) region_index[p] = occurrences[p] = collinear[p] = 0;
+  // Two nearly coplanar facets (a vertex a few eps off the plane) can share their triangles
+  // so that one of them is left with a dented outline (stance 986): such a facet is returned
+  // as its triangles, each exactly planar and convex.
+  int* faces = data.int_scratch + 3 * kMaxHullPoints;  // up to hull.max_faces entries
+  int face_count = 0;
   for (int f = 0; f < hull.facet_count; ++f) {
-    const int a = hull.facet_loop_start[f], n = hull.facet_loop_start[f + 1] - a;
+    if (!facet_dented(hull, f, eps)) {
+      faces[face_count++] = f;
+      continue;
+    }
+    for (int x = hull.facet_face_start[f]; x < hull.facet_face_start[f + 1]; ++x)
+      faces[face_count++] = -1 - hull.facet_faces[x];
+  }
+  // A boundary point that lies on the segment of its neighbours in EVERY face loop it belongs
+  // to is not a vertex (it sits on an edge): drop it from all loops at once, so that adjacent
+  // faces keep matching edges.
+  for (int p = 0; p < hull.point_count; ++p) region_index[p] = occurrences[p] = collinear[p] = 0;
+  for (int e = 0; e < face_count; ++e) {
+    const FaceLoop loop = face_loop(hull, faces[e]);
+    const int n = loop.n;
     for (int k = 0; k < n; ++k) {
-      const int p = hull.facet_loop[a + k];
-      const Eigen::Vector3d& prev = hull.points[hull.facet_loop[a + (k + n - 1) % n]];
-      const Eigen::Vector3d& next = hull.points[hull.facet_loop[a + (k + 1) % n]];
+      const int p = loop.index[k];
+      const Eigen::Vector3d& prev = hull.points[loop.index[(k + n - 1) % n]];
+      const Eigen::Vector3d& next = hull.points[loop.index[(k + 1) % n]];
       const Eigen::Vector3d d = next - prev;
       const double len2 = d.squaredNorm();
       const double t =
@@ -65,10 +112,11 @@ RegionStatus region_from_primal_hull(ConvexHull3& hull, const Eigen::Vector3d& s
   // repeat until no loop changes (the kept set only grows).
   for (bool changed = true; changed;) {
     changed = false;
-    for (int f = 0; f < hull.facet_count; ++f) {
-      const int a = hull.facet_loop_start[f], n = hull.facet_loop_start[f + 1] - a;
+    for (int e = 0; e < face_count; ++e) {
+      const FaceLoop loop = face_loop(hull, faces[e]);
+      const int n = loop.n;
       auto dropped = [&](int k) {
-        const int p = hull.facet_loop[a + (k % n)];
+        const int p = loop.index[k % n];
         return collinear[p] == occurrences[p];
       };
       int first_kept = -1;
@@ -79,18 +127,18 @@ RegionStatus region_from_primal_hull(ConvexHull3& hull, const Eigen::Vector3d& s
         int next = k + 1;
         while (next < first_kept + n && dropped(next)) ++next;
         if (next > k + 1) {
-          const Eigen::Vector3d& pa = hull.points[hull.facet_loop[a + (k % n)]];
-          const Eigen::Vector3d& pb = hull.points[hull.facet_loop[a + (next % n)]];
+          const Eigen::Vector3d& pa = hull.points[loop.index[k % n]];
+          const Eigen::Vector3d& pb = hull.points[loop.index[next % n]];
           const Eigen::Vector3d d = pb - pa;
           bool straight = true;
           for (int t = k + 1; t < next && straight; ++t) {
-            const Eigen::Vector3d& pt = hull.points[hull.facet_loop[a + (t % n)]];
+            const Eigen::Vector3d& pt = hull.points[loop.index[t % n]];
             const double len2 = d.squaredNorm();
             const double u = len2 > 0.0 ? std::clamp((pt - pa).dot(d) / len2, 0.0, 1.0) : 0.0;
             straight = (pa + u * d - pt).norm() <= eps;
           }
           if (!straight) {
-            for (int t = k + 1; t < next; ++t) collinear[hull.facet_loop[a + (t % n)]] = -1;
+            for (int t = k + 1; t < next; ++t) collinear[loop.index[t % n]] = -1;
             changed = true;
           }
         }
@@ -102,16 +150,16 @@ RegionStatus region_from_primal_hull(ConvexHull3& hull, const Eigen::Vector3d& s
   out.face_start.clear();
   out.face_indices.clear();
   (void)out.face_start.push_back(0);
-  for (int f = 0; f < hull.facet_count; ++f) {
-    const int a = hull.facet_loop_start[f], b = hull.facet_loop_start[f + 1];
+  for (int e = 0; e < face_count; ++e) {
+    const FaceLoop loop = face_loop(hull, faces[e]);
     int corners = 0;
-    for (int k = a; k < b; ++k) {
-      const int p = hull.facet_loop[k];
+    for (int k = 0; k < loop.n; ++k) {
+      const int p = loop.index[k];
       corners += (collinear[p] < occurrences[p]) ? 1 : 0;
     }
     if (corners < 3) continue;  // a sliver within the tolerance: not a face
-    for (int k = a; k < b; ++k) {
-      const int p = hull.facet_loop[k];
+    for (int k = 0; k < loop.n; ++k) {
+      const int p = loop.index[k];
       if (collinear[p] == occurrences[p]) continue;
       if (region_index[p] < 0) {
         region_index[p] = out.vertices.size();
@@ -120,8 +168,22 @@ RegionStatus region_from_primal_hull(ConvexHull3& hull, const Eigen::Vector3d& s
       if (!out.face_indices.push_back(region_index[p])) return RegionStatus::kCapacityExceeded;
     }
     Halfspace3 h;
-    h.normal = hull.facet_normal[f];
-    h.offset = hull.facet_offset[f] + h.normal.dot(shift);
+    if (faces[e] >= 0) {
+      h.normal = hull.facet_normal[faces[e]];
+      h.offset = hull.facet_offset[faces[e]] + h.normal.dot(shift);
+    } else {
+      // A triangle's own plane, unless it is too thin for its normal to mean anything: then
+      // its facet's (its vertices are within eps of it).
+      const HullFace& t = hull.faces[-1 - faces[e]];
+      const Eigen::Vector3d& p0 = hull.points[t.v[0]];
+      const Eigen::Vector3d e1 = hull.points[t.v[1]] - p0, e2 = hull.points[t.v[2]] - p0;
+      const double longest = std::fmax(std::fmax(e1.norm(), e2.norm()), (e2 - e1).norm());
+      const bool thin = !(e1.cross(e2).norm() > 100.0 * eps * longest);
+      h.normal = thin ? hull.facet_normal[hull.facet_of_face[-1 - faces[e]]] : t.normal;
+      double offset = -kInfinity;
+      for (int k = 0; k < 3; ++k) offset = std::fmax(offset, h.normal.dot(hull.points[t.v[k]]));
+      h.offset = offset + h.normal.dot(shift);
+    }
     if (!out.halfspaces.push_back(h) || !out.face_start.push_back(out.face_indices.size()))
       return RegionStatus::kCapacityExceeded;
   }
