@@ -17,6 +17,7 @@ add_library(balance
   src/exact_region.cpp
   src/projection_region.cpp
   src/projection_volume_measure.cpp
+  src/projection_support_lp.cpp
   src/balance_region.cpp
   src/region_queries.cpp
   src/contact_transition.cpp

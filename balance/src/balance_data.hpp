@@ -19,10 +19,16 @@ struct BalanceData {
   detail::ScaledProblem scaled;
   LpWorkspace joint_lp;    // projection method
   LpWorkspace section_lp;  // one acceleration's cross-section (exact and static methods)
-  LpWorkspace small_lp;    // Chebyshev centre / boundedness checks
-  ConvexHull3 inner;       // projection: hull of the support points
-  ConvexHull3 outer;       // projection: dual hull of the support planes
-  ConvexHull3 cut;         // exact: dual hull of all prisms' half-spaces
+  LpWorkspace small_lp;    // Chebyshev centre / boundedness checks; projection: master LP
+  // Projection: the per-acceleration ray LPs of the decomposed support LP
+  // (projection_support_lp.hpp), their interior point, and the master LP's planes.
+  LpWorkspace ray_lp[kMaxAccelerations];
+  Eigen::Vector3d ray_origin = Eigen::Vector3d::Zero();
+  Halfspace3* master_planes = nullptr;  // kMaxRegionHalfspaces
+  int master_count = 0;
+  ConvexHull3 inner;  // projection: hull of the support points
+  ConvexHull3 outer;  // projection: dual hull of the support planes
+  ConvexHull3 cut;    // exact: dual hull of all prisms' half-spaces
   // Scratch.
   Eigen::Vector2d* polygon = nullptr;          // kMaxPolygonVertices
   Eigen::Vector2d* polygon_tmp = nullptr;      // kMaxPolygonVertices + kMaxBoundVertices

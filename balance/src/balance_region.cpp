@@ -104,6 +104,15 @@ bool lay_out(Carver& m, BalanceData* d) {
            lp_create(lp.capacity, reinterpret_cast<void*>(start), bytes, lp.ws) == LpStatus::kOk;
     }
   }
+  for (int j = 0; j < kMaxAccelerations; ++j) {
+    const LpCapacity capacity = detail::ray_lp_capacity();
+    const std::size_t bytes = lp_memsize(capacity);
+    const std::uintptr_t start = m.take(bytes);
+    if (construct) {
+      ok = ok && lp_create(capacity, reinterpret_cast<void*>(start), bytes, &d->ray_lp[j]) ==
+                     LpStatus::kOk;
+    }
+  }
   ConvexHull3* hulls[3] = {construct ? &d->inner : nullptr, construct ? &d->outer : nullptr,
                            construct ? &d->cut : nullptr};
   for (ConvexHull3* hull : hulls) {
@@ -125,6 +134,7 @@ bool lay_out(Carver& m, BalanceData* d) {
   carve(&BalanceData::keep, kMaxPolygonVertices);
   carve(&BalanceData::bound_vertices, kMaxBoundVertices);
   carve(&BalanceData::planes, kMaxRegionHalfspaces);
+  carve(&BalanceData::master_planes, kMaxRegionHalfspaces);
   carve(&BalanceData::dual_points, kMaxHullPoints);
   carve(&BalanceData::support_value, 2 * kMaxHullPoints);
   carve(&BalanceData::support_face, 2 * kMaxHullPoints);

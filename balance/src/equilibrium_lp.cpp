@@ -253,4 +253,12 @@ LpCapacity section_lp_capacity() {
   return c;
 }
 
+LpCapacity ray_lp_capacity() {
+  LpCapacity c;
+  c.max_rows = 6 + 2 * kMaxContactPoints;
+  c.max_cols = kMaxGenerators + 1;
+  c.max_nonzeros = kMaxGenerators * 8 + 6 + 2 * kMaxContactPoints;
+  return c;
+}
+
 }  // namespace balance::detail

@@ -63,8 +63,9 @@ struct HalfPlane {
                                         const Eigen::Vector3d& e2, const HalfPlane* clip,
                                         int clip_count, LpWorkspace& ws, int* p_col);
 
-// Capacities of the two LPs at the compiled maxima.
+// Capacities of the LPs at the compiled maxima (the ray LP: projection_support_lp.hpp).
 [[nodiscard]] LpCapacity joint_lp_capacity();
 [[nodiscard]] LpCapacity section_lp_capacity();
+[[nodiscard]] LpCapacity ray_lp_capacity();
 
 }  // namespace balance::detail

@@ -10,6 +10,7 @@
 #include <cmath>
 
 #include "cross_section.hpp"
+#include "projection_support_lp.hpp"
 #include "region_assembly.hpp"
 #include "region_methods.hpp"
 
@@ -21,7 +22,8 @@ struct SupportSolver {
   int com_col;
   RegionStats& stats;
   LpSettings settings;
-  // Maximises d . c over the equilibrium set; returns the support point (relative coordinates).
+  // Maximises d . c over the equilibrium set with the joint LP; returns the support point
+  // (relative coordinates).
   RegionStatus solve(const Eigen::Vector3d& d, Eigen::Vector3d* c) {
     for (int a = 0; a < 3; ++a) (void)lp_set_cost(ws, com_col + a, -d[a]);
     const LpInfo info = lp_solve(ws, settings);
@@ -32,6 +34,17 @@ struct SupportSolver {
     *c = Eigen::Vector3d(lp_column_value(ws, com_col), lp_column_value(ws, com_col + 1),
                          lp_column_value(ws, com_col + 2));
     return RegionStatus::kOk;
+  }
+  // The same by acceleration blocks (projection_support_lp.hpp), with the joint LP as the
+  // fallback if a block LP ever fails; *h >= max d . c (the plane for the outer polytope).
+  bool decomposed = false;
+  RegionStatus support(BalanceData& data, const Eigen::Vector3d& d, Eigen::Vector3d* c, double* h) {
+    if (decomposed && decomposed_support(data, d, settings, stats, c, h) == RegionStatus::kOk)
+      return RegionStatus::kOk;
+    decomposed = false;
+    const RegionStatus st = solve(d, c);
+    *h = d.dot(*c);
+    return st;
   }
 };
 
@@ -88,7 +101,7 @@ inline Eigen::Vector3d dual_point(const Eigen::Vector3d& n, double h, const Eige
 // if still flat), the interior point x_in (centroid of its vertices) and the initial outer
 // polytope (CoM bounds and the support planes, as dual points).
 RegionStatus initial_polytopes(SupportSolver& lp, BalanceData& data, PhaseClock& clock,
-                               RegionStats& stats, Eigen::Vector3d* x_in) {
+                               RegionStats& stats, Eigen::Vector3d* x_in, int* plane_count) {
   Eigen::Vector3d* pts = data.vec_scratch;
   Halfspace3* planes = data.planes;
   int n0 = 0;
@@ -121,6 +134,7 @@ RegionStatus initial_polytopes(SupportSolver& lp, BalanceData& data, PhaseClock&
     hs = hull_init(inner, pts, n0, 1e-8);
     clock.stop(&stats.update_us);
   }
+  *plane_count = n0;
   if (hs == HullStatus::kDegenerate) return RegionStatus::kNoInterior;
   if (hs != HullStatus::kOk) return RegionStatus::kSolverFailure;
 
@@ -258,8 +272,16 @@ RegionStatus compute_projection_region(const RegionSettings& settings, BalanceDa
   ConvexHull3& inner = data.inner;
   ConvexHull3& outer = data.outer;
   Eigen::Vector3d x_in;
-  const RegionStatus initial = initial_polytopes(lp, data, clock, out.stats, &x_in);
+  int plane_count = 0;
+  const RegionStatus initial = initial_polytopes(lp, data, clock, out.stats, &x_in, &plane_count);
   if (initial != RegionStatus::kOk) return initial;
+  // From here on the support LPs go by acceleration blocks around x_in; the initial support
+  // planes start the master LP.
+  clock.start();
+  lp.decomposed = begin_decomposed_support(sp, x_in, settings.warm_start, data) == LpStatus::kOk;
+  for (int k = 0; k < plane_count; ++k)
+    add_support_plane(data, data.planes[k].normal, data.planes[k].offset);
+  clock.stop(&out.stats.solve_us);
 
   // The cache is keyed by face slot and generation, which restart with every hull: forget
   // whatever an earlier call left in it.
@@ -305,8 +327,9 @@ RegionStatus compute_projection_region(const RegionSettings& settings, BalanceDa
     ++iterations;
     const Eigen::Vector3d d = inner.faces[best].normal;
     Eigen::Vector3d c;
+    double h = 0.0;
     clock.start();
-    const RegionStatus st = lp.solve(d, &c);
+    const RegionStatus st = lp.support(data, d, &c, &h);
     clock.stop(&out.stats.solve_us);
     if (st != RegionStatus::kOk) return st;
     const int outer_hint = data.support_face[best];
@@ -320,7 +343,7 @@ RegionStatus compute_projection_region(const RegionSettings& settings, BalanceDa
     if (hi != HullStatus::kOk && hi != HullStatus::kInside)
       return hi == HullStatus::kCapacityExceeded ? RegionStatus::kCapacityExceeded
                                                  : RegionStatus::kSolverFailure;
-    const double h = d.dot(c);
+    add_support_plane(data, d, h);
     HullStatus ho = HullStatus::kInside;
     if (h - d.dot(x_in) > 0.0) ho = hull_add_point(outer, dual_point(d, h, x_in), outer_hint);
     clock.stop(&out.stats.update_us);
