@@ -14,6 +14,7 @@ namespace balance {
 
 inline constexpr int kMaxClipEdges = 64;
 inline constexpr int kMaxBoundVertices = 1024;
+inline constexpr int kMaxBlockHullVertices = 256;
 
 struct BalanceData {
   detail::ScaledProblem scaled;
@@ -26,6 +27,12 @@ struct BalanceData {
   Eigen::Vector3d ray_origin = Eigen::Vector3d::Zero();
   Halfspace3* master_planes = nullptr;  // kMaxRegionHalfspaces
   int master_count = 0;
+  // Per acceleration j: the 2D convex hull (counter-clockwise) of known points of P_j
+  // projected on the plane (block_e1, block_e2) orthogonal to w_j, kMaxBlockHullVertices each.
+  Eigen::Vector2d* block_hull = nullptr;  // kMaxAccelerations * kMaxBlockHullVertices
+  int block_hull_count[kMaxAccelerations] = {};
+  Eigen::Vector3d block_e1[kMaxAccelerations];
+  Eigen::Vector3d block_e2[kMaxAccelerations];
   ConvexHull3 inner;  // projection: hull of the support points
   ConvexHull3 outer;  // projection: dual hull of the support planes
   ConvexHull3 cut;    // exact: dual hull of all prisms' half-spaces

@@ -135,6 +135,7 @@ bool lay_out(Carver& m, BalanceData* d) {
   carve(&BalanceData::bound_vertices, kMaxBoundVertices);
   carve(&BalanceData::planes, kMaxRegionHalfspaces);
   carve(&BalanceData::master_planes, kMaxRegionHalfspaces);
+  carve(&BalanceData::block_hull, kMaxAccelerations * kMaxBlockHullVertices);
   carve(&BalanceData::dual_points, kMaxHullPoints);
   carve(&BalanceData::support_value, 2 * kMaxHullPoints);
   carve(&BalanceData::support_face, 2 * kMaxHullPoints);

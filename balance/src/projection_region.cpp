@@ -279,8 +279,10 @@ RegionStatus compute_projection_region(const RegionSettings& settings, BalanceDa
   // planes start the master LP.
   clock.start();
   lp.decomposed = begin_decomposed_support(sp, x_in, settings.warm_start, data) == LpStatus::kOk;
-  for (int k = 0; k < plane_count; ++k)
+  for (int k = 0; k < plane_count; ++k) {
     add_support_plane(data, data.planes[k].normal, data.planes[k].offset);
+    if (lp.decomposed) add_known_point(data, data.vec_scratch[k]);
+  }
   clock.stop(&out.stats.solve_us);
 
   // The cache is keyed by face slot and generation, which restart with every hull: forget

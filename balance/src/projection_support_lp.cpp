@@ -132,7 +132,91 @@ bool push_plane(BalanceData& data, const Eigen::Vector3d& n, double h) {
   return true;
 }
 
+// ---- Inner approximations of the prisms P_j ---------------------------------------------
+// P_j is a prism along w_j, so a point whose projection on the plane orthogonal to w_j lies
+// in the 2D convex hull of projected points of P_j is in P_j: its ray LP can be skipped. The
+// points are those the LPs certified: support points (in Y) and each ray LP's boundary point.
+
+// Distance margin of the inside test (relative coordinates, m): well above the LPs' 1e-10.
+constexpr double kInsideMargin = 1e-9;
+
+inline double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& q) {
+  return (b - a).x() * (q - a).y() - (b - a).y() * (q - a).x();
+}
+
+Eigen::Vector2d project(const BalanceData& data, int j, const Eigen::Vector3d& c) {
+  return {data.block_e1[j].dot(c), data.block_e2[j].dot(c)};
+}
+
+bool block_contains(const BalanceData& data, int j, const Eigen::Vector2d& q) {
+  const int n = data.block_hull_count[j];
+  if (n < 3) return false;
+  const Eigen::Vector2d* v = data.block_hull + j * kMaxBlockHullVertices;
+  for (int k = 0; k < n; ++k) {
+    const Eigen::Vector2d& a = v[k];
+    const Eigen::Vector2d& b = v[k + 1 < n ? k + 1 : 0];
+    if (!(cross2(a, b, q) >= kInsideMargin * (b - a).norm())) return false;
+  }
+  return true;
+}
+
+// Incremental insertion into the counter-clockwise hull (up to 2 points: a segment).
+void block_insert(BalanceData& data, int j, const Eigen::Vector2d& q) {
+  Eigen::Vector2d* v = data.block_hull + j * kMaxBlockHullVertices;
+  int& n = data.block_hull_count[j];
+  if (n < 2) {
+    if (n == 0 || (q - v[0]).norm() > kInsideMargin) v[n++] = q;
+    return;
+  }
+  if (n == 2) {
+    const double area = cross2(v[0], v[1], q);
+    const double len = (v[1] - v[0]).norm();
+    if (std::fabs(area) > kInsideMargin * len) {
+      v[2] = q;
+      n = 3;
+      if (area < 0.0) std::swap(v[1], v[2]);
+      return;
+    }
+    // Collinear: keep the two extreme points.
+    const Eigen::Vector2d d = v[1] - v[0];
+    const double t = d.dot(q - v[0]) / d.squaredNorm();
+    if (t < 0.0) v[0] = q;
+    if (t > 1.0) v[1] = q;
+    return;
+  }
+  // Edges k -> k + 1 that see q (q strictly outside) form one chain [first, last].
+  auto sees = [&](int k) { return cross2(v[k], v[(k + 1) % n], q) < 0.0; };
+  int first = -1;
+  for (int k = 0; k < n; ++k) {
+    if (sees(k) && !sees((k + n - 1) % n)) {
+      first = k;
+      break;
+    }
+  }
+  if (first < 0) return;  // inside (or every edge sees it: impossible for a convex polygon)
+  int last = first;
+  while (sees((last + 1) % n) && (last + 1) % n != first) last = (last + 1) % n;
+  // Keep vertices last + 1 .. first (around), then q.
+  const int end = (last + 1) % n;
+  int kept = 0;
+  Eigen::Vector2d* tmp = data.polygon_tmp;
+  for (int k = end;; k = (k + 1) % n) {
+    tmp[kept++] = v[k];
+    if (k == first) break;
+  }
+  if (kept + 1 > kMaxBlockHullVertices) return;  // full: the smaller hull stays valid
+  for (int k = 0; k < kept; ++k) v[k] = tmp[k];
+  v[kept] = q;
+  n = kept + 1;
+}
+
+void insert_everywhere(BalanceData& data, const Eigen::Vector3d& c) {
+  for (int j = 0; j < data.scaled.accelerations; ++j) block_insert(data, j, project(data, j, c));
+}
+
 }  // namespace
+
+void add_known_point(BalanceData& data, const Eigen::Vector3d& c) { insert_everywhere(data, c); }
 
 LpStatus begin_decomposed_support(const ScaledProblem& sp, const Eigen::Vector3d& x_in,
                                   bool keep_basis, BalanceData& data) {
@@ -142,7 +226,13 @@ LpStatus begin_decomposed_support(const ScaledProblem& sp, const Eigen::Vector3d
   for (int j = 0; j < sp.accelerations; ++j) {
     if (LpStatus st = build_ray_lp(sp, j, x_in, keep_basis, data.ray_lp[j]); st != LpStatus::kOk)
       return st;
+    const Eigen::Vector3d u = sp.w[j].normalized();
+    const Eigen::Vector3d e1 = u.unitOrthogonal();
+    data.block_e1[j] = e1;
+    data.block_e2[j] = u.cross(e1);
+    data.block_hull_count[j] = 0;
   }
+  insert_everywhere(data, x_in);
   return LpStatus::kOk;
 }
 
@@ -163,6 +253,7 @@ RegionStatus decomposed_support(BalanceData& data, const Eigen::Vector3d& d,
     double s_max = 1.0;
     int cuts = 0;
     for (int j = 0; j < sp.accelerations; ++j) {
+      if (block_contains(data, j, project(data, j, top))) continue;  // s_j = 1
       LpWorkspace& ws = data.ray_lp[j];
       const Eigen::Vector3d rhs = -sp.w[j].cross(v);
       for (int a = 0; a < 3; ++a) (void)lp_set_row_bounds(ws, kMomentRow0 + a, rhs[a], rhs[a]);
@@ -172,6 +263,7 @@ RegionStatus decomposed_support(BalanceData& data, const Eigen::Vector3d& d,
       if (info.status != LpStatus::kOptimal) return RegionStatus::kSolverFailure;
       const double s = lp_column_value(ws, ws.cols - 1);
       s_max = std::fmax(s_max, s);
+      block_insert(data, j, project(data, j, x_in + v / std::fmax(s, 1.0)));
       if (!(s > 1.0 + kInsideSlack)) continue;
       const Eigen::Vector3d y(lp_row_dual(ws, kMomentRow0), lp_row_dual(ws, kMomentRow0 + 1),
                               lp_row_dual(ws, kMomentRow0 + 2));
@@ -186,6 +278,7 @@ RegionStatus decomposed_support(BalanceData& data, const Eigen::Vector3d& d,
     }
     if (cuts == 0) {
       *c = x_in + v / s_max;
+      insert_everywhere(data, *c);
       *h = top_h;
       return RegionStatus::kOk;
     }

@@ -20,6 +20,10 @@
 // s* = 1: c* is in P_j; s* > 1: x_in + v / s* is on its boundary. The optimal value S(v) is
 // convex in v with gradient g = w_j x y (y: the duals of the moment rows), so every point of
 // P_j (S = 1) satisfies g . (c - c*) <= 1 - s*: the cut, violated by c* by s* - 1.
+//
+// Most ray LPs are skipped: P_j is a prism along w_j, so c* is in P_j when its projection
+// along w_j is inside the 2D hull of projected points already known to be in P_j (support
+// points, earlier ray LPs' boundary points); only the blocks binding near c* need an LP.
 #include <Eigen/Core>
 
 #include "balance/region.hpp"
@@ -32,6 +36,9 @@ namespace balance::detail {
 [[nodiscard]] LpStatus begin_decomposed_support(const ScaledProblem& sp,
                                                 const Eigen::Vector3d& x_in, bool keep_basis,
                                                 BalanceData& data);
+
+// Adds a point of Y (a support point found by another LP) to the prisms' inner approximations.
+void add_known_point(BalanceData& data, const Eigen::Vector3d& c);
 
 // Adds a valid plane n . c <= h of Y (a support plane found by another LP) to the master.
 void add_support_plane(BalanceData& data, const Eigen::Vector3d& n, double h);

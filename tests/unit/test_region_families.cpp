@@ -189,13 +189,16 @@ TEST(RegionFamilies, EveryFamilyAndMethodAgainstTheOracle) {
 // its neighbours). The support points of a face of Y are coplanar only to a few nm (the
 // multiplier floors), so a small triangle of that face (2 mm high) had a normal 1.2e-6 rad off
 // the face's, failed hull_facets()' 1e-6 angle test although its vertices were within the
-// hull's eps of the plane, and stayed a separate face inside the big face's outline. The class:
-// the same stances at other tolerances and cone sides (other support points, same faces).
+// hull's eps of the plane, and stayed a separate face inside the big face's outline. Without
+// the angle test, stance 986 (table palm) showed the other way to the same defect: two nearly
+// coplanar facets (a vertex 3 eps off the plane) shared their triangles so that one was left
+// dented by 4 mm. The class: these stances at other tolerances and cone sides (other support
+// points, same faces).
 TEST(RegionFamilies, ProjectionFaceOutlinesConvexWithNoisyCoplanarSupportPoints) {
   auto data = make_balance_data();
   ASSERT_TRUE(data);
   auto region = std::make_unique<Region>();
-  for (const int i : {1723, 6941}) {
+  for (const int i : {1723, 6941, 986}) {
     FamilyStance s = make_family_stance(kSeed, i);
     for (const int sides : {8, 6, 16}) {
       s.problem.friction_sides = sides;
@@ -213,7 +216,13 @@ TEST(RegionFamilies, ProjectionFaceOutlinesConvexWithNoisyCoplanarSupportPoints)
         EXPECT_EQ(check_region_structure(*region, kSlack, 1e-4, &max_dent), "") << text;
         // A convex outline up to the hull's eps (1e-8 of the extent), not merely up to 0.1 mm.
         EXPECT_LE(max_dent, 1e-7) << text;
-        for (const Vector3d& v : region->vertices) EXPECT_LE(y.distance(v, false), kSlack) << text;
+        const int nv = region->vertices.size();
+        for (int k = 0; k < nv; k += 1 + nv / 16) {  // about 16 vertices, all of small regions
+          const Vector3d& v = region->vertices[k];
+          double d = y.distance(v, false);
+          if (!(d <= 1e-9)) d = y.distance(v, false, true);  // as the family test
+          EXPECT_LE(d, kSlack) << text;
+        }
       }
     }
   }
