@@ -43,9 +43,11 @@ void add_known_point(BalanceData& data, const Eigen::Vector3d& c);
 // Adds a valid plane n . c <= h of Y (a support plane found by another LP) to the master.
 void add_support_plane(BalanceData& data, const Eigen::Vector3d& n, double h);
 
-// Support point c (in Y) and an upper bound h >= max_Y d . c (h - d . c is below 1e-9 m) for a
-// unit direction d. kOk, or kSolverFailure if an LP failed, the cut list is full, or the rounds
-// did not converge (the caller then falls back on the joint LP). Counts LPs and pivots.
+// Support point c (in Y) and an upper bound h >= max_Y d . c for a unit direction d: a master
+// point with every s_j <= 1 + 1e-7 is accepted, and c is it scaled back into every P_j, so
+// h - d . c <= about 1e-7 |c - x_in|. kOk, or kSolverFailure if an LP failed, the cut list is
+// full, or the rounds did not converge (the caller then falls back on the joint LP). Counts
+// LPs and pivots.
 [[nodiscard]] RegionStatus decomposed_support(BalanceData& data, const Eigen::Vector3d& d,
                                               const LpSettings& settings, RegionStats& stats,
                                               Eigen::Vector3d* c, double* h);

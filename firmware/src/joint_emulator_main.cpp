@@ -128,7 +128,7 @@ int build_bench(const Options& o, sim::canemu::KinematicPlantConfig& bench) {
   return 0;
 }
 
-// The scene as the firmware builds it (firmware/src/control_loop.cpp): table 70 cm, the box of
+// The scene as the firmware builds it (firmware/src/backend_factory.cpp): table 70 cm, the box of
 // the scenario's mass, compliant servos; the robot in half-sitting. 0 or exit code 3.
 int build_world(const Options& o, sim::PhysicsWorld& world) {
   sim::SceneConfig scene;
@@ -140,6 +140,7 @@ int build_world(const Options& o, sim::PhysicsWorld& world) {
   scene.box.enabled = o.scene != sim::canemu::EmulatorScene::kTableOnly;
   scene.box.mass_kg = o.scene == sim::canemu::EmulatorScene::kBox7_5kg ? 7.5 : 12.5;
   scene.servo.stiffness_per_effort_per_rad = o.stiffness;
+  scene.sensors.ft_average_substeps = 5;  // the FT sensors average over the 5 ms cycle
   scene.table.top_z += o.table_offset_m;
   if (const sim::Status s = world.create(scene); s != sim::Status::kOk) {
     std::fprintf(stderr, "hrp4-joint-emulator: physics world: %s\n", sim::to_string(s));
