@@ -172,14 +172,11 @@ RegionStatus region_from_primal_hull(ConvexHull3& hull, const Eigen::Vector3d& s
       h.normal = hull.facet_normal[faces[e]];
       h.offset = hull.facet_offset[faces[e]] + h.normal.dot(shift);
     } else {
-      // A triangle's own plane, unless it is too thin for its normal to mean anything: then
-      // its facet's (its vertices are within eps of it).
+      // The hull triangle's own plane, the one the hull's convexity holds for (within eps),
+      // also for a needle whose normal is poorly determined: its vertices are still
+      // counter-clockwise around it (stance 2363: a facet's plane made a needle clockwise).
       const HullFace& t = hull.faces[-1 - faces[e]];
-      const Eigen::Vector3d& p0 = hull.points[t.v[0]];
-      const Eigen::Vector3d e1 = hull.points[t.v[1]] - p0, e2 = hull.points[t.v[2]] - p0;
-      const double longest = std::fmax(std::fmax(e1.norm(), e2.norm()), (e2 - e1).norm());
-      const bool thin = !(e1.cross(e2).norm() > 100.0 * eps * longest);
-      h.normal = thin ? hull.facet_normal[hull.facet_of_face[-1 - faces[e]]] : t.normal;
+      h.normal = t.normal;
       double offset = -kInfinity;
       for (int k = 0; k < 3; ++k) offset = std::fmax(offset, h.normal.dot(hull.points[t.v[k]]));
       h.offset = offset + h.normal.dot(shift);

@@ -192,13 +192,14 @@ TEST(RegionFamilies, EveryFamilyAndMethodAgainstTheOracle) {
 // hull's eps of the plane, and stayed a separate face inside the big face's outline. Without
 // the angle test, stance 986 (table palm) showed the other way to the same defect: two nearly
 // coplanar facets (a vertex 3 eps off the plane) shared their triangles so that one was left
-// dented by 4 mm. The class: these stances at other tolerances and cone sides (other support
-// points, same faces).
+// dented by 4 mm; returned as its triangles, a needle among them (stance 2363, two vertices
+// 1.2e-7 m apart) came out clockwise under the facet's plane. The class: these stances at other
+// tolerances and cone sides (other support points, same faces).
 TEST(RegionFamilies, ProjectionFaceOutlinesConvexWithNoisyCoplanarSupportPoints) {
   auto data = make_balance_data();
   ASSERT_TRUE(data);
   auto region = std::make_unique<Region>();
-  for (const int i : {1723, 6941, 986}) {
+  for (const int i : {1723, 6941, 986, 2363}) {
     FamilyStance s = make_family_stance(kSeed, i);
     for (const int sides : {8, 6, 16}) {
       s.problem.friction_sides = sides;
