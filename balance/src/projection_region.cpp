@@ -38,6 +38,8 @@ struct SupportSolver {
   // The same by acceleration blocks (projection_support_lp.hpp), with the joint LP as the
   // fallback if a block LP ever fails; *h >= max d . c (the plane for the outer polytope).
   bool decomposed = false;
+  bool started = false;     // begin_decomposed_support was called
+  bool warm_start = false;  // RegionSettings::warm_start
   RegionStatus support(BalanceData& data, const Eigen::Vector3d& d, Eigen::Vector3d* c, double* h) {
     if (decomposed && decomposed_support(data, d, settings, stats, c, h) == RegionStatus::kOk)
       return RegionStatus::kOk;
@@ -99,9 +101,10 @@ inline Eigen::Vector3d dual_point(const Eigen::Vector3d& n, double h, const Eige
 
 // The initial inner hull (support points of the 6 axis directions, then of the 8 cube diagonals
 // if still flat), the interior point x_in (centroid of its vertices) and the initial outer
-// polytope (CoM bounds and the support planes, as dual points).
+// polytope (CoM bounds and the support planes, as dual points). The first two directions go to
+// the joint LP, the others already by blocks around the midpoint of the first two points.
 RegionStatus initial_polytopes(SupportSolver& lp, BalanceData& data, PhaseClock& clock,
-                               RegionStats& stats, Eigen::Vector3d* x_in, int* plane_count) {
+                               RegionStats& stats, Eigen::Vector3d* x_in) {
   Eigen::Vector3d* pts = data.vec_scratch;
   Halfspace3* planes = data.planes;
   int n0 = 0;
@@ -122,19 +125,32 @@ RegionStatus initial_polytopes(SupportSolver& lp, BalanceData& data, PhaseClock&
                 .normalized();
       }
       clock.start();
-      const RegionStatus st = lp.solve(d, &pts[n0]);
+      double h = 0.0;
+      const RegionStatus st = lp.support(data, d, &pts[n0], &h);
       clock.stop(&stats.solve_us);
       if (st != RegionStatus::kOk) return st;
       planes[n0].normal = d;
-      planes[n0].offset = d.dot(pts[n0]);
+      planes[n0].offset = h;
       ++n0;
+      if (n0 == 2 && !lp.started) {
+        // The midpoint of the two x extremes is inside Y (inside every P_j unless both lie on
+        // one facet of it: then a ray LP fails and the joint LP takes over): the ray origin.
+        clock.start();
+        lp.started = true;
+        lp.decomposed = begin_decomposed_support(data.scaled, 0.5 * (pts[0] + pts[1]),
+                                                 lp.warm_start, data) == LpStatus::kOk;
+        for (int i = 0; i < n0 && lp.decomposed; ++i) {
+          add_support_plane(data, planes[i].normal, planes[i].offset);
+          add_known_point(data, pts[i]);
+        }
+        clock.stop(&stats.solve_us);
+      }
     }
     clock.start();
     hull_reset(inner);
     hs = hull_init(inner, pts, n0, 1e-8);
     clock.stop(&stats.update_us);
   }
-  *plane_count = n0;
   if (hs == HullStatus::kDegenerate) return RegionStatus::kNoInterior;
   if (hs != HullStatus::kOk) return RegionStatus::kSolverFailure;
 
@@ -265,6 +281,7 @@ RegionStatus compute_projection_region(const RegionSettings& settings, BalanceDa
   LpSettings lp_settings;
   lp_settings.primal_tolerance = 1e-10;
   SupportSolver lp{ws, com_col, out.stats, lp_settings};
+  lp.warm_start = settings.warm_start;
   PhaseClock clock{settings.phase_clock_us, 0.0};
   const bool by_volume = settings.measure == ProjectionMeasure::kVolume;
   VolumeMeasureScratch& vol = data.volume;
@@ -272,19 +289,8 @@ RegionStatus compute_projection_region(const RegionSettings& settings, BalanceDa
   ConvexHull3& inner = data.inner;
   ConvexHull3& outer = data.outer;
   Eigen::Vector3d x_in;
-  int plane_count = 0;
-  const RegionStatus initial = initial_polytopes(lp, data, clock, out.stats, &x_in, &plane_count);
+  const RegionStatus initial = initial_polytopes(lp, data, clock, out.stats, &x_in);
   if (initial != RegionStatus::kOk) return initial;
-  // From here on the support LPs go by acceleration blocks around x_in; the initial support
-  // planes start the master LP.
-  clock.start();
-  lp.decomposed = begin_decomposed_support(sp, x_in, settings.warm_start, data) == LpStatus::kOk;
-  for (int k = 0; k < plane_count; ++k) {
-    add_support_plane(data, data.planes[k].normal, data.planes[k].offset);
-    if (lp.decomposed) add_known_point(data, data.vec_scratch[k]);
-  }
-  clock.stop(&out.stats.solve_us);
-
   // The cache is keyed by face slot and generation, which restart with every hull: forget
   // whatever an earlier call left in it.
   clock.start();
