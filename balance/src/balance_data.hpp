@@ -14,15 +14,28 @@ namespace balance {
 
 inline constexpr int kMaxClipEdges = 64;
 inline constexpr int kMaxBoundVertices = 1024;
+inline constexpr int kMaxBlockHullVertices = 256;
 
 struct BalanceData {
   detail::ScaledProblem scaled;
   LpWorkspace joint_lp;    // projection method
   LpWorkspace section_lp;  // one acceleration's cross-section (exact and static methods)
-  LpWorkspace small_lp;    // Chebyshev centre / boundedness checks
-  ConvexHull3 inner;       // projection: hull of the support points
-  ConvexHull3 outer;       // projection: dual hull of the support planes
-  ConvexHull3 cut;         // exact: dual hull of all prisms' half-spaces
+  LpWorkspace small_lp;    // Chebyshev centre / boundedness checks; projection: master LP
+  // Projection: the per-acceleration ray LPs of the decomposed support LP
+  // (projection_support_lp.hpp), their interior point, and the master LP's planes.
+  LpWorkspace ray_lp[kMaxAccelerations];
+  Eigen::Vector3d ray_origin = Eigen::Vector3d::Zero();
+  Halfspace3* master_planes = nullptr;  // kMaxRegionHalfspaces
+  int master_count = 0;
+  // Per acceleration j: the 2D convex hull (counter-clockwise) of known points of P_j
+  // projected on the plane (block_e1, block_e2) orthogonal to w_j, kMaxBlockHullVertices each.
+  Eigen::Vector2d* block_hull = nullptr;  // kMaxAccelerations * kMaxBlockHullVertices
+  int block_hull_count[kMaxAccelerations] = {};
+  Eigen::Vector3d block_e1[kMaxAccelerations];
+  Eigen::Vector3d block_e2[kMaxAccelerations];
+  ConvexHull3 inner;  // projection: hull of the support points
+  ConvexHull3 outer;  // projection: dual hull of the support planes
+  ConvexHull3 cut;    // exact: dual hull of all prisms' half-spaces
   // Scratch.
   Eigen::Vector2d* polygon = nullptr;          // kMaxPolygonVertices
   Eigen::Vector2d* polygon_tmp = nullptr;      // kMaxPolygonVertices + kMaxBoundVertices

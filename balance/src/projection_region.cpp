@@ -10,6 +10,7 @@
 #include <cmath>
 
 #include "cross_section.hpp"
+#include "projection_support_lp.hpp"
 #include "region_assembly.hpp"
 #include "region_methods.hpp"
 
@@ -21,7 +22,8 @@ struct SupportSolver {
   int com_col;
   RegionStats& stats;
   LpSettings settings;
-  // Maximises d . c over the equilibrium set; returns the support point (relative coordinates).
+  // Maximises d . c over the equilibrium set with the joint LP; returns the support point
+  // (relative coordinates).
   RegionStatus solve(const Eigen::Vector3d& d, Eigen::Vector3d* c) {
     for (int a = 0; a < 3; ++a) (void)lp_set_cost(ws, com_col + a, -d[a]);
     const LpInfo info = lp_solve(ws, settings);
@@ -32,6 +34,19 @@ struct SupportSolver {
     *c = Eigen::Vector3d(lp_column_value(ws, com_col), lp_column_value(ws, com_col + 1),
                          lp_column_value(ws, com_col + 2));
     return RegionStatus::kOk;
+  }
+  // The same by acceleration blocks (projection_support_lp.hpp), with the joint LP as the
+  // fallback if a block LP ever fails; *h >= max d . c (the plane for the outer polytope).
+  bool decomposed = false;
+  bool started = false;     // begin_decomposed_support was called
+  bool warm_start = false;  // RegionSettings::warm_start
+  RegionStatus support(BalanceData& data, const Eigen::Vector3d& d, Eigen::Vector3d* c, double* h) {
+    if (decomposed && decomposed_support(data, d, settings, stats, c, h) == RegionStatus::kOk)
+      return RegionStatus::kOk;
+    decomposed = false;
+    const RegionStatus st = solve(d, c);
+    *h = d.dot(*c);
+    return st;
   }
 };
 
@@ -86,7 +101,8 @@ inline Eigen::Vector3d dual_point(const Eigen::Vector3d& n, double h, const Eige
 
 // The initial inner hull (support points of the 6 axis directions, then of the 8 cube diagonals
 // if still flat), the interior point x_in (centroid of its vertices) and the initial outer
-// polytope (CoM bounds and the support planes, as dual points).
+// polytope (CoM bounds and the support planes, as dual points). The first two directions go to
+// the joint LP, the others already by blocks around the midpoint of the first two points.
 RegionStatus initial_polytopes(SupportSolver& lp, BalanceData& data, PhaseClock& clock,
                                RegionStats& stats, Eigen::Vector3d* x_in) {
   Eigen::Vector3d* pts = data.vec_scratch;
@@ -109,12 +125,26 @@ RegionStatus initial_polytopes(SupportSolver& lp, BalanceData& data, PhaseClock&
                 .normalized();
       }
       clock.start();
-      const RegionStatus st = lp.solve(d, &pts[n0]);
+      double h = 0.0;
+      const RegionStatus st = lp.support(data, d, &pts[n0], &h);
       clock.stop(&stats.solve_us);
       if (st != RegionStatus::kOk) return st;
       planes[n0].normal = d;
-      planes[n0].offset = d.dot(pts[n0]);
+      planes[n0].offset = h;
       ++n0;
+      if (n0 == 2 && !lp.started) {
+        // The midpoint of the two x extremes is inside Y (inside every P_j unless both lie on
+        // one facet of it: then a ray LP fails and the joint LP takes over): the ray origin.
+        clock.start();
+        lp.started = true;
+        lp.decomposed = begin_decomposed_support(data.scaled, 0.5 * (pts[0] + pts[1]),
+                                                 lp.warm_start, data) == LpStatus::kOk;
+        for (int i = 0; i < n0 && lp.decomposed; ++i) {
+          add_support_plane(data, planes[i].normal, planes[i].offset);
+          add_known_point(data, pts[i]);
+        }
+        clock.stop(&stats.solve_us);
+      }
     }
     clock.start();
     hull_reset(inner);
@@ -251,6 +281,7 @@ RegionStatus compute_projection_region(const RegionSettings& settings, BalanceDa
   LpSettings lp_settings;
   lp_settings.primal_tolerance = 1e-10;
   SupportSolver lp{ws, com_col, out.stats, lp_settings};
+  lp.warm_start = settings.warm_start;
   PhaseClock clock{settings.phase_clock_us, 0.0};
   const bool by_volume = settings.measure == ProjectionMeasure::kVolume;
   VolumeMeasureScratch& vol = data.volume;
@@ -260,7 +291,6 @@ RegionStatus compute_projection_region(const RegionSettings& settings, BalanceDa
   Eigen::Vector3d x_in;
   const RegionStatus initial = initial_polytopes(lp, data, clock, out.stats, &x_in);
   if (initial != RegionStatus::kOk) return initial;
-
   // The cache is keyed by face slot and generation, which restart with every hull: forget
   // whatever an earlier call left in it.
   clock.start();
@@ -305,8 +335,9 @@ RegionStatus compute_projection_region(const RegionSettings& settings, BalanceDa
     ++iterations;
     const Eigen::Vector3d d = inner.faces[best].normal;
     Eigen::Vector3d c;
+    double h = 0.0;
     clock.start();
-    const RegionStatus st = lp.solve(d, &c);
+    const RegionStatus st = lp.support(data, d, &c, &h);
     clock.stop(&out.stats.solve_us);
     if (st != RegionStatus::kOk) return st;
     const int outer_hint = data.support_face[best];
@@ -320,7 +351,7 @@ RegionStatus compute_projection_region(const RegionSettings& settings, BalanceDa
     if (hi != HullStatus::kOk && hi != HullStatus::kInside)
       return hi == HullStatus::kCapacityExceeded ? RegionStatus::kCapacityExceeded
                                                  : RegionStatus::kSolverFailure;
-    const double h = d.dot(c);
+    add_support_plane(data, d, h);
     HullStatus ho = HullStatus::kInside;
     if (h - d.dot(x_in) > 0.0) ho = hull_add_point(outer, dual_point(d, h, x_in), outer_hint);
     clock.stop(&out.stats.update_us);
