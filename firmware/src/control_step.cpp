@@ -143,6 +143,14 @@ ScenarioEvents ControlStep::run_scenario(double time_s) {
     enter_safe_mode(model, kinematics_, measured_, time_s, scenario_, input_);
   const ScenarioEvents ev = update_scenario(model, kinematics_, *surfaces_, scenario_surfaces_,
                                             measured_, time_s, scenario_, input_);
+  if (ev.contact_not_found) {
+    MonitorEvent event;
+    event.device = MonitorDevice::kContact;
+    event.index = static_cast<int>(hand_slot(ev.contact_not_found_hand));
+    event.time_ns = readings_.time_ns;
+    event.value = ev.contact_not_found_depth_m;
+    latch(MonitorFault::kContactNotFound, event);
+  }
   if (ev.force_task_restarted)
     for (int i = 0; i < input_.force_tasks.size(); ++i)
       controller_->admittance_contact_frame[static_cast<std::size_t>(i)] = -1;

@@ -264,6 +264,8 @@ const char* to_string(MonitorFault fault) {
       return "unexpected_contact";
     case MonitorFault::kQpFailure:
       return "qp_failure";
+    case MonitorFault::kContactNotFound:
+      return "contact_not_found";
   }
   return "unknown";
 }

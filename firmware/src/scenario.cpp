@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "firmware/contact_slots.hpp"
+#include "firmware/loop_config.hpp"
 #include "hrp4/hrp4.hpp"
 #include "scenario_com.hpp"
 #include "scenario_safe.hpp"
@@ -14,6 +15,13 @@ namespace {
 
 constexpr double kRampIn_s = 1.0;          // bound and target ramps
 constexpr double kApproachRiseLead = 2.5;  // approaches reach their height at 1/2.5 of the move
+// Guarded descent: the speed ramps up over this time (no step in the palm's velocity); the
+// normal force is tared over the first ticks and a contact is this many ticks above the
+// threshold (one noisy sample is not a contact); the search ends this long after its travel.
+constexpr double kDescendAccel_s = 0.2;
+constexpr int kDescendTareTicks = 10;
+constexpr int kDescendContactTicks = 2;
+constexpr double kDescendSettle_s = 0.25;
 
 using detail::contact_of;
 using detail::find_contact;
@@ -87,7 +95,8 @@ PhaseRole role_of(Phase p) {
 
 // Palm poses of the script (surface frames: z is the force on the robot), `offset_m` off the
 // contact.
-wbc::Isometry3 right_on_table(const ScenarioSettings& s, double lift_m) {
+wbc::Isometry3 right_on_table(const ScenarioState& st, double lift_m) {
+  const ScenarioSettings& s = st.settings;
   wbc::Isometry3 p = wbc::Isometry3::Identity();
   // Facing down (surface z up): Rz(+90 deg) of the world, surface y (fingers) towards the robot.
   p.linear() = Eigen::AngleAxisd(M_PI / 2, wbc::Vector3::UnitZ()).toRotationMatrix();
@@ -95,30 +104,35 @@ wbc::Isometry3 right_on_table(const ScenarioSettings& s, double lift_m) {
   return p;
 }
 
-wbc::Isometry3 left_on_box(const ScenarioSettings& s, double back_m) {
+// On the box side at the plan's height plus the table height the right palm sensed (the box
+// stands on the table).
+wbc::Isometry3 left_on_box(const ScenarioState& st, double back_m) {
+  const ScenarioSettings& s = st.settings;
   wbc::Isometry3 p = wbc::Isometry3::Identity();
   // Facing the box (surface z = -x), fingers (surface y) down, x = +y: the wrist is 9 cm above
   // the palm, within reach of the shoulder (fingers up would need a 20 cm lean).
   p.linear() << 0, 0, -1,  //
       1, 0, 0,             //
       0, -1, 0;
-  p.translation() = wbc::Vector3(s.box_side_x_m - back_m, s.box_y_m, s.box_z_m);
+  p.translation() =
+      wbc::Vector3(s.box_side_x_m - back_m, s.box_y_m, s.box_z_m + st.sensed_table_dz_m);
   return p;
 }
 
 // The two hands' parts of the script: where the palm makes contact, where its descent ends, and
 // the world axis and direction along which it leaves.
 struct HandScript {
-  wbc::Isometry3 (*contact_pose)(const ScenarioSettings&, double offset_m);
+  wbc::Isometry3 (*contact_pose)(const ScenarioState&, double offset_m);
   double (*descend_offset_m)(const ScenarioSettings&);
   int leave_axis;
   double leave_sign;
+  bool turn_first;  // the approach's orientation leads with its height (follow_move)
 };
 constexpr HandScript kHandScripts[kHandCount] = {
     // Right: on the table, lifts off upwards.
-    {right_on_table, [](const ScenarioSettings&) { return 0.0; }, 2, 1.0},
+    {right_on_table, [](const ScenarioSettings&) { return 0.0; }, 2, 1.0, true},
     // Left: on the box side (the descent may end before it), backs off along -x.
-    {left_on_box, [](const ScenarioSettings& s) { return s.box_standoff_m; }, 0, -1.0},
+    {left_on_box, [](const ScenarioSettings& s) { return s.box_standoff_m; }, 0, -1.0, false},
 };
 
 double hand_force(const ScenarioState& st, int hand) {
@@ -166,14 +180,92 @@ void start_move(ActionContext& a, const wbc::Isometry3& target, double move_s) {
   }
 }
 
-// Approach (to approach_offset_m off the contact) and descent (to the contact).
-void approach_or_descend(ActionContext& a) {
+// Approach: to approach_offset_m off the contact.
+void approach(ActionContext& a) {
   if (!a.p.entering) return;
-  const ScenarioSettings& s = a.st.settings;
   const HandScript& script = kHandScripts[a.p.hs];
-  const double offset_m =
-      a.p.role.action == HandAction::kApproach ? s.approach_offset_m : script.descend_offset_m(s);
-  start_move(a, script.contact_pose(s, offset_m), a.p.duration_s - kMoveSettle_s);
+  start_move(a, script.contact_pose(a.st, a.st.settings.approach_offset_m),
+             a.p.duration_s - kMoveSettle_s);
+}
+
+// The distance a guarded descent has travelled after `tau_s`: its speed ramps up linearly over
+// kDescendAccel_s to descend_speed_mps, drops to descend_contact_speed_mps
+// descend_slow_band_m before the nominal contact (a gentler impact where the contact is
+// likeliest) and stays there; clamped at the whole search.
+double descend_travel_m(const ScenarioState& st, double tau_s) {
+  const ScenarioSettings& s = st.settings;
+  const double v = s.descend_speed_mps, v_slow = s.descend_contact_speed_mps;
+  const double accel_m = 0.5 * v * kDescendAccel_s;
+  const double fast_m = std::max(accel_m, st.descend_nominal_m - s.descend_slow_band_m);
+  const double fast_end_s = kDescendAccel_s + (fast_m - accel_m) / v;
+  double d = 0.0;
+  if (tau_s < kDescendAccel_s)
+    d = 0.5 * v * tau_s * tau_s / kDescendAccel_s;
+  else if (tau_s < fast_end_s)
+    d = accel_m + v * (tau_s - kDescendAccel_s);
+  else
+    d = fast_m + v_slow * (tau_s - fast_end_s);
+  return std::min(d, st.descend_distance_m);
+}
+
+// How long descend_travel_m takes to the search's end.
+double descend_time_s(const ScenarioState& st) {
+  const ScenarioSettings& s = st.settings;
+  const double v = s.descend_speed_mps;
+  const double accel_m = 0.5 * v * kDescendAccel_s;
+  const double fast_m = std::max(accel_m, st.descend_nominal_m - s.descend_slow_band_m);
+  return kDescendAccel_s + (fast_m - accel_m) / v +
+         std::max(0.0, st.descend_distance_m - fast_m) / s.descend_contact_speed_mps;
+}
+
+// Guarded descent: from where the approach left the palm along the contact normal, past the
+// nominal contact by descend_overtravel_m at most, until the hand's force along the normal
+// rises contact_detect_N above its tare (the sensor's bias and the hand's weight error are in
+// the tare). On contact the palm stops where the command has it and the phase ends: the ramp-in
+// starts from the sensed surface, whatever its true place. No contact by the search's end or
+// the phase's: ScenarioEvents::contact_not_found.
+void guarded_descend(ActionContext& a) {
+  const ScenarioSettings& s = a.st.settings;
+  ScenarioState& st = a.st;
+  const HandScript& script = kHandScripts[a.p.hs];
+  const wbc::Isometry3 nominal = script.contact_pose(st, script.descend_offset_m(s));
+  const wbc::Vector3 n = nominal.linear().col(2);  // the surface's normal: its force on the hand
+  if (a.p.entering) {
+    wbc::Isometry3 deepest = nominal;
+    deepest.translation() -= s.descend_overtravel_m * n;
+    start_move(a, deepest, 0.0);
+    st.descend_nominal_m = n.dot(st.move_start.translation() - nominal.translation());
+    st.descend_distance_m = std::max(0.0, st.descend_nominal_m + s.descend_overtravel_m);
+    st.move_duration_s = descend_time_s(st);
+    st.descend_tare_N = 0.0;
+    st.descend_tare_samples = 0;
+    st.descend_contact_ticks = 0;
+  }
+  if (st.phase_end_s >= 0.0) return;  // the contact is found, the phase ends next tick
+  const double fn = n.dot(a.measured.hand_force_N[a.p.hs]);
+  if (st.descend_tare_samples < kDescendTareTicks) {
+    ++st.descend_tare_samples;
+    st.descend_tare_N += (fn - st.descend_tare_N) / st.descend_tare_samples;
+    return;
+  }
+  st.descend_contact_ticks =
+      fn - st.descend_tare_N > s.contact_detect_N ? st.descend_contact_ticks + 1 : 0;
+  if (st.descend_contact_ticks >= kDescendContactTicks) {
+    // Stop where the command is; the ramp-in adds the contact there.
+    st.move_start = wbc::frame_placement(a.model, a.data, a.p.frame);
+    st.move_target = st.move_start;
+    st.phase_end_s = a.t_s;
+    if (a.p.role.hand == kRight)
+      st.sensed_table_dz_m = a.measured.palm_m[a.p.hs].z() - s.table_height_m;
+    return;
+  }
+  const bool searched = a.p.tau_s >= st.move_duration_s + kDescendSettle_s;
+  const bool timed_out = a.p.tau_s >= a.p.duration_s - 1.5 * kPeriodS;
+  if (searched || timed_out) {
+    a.ev.contact_not_found = true;
+    a.ev.contact_not_found_hand = a.p.role.hand;
+    a.ev.contact_not_found_depth_m = descend_travel_m(st, a.p.tau_s) - st.descend_nominal_m;
+  }
 }
 
 // The contact added with its normal free (the admittance task's), bound and target ramped up.
@@ -299,8 +391,10 @@ void run_hand_action(ActionContext& a) {
     case HandAction::kNone:
       break;
     case HandAction::kApproach:
+      approach(a);
+      break;
     case HandAction::kDescend:
-      approach_or_descend(a);
+      guarded_descend(a);
       break;
     case HandAction::kRampIn:
       ramp_in(a);
@@ -327,8 +421,10 @@ void run_hand_action(ActionContext& a) {
 }
 
 // The palm's frame task follows its move: smooth position, slerped orientation. Approaches rise
-// first (the height leads): a straight line from the hanging hand to above the table would cut
-// through the table's edge.
+// first (the height leads), and the right palm turns palm-down first too: a straight line from
+// the hanging hand to above the table, turning on the way, would catch the fingers on the
+// table's edge (the left hand keeps its fingers down: turning it early only shakes the right
+// hand's regulation). A guarded descent goes at its constant speed (descend_travel_m).
 void follow_move(const PhaseTick& p, const ScenarioState& st, wbc::ControllerInput& in) {
   if (st.move_frame < 0) return;
   const int i = find_frame_task(in, st.move_frame);
@@ -337,7 +433,9 @@ void follow_move(const PhaseTick& p, const ScenarioState& st, wbc::ControllerInp
   const bool moving = action == HandAction::kApproach || action == HandAction::kDescend ||
                       action == HandAction::kLeave;
   const double tau = p.tau_s;
-  const double u = moving ? smooth_step(tau / st.move_duration_s) : 1.0;
+  double u = moving ? smooth_step(tau / st.move_duration_s) : 1.0;
+  if (action == HandAction::kDescend)
+    u = st.descend_distance_m > 0.0 ? descend_travel_m(st, tau) / st.descend_distance_m : 1.0;
   const double uz = action == HandAction::kApproach
                         ? smooth_step(std::min(1.0, kApproachRiseLead * tau / st.move_duration_s))
                         : u;
@@ -346,7 +444,8 @@ void follow_move(const PhaseTick& p, const ScenarioState& st, wbc::ControllerInp
   pose.translation() = (1 - u) * st.move_start.translation() + u * st.move_target.translation();
   pose.translation().z() =
       (1 - uz) * st.move_start.translation().z() + uz * st.move_target.translation().z();
-  pose.linear() = q0.slerp(u, q1).toRotationMatrix();
+  const bool turn_first = action == HandAction::kApproach && kHandScripts[p.hs].turn_first;
+  pose.linear() = q0.slerp(turn_first ? uz : u, q1).toRotationMatrix();
   in.frame_tasks[i].target = pose;
 }
 
@@ -372,6 +471,11 @@ PhaseTick advance_phase(const wbc::SurfaceSet& surfaces, const ScenarioSurfaces&
   const auto& seq = st.steps;
   if (!st.entered) {
     st.phase_start_s = t_s;
+  } else if (st.phase_end_s >= 0.0 && t_s > st.phase_end_s) {  // ended on its event
+    st.phase_start_s = t_s;
+    st.phase_end_s = -1.0;
+    ++st.step;
+    st.entered = false;
   } else if (seq[st.step].phase != Phase::kDone &&
              t_s >= st.phase_start_s + seq[st.step].duration_s - 1e-9) {
     st.phase_start_s += seq[st.step].duration_s;
@@ -432,6 +536,8 @@ void start_scenario(const wbc::SurfaceSet& surfaces, const ScenarioSurfaces& si,
                     ScenarioState& state, wbc::ControllerInput& input) {
   state.step = 0;
   state.entered = false;
+  state.phase_end_s = -1.0;
+  state.sensed_table_dz_m = 0.0;
   state.target_force_N = {};
   state.regulated = {};
   state.recentring = false;

@@ -107,16 +107,16 @@ if(TARGET hrp4-controller)
       ARGS --scenario force-regulation --duration-s 0.25 --log ${work} --log-format=plotjuggler
       CHECK ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_plotjuggler_log.py
             ${work}/force-regulation.csv 50)
-    # A detected fault (the table 3 cm lower than the script expects: the right palm never
-    # meets it): the safe behaviour runs to its end, exit 1, the summary says why. About 12 s
-    # of simulation: label slow.
+    # A detected fault (the table 10 cm lower than the script expects, beyond the guarded
+    # descent's search: the right palm never meets it): the safe behaviour runs to its end,
+    # exit 1, the summary says why. About 15 s of simulation: label slow.
     set(work ${CTRL_OUT}/detected_fault)
     controller_cli_test(detected_fault RC 1 WORK ${work}
-      ARGS --scenario force-regulation --table-top-offset -0.03 --log ${work}
+      ARGS --scenario force-regulation --table-top-offset -0.10 --log ${work}
            --summary ${work}/s.json
       STDOUT "outcome +safe stop after a detected fault.*summary +${work}/s.json"
       CHECK ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_fault_summary.py
-            ${work}/s.json contact_lost)
+            ${work}/s.json contact_not_found)
     set_tests_properties(cli_controller_detected_fault PROPERTIES LABELS "cli;slow")
   endif()
   # Randomized worlds (--perturb, scripts/perturb-sweep.py for the full sweep): 3 seeds of each

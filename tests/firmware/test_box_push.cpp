@@ -224,8 +224,8 @@ using firmware::test::log_without_timing;
 
 // Worker mode (the region computed on its own thread) is reproducible to the last bit: a
 // region is adopted a fixed number of ticks after its submission, whatever the thread's timing.
-// 8 s: the right hand's approach, touch and force ramp (a region every 20 ticks) and the left
-// hand's approach.
+// 8 s: the right hand's approach, guarded descent, touch (5.8 s) and force ramp (a region every
+// 20 ticks) and the start of the left hand's approach.
 TEST(BoxPush, WorkerRunsAreDeterministic) {
   const std::string paths[2] = {temp_path("test_box_push_det_a.csv"),
                                 temp_path("test_box_push_det_b.csv")};
@@ -265,8 +265,8 @@ TEST(BoxPush, WorkerRunsAreDeterministic) {
 // Auto mode: every region of the push-box run has a declared worst case within the inline
 // budget, so each is computed in the tick that needs it (age 0 on every tick) and the run is the
 // inline mode's, bit for bit; with a budget no declaration fits, every region goes to the
-// worker (age up to its latency). 5.5 s: the right hand's approach, touch (4.5 s) and the start
-// of its force ramp.
+// worker (age up to its latency). 6.8 s: the right hand's approach, guarded descent, touch
+// (5.8 s) and the start of its force ramp.
 TEST(BoxPush, AutoModeComputesFittingRegionsInTheTick) {
   const std::string paths[2] = {temp_path("test_box_push_auto.csv"),
                                 temp_path("test_box_push_inline.csv")};
@@ -276,7 +276,7 @@ TEST(BoxPush, AutoModeComputesFittingRegionsInTheTick) {
     firmware::LoopConfig c;
     ASSERT_EQ(firmware::load_scenario("push-box", c.scenario).status,
               firmware::ScenarioFileStatus::kOk);
-    c.duration_cap_s = 5.5;
+    c.duration_cap_s = 6.8;
     c.log_digits = 17;
     c.log_path = paths[k];
     c.region_mode = modes[k];
@@ -290,7 +290,7 @@ TEST(BoxPush, AutoModeComputesFittingRegionsInTheTick) {
   }
   const std::vector<std::string> a = log_without_timing(paths[0]);
   const std::vector<std::string> b = log_without_timing(paths[1]);
-  ASSERT_EQ(a.size(), 1u + 1100u);
+  ASSERT_EQ(a.size(), 1u + 1360u);
   ASSERT_EQ(a.size(), b.size());
   int differing = 0;
   for (std::size_t i = 0; i < a.size(); ++i) differing += a[i] == b[i] ? 0 : 1;
@@ -303,7 +303,7 @@ TEST(BoxPush, AutoModeComputesFittingRegionsInTheTick) {
   firmware::LoopConfig c;
   ASSERT_EQ(firmware::load_scenario("push-box", c.scenario).status,
             firmware::ScenarioFileStatus::kOk);
-  c.duration_cap_s = 5.5;
+  c.duration_cap_s = 6.8;
   c.region_mode = firmware::RegionMode::kAuto;
   c.region_inline_budget_instructions = 1;
   firmware::test::LoopUnderTest loop;

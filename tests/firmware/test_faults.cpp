@@ -23,7 +23,7 @@ using firmware::LoopStatus;
 using firmware::MonitorFault;
 using firmware::Phase;
 
-constexpr int kHoldTick = 1300;  // 6.5 s: the palm regulated at 50 N (kRightHold)
+constexpr int kHoldTick = 1560;  // 7.8 s: the palm regulated at 50 N (kRightHold)
 // After the injection: detection (<= 0.2 s), recentre 2.5 s, release 3 s, hold 1 s, stop.
 constexpr int kAfterTicks = 1600;
 constexpr double kFallZ_m = 0.60;  // half-sitting base height 0.65 m
@@ -160,20 +160,54 @@ TEST(Faults, AnkleForceSpikeIsDetectedTheSameTick) {
   expect_safe_end(r);
 }
 
-// The table is 3 cm lower than scripted: the palm stops in the air, the admittance cannot find
-// the surface (it leads the palm by 2 cm at most), the regulated force never comes.
-TEST(Faults, MissingContactIsDetectedAfterItsDebounce) {
+// The table is 10 cm lower than scripted, beyond the guarded descent's search (6 cm past the
+// nominal contact): the palm stops in the air at the search's end, the scenario reports that it
+// found no contact and the safe behaviour runs.
+TEST(Faults, MissingTableIsReportedAfterTheDescentsSearch) {
   firmware::LoopConfig c = base_config();
-  c.table_top_offset_m = -0.03;
-  const FaultRun r = run_with_fault(c, 1000, [](firmware::test::LoopUnderTest&) {});
-  EXPECT_EQ(r.detected, MonitorFault::kContactLost);
-  // Not before the force is regulated (the end of the ramp-in's ramp, 4.5 s + 1 s: tick 1100)
-  // plus the 40-tick debounce, and soon after.
-  EXPECT_GE(r.detected_tick, 1100 + 40 - 1);
-  EXPECT_LT(r.detected_tick, 1100 + 80);
+  c.table_top_offset_m = -0.10;
+  const FaultRun r = run_with_fault(c, 1800, [](firmware::test::LoopUnderTest&) {});
+  EXPECT_EQ(r.detected, MonitorFault::kContactNotFound);
+  // The descent starts at 3.5 s (tick 700): 6.5 cm at 5 cm/s (plus 0.1 s of its speed ramp),
+  // 7.5 cm at 2 cm/s, then 0.25 s of settling: 5.4 s, tick 1780.
+  EXPECT_GE(r.detected_tick, 1780 - 2);
+  EXPECT_LE(r.detected_tick, 1780 + 2);
   EXPECT_EQ(r.not_ok_ticks, 0);
   EXPECT_GT(r.min_base_z_m, kFallZ_m);
   EXPECT_LT(r.max_slip_m, kMaxSlip_m);
+}
+
+// The table 3 cm lower than scripted: the guarded descent goes on until the wrist sensor feels
+// it, and the palm regulates its force there (the simulator's true table force).
+TEST(Faults, LowerTableIsFoundByTheGuardedDescent) {
+  firmware::LoopConfig c = base_config();
+  c.table_top_offset_m = -0.03;
+  c.duration_cap_s = 8.8;  // to the middle of the first hold
+  firmware::test::LoopUnderTest loop;
+  ASSERT_EQ(loop.configure(c), LoopStatus::kOk);
+  ASSERT_EQ(loop->activate(), LoopStatus::kOk);
+  const sim::PhysicsWorld& w = loop.world();
+  LoopStatus st = LoopStatus::kOk;
+  double table_force_N = 0.0;
+  int regulated = 0, off_target = 0;
+  while (st == LoopStatus::kOk) {
+    st = loop->tick();
+    table_force_N = w.contact_force(sim::ContactPair::kRobotTable).z();
+    if (firmware::current_phase(loop->scenario()) == Phase::kRightHold) {
+      ++regulated;
+      off_target += std::abs(table_force_N - 50.0) > 5.0 ? 1 : 0;
+    }
+  }
+  const firmware::LoopSummary& s = loop->summary();
+  EXPECT_EQ(s.detected.fault, MonitorFault::kNone);
+  EXPECT_EQ(s.qp_failures, 0);
+  EXPECT_FALSE(s.fell);
+  EXPECT_GT(regulated, 100);
+  EXPECT_LT(off_target, regulated / 10);
+  EXPECT_NEAR(table_force_N, 50.0, 5.0);
+  // The palm is on the true table, 3 cm below the plan's.
+  const int palm = w.frame_index(hrp4::kRightPalm);
+  EXPECT_NEAR(w.frame_pose(palm).translation().z(), 0.70 - 0.03, 0.005);
 }
 
 // An infeasible QP (a foot asked for more than the robot's weight): the controller holds the

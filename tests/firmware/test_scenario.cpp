@@ -52,8 +52,8 @@ TEST(Scenario, DurationsAndPhases) {
   ASSERT_EQ(firmware::load_scenario("force-regulation", hand).status,
             firmware::ScenarioFileStatus::kOk);
   ASSERT_EQ(firmware::load_scenario("push-box", box).status, firmware::ScenarioFileStatus::kOk);
-  EXPECT_NEAR(firmware::scenario_duration_s(hand), 14.5, 1e-12);
-  EXPECT_NEAR(firmware::scenario_duration_s(box), 25.5, 1e-12);
+  EXPECT_NEAR(firmware::scenario_duration_s(hand), 19.0, 1e-12);
+  EXPECT_NEAR(firmware::scenario_duration_s(box), 34.5, 1e-12);
   EXPECT_EQ(firmware::smooth_step(-1.0), 0.0);
   EXPECT_EQ(firmware::smooth_step(2.0), 1.0);
   EXPECT_NEAR(firmware::smooth_step(0.5), 0.5, 1e-15);

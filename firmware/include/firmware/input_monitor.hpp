@@ -68,8 +68,10 @@ enum class MonitorFault : uint8_t {
   kContactLost,        // expected contact below its force for the debounce (value: N)
   kUnexpectedContact,  // contact force where none is expected (value: N)
   kQpFailure,          // the whole-body QP failed (value: the controller's status code)
+  kContactNotFound,    // not the monitor's: a guarded descent of the scenario found no
+                       // surface (device kContact, the hand's slot; value: depth searched m)
 };
-inline constexpr int kMonitorFaultCount = 13;
+inline constexpr int kMonitorFaultCount = 14;
 [[nodiscard]] const char* to_string(MonitorFault fault);
 
 enum class MonitorDevice : uint8_t { kNone, kJoint, kForceSensor, kImu, kContact, kController };

@@ -47,13 +47,13 @@ namespace firmware {
 
 enum class Phase : uint8_t {
   kStand,
-  kRightApproach,  // frame task to 5 cm above the table
-  kRightDescend,   // frame task down to the table top
+  kRightApproach,  // frame task to approach_offset_m above the table
+  kRightDescend,   // guarded descent: down until the wrist sensor feels the table
   kRightRampIn,    // contact added, bound and target ramp up
   kRightHold,      // target constant
   kRightCosine,    // scenario 1: target follows a cosine 50 -> 17 -> 50 N
   kLeftApproach,
-  kLeftDescend,  // towards the box side
+  kLeftDescend,  // guarded: towards the box side until the wrist sensor feels it
   kLeftRampIn,
   kLeftHold,
   kPush,      // left normal constrained, reference velocity +x
@@ -83,10 +83,21 @@ struct ScenarioSettings {
   double table_height_m = 0.0;
   double right_x_m = 0.0, right_y_m = 0.0;  // palm target on the table
   double box_side_x_m = 0.0, box_y_m = 0.0, box_z_m = 0.0;
-  double approach_offset_m = 0.0;   // above the table / before the box side
-  double box_standoff_m = 0.0;      // where the left descend ends before the box side (the real
-                                    // palm lags the command by ~1 cm under load, so a standoff
-                                    // leaves a gap the admittance closes only slowly)
+  double approach_offset_m = 0.0;  // above the table / before the box side
+  double box_standoff_m = 0.0;     // where the left descend's nominal path meets the box side
+                                   // (its search goes on past it, descend_overtravel_m)
+  // Guarded descent (kRightDescend, kLeftDescend): the palm moves along the contact normal at
+  // descend_speed_mps from where the approach left it, at descend_contact_speed_mps from
+  // descend_slow_band_m before the nominal contact on, until the hand's force along the normal
+  // (tared at the descent's start) exceeds contact_detect_N; it stops there and the phase ends
+  // (the ramp-in starts from the sensed contact). The search goes at most descend_overtravel_m
+  // past the nominal contact; no contact by then, or by the phase's end (its duration is the
+  // timeout), is a detected fault (MonitorFault::kContactNotFound) and the safe behaviour.
+  double descend_speed_mps = 0.0;
+  double descend_contact_speed_mps = 0.0;
+  double descend_slow_band_m = 0.0;
+  double descend_overtravel_m = 0.0;
+  double contact_detect_N = 0.0;
   double right_hand_force_N = 0.0;  // the right hand's regulated force (on the table)
   double cosine_min_force_N = 0.0;  // kRightCosine: target cosine right_hand_force_N -> this
   double cosine_period_s = 0.0;
@@ -164,6 +175,11 @@ struct ScenarioEvents {
   bool contact_set_changed = false;  // a contact was added or removed (or its axes changed)
   bool ramping = false;  // a contact's force bound or position changes: recompute the region
   bool force_task_restarted = false;  // a force task of the same contact frame came back
+  // A guarded descent ended without contact (hand 0 right, 1 left; the depth searched past
+  // the nominal contact in contact_not_found_depth_m): the step latches kContactNotFound.
+  bool contact_not_found = false;
+  int contact_not_found_hand = -1;
+  double contact_not_found_depth_m = 0.0;
   bool done = false;
 };
 
@@ -181,6 +197,19 @@ struct ScenarioState {
   double move_duration_s = 1.0;
   int move_frame = -1;
   double push_start_x_m = 0.0;
+  // A phase that ends on an event (a guarded descent's contact): its end time, < 0 when none.
+  double phase_end_s = -1.0;
+  // Guarded descent: the normal-force tare (mean of the first ticks), its sample count, the
+  // consecutive ticks above the detection threshold, and where the nominal contact is along
+  // the search (m from the descent's start).
+  double descend_tare_N = 0.0;
+  int descend_tare_samples = 0;
+  int descend_contact_ticks = 0;
+  double descend_nominal_m = 0.0;
+  double descend_distance_m = 0.0;  // the whole search, to descend_overtravel_m past it
+  // The table height the right palm sensed minus the plan's (0 before it did): the box on the
+  // table is as much higher, and so is the left palm's target on its side.
+  double sensed_table_dz_m = 0.0;
   // Per hand (0 right, 1 left): the force target and whether it is regulated outside its own
   // ramps (the summary's force error and the contact monitor count these ticks).
   std::array<double, 2> target_force_N{};
