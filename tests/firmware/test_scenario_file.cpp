@@ -74,7 +74,7 @@ TEST(ScenarioFile, EverySettingIsRequiredAndUsed) {
   const Json base = shipped("push-box");
   ScenarioScript reference;
   ASSERT_EQ(parse(base, reference).status, ScenarioFileStatus::kOk);
-  ASSERT_EQ(base["settings"].size(), 36u);
+  ASSERT_EQ(base["settings"].size(), 41u);
   for (auto it = base["settings"].begin(); it != base["settings"].end(); ++it) {
     Json j = base;
     j["settings"].erase(it.key());
