@@ -57,7 +57,7 @@ def run_one(args, scenario, seed):
         with open(out / ("%s-%d.txt" % (scenario, seed)), "w") as text:
             rc = subprocess.call(cmd, stdout=text, stderr=subprocess.STDOUT)
         rc_path.write_text("%d\n" % rc)
-        if not args.keep_logs:
+        if not args.keep_logs and log_dir.is_dir():  # absent when the run stopped at its arguments
             for f in log_dir.glob("*.csv"):
                 f.unlink()
             log_dir.rmdir()

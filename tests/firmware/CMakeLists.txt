@@ -77,16 +77,16 @@ if(TARGET hrp4-controller)
       CHECK ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_controller_summary.py
             ${work}/s.json --scenario force-regulation --ticks 200 --log-dir ${work} --plots)
     # JVRC-1 from its robot folder (--robot, models/jvrc1) in closed loop: it stands, puts its
-    # right palm on the (85 cm) table and regulates 50 N (the ramp in and the hold: 7 s, 1400
-    # ticks, about 12 s of CPU; the full 14.5 s run: RMS 1.83 N, max 5.79 N). No fall, exit 0,
-    # force RMS error <= 1.5 N (0.83 N measured). Label slow, as the closed-loop scenarios.
+    # right palm on the (85 cm) table and regulates 50 N (the guarded descent, the ramp in and
+    # the hold: 8.5 s, 1700 ticks, about 15 s of CPU). No fall, exit 0, force RMS error
+    # <= 1.5 N. Label slow, as the closed-loop scenarios.
     set(work ${CTRL_OUT}/jvrc1_force_regulation)
     controller_cli_test(jvrc1_force_regulation RC 0 WORK ${work}
-      ARGS --robot models/jvrc1 --scenario force-regulation --duration-s 7 --log ${work}
+      ARGS --robot models/jvrc1 --scenario force-regulation --duration-s 8.5 --log ${work}
            --summary ${work}/s.json
-      STDOUT "outcome +completed after 1400 ticks.*fell +no"
+      STDOUT "outcome +completed after 1700 ticks.*fell +no"
       CHECK ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_controller_summary.py
-            ${work}/s.json --scenario force-regulation --ticks 1400 --log-dir ${work}
+            ${work}/s.json --scenario force-regulation --ticks 1700 --log-dir ${work}
             --max-right-force-rms-N 1.5)
     set_tests_properties(cli_controller_jvrc1_force_regulation PROPERTIES LABELS "cli:slow"
                          COST 15)
@@ -120,23 +120,27 @@ if(TARGET hrp4-controller)
     set_tests_properties(cli_controller_detected_fault PROPERTIES LABELS "cli;slow")
   endif()
   # Randomized worlds (--perturb, scripts/perturb-sweep.py for the full sweep): 3 seeds of each
-  # scenario, cut short after the first contact (force-regulation, 8 s) or the push
-  # (box scenarios, 16.5 s) to stay cheap; no fall, no QP failure, the CoM in the region,
-  # completed or a safe stop with its reason. Label closed-loop (about 2 CPU-minutes in all).
+  # scenario, cut short in the first hold (force-regulation, 10 s) or after the push (box
+  # scenarios, 19.5 s) to stay cheap; no fall, no QP failure, the CoM in the region, no safe
+  # stop (these seeds' tables are 3.2 cm lower to 0.7 cm higher, one box 1.5 cm farther: the
+  # guarded descents find them), and the box pushed at least 10 cm. Label closed-loop (about 3
+  # CPU-minutes in all).
   if(Python3_Interpreter_FOUND)
     foreach(_scenario force-regulation push-box push-light-box)
-      set(_duration 16.5)
+      set(_duration 19.5)
+      set(_box --min-box-m 0.10)
       if(_scenario STREQUAL "force-regulation")
-        set(_duration 8)
+        set(_duration 10)
+        set(_box)
       endif()
       foreach(_seed 1 2 3)
         set(work ${CTRL_OUT}/perturb-${_scenario}-${_seed})
-        controller_cli_test(perturb_${_scenario}_${_seed} RC "0|1" WORK ${work}
+        controller_cli_test(perturb_${_scenario}_${_seed} RC 0 WORK ${work}
           ARGS --scenario ${_scenario} --perturb ${_seed} --duration-s ${_duration} --log ${work}
                --summary ${work}/s.json
           STDOUT "perturb +seed ${_seed}:"
           CHECK ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_perturbed_run.py
-                ${work}/s.json --seed ${_seed})
+                ${work}/s.json --seed ${_seed} --completed ${_box})
         set_tests_properties(cli_controller_perturb_${_scenario}_${_seed} PROPERTIES
           LABELS closed-loop)
       endforeach()

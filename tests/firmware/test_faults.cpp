@@ -182,7 +182,7 @@ TEST(Faults, MissingTableIsReportedAfterTheDescentsSearch) {
 TEST(Faults, LowerTableIsFoundByTheGuardedDescent) {
   firmware::LoopConfig c = base_config();
   c.table_top_offset_m = -0.03;
-  c.duration_cap_s = 8.8;  // to the middle of the first hold
+  c.duration_cap_s = 9.8;  // touch 1.5 s later than on the plan's table, into the first hold
   firmware::test::LoopUnderTest loop;
   ASSERT_EQ(loop.configure(c), LoopStatus::kOk);
   ASSERT_EQ(loop->activate(), LoopStatus::kOk);

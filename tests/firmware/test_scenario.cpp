@@ -193,14 +193,14 @@ TEST(Scenario, InlineRunsAreDeterministic) {
                           temp_path("test_scenario_det_b.csv")};
   for (const std::string& p : paths) {
     firmware::LoopConfig c = hand_force_config(p);
-    c.duration_cap_s = 6.0;  // through the approach, the touch and the force ramp
+    c.duration_cap_s = 6.5;  // through the approach, the guarded descent, the touch (5.8 s)
     c.log_digits = 17;
     firmware::test::LoopUnderTest loop;
     ASSERT_EQ(loop.run(c), LoopStatus::kDone);
   }
   const std::vector<std::string> a = log_without_timing(paths[0]);
   const std::vector<std::string> b = log_without_timing(paths[1]);
-  ASSERT_EQ(a.size(), 1u + 1200u);  // header + 6 s of 5 ms ticks
+  ASSERT_EQ(a.size(), 1u + 1300u);  // header + 6.5 s of 5 ms ticks
   ASSERT_EQ(a.size(), b.size());
   int differing = 0;
   for (std::size_t i = 0; i < a.size(); ++i) differing += a[i] == b[i] ? 0 : 1;

@@ -5,8 +5,8 @@
 // phase sequence, its durations and every setting come from a scenario file read at configure
 // time (scenario_file.hpp); the shipped ones (firmware/scenarios/) are:
 //
-//  force-regulation: stand 1 s; right palm 5 cm above the table at (0.40, -0.30) facing down,
-//    down to the table, contact added (normal axis free, force bound 0 -> max and target
+//  force-regulation: stand 1 s; right palm 8 cm above the table at (0.40, -0.30) facing down,
+//    a guarded descent until the wrist sensor feels the table, contact added (normal axis free, force bound 0 -> max and target
 //    0 -> 50 N over 1 s), hold, cosine 50 -> 17 -> 50 N, ramp to 0 N, contact removed (a frame
 //    task holds the palm), the palm leaves upwards.
 //  push-box (12.5 kg box): the right palm on the table regulated to 37.5 N; the left palm on
