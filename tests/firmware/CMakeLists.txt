@@ -121,13 +121,13 @@ if(TARGET hrp4-controller)
   endif()
   # Randomized worlds (--perturb, scripts/perturb-sweep.py for the full sweep): 3 seeds of each
   # scenario, cut short in the first hold (force-regulation, 10 s) or after the push (box
-  # scenarios, 19.5 s) to stay cheap; no fall, no QP failure, the CoM in the region, no safe
+  # scenarios, 20.5 s) to stay cheap; no fall, no QP failure, the CoM in the region, no safe
   # stop (these seeds' tables are 3.2 cm lower to 0.7 cm higher, one box 1.5 cm farther: the
   # guarded descents find them), and the box pushed at least 10 cm. Label closed-loop (about 3
   # CPU-minutes in all).
   if(Python3_Interpreter_FOUND)
     foreach(_scenario force-regulation push-box push-light-box)
-      set(_duration 19.5)
+      set(_duration 20.5)
       set(_box --min-box-m 0.10)
       if(_scenario STREQUAL "force-regulation")
         set(_duration 10)
