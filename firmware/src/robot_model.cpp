@@ -23,6 +23,7 @@ void apply_robot_scene(const RobotModel& robot, ScenarioSettings& settings) {
   settings.box_side_x_m = s.box_side_x_m;
   settings.box_y_m = s.box_y_m;
   settings.box_z_m = s.box_z_m;
+  if (s.palm_approach_offset_m > 0.0) settings.approach_offset_m = s.palm_approach_offset_m;
 }
 
 }  // namespace firmware

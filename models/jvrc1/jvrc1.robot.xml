@@ -24,9 +24,10 @@
   </half_sitting>
   <!-- JVRC-1's shoulders are about 1.3 m high and its arm (shoulder to palm) about 0.6 m long:
        the paper's 70 cm table at 40 cm is out of reach; the table is 85 cm high and the palm
-       target 35 cm ahead; the box's centre is on that table (0.85 + 0.15 m). -->
+       target 35 cm ahead; the box's centre is on that table (0.85 + 0.15 m). Its palms' approaches
+       end 5 cm off the table and the box (8 cm, the scenario files', is beyond its reach). -->
   <scene table_height_m="0.85" right_palm_x_m="0.35" right_palm_y_m="-0.30" box_side_x_m="0.40"
-         box_y_m="0.30" box_z_m="1.00" />
+         box_y_m="0.30" box_z_m="1.00" palm_approach_offset_m="0.05" />
   <!-- The root link (the pelvis, about 0.79 m high in half-sitting) below 0.55 m: fallen (the
        same 70 % of the standing height as HRP-4's). -->
   <fall base_height_m="0.55" />

@@ -179,7 +179,9 @@ RobotStatus read_robot_config(const char* dir, RobotConfig& config, RobotError* 
         !number_attribute(scene, "right_palm_y_m", s.right_palm_y_m) ||
         !number_attribute(scene, "box_side_x_m", s.box_side_x_m) ||
         !number_attribute(scene, "box_y_m", s.box_y_m) ||
-        !number_attribute(scene, "box_z_m", s.box_z_m) || !(s.table_height_m > 0.0)) {
+        !number_attribute(scene, "box_z_m", s.box_z_m) ||
+        !number_attribute(scene, "palm_approach_offset_m", s.palm_approach_offset_m) ||
+        !(s.table_height_m > 0.0) || !(s.palm_approach_offset_m >= 0.0)) {
       return fail(error, RobotStatus::kConfigError, "%s (line %d): a bad number in <scene>", path,
                   scene->GetLineNum());
     }

@@ -77,9 +77,10 @@ if(TARGET hrp4-controller)
       CHECK ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_controller_summary.py
             ${work}/s.json --scenario force-regulation --ticks 200 --log-dir ${work} --plots)
     # JVRC-1 from its robot folder (--robot, models/jvrc1) in closed loop: it stands, puts its
-    # right palm on the (85 cm) table and regulates 50 N (the guarded descent, the ramp in and
-    # the hold: 8.5 s, 1700 ticks, about 15 s of CPU). No fall, exit 0, force RMS error
-    # <= 1.5 N. Label slow, as the closed-loop scenarios.
+    # right palm on the (85 cm) table and regulates 50 N (the guarded descent, the ramp in, the
+    # hold and the cosine's start: 8.5 s, 1700 ticks, about 15 s of CPU). No fall, exit 0, force
+    # RMS error <= 2 N (the issue's target; 1.75 N measured since the palm touches at 2 cm/s
+    # rather than at rest on the planned table: 0.83 N before). Label slow.
     set(work ${CTRL_OUT}/jvrc1_force_regulation)
     controller_cli_test(jvrc1_force_regulation RC 0 WORK ${work}
       ARGS --robot models/jvrc1 --scenario force-regulation --duration-s 8.5 --log ${work}
@@ -87,7 +88,7 @@ if(TARGET hrp4-controller)
       STDOUT "outcome +completed after 1700 ticks.*fell +no"
       CHECK ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_controller_summary.py
             ${work}/s.json --scenario force-regulation --ticks 1700 --log-dir ${work}
-            --max-right-force-rms-N 1.5)
+            --max-right-force-rms-N 2.0)
     set_tests_properties(cli_controller_jvrc1_force_regulation PROPERTIES LABELS "cli:slow"
                          COST 15)
     balance_test_programs(cli:slow hrp4-controller)

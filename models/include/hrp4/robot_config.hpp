@@ -29,6 +29,9 @@ struct SceneLayout {
   double table_height_m = 0.70;
   double right_palm_x_m = 0.40, right_palm_y_m = -0.30;
   double box_side_x_m = 0.40, box_y_m = 0.30, box_z_m = 0.85;
+  // Where the palms' approaches end, off the table and the box side (optional; 0: the scenario
+  // file's approach_offset_m). A robot whose arm barely reaches its table needs a lower one.
+  double palm_approach_offset_m = 0.0;
 };
 
 struct RobotConfig {
