@@ -77,17 +77,18 @@ if(TARGET hrp4-controller)
       CHECK ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_controller_summary.py
             ${work}/s.json --scenario force-regulation --ticks 200 --log-dir ${work} --plots)
     # JVRC-1 from its robot folder (--robot, models/jvrc1) in closed loop: it stands, puts its
-    # right palm on the (85 cm) table and regulates 50 N (the ramp in and the hold: 7 s, 1400
-    # ticks, about 12 s of CPU; the full 14.5 s run: RMS 1.83 N, max 5.79 N). No fall, exit 0,
-    # force RMS error <= 1.5 N (0.83 N measured). Label slow, as the closed-loop scenarios.
+    # right palm on the (85 cm) table and regulates 50 N (the guarded descent, the ramp in, the
+    # hold and the cosine's start: 8.5 s, 1700 ticks, about 15 s of CPU). No fall, exit 0, force
+    # RMS error <= 2 N (the issue's target; 1.75 N measured since the palm touches at 2 cm/s
+    # rather than at rest on the planned table: 0.83 N before). Label slow.
     set(work ${CTRL_OUT}/jvrc1_force_regulation)
     controller_cli_test(jvrc1_force_regulation RC 0 WORK ${work}
-      ARGS --robot models/jvrc1 --scenario force-regulation --duration-s 7 --log ${work}
+      ARGS --robot models/jvrc1 --scenario force-regulation --duration-s 8.5 --log ${work}
            --summary ${work}/s.json
-      STDOUT "outcome +completed after 1400 ticks.*fell +no"
+      STDOUT "outcome +completed after 1700 ticks.*fell +no"
       CHECK ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_controller_summary.py
-            ${work}/s.json --scenario force-regulation --ticks 1400 --log-dir ${work}
-            --max-right-force-rms-N 1.5)
+            ${work}/s.json --scenario force-regulation --ticks 1700 --log-dir ${work}
+            --max-right-force-rms-N 2.0)
     set_tests_properties(cli_controller_jvrc1_force_regulation PROPERTIES LABELS "cli:slow"
                          COST 15)
     balance_test_programs(cli:slow hrp4-controller)
@@ -107,36 +108,40 @@ if(TARGET hrp4-controller)
       ARGS --scenario force-regulation --duration-s 0.25 --log ${work} --log-format=plotjuggler
       CHECK ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_plotjuggler_log.py
             ${work}/force-regulation.csv 50)
-    # A detected fault (the table 3 cm lower than the script expects: the right palm never
-    # meets it): the safe behaviour runs to its end, exit 1, the summary says why. About 12 s
-    # of simulation: label slow.
+    # A detected fault (the table 10 cm lower than the script expects, beyond the guarded
+    # descent's search: the right palm never meets it): the safe behaviour runs to its end,
+    # exit 1, the summary says why. About 15 s of simulation: label slow.
     set(work ${CTRL_OUT}/detected_fault)
     controller_cli_test(detected_fault RC 1 WORK ${work}
-      ARGS --scenario force-regulation --table-top-offset -0.03 --log ${work}
+      ARGS --scenario force-regulation --table-top-offset -0.10 --log ${work}
            --summary ${work}/s.json
       STDOUT "outcome +safe stop after a detected fault.*summary +${work}/s.json"
       CHECK ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_fault_summary.py
-            ${work}/s.json contact_lost)
+            ${work}/s.json contact_not_found)
     set_tests_properties(cli_controller_detected_fault PROPERTIES LABELS "cli;slow")
   endif()
   # Randomized worlds (--perturb, scripts/perturb-sweep.py for the full sweep): 3 seeds of each
-  # scenario, cut short after the first contact (force-regulation, 8 s) or the push
-  # (box scenarios, 16.5 s) to stay cheap; no fall, no QP failure, the CoM in the region,
-  # completed or a safe stop with its reason. Label closed-loop (about 2 CPU-minutes in all).
+  # scenario, cut short in the first hold (force-regulation, 10 s) or after the push (box
+  # scenarios, 20.5 s) to stay cheap; no fall, no QP failure, the CoM in the region, no safe
+  # stop (these seeds' tables are 3.2 cm lower to 0.7 cm higher, one box 1.5 cm farther: the
+  # guarded descents find them), and the box pushed at least 10 cm. Label closed-loop (about 3
+  # CPU-minutes in all).
   if(Python3_Interpreter_FOUND)
     foreach(_scenario force-regulation push-box push-light-box)
-      set(_duration 16.5)
+      set(_duration 20.5)
+      set(_box --min-box-m 0.10)
       if(_scenario STREQUAL "force-regulation")
-        set(_duration 8)
+        set(_duration 10)
+        set(_box)
       endif()
       foreach(_seed 1 2 3)
         set(work ${CTRL_OUT}/perturb-${_scenario}-${_seed})
-        controller_cli_test(perturb_${_scenario}_${_seed} RC "0|1" WORK ${work}
+        controller_cli_test(perturb_${_scenario}_${_seed} RC 0 WORK ${work}
           ARGS --scenario ${_scenario} --perturb ${_seed} --duration-s ${_duration} --log ${work}
                --summary ${work}/s.json
           STDOUT "perturb +seed ${_seed}:"
           CHECK ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_perturbed_run.py
-                ${work}/s.json --seed ${_seed})
+                ${work}/s.json --seed ${_seed} --completed ${_box})
         set_tests_properties(cli_controller_perturb_${_scenario}_${_seed} PROPERTIES
           LABELS closed-loop)
       endforeach()
