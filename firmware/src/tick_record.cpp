@@ -109,7 +109,8 @@ void RegionSnapshots::push(const ControlStep& step, uint64_t tick, bool contact_
   int n = 0;
   for (int i = 0; i < v.size() && n < static_cast<int>(points_.size()); ++i)
     points_[static_cast<std::size_t>(n++)] = v[i].head<2>();
-  const int k = balance::convex_hull_2d(points_.data(), n, hull_.data(), 0.0);
+  const int k =
+      balance::convex_hull_2d(points_.data(), n, hull_.data(), kSnapshotHullTurnTolerance_m2);
   struct HullView {
     const Eigen::Vector2d* p;
     int n;

@@ -4,6 +4,8 @@ balance_add_test(test_log_ring SOURCES test_log_ring.cpp
 balance_add_test(test_log_writer SOURCES test_log_writer.cpp
   LIBS firmware_log alloc_counter LABELS unit)
 balance_add_test(test_log_plot SOURCES test_log_plot.cpp LIBS firmware_log LABELS unit)
+balance_add_test(test_snapshot_outline SOURCES test_snapshot_outline.cpp LIBS firmware_log
+  LABELS unit)
 include(${CMAKE_CURRENT_SOURCE_DIR}/estimator.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/monitor.cmake)
 # The control loop (firmware_app) on the simulation backend (firmware_backend).

@@ -22,6 +22,13 @@ inline constexpr uint8_t kFsmActive = 0, kFsmHold = 1, kFsmFault = 2, kFsmSafe =
 // Why a region snapshot was taken (RegionSnapshot::label; names in the log header).
 inline constexpr std::string_view kSnapshotLabels[] = {"contact_change", "ramp_or_move"};
 
+// The outline's hull drops a point whose turn is at most this (m^2: twice the triangle's area).
+// The prism's top and bottom copies of a vertex differ in x, y by rounding (~1e-16 m): with 0
+// the hull kept or dropped such a twin by the sign of that rounding, so a change of the region
+// in its last bits changed the logged outline's vertex count. Over a 0.3 m edge this is a
+// sideways offset of ~3e-12 m, far below the 9 printed digits.
+inline constexpr double kSnapshotHullTurnTolerance_m2 = 1e-12;
+
 // The step's part of the record (everything but the ground truth and the tick's total time).
 void fill_step_record(const ControlStep& step, const StepResult& result, uint64_t tick,
                       double time_s, LogRecord& record);
