@@ -230,6 +230,28 @@ void print_run_line(int run, int runs, const firmware::ControlLoop& loop, firmwa
   std::fflush(stdout);
 }
 
+// The log directory exists (created) and the summary file can be written; the reason on stderr
+// otherwise.
+bool output_places_writable(const firmware::CliOptions& options) {
+  std::error_code ec;
+  fs::create_directories(options.log_dir, ec);
+  if (ec || !fs::is_directory(options.log_dir)) {
+    std::fprintf(stderr, "hrp4-controller: --log %s: cannot create the directory (%s)\n",
+                 options.log_dir.c_str(), ec ? ec.message().c_str() : "not a directory");
+    return false;
+  }
+  if (!options.summary_path.empty()) {
+    std::FILE* f = std::fopen(options.summary_path.c_str(), "w");
+    if (f == nullptr) {
+      std::fprintf(stderr, "hrp4-controller: --summary %s: %s\n", options.summary_path.c_str(),
+                   std::strerror(errno));
+      return false;
+    }
+    std::fclose(f);
+  }
+  return true;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -263,22 +285,7 @@ int main(int argc, char** argv) {
   firmware::LoopConfig& config = options.loop;
 
   // Output places first: a typo in a path should not cost a whole run.
-  std::error_code ec;
-  fs::create_directories(options.log_dir, ec);
-  if (ec || !fs::is_directory(options.log_dir)) {
-    std::fprintf(stderr, "hrp4-controller: --log %s: cannot create the directory (%s)\n",
-                 options.log_dir.c_str(), ec ? ec.message().c_str() : "not a directory");
-    return 2;
-  }
-  if (!options.summary_path.empty()) {
-    std::FILE* f = std::fopen(options.summary_path.c_str(), "w");
-    if (f == nullptr) {
-      std::fprintf(stderr, "hrp4-controller: --summary %s: %s\n", options.summary_path.c_str(),
-                   std::strerror(errno));
-      return 2;
-    }
-    std::fclose(f);
-  }
+  if (!output_places_writable(options)) return 2;
 
   // The model, the backend it chose, and the loop over that backend. The loop's workspace is
   // large (controller, regions): on the heap.

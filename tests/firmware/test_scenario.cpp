@@ -218,7 +218,8 @@ TEST(Scenario, HalFaultStopsTheLoopAndTheRobotHolds) {
   firmware::LoopConfig c = hand_force_config("");
   ASSERT_EQ(loop.configure(c), LoopStatus::kOk);
   ASSERT_EQ(loop->activate(), LoopStatus::kOk);
-  for (int k = 0; k < 1300; ++k) ASSERT_EQ(loop->tick(), LoopStatus::kOk) << k;  // 6.5 s
+  // 7.8 s: the right hold runs from 7.3 to 8.3 s (after the guarded descent touches at 5.8 s).
+  for (int k = 0; k < 1560; ++k) ASSERT_EQ(loop->tick(), LoopStatus::kOk) << k;
   ASSERT_EQ(firmware::current_phase(loop->scenario()), Phase::kRightHold);
   const hal::Commands last = loop->commands();
   hal::Fault f;
