@@ -1,6 +1,6 @@
 #pragma once
-// Internals of the simplex shared by lp_solver.cpp, lp_basis.cpp and the parametric (shadow-vertex)
-// sweep. Not a public header.
+// Internals of the simplex shared by lp_solver.cpp, lp_basis.cpp, lp_dense_rows.cpp and the
+// parametric (shadow-vertex) sweep. Not a public header.
 #include <cmath>
 #include <cstddef>
 
@@ -48,6 +48,11 @@ void update_inverse(LpWorkspace& ws, int r, const double* alpha);
 void price_columns(const LpWorkspace& ws, const double* v, double* out);
 // Residual of B alpha = a_q relative to 1 + |alpha|: a cheap accuracy check of the inverse.
 double ftran_residual(const LpWorkspace& ws, int q, const double* alpha, double* tmp);
+
+// The dense-row layout the pricing runs on (lp_dense_rows.cpp): picks the rows with a non-zero
+// in at least half of the columns, copies them row-major, puts each column's dense-row entries
+// first and copies the other entries row-wise. Called once by lp_end().
+void build_dense_rows(LpWorkspace& ws);
 
 // The pricing and the ratio test (lp_solver.cpp).
 

@@ -57,6 +57,49 @@ inline FaceLoop face_loop(const ConvexHull3& hull, int face) {
   return {hull.faces[-1 - face].v, 3};
 }
 
+// A run of dropped points (collinear[p] == occurrences[p]) between two kept corners must stay
+// within eps of their chord (locally collinear points can still trace a curve): otherwise keep
+// the whole run (collinear -1), and repeat until no loop changes (the kept set only grows).
+void keep_curved_runs(const ConvexHull3& hull, const int* faces, int face_count,
+                      const int* occurrences, int* collinear, double eps) {
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (int e = 0; e < face_count; ++e) {
+      const FaceLoop loop = face_loop(hull, faces[e]);
+      const int n = loop.n;
+      auto dropped = [&](int k) {
+        const int p = loop.index[k % n];
+        return collinear[p] == occurrences[p];
+      };
+      int first_kept = -1;
+      for (int k = 0; k < n && first_kept < 0; ++k)
+        if (!dropped(k)) first_kept = k;
+      if (first_kept < 0) continue;
+      for (int k = first_kept; k < first_kept + n;) {
+        int next = k + 1;
+        while (next < first_kept + n && dropped(next)) ++next;
+        if (next > k + 1) {
+          const Eigen::Vector3d& pa = hull.points[loop.index[k % n]];
+          const Eigen::Vector3d& pb = hull.points[loop.index[next % n]];
+          const Eigen::Vector3d d = pb - pa;
+          bool straight = true;
+          for (int t = k + 1; t < next && straight; ++t) {
+            const Eigen::Vector3d& pt = hull.points[loop.index[t % n]];
+            const double len2 = d.squaredNorm();
+            const double u = len2 > 0.0 ? std::clamp((pt - pa).dot(d) / len2, 0.0, 1.0) : 0.0;
+            straight = (pa + u * d - pt).norm() <= eps;
+          }
+          if (!straight) {
+            for (int t = k + 1; t < next; ++t) collinear[loop.index[t % n]] = -1;
+            changed = true;
+          }
+        }
+        k = next;
+      }
+    }
+  }
+}
+
 }  // namespace
 
 RegionStatus region_from_primal_hull(ConvexHull3& hull, const Eigen::Vector3d& shift,
@@ -107,45 +150,7 @@ RegionStatus region_from_primal_hull(ConvexHull3& hull, const Eigen::Vector3d& s
       if ((prev + t * d - hull.points[p]).norm() <= eps) collinear[p]++;
     }
   }
-  // A run of dropped points between two kept corners must stay within eps of their chord
-  // (locally collinear points can still trace a curve): otherwise keep the whole run, and
-  // repeat until no loop changes (the kept set only grows).
-  for (bool changed = true; changed;) {
-    changed = false;
-    for (int e = 0; e < face_count; ++e) {
-      const FaceLoop loop = face_loop(hull, faces[e]);
-      const int n = loop.n;
-      auto dropped = [&](int k) {
-        const int p = loop.index[k % n];
-        return collinear[p] == occurrences[p];
-      };
-      int first_kept = -1;
-      for (int k = 0; k < n && first_kept < 0; ++k)
-        if (!dropped(k)) first_kept = k;
-      if (first_kept < 0) continue;
-      for (int k = first_kept; k < first_kept + n;) {
-        int next = k + 1;
-        while (next < first_kept + n && dropped(next)) ++next;
-        if (next > k + 1) {
-          const Eigen::Vector3d& pa = hull.points[loop.index[k % n]];
-          const Eigen::Vector3d& pb = hull.points[loop.index[next % n]];
-          const Eigen::Vector3d d = pb - pa;
-          bool straight = true;
-          for (int t = k + 1; t < next && straight; ++t) {
-            const Eigen::Vector3d& pt = hull.points[loop.index[t % n]];
-            const double len2 = d.squaredNorm();
-            const double u = len2 > 0.0 ? std::clamp((pt - pa).dot(d) / len2, 0.0, 1.0) : 0.0;
-            straight = (pa + u * d - pt).norm() <= eps;
-          }
-          if (!straight) {
-            for (int t = k + 1; t < next; ++t) collinear[loop.index[t % n]] = -1;
-            changed = true;
-          }
-        }
-        k = next;
-      }
-    }
-  }
+  keep_curved_runs(hull, faces, face_count, occurrences, collinear, eps);
   for (int p = 0; p < hull.point_count; ++p) region_index[p] = -1;
   out.face_start.clear();
   out.face_indices.clear();
