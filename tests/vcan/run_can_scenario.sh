@@ -14,11 +14,11 @@ echo "== in-process ($scenario)"
 echo "== over the CAN bus ($scenario)"
 # The capture covers the boot, the activation and the first ~1000 cycles (80000 frames, ~79 a
 # cycle): the cycle structure is the same on every cycle, and without candump for the rest of
-# the run the test costs about a third less (in User-Mode Linux every frame candump reads is a
-# wake-up and a system call). The summaries compare the whole run.
-VCAN_CANDUMP_FRAMES=80000 \
-  bash "$src/toolchain/vcan-uml.sh" --ifaces "vcan0 vcan1 vcan2 vcan3" --timeout 1500 -- \
-  bash "$src/scripts/vcan-scenario.sh" "$build" "$scenario" "$out/can"
+# the run the test costs less (in User-Mode Linux every frame candump reads is a wake-up and a
+# system call). The summaries compare the whole run. (The guest does not inherit this shell's
+# environment: the variable is set by `env` inside it.)
+bash "$src/toolchain/vcan-uml.sh" --ifaces "vcan0 vcan1 vcan2 vcan3" --timeout 1500 -- \
+  env VCAN_CANDUMP_FRAMES=80000 bash "$src/scripts/vcan-scenario.sh" "$build" "$scenario" "$out/can"
 echo "== comparison"
 python3 "$src/tests/vcan/check_can_scenario.py" "$out/sim/summary.json" "$out/can/summary.json" \
   "$out/can/emulator.json"
