@@ -13,8 +13,7 @@
 namespace firmware {
 namespace {
 
-constexpr double kRampIn_s = 1.0;          // bound and target ramps
-constexpr double kApproachRiseLead = 2.5;  // approaches reach their height at 1/2.5 of the move
+constexpr double kRampIn_s = 1.0;  // bound and target ramps
 // Guarded descent: the speed ramps up over this time (no step in the palm's velocity); the
 // normal force is tared over the first ticks and a contact is this many ticks above the
 // threshold (one noisy sample is not a contact); the search ends this long after its travel.
@@ -126,13 +125,19 @@ struct HandScript {
   double (*descend_offset_m)(const ScenarioSettings&);
   int leave_axis;
   double leave_sign;
-  bool turn_first;  // the approach's orientation leads with its height (follow_move)
+  bool turn_first;   // the approach's orientation leads with its height (follow_move)
+  double rise_lead;  // the approach reaches its height at 1/rise_lead of the move (follow_move)
 };
 constexpr HandScript kHandScripts[kHandCount] = {
     // Right: on the table, lifts off upwards.
-    {right_on_table, [](const ScenarioSettings&) { return 0.0; }, 2, 1.0, true},
+    // It rises within the first 40 % of its move, before it turns over the table.
+    {right_on_table, [](const ScenarioSettings&) { return 0.0; }, 2, 1.0, true, 2.5},
     // Left: on the box side (the descent may end before it), backs off along -x.
-    {left_on_box, [](const ScenarioSettings& s) { return s.box_standoff_m; }, 0, -1.0, false},
+    // It rises within the first 2/3 of its move, still at its full height where it passes over
+    // the table's edge (x 0.25 m; 98 % of the rise at 0.22 m, the table moved 3 cm). A rise as
+    // fast as the right hand's (0.45 m/s, 2.3 m/s^2) lifted the base 3 cm in 0.4 s and swung
+    // the regulated right palm's force 37.5 -> 47 N.
+    {left_on_box, [](const ScenarioSettings& s) { return s.box_standoff_m; }, 0, -1.0, false, 1.5},
 };
 
 double hand_force(const ScenarioState& st, int hand) {
@@ -436,9 +441,10 @@ void follow_move(const PhaseTick& p, const ScenarioState& st, wbc::ControllerInp
   double u = moving ? smooth_step(tau / st.move_duration_s) : 1.0;
   if (action == HandAction::kDescend)
     u = st.descend_distance_m > 0.0 ? descend_travel_m(st, tau) / st.descend_distance_m : 1.0;
-  const double uz = action == HandAction::kApproach
-                        ? smooth_step(std::min(1.0, kApproachRiseLead * tau / st.move_duration_s))
-                        : u;
+  const double uz =
+      action == HandAction::kApproach
+          ? smooth_step(std::min(1.0, kHandScripts[p.hs].rise_lead * tau / st.move_duration_s))
+          : u;
   const Eigen::Quaterniond q0(st.move_start.linear()), q1(st.move_target.linear());
   wbc::Isometry3 pose = wbc::Isometry3::Identity();
   pose.translation() = (1 - u) * st.move_start.translation() + u * st.move_target.translation();
