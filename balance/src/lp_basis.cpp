@@ -59,9 +59,11 @@ void compute_basic_values(LpWorkspace& ws) {
     for (int i = 0; i < m; ++i) ws.alpha[i] -= sk * col[i];
   }
   for (int i = 0; i < m; ++i) ws.x[ws.basis[i]] = ws.alpha[i];
+  ws.values_fresh = true;
 }
 
 void place_nonbasic(LpWorkspace& ws, int j) {
+  ws.values_fresh = false;
   const double lo = ws.lower[j], hi = ws.upper[j];
   if (lo == hi) {
     ws.state[j] = VarState::kFixed;
@@ -180,6 +182,7 @@ bool refactor(LpWorkspace& ws) {
   }
   ws.pivots_since_refactor = 0;
   ws.needs_refactor = false;
+  ws.values_fresh = false;  // x_B is no longer what this inverse gives
   return true;
 }
 
@@ -225,29 +228,33 @@ void price_columns(const LpWorkspace& ws, const double* v, double* out) {
     }
     return;
   }
-  // Two rows per pass: half the loads and stores of out. The additions stay in row order.
+  // Three rows per pass: a third of the loads and stores of out. The additions stay in row
+  // order (the same bits as one row at a time).
   const std::size_t ns = static_cast<std::size_t>(n);
   const double* dense = ws.dense_value;
-  int d = 0;
-  if (ws.dense_rows >= 2) {
-    const double v0 = v[ws.dense_row[0]], v1 = v[ws.dense_row[1]];
-    const double* r0 = dense;
-    const double* r1 = dense + ns;
+  const int rows = ws.dense_rows;
+  const int* dr = ws.dense_row;
+  int d = rows >= 3 ? 3 : rows;
+  if (d == 3) {
+    const double v0 = v[dr[0]], v1 = v[dr[1]], v2 = v[dr[2]];
+    const double *r0 = dense, *r1 = dense + ns, *r2 = dense + 2 * ns;
+    for (int j = 0; j < n; ++j) out[j] = ((0.0 + r0[j] * v0) + r1[j] * v1) + r2[j] * v2;
+  } else if (d == 2) {
+    const double v0 = v[dr[0]], v1 = v[dr[1]];
+    const double *r0 = dense, *r1 = dense + ns;
     for (int j = 0; j < n; ++j) out[j] = (0.0 + r0[j] * v0) + r1[j] * v1;
-    d = 2;
   } else {
-    const double v0 = v[ws.dense_row[0]];
+    const double v0 = v[dr[0]];
     for (int j = 0; j < n; ++j) out[j] = 0.0 + dense[j] * v0;
-    d = 1;
   }
-  for (; d + 1 < ws.dense_rows; d += 2) {
-    const double va = v[ws.dense_row[d]], vb = v[ws.dense_row[d + 1]];
+  for (; d + 2 < rows; d += 3) {
+    const double va = v[dr[d]], vb = v[dr[d + 1]], vc = v[dr[d + 2]];
     const double* ra = dense + static_cast<std::size_t>(d) * ns;
-    const double* rb = ra + ns;
-    for (int j = 0; j < n; ++j) out[j] = (out[j] + ra[j] * va) + rb[j] * vb;
+    const double *rb = ra + ns, *rc = rb + ns;
+    for (int j = 0; j < n; ++j) out[j] = ((out[j] + ra[j] * va) + rb[j] * vb) + rc[j] * vc;
   }
-  if (d < ws.dense_rows) {
-    const double vd = v[ws.dense_row[d]];
+  for (; d < rows; ++d) {
+    const double vd = v[dr[d]];
     const double* row = dense + static_cast<std::size_t>(d) * ns;
     for (int j = 0; j < n; ++j) out[j] += row[j] * vd;
   }

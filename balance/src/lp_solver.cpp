@@ -85,52 +85,79 @@ inline bool ratio_bound(const LpWorkspace& ws, int i, double delta, bool phase1,
   return std::isfinite(*bound);
 }
 
+// Dantzig pricing over the nonbasic variables: the entering variable q with the largest |d_j|
+// above the tolerance among those whose state lets them move against the sign of d_j (first
+// index on ties), its direction in *dir; -1 if none. Also stores every structural reduced cost
+// (those of basic columns too: they are not read before the solve sets them to 0). Branch-light:
+// the state's permitted directions are table lookups, so one pass costs a few instructions per
+// variable.
+int price_dantzig(LpWorkspace& ws, bool phase1, double tol, int* dir) {
+  // Weights of -d (may increase) and +d (may decrease) by VarState: kBasic, kAtLower, kAtUpper,
+  // kFree, kFixed.
+  static constexpr double kUp[5] = {0.0, 1.0, 0.0, 1.0, 0.0};
+  static constexpr double kDown[5] = {0.0, 0.0, 1.0, 1.0, 0.0};
+  const int cols = ws.cols, n = total_vars(ws);
+  const VarState* state = ws.state;
+  const double* pivot_row = ws.pivot_row;
+  double* reduced = ws.reduced;
+  if (phase1) {
+    for (int j = 0; j < cols; ++j) reduced[j] = 0.0 - pivot_row[j];
+  } else {
+    const double* cost = ws.cost;
+    for (int j = 0; j < cols; ++j) reduced[j] = cost[j] - pivot_row[j];
+  }
+  for (int j = cols; j < n; ++j) reduced[j] = ws.dual[j - cols];
+  double best = tol;
+  int q = -1;
+  for (int j = 0; j < n; ++j) {
+    const auto s = static_cast<std::size_t>(state[j]);
+    const double d = reduced[j];
+    const double up = -d * kUp[s], down = d * kDown[s];
+    const double score = up > down ? up : down;  // NaN (a stale basic entry): never chosen
+    if (score > best) {
+      best = score;
+      q = j;
+    }
+  }
+  if (q >= 0) *dir = reduced[q] < 0.0 ? +1 : -1;
+  return q;
+}
+
 // One simplex iteration. Phase 1 uses zero costs for nonbasics and +-1 for infeasible basics.
 StepResult iterate(LpWorkspace& ws, const LpSettings& st, bool phase1, bool bland,
                    int* degenerate_run) {
-  const int n = total_vars(ws);
   compute_duals(ws);
   // Pricing (Dantzig; Bland's smallest index when cycling is suspected). Full pricing each
   // iteration: with few costed basic variables the duals cost O(m) and the pass O(nnz), which
   // measured as fast as maintaining the reduced costs with the pivot row (and partial pricing
   // gained 4 % for 40 % more pivots).
   price_columns(ws, ws.dual, ws.pivot_row);
-  int q = -1;
-  double best = 0.0;
-  int dir = 0;
   const double tol = st.dual_tolerance;
-  // Returns true to stop (Bland: the first candidate).
-  auto consider = [&](int j, VarState s, double d) {
-    ws.reduced[j] = d;  // fixed columns too: their reduced cost is part of the answer
-    int dj;
-    if (d < -tol && (s == VarState::kAtLower || s == VarState::kFree))
-      dj = +1;
-    else if (d > tol && (s == VarState::kAtUpper || s == VarState::kFree))
-      dj = -1;
-    else
-      return false;
-    const double score = std::fabs(d);
-    if (bland || score > best) {
-      best = score;
-      q = j;
-      dir = dj;
-    }
-    return bland;
-  };
-  const int cols = ws.cols;
-  bool stop = false;
-  for (int j = 0; j < cols && !stop; ++j) {
-    const VarState s = ws.state[j];
-    if (s == VarState::kBasic) continue;
-    stop = consider(j, s, (phase1 ? 0.0 : ws.cost[j]) - ws.pivot_row[j]);
+  int dir = 0;
+  if (!bland) {
+    const int q = price_dantzig(ws, phase1, tol, &dir);
+    if (q < 0) return StepResult::kOptimal;
+    return pivot_entering(ws, st, q, dir, phase1, false, degenerate_run, nullptr);
   }
-  for (int j = cols; j < n && !stop; ++j) {
+  // Bland: the first candidate.
+  const int n = total_vars(ws);
+  const int cols = ws.cols;
+  int q = -1;
+  for (int j = 0; j < n && q < 0; ++j) {
     const VarState s = ws.state[j];
     if (s == VarState::kBasic) continue;
-    stop = consider(j, s, ws.dual[j - cols]);
+    const double d = j < cols ? (phase1 ? 0.0 : ws.cost[j]) - ws.pivot_row[j] : ws.dual[j - cols];
+    ws.reduced[j] = d;
+    if (d < -tol && (s == VarState::kAtLower || s == VarState::kFree)) {
+      q = j;
+      dir = +1;
+    } else if (d > tol && (s == VarState::kAtUpper || s == VarState::kFree)) {
+      q = j;
+      dir = -1;
+    }
   }
   if (q < 0) return StepResult::kOptimal;
-  return pivot_entering(ws, st, q, dir, phase1, bland, degenerate_run, nullptr);
+  return pivot_entering(ws, st, q, dir, phase1, true, degenerate_run, nullptr);
 }
 
 StepResult pivot_entering(LpWorkspace& ws, const LpSettings& st, int q, int dir, bool phase1,
@@ -197,6 +224,7 @@ StepResult pivot_entering(LpWorkspace& ws, const LpSettings& st, int q, int dir,
   }
 
   // Move.
+  ws.values_fresh = false;
   if (t_step <= 1e-12)
     (*degenerate_run)++;
   else
@@ -342,6 +370,7 @@ LpStatus lp_begin(LpWorkspace& ws, int rows, int cols, bool keep_basis) {
   ws.structure_final = false;
   ws.has_basis = keep;
   ws.needs_refactor = keep;
+  ws.values_fresh = false;
   for (int i = 0; i < rows; ++i) {
     ws.lower[cols + i] = -kLpInfinity;
     ws.upper[cols + i] = kLpInfinity;
@@ -376,6 +405,7 @@ LpStatus lp_add_column(LpWorkspace& ws, double lower, double upper, double cost,
 
 LpStatus lp_set_row_bounds(LpWorkspace& ws, int row, double lower, double upper) {
   if (row < 0 || row >= ws.rows || !bounds_ok(lower, upper)) return LpStatus::kInvalidInput;
+  ws.values_fresh = false;
   ws.lower[ws.cols + row] = lower;
   ws.upper[ws.cols + row] = upper;
   return LpStatus::kOk;
@@ -396,25 +426,18 @@ LpStatus lp_set_cost(LpWorkspace& ws, int col, double cost) {
 
 LpStatus lp_set_column_bounds(LpWorkspace& ws, int col, double lower, double upper) {
   if (col < 0 || col >= ws.cols || !bounds_ok(lower, upper)) return LpStatus::kInvalidInput;
+  ws.values_fresh = false;
   ws.lower[col] = lower;
   ws.upper[col] = upper;
   return LpStatus::kOk;
 }
 
-void lp_discard_basis(LpWorkspace& ws) { ws.has_basis = false; }
+void lp_discard_basis(LpWorkspace& ws) {
+  ws.has_basis = false;
+  ws.values_fresh = false;
+}
 
 namespace {
-
-// True if every basic variable is within its bounds (tolerance scaled by the bound).
-bool basics_feasible(const LpWorkspace& ws, double tol) {
-  for (int i = 0; i < ws.rows; ++i) {
-    const int j = ws.basis[i];
-    if (ws.x[j] < ws.lower[j] - feas_tol(tol, ws.lower[j]) ||
-        ws.x[j] > ws.upper[j] + feas_tol(tol, ws.upper[j]))
-      return false;
-  }
-  return true;
-}
 
 // max_i |a_i . x - s_i| relative to the row's scale: how well x satisfies A x = s.
 double row_residual(LpWorkspace& ws) {
@@ -466,26 +489,32 @@ LpInfo lp_solve(LpWorkspace& ws, const LpSettings& st) {
   }
   const int n = total_vars(ws);
   info.warm_start = ws.has_basis;
-  if (ws.has_basis) {
+  const bool refactor_due = ws.needs_refactor || ws.pivots_since_refactor >= st.refactor_interval;
+  if (ws.has_basis && ws.values_fresh && !refactor_due) {
+    // Only costs changed since the values were computed for this basis (a re-solve for a new
+    // objective): placing the nonbasics and recomputing x_B would give the same bits.
+  } else if (ws.has_basis) {
     for (int j = 0; j < n; ++j)
       if (ws.state[j] != VarState::kBasic) place_nonbasic(ws, j);
-    if (ws.needs_refactor || ws.pivots_since_refactor >= st.refactor_interval) {
+    if (refactor_due) {
       if (!refactor(ws)) {
         set_logical_basis(ws);
         info.warm_start = false;
       }
     }
+    compute_basic_values(ws);
   } else {
     set_logical_basis(ws);
+    compute_basic_values(ws);
   }
-  compute_basic_values(ws);
 
   int degenerate_run = 0;
   int numerical_retries = 0;
   bool verified = false;
   for (;;) {
-    const double infeas = set_basic_costs(ws, true, st.primal_tolerance);
-    const bool phase1 = infeas > 0.0 || !basics_feasible(ws, st.primal_tolerance);
+    // A positive sum of infeasibilities exactly when a basic variable is outside its bounds
+    // (beyond the tolerance).
+    const bool phase1 = set_basic_costs(ws, true, st.primal_tolerance) > 0.0;
     if (!phase1) set_basic_costs(ws, false, st.primal_tolerance);
     if (info.iterations >= st.max_iterations) {
       info.status = LpStatus::kIterationLimit;

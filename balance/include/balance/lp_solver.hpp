@@ -109,6 +109,9 @@ struct LpWorkspace {
   bool has_basis = false;           // a basis exists that matches the current dimensions
   bool structure_final = false;     // lp_end() was called after the last lp_begin()
   bool needs_refactor = false;      // coefficients changed under a kept basis
+  // x is what compute_basic_values() gives for the current basis, inverse and bounds (cleared
+  // by any pivot, refactorisation or bound change): a re-solve after a cost change skips it.
+  bool values_fresh = false;
   int pivots_since_refactor = 0;
   LpInfo last;
 };
