@@ -262,6 +262,7 @@ LpCapacity ray_lp_capacity() {
   c.max_rows = 6 + 2 * kMaxContactPoints;
   c.max_cols = kMaxGenerators + 1;
   c.max_nonzeros = kMaxGenerators * 8 + 6 + 2 * kMaxContactPoints;
+  c.max_dense_rows = 6;  // the force and moment rows, as in the section LP
   return c;
 }
 

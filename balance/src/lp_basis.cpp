@@ -40,16 +40,85 @@ void compute_duals(LpWorkspace& ws) {
   }
 }
 
+void accumulate_row_products(const LpWorkspace& ws, const double* w, double* out,
+                             double* abs_out) {
+  const int n = ws.cols;
+  // Column-wise over the non-zeros of w when they are few (most nonbasics at a zero bound),
+  // else row-wise: vectorised loads of the dense rows and no scattered stores.
+  int nonzeros = n;
+  if (ws.dense_rows > 0) {
+    nonzeros = 0;
+    for (int j = 0; j < n; ++j) nonzeros += w[j] != 0.0 ? 1 : 0;
+  }
+  if (ws.dense_rows == 0 || 4 * nonzeros < n) {
+    for (int j = 0; j < n; ++j) {
+      const double wj = w[j];
+      if (wj == 0.0) continue;
+      for (int k = ws.col_start[j]; k < ws.col_start[j + 1]; ++k) {
+        const double t = ws.value[k] * wj;
+        out[ws.row_index[k]] += t;
+        if (abs_out != nullptr) abs_out[ws.row_index[k]] += std::fabs(t);
+      }
+    }
+    return;
+  }
+  // A dense row holds every entry of its row (zeros where a column has none: adding a zero
+  // product changes no sum), the row-wise copy every entry of the others, both in column order.
+  const std::size_t ns = static_cast<std::size_t>(n);
+  for (int d = 0; d < ws.dense_rows; ++d) {
+    const double* a = ws.dense_value + static_cast<std::size_t>(d) * ns;
+    const int r = ws.dense_row[d];
+    double sum = out[r];
+    if (abs_out == nullptr) {
+      for (int j = 0; j < n; ++j) sum += a[j] * w[j];
+    } else {
+      double abs_sum = abs_out[r];
+      for (int j = 0; j < n; ++j) {
+        const double t = a[j] * w[j];
+        sum += t;
+        abs_sum += std::fabs(t);
+      }
+      abs_out[r] = abs_sum;
+    }
+    out[r] = sum;
+  }
+  for (int i = 0; i < ws.rows; ++i) {
+    double sum = out[i];
+    double abs_sum = abs_out != nullptr ? abs_out[i] : 0.0;
+    for (int k = ws.sparse_row_start[i]; k < ws.sparse_row_start[i + 1]; ++k) {
+      const double t = ws.sparse_val[k] * w[ws.sparse_col[k]];
+      sum += t;
+      abs_sum += std::fabs(t);
+    }
+    out[i] = sum;
+    if (abs_out != nullptr) abs_out[i] = abs_sum;
+  }
+}
+
 // x_B = -B^-1 (N x_N): every row satisfies A x - s = 0.
 void compute_basic_values(LpWorkspace& ws) {
   const int m = ws.rows;
-  const int n = total_vars(ws);
+  const int cols = ws.cols;
   for (int i = 0; i < m; ++i) ws.scratch[i] = 0.0;
-  for (int j = 0; j < n; ++j) {
-    if (ws.state[j] == VarState::kBasic) continue;
-    const double xj = ws.x[j];
-    if (xj == 0.0) continue;
-    for_column(ws, j, [&](int r, double a) { ws.scratch[r] += a * xj; });
+  if (ws.dense_rows == 0) {
+    const int n = total_vars(ws);
+    for (int j = 0; j < n; ++j) {
+      if (ws.state[j] == VarState::kBasic) continue;
+      const double xj = ws.x[j];
+      if (xj == 0.0) continue;
+      for_column(ws, j, [&](int r, double a) { ws.scratch[r] += a * xj; });
+    }
+  } else {
+    double* x_n = ws.col_scratch;  // x of the nonbasic structurals, 0 for the basic ones
+    for (int j = 0; j < cols; ++j) x_n[j] = ws.state[j] == VarState::kBasic ? 0.0 : ws.x[j];
+    accumulate_row_products(ws, x_n, ws.scratch, nullptr);
+    // The logicals last (after every structural, as in column order): column -e_i.
+    for (int i = 0; i < m; ++i) {
+      const int j = cols + i;
+      if (ws.state[j] == VarState::kBasic) continue;
+      const double xj = ws.x[j];
+      if (xj != 0.0) ws.scratch[i] += -1.0 * xj;
+    }
   }
   for (int i = 0; i < m; ++i) ws.alpha[i] = 0.0;
   for (int k = 0; k < m; ++k) {

@@ -326,6 +326,7 @@ void lay_out(const LpCapacity& c, Carver& k, LpWorkspace* ws) {
   ws->pivot_row = k.take<double>(v);
   ws->nonzero = k.take<int>(r);
   ws->work_perm_cols = k.take<int>(r);
+  ws->col_scratch = k.take<double>(n);
 }
 
 bool capacity_ok(const LpCapacity& c) {
@@ -448,17 +449,12 @@ double row_residual(LpWorkspace& ws) {
     r[i] = -ws.x[ws.cols + i];
     scale[i] = 1.0 + std::fabs(ws.x[ws.cols + i]);
   }
-  for (int j = 0; j < ws.cols; ++j) {
-    const double xj = ws.x[j];
-    if (xj == 0.0) continue;
-    for (int k = ws.col_start[j]; k < ws.col_start[j + 1]; ++k) {
-      const double t = ws.value[k] * xj;
-      r[ws.row_index[k]] += t;
-      scale[ws.row_index[k]] += std::fabs(t);
-    }
-  }
+  accumulate_row_products(ws, ws.x, r, scale);
   double worst = 0.0;
-  for (int i = 0; i < m; ++i) worst = std::fmax(worst, std::fabs(r[i]) / scale[i]);
+  for (int i = 0; i < m; ++i) {
+    const double e = std::fabs(r[i]) / scale[i];
+    worst = e > worst ? e : worst;  // as fmax: a NaN is passed over
+  }
   return worst;
 }
 

@@ -105,6 +105,7 @@ struct LpWorkspace {
   double* pivot_row = nullptr;      // max_cols + max_rows: rho^T [A -I]
   int* nonzero = nullptr;           // max_rows: indices of the non-zeros of alpha
   int* work_perm_cols = nullptr;    // max_rows: refactorisation scratch
+  double* col_scratch = nullptr;    // max_cols: the nonbasic values (compute_basic_values)
   int cols_added = 0;               // columns added since lp_begin
   bool has_basis = false;           // a basis exists that matches the current dimensions
   bool structure_final = false;     // lp_end() was called after the last lp_begin()
