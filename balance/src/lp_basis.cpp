@@ -40,8 +40,7 @@ void compute_duals(LpWorkspace& ws) {
   }
 }
 
-void accumulate_row_products(const LpWorkspace& ws, const double* w, double* out,
-                             double* abs_out) {
+void accumulate_row_products(const LpWorkspace& ws, const double* w, double* out, double* abs_out) {
   const int n = ws.cols;
   // Column-wise over the non-zeros of w when they are few (most nonbasics at a zero bound),
   // else row-wise: vectorised loads of the dense rows and no scattered stores.

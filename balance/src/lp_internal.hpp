@@ -42,9 +42,8 @@ void compute_duals(LpWorkspace& ws);              // dual = B^-T basic_cost
 void compute_basic_values(LpWorkspace& ws);       // x_B from the nonbasic values
 // out[i] += sum_j a_ij w_j over the structural columns (and abs_out[i] += sum_j |a_ij w_j| if
 // not null), each row summed in column order: the same bits as a column-by-column scatter.
-void accumulate_row_products(const LpWorkspace& ws, const double* w, double* out,
-                             double* abs_out);
-bool refactor(LpWorkspace& ws);                   // recompute B^-1; false if singular
+void accumulate_row_products(const LpWorkspace& ws, const double* w, double* out, double* abs_out);
+bool refactor(LpWorkspace& ws);  // recompute B^-1; false if singular
 void update_inverse(LpWorkspace& ws, int r, const double* alpha);
 // out[j] = v . a_j for every nonbasic structural column j (the dense rows as contiguous row
 // loops, then each column's other entries; the same summation order as column_dot). The
