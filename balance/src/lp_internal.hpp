@@ -32,6 +32,16 @@ inline double column_dot(const LpWorkspace& ws, int j, const double* v) {
   return s;
 }
 
+// The directions a nonbasic variable may move in, by VarState (kBasic, kAtLower, kAtUpper,
+// kFree, kFixed): weights of -d_j (may increase) and of d_j (may decrease) in the pricing score.
+inline constexpr double kMayIncrease[5] = {0.0, 1.0, 0.0, 1.0, 0.0};
+inline constexpr double kMayDecrease[5] = {0.0, 0.0, 1.0, 1.0, 0.0};
+inline void set_move_weights(LpWorkspace& ws, int j) {
+  const auto s = static_cast<std::size_t>(ws.state[j]);
+  ws.may_increase[j] = kMayIncrease[s];
+  ws.may_decrease[j] = kMayDecrease[s];
+}
+
 // The basis and its inverse (lp_basis.cpp).
 // Puts nonbasic variable j on the bound its state names (or the finite one, or 0 if free).
 void place_nonbasic(LpWorkspace& ws, int j);

@@ -85,41 +85,61 @@ inline bool ratio_bound(const LpWorkspace& ws, int i, double delta, bool phase1,
   return std::isfinite(*bound);
 }
 
+// Two doubles, GCC's vector extension (SSE2 on x86-64, NEON on aarch64): the pricing pass below
+// is written with it because the compiler does not vectorise a max reduction on its own.
+using Double2 = double __attribute__((vector_size(16)));
+inline Double2 load2(const double* p) {
+  Double2 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+inline void store2(double* p, Double2 v) { std::memcpy(p, &v, sizeof v); }
+
 // Dantzig pricing over the nonbasic variables: the entering variable q with the largest |d_j|
 // above the tolerance among those whose state lets them move against the sign of d_j (first
-// index on ties), its direction in *dir; -1 if none. Also stores every structural reduced cost
-// (those of basic columns too: they are not read before the solve sets them to 0). Branch-light:
-// the state's permitted directions are table lookups, so one pass costs a few instructions per
-// variable.
+// index on ties), its direction in *dir; -1 if none. Also stores every reduced cost (those of
+// basic columns too: they are not read before the solve sets them to 0). The score
+// max(-d_j [may increase], d_j [may decrease]) (0 for basic and fixed variables) and its
+// running maximum are one branch-free pass, two variables at a time; the first index that
+// reaches the maximum is a short scan.
 int price_dantzig(LpWorkspace& ws, bool phase1, double tol, int* dir) {
-  // Weights of -d (may increase) and +d (may decrease) by VarState: kBasic, kAtLower, kAtUpper,
-  // kFree, kFixed.
-  static constexpr double kUp[5] = {0.0, 1.0, 0.0, 1.0, 0.0};
-  static constexpr double kDown[5] = {0.0, 0.0, 1.0, 1.0, 0.0};
   const int cols = ws.cols, n = total_vars(ws);
-  const VarState* state = ws.state;
   const double* pivot_row = ws.pivot_row;
+  const double* cost = ws.cost;
+  const double* up_w = ws.may_increase;
+  const double* down_w = ws.may_decrease;
   double* reduced = ws.reduced;
-  if (phase1) {
-    for (int j = 0; j < cols; ++j) reduced[j] = 0.0 - pivot_row[j];
-  } else {
-    const double* cost = ws.cost;
-    for (int j = 0; j < cols; ++j) reduced[j] = cost[j] - pivot_row[j];
-  }
+  double* score = ws.score;
+  // Reduced costs: c_j - y^T a_j for the structurals (0 - ... in phase 1), y_i for the logicals.
   for (int j = cols; j < n; ++j) reduced[j] = ws.dual[j - cols];
-  double best = tol;
-  int q = -1;
-  for (int j = 0; j < n; ++j) {
-    const auto s = static_cast<std::size_t>(state[j]);
-    const double d = reduced[j];
-    const double up = -d * kUp[s], down = d * kDown[s];
-    const double score = up > down ? up : down;  // NaN (a stale basic entry): never chosen
-    if (score > best) {
-      best = score;
-      q = j;
+  const Double2 zero2 = {0.0, 0.0};
+  Double2 top2 = {tol, tol};
+  int j = 0;
+  for (; j + 1 < n; j += 2) {
+    Double2 d;
+    if (j + 1 < cols) {
+      d = (phase1 ? zero2 : load2(cost + j)) - load2(pivot_row + j);
+      store2(reduced + j, d);
+    } else {
+      if (j < cols) reduced[j] = (phase1 ? 0.0 : cost[j]) - pivot_row[j];
+      d = load2(reduced + j);
     }
+    const Double2 up = -d * load2(up_w + j), down = d * load2(down_w + j);
+    const Double2 sc = up > down ? up : down;  // NaN (a stale basic entry): never chosen
+    store2(score + j, sc);
+    top2 = sc > top2 ? sc : top2;
   }
-  if (q >= 0) *dir = reduced[q] < 0.0 ? +1 : -1;
+  double top = top2[1] > top2[0] ? top2[1] : top2[0];
+  if (j < n) {
+    if (j < cols) reduced[j] = (phase1 ? 0.0 : cost[j]) - pivot_row[j];
+    const double up = -reduced[j] * up_w[j], down = reduced[j] * down_w[j];
+    score[j] = up > down ? up : down;
+    top = score[j] > top ? score[j] : top;
+  }
+  if (!(top > tol)) return -1;
+  int q = 0;
+  while (!(score[q] == top)) ++q;
+  *dir = reduced[q] < 0.0 ? +1 : -1;
   return q;
 }
 
@@ -235,6 +255,7 @@ StepResult pivot_entering(LpWorkspace& ws, const LpSettings& st, int q, int dir,
   }
   if (leave < 0) {
     ws.state[q] = (dir > 0) ? VarState::kAtUpper : VarState::kAtLower;
+    set_move_weights(ws, q);
     ws.x[q] = (dir > 0) ? ws.upper[q] : ws.lower[q];
     return StepResult::kContinue;
   }
@@ -248,6 +269,8 @@ StepResult pivot_entering(LpWorkspace& ws, const LpSettings& st, int q, int dir,
   ws.basis[leave] = q;
   ws.basis_position[q] = leave;
   ws.state[q] = VarState::kBasic;
+  set_move_weights(ws, jl);
+  set_move_weights(ws, q);
   update_inverse(ws, leave, ws.alpha);
   return StepResult::kContinue;
 }
@@ -327,6 +350,9 @@ void lay_out(const LpCapacity& c, Carver& k, LpWorkspace* ws) {
   ws->nonzero = k.take<int>(r);
   ws->work_perm_cols = k.take<int>(r);
   ws->col_scratch = k.take<double>(n);
+  ws->may_increase = k.take<double>(v);
+  ws->may_decrease = k.take<double>(v);
+  ws->score = k.take<double>(v);
 }
 
 bool capacity_ok(const LpCapacity& c) {
@@ -504,6 +530,7 @@ LpInfo lp_solve(LpWorkspace& ws, const LpSettings& st) {
     compute_basic_values(ws);
   }
 
+  for (int j = 0; j < n; ++j) set_move_weights(ws, j);
   int degenerate_run = 0;
   int numerical_retries = 0;
   bool verified = false;

@@ -106,10 +106,15 @@ struct LpWorkspace {
   int* nonzero = nullptr;           // max_rows: indices of the non-zeros of alpha
   int* work_perm_cols = nullptr;    // max_rows: refactorisation scratch
   double* col_scratch = nullptr;    // max_cols: the nonbasic values (compute_basic_values)
-  int cols_added = 0;               // columns added since lp_begin
-  bool has_basis = false;           // a basis exists that matches the current dimensions
-  bool structure_final = false;     // lp_end() was called after the last lp_begin()
-  bool needs_refactor = false;      // coefficients changed under a kept basis
+  // Pricing (set from the states when a solve starts, kept by its pivots): the directions each
+  // variable may move in (1 or 0) and its score.
+  double* may_increase = nullptr;  // max_cols + max_rows
+  double* may_decrease = nullptr;  // max_cols + max_rows
+  double* score = nullptr;         // max_cols + max_rows
+  int cols_added = 0;              // columns added since lp_begin
+  bool has_basis = false;          // a basis exists that matches the current dimensions
+  bool structure_final = false;    // lp_end() was called after the last lp_begin()
+  bool needs_refactor = false;     // coefficients changed under a kept basis
   // x is what compute_basic_values() gives for the current basis, inverse and bounds (cleared
   // by any pivot, refactorisation or bound change): a re-solve after a cost change skips it.
   bool values_fresh = false;
