@@ -296,24 +296,22 @@ void price_columns(const LpWorkspace& ws, const double* v, double* out) {
     }
     return;
   }
-  // Three rows per pass: a third of the loads and stores of out. The additions stay in row
-  // order (the same bits as one row at a time).
+  // Up to six rows per pass: fewer loads and stores of out. The additions stay in row order
+  // (out starts at +0, as the sum 0.0 + a_0j v_0 of one row at a time: the same bits).
   const std::size_t ns = static_cast<std::size_t>(n);
   const double* dense = ws.dense_value;
   const int rows = ws.dense_rows;
   const int* dr = ws.dense_row;
-  int d = rows >= 3 ? 3 : rows;
-  if (d == 3) {
-    const double v0 = v[dr[0]], v1 = v[dr[1]], v2 = v[dr[2]];
-    const double *r0 = dense, *r1 = dense + ns, *r2 = dense + 2 * ns;
-    for (int j = 0; j < n; ++j) out[j] = ((0.0 + r0[j] * v0) + r1[j] * v1) + r2[j] * v2;
-  } else if (d == 2) {
-    const double v0 = v[dr[0]], v1 = v[dr[1]];
-    const double *r0 = dense, *r1 = dense + ns;
-    for (int j = 0; j < n; ++j) out[j] = (0.0 + r0[j] * v0) + r1[j] * v1;
-  } else {
-    const double v0 = v[dr[0]];
-    for (int j = 0; j < n; ++j) out[j] = 0.0 + dense[j] * v0;
+  for (int j = 0; j < n; ++j) out[j] = 0.0;
+  int d = 0;
+  for (; d + 5 < rows; d += 6) {
+    const double v0 = v[dr[d]], v1 = v[dr[d + 1]], v2 = v[dr[d + 2]];
+    const double v3 = v[dr[d + 3]], v4 = v[dr[d + 4]], v5 = v[dr[d + 5]];
+    const double* r0 = dense + static_cast<std::size_t>(d) * ns;
+    const double *r1 = r0 + ns, *r2 = r1 + ns, *r3 = r2 + ns, *r4 = r3 + ns, *r5 = r4 + ns;
+    for (int j = 0; j < n; ++j)
+      out[j] = (((((out[j] + r0[j] * v0) + r1[j] * v1) + r2[j] * v2) + r3[j] * v3) + r4[j] * v4) +
+               r5[j] * v5;
   }
   for (; d + 2 < rows; d += 3) {
     const double va = v[dr[d]], vb = v[dr[d + 1]], vc = v[dr[d + 2]];

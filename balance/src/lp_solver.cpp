@@ -36,29 +36,36 @@ struct Carver {
 
 }  // namespace
 
-// Sets basic costs for phase 1 (sum of infeasibilities) or phase 2. Returns the
-// infeasibility sum in phase 1.
-double set_basic_costs(LpWorkspace& ws, bool phase1, double tol) {
+// Sets the basic costs of the phase the basis is in and returns true for phase 1: +-1 for the
+// basic variables outside their bounds (beyond the tolerance; the sum of infeasibilities), else
+// the true costs. One pass when the phase is the one expected (that of the last iteration).
+bool set_basic_costs(LpWorkspace& ws, double tol, bool expect_phase1) {
   const int m = ws.rows;
-  double infeas = 0.0;
+  auto phase1_costs = [&] {
+    bool infeasible = false;
+    for (int i = 0; i < m; ++i) {
+      const int j = ws.basis[i];
+      const double xj = ws.x[j];
+      double c = 0.0;
+      if (xj < ws.lower[j] - feas_tol(tol, ws.lower[j]))
+        c = -1.0;
+      else if (xj > ws.upper[j] + feas_tol(tol, ws.upper[j]))
+        c = 1.0;
+      ws.basic_cost[i] = c;
+      infeasible |= c != 0.0;
+    }
+    return infeasible;
+  };
+  if (expect_phase1 && phase1_costs()) return true;
+  bool infeasible = false;
   for (int i = 0; i < m; ++i) {
     const int j = ws.basis[i];
-    if (!phase1) {
-      ws.basic_cost[i] = j < ws.cols ? ws.cost[j] : 0.0;
-      continue;
-    }
     const double xj = ws.x[j];
-    double c = 0.0;
-    if (xj < ws.lower[j] - feas_tol(tol, ws.lower[j])) {
-      c = -1.0;
-      infeas += ws.lower[j] - xj;
-    } else if (xj > ws.upper[j] + feas_tol(tol, ws.upper[j])) {
-      c = 1.0;
-      infeas += xj - ws.upper[j];
-    }
-    ws.basic_cost[i] = c;
+    infeasible |= xj < ws.lower[j] - feas_tol(tol, ws.lower[j]) ||
+                  xj > ws.upper[j] + feas_tol(tol, ws.upper[j]);
+    ws.basic_cost[i] = j < ws.cols ? ws.cost[j] : 0.0;
   }
-  return infeas;
+  return infeasible && phase1_costs();
 }
 
 // The bound that limits basic variable i moving at rate delta. Phase 1: an infeasible variable
@@ -533,12 +540,11 @@ LpInfo lp_solve(LpWorkspace& ws, const LpSettings& st) {
   for (int j = 0; j < n; ++j) set_move_weights(ws, j);
   int degenerate_run = 0;
   int numerical_retries = 0;
+  bool last_phase1 = !info.warm_start;
   bool verified = false;
   for (;;) {
-    // A positive sum of infeasibilities exactly when a basic variable is outside its bounds
-    // (beyond the tolerance).
-    const bool phase1 = set_basic_costs(ws, true, st.primal_tolerance) > 0.0;
-    if (!phase1) set_basic_costs(ws, false, st.primal_tolerance);
+    const bool phase1 = set_basic_costs(ws, st.primal_tolerance, last_phase1);
+    last_phase1 = phase1;
     if (info.iterations >= st.max_iterations) {
       info.status = LpStatus::kIterationLimit;
       return finish(ws, info);
