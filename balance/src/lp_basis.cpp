@@ -94,8 +94,11 @@ void accumulate_row_products(const LpWorkspace& ws, const double* w, double* out
   }
 }
 
-// x_B = -B^-1 (N x_N): every row satisfies A x - s = 0.
-void compute_basic_values(LpWorkspace& ws) {
+namespace {
+
+// x_B = -B^-1 (N x_N): every row satisfies A x - s = 0. Leaves N x_N in ws.scratch and, if
+// abs_nx is not null, adds sum_j |a_ij x_j| over the nonbasic structurals to abs_nx[i].
+void basic_values(LpWorkspace& ws, double* abs_nx) {
   const int m = ws.rows;
   const int cols = ws.cols;
   for (int i = 0; i < m; ++i) ws.scratch[i] = 0.0;
@@ -105,12 +108,20 @@ void compute_basic_values(LpWorkspace& ws) {
       if (ws.state[j] == VarState::kBasic) continue;
       const double xj = ws.x[j];
       if (xj == 0.0) continue;
-      for_column(ws, j, [&](int r, double a) { ws.scratch[r] += a * xj; });
+      if (j >= cols) {
+        ws.scratch[j - cols] += -1.0 * xj;
+        continue;
+      }
+      for (int k = ws.col_start[j]; k < ws.col_start[j + 1]; ++k) {
+        const double t = ws.value[k] * xj;
+        ws.scratch[ws.row_index[k]] += t;
+        if (abs_nx != nullptr) abs_nx[ws.row_index[k]] += std::fabs(t);
+      }
     }
   } else {
     double* x_n = ws.col_scratch;  // x of the nonbasic structurals, 0 for the basic ones
     for (int j = 0; j < cols; ++j) x_n[j] = ws.state[j] == VarState::kBasic ? 0.0 : ws.x[j];
-    accumulate_row_products(ws, x_n, ws.scratch, nullptr);
+    accumulate_row_products(ws, x_n, ws.scratch, abs_nx);
     // The logicals last (after every structural, as in column order): column -e_i.
     for (int i = 0; i < m; ++i) {
       const int j = cols + i;
@@ -128,6 +139,39 @@ void compute_basic_values(LpWorkspace& ws) {
   }
   for (int i = 0; i < m; ++i) ws.x[ws.basis[i]] = ws.alpha[i];
   ws.values_fresh = true;
+}
+
+}  // namespace
+
+void compute_basic_values(LpWorkspace& ws) { basic_values(ws, nullptr); }
+
+double compute_basic_values_checked(LpWorkspace& ws) {
+  const int m = ws.rows;
+  const int cols = ws.cols;
+  double* abs_ax = ws.rho;
+  for (int i = 0; i < m; ++i) abs_ax[i] = 0.0;
+  basic_values(ws, abs_ax);
+  // A x - s = N x_N (kept in scratch) + B x_B, and its scale sum_j |a_ij x_j| + |s_i|.
+  double* r = ws.scratch;
+  for (int k = 0; k < m; ++k) {
+    const int j = ws.basis[k];
+    const double xj = ws.x[j];
+    if (j >= cols) {
+      r[j - cols] += -1.0 * xj;
+      continue;
+    }
+    for (int e = ws.col_start[j]; e < ws.col_start[j + 1]; ++e) {
+      const double t = ws.value[e] * xj;
+      r[ws.row_index[e]] += t;
+      abs_ax[ws.row_index[e]] += std::fabs(t);
+    }
+  }
+  double worst = 0.0;
+  for (int i = 0; i < m; ++i) {
+    const double e = std::fabs(r[i]) / (1.0 + std::fabs(ws.x[cols + i]) + abs_ax[i]);
+    worst = e > worst ? e : worst;  // as fmax: a NaN is passed over
+  }
+  return worst;
 }
 
 void place_nonbasic(LpWorkspace& ws, int j) {

@@ -50,6 +50,9 @@ void set_logical_basis(LpWorkspace& ws);
 void ftran(LpWorkspace& ws, int j, double* out);  // out = B^-1 a_j
 void compute_duals(LpWorkspace& ws);              // dual = B^-T basic_cost
 void compute_basic_values(LpWorkspace& ws);       // x_B from the nonbasic values
+// The same, and then max_i |a_i . x - s_i| relative to 1 + |s_i| + sum_j |a_ij x_j|: how well
+// the recomputed x satisfies A x = s (an accuracy check of the inverse).
+double compute_basic_values_checked(LpWorkspace& ws);
 // out[i] += sum_j a_ij w_j over the structural columns (and abs_out[i] += sum_j |a_ij w_j| if
 // not null), each row summed in column order: the same bits as a column-by-column scatter.
 void accumulate_row_products(const LpWorkspace& ws, const double* w, double* out, double* abs_out);

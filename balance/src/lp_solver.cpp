@@ -473,24 +473,6 @@ void lp_discard_basis(LpWorkspace& ws) {
 
 namespace {
 
-// max_i |a_i . x - s_i| relative to the row's scale: how well x satisfies A x = s.
-double row_residual(LpWorkspace& ws) {
-  const int m = ws.rows;
-  double* r = ws.scratch;
-  double* scale = ws.rho;
-  for (int i = 0; i < m; ++i) {
-    r[i] = -ws.x[ws.cols + i];
-    scale[i] = 1.0 + std::fabs(ws.x[ws.cols + i]);
-  }
-  accumulate_row_products(ws, ws.x, r, scale);
-  double worst = 0.0;
-  for (int i = 0; i < m; ++i) {
-    const double e = std::fabs(r[i]) / scale[i];
-    worst = e > worst ? e : worst;  // as fmax: a NaN is passed over
-  }
-  return worst;
-}
-
 // Recomputes the basis inverse and the basic values from scratch; false if the basis is
 // singular.
 bool refresh(LpWorkspace& ws) {
@@ -573,12 +555,20 @@ LpInfo lp_solve(LpWorkspace& ws, const LpSettings& st) {
     // if it did.
     if (!verified && ws.pivots_since_refactor > 0) {
       verified = true;
-      compute_basic_values(ws);
-      if (row_residual(ws) > 1e-9 && !refresh(ws)) {
-        info.status = LpStatus::kNumericalFailure;
-        return finish(ws, info);
+      if (compute_basic_values_checked(ws) > 1e-9) {
+        if (!refresh(ws)) {
+          info.status = LpStatus::kNumericalFailure;
+          return finish(ws, info);
+        }
+        continue;
       }
-      continue;
+      // Same inverse: if the recomputed basics are still feasible, the phase-2 costs, duals
+      // and reduced costs are those just priced, and another pricing would find this optimum
+      // again.
+      const bool same_answer = r == StepResult::kOptimal && !phase1 &&
+                               info.iterations < st.max_iterations &&
+                               !set_basic_costs(ws, st.primal_tolerance, false);
+      if (!same_answer) continue;
     }
     if (r == StepResult::kUnbounded) {
       info.status = LpStatus::kUnbounded;
