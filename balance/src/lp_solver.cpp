@@ -39,17 +39,19 @@ struct Carver {
 // Sets the basic costs of the phase the basis is in and returns true for phase 1: +-1 for the
 // basic variables outside their bounds (beyond the tolerance; the sum of infeasibilities), else
 // the true costs. One pass when the phase is the one expected (that of the last iteration).
-bool set_basic_costs(LpWorkspace& ws, double tol, bool expect_phase1) {
+bool set_basic_costs(LpWorkspace& ws, bool expect_phase1) {
   const int m = ws.rows;
+  const double* lo = ws.lower_relaxed;
+  const double* hi = ws.upper_relaxed;
   auto phase1_costs = [&] {
     bool infeasible = false;
     for (int i = 0; i < m; ++i) {
       const int j = ws.basis[i];
       const double xj = ws.x[j];
       double c = 0.0;
-      if (xj < ws.lower[j] - feas_tol(tol, ws.lower[j]))
+      if (xj < lo[j])
         c = -1.0;
-      else if (xj > ws.upper[j] + feas_tol(tol, ws.upper[j]))
+      else if (xj > hi[j])
         c = 1.0;
       ws.basic_cost[i] = c;
       infeasible |= c != 0.0;
@@ -61,9 +63,8 @@ bool set_basic_costs(LpWorkspace& ws, double tol, bool expect_phase1) {
   for (int i = 0; i < m; ++i) {
     const int j = ws.basis[i];
     const double xj = ws.x[j];
-    infeasible |= xj < ws.lower[j] - feas_tol(tol, ws.lower[j]) ||
-                  xj > ws.upper[j] + feas_tol(tol, ws.upper[j]);
-    ws.basic_cost[i] = j < ws.cols ? ws.cost[j] : 0.0;
+    infeasible |= (xj < lo[j]) | (xj > hi[j]);
+    ws.basic_cost[i] = ws.cost[j];  // 0 for the logicals (lp_begin)
   }
   return infeasible && phase1_costs();
 }
@@ -360,6 +361,8 @@ void lay_out(const LpCapacity& c, Carver& k, LpWorkspace* ws) {
   ws->may_increase = k.take<double>(v);
   ws->may_decrease = k.take<double>(v);
   ws->score = k.take<double>(v);
+  ws->lower_relaxed = k.take<double>(v);
+  ws->upper_relaxed = k.take<double>(v);
 }
 
 bool capacity_ok(const LpCapacity& c) {
@@ -520,12 +523,17 @@ LpInfo lp_solve(LpWorkspace& ws, const LpSettings& st) {
   }
 
   for (int j = 0; j < n; ++j) set_move_weights(ws, j);
+  // The bounds relaxed by the primal tolerance (the feasibility test of the phase choice).
+  for (int j = 0; j < n; ++j) {
+    ws.lower_relaxed[j] = ws.lower[j] - feas_tol(st.primal_tolerance, ws.lower[j]);
+    ws.upper_relaxed[j] = ws.upper[j] + feas_tol(st.primal_tolerance, ws.upper[j]);
+  }
   int degenerate_run = 0;
   int numerical_retries = 0;
   bool last_phase1 = !info.warm_start;
   bool verified = false;
   for (;;) {
-    const bool phase1 = set_basic_costs(ws, st.primal_tolerance, last_phase1);
+    const bool phase1 = set_basic_costs(ws, last_phase1);
     last_phase1 = phase1;
     if (info.iterations >= st.max_iterations) {
       info.status = LpStatus::kIterationLimit;
@@ -566,8 +574,7 @@ LpInfo lp_solve(LpWorkspace& ws, const LpSettings& st) {
       // and reduced costs are those just priced, and another pricing would find this optimum
       // again.
       const bool same_answer = r == StepResult::kOptimal && !phase1 &&
-                               info.iterations < st.max_iterations &&
-                               !set_basic_costs(ws, st.primal_tolerance, false);
+                               info.iterations < st.max_iterations && !set_basic_costs(ws, false);
       if (!same_answer) continue;
     }
     if (r == StepResult::kUnbounded) {

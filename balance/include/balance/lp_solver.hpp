@@ -111,10 +111,13 @@ struct LpWorkspace {
   double* may_increase = nullptr;  // max_cols + max_rows
   double* may_decrease = nullptr;  // max_cols + max_rows
   double* score = nullptr;         // max_cols + max_rows
-  int cols_added = 0;              // columns added since lp_begin
-  bool has_basis = false;          // a basis exists that matches the current dimensions
-  bool structure_final = false;    // lp_end() was called after the last lp_begin()
-  bool needs_refactor = false;     // coefficients changed under a kept basis
+  // lower - tol (1 + |lower|) and upper + tol (1 + |upper|), set when a solve starts.
+  double* lower_relaxed = nullptr;  // max_cols + max_rows
+  double* upper_relaxed = nullptr;  // max_cols + max_rows
+  int cols_added = 0;               // columns added since lp_begin
+  bool has_basis = false;           // a basis exists that matches the current dimensions
+  bool structure_final = false;     // lp_end() was called after the last lp_begin()
+  bool needs_refactor = false;      // coefficients changed under a kept basis
   // x is what compute_basic_values() gives for the current basis, inverse and bounds (cleared
   // by any pivot, refactorisation or bound change): a re-solve after a cost change skips it.
   bool values_fresh = false;
