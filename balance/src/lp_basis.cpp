@@ -325,6 +325,28 @@ void update_inverse(LpWorkspace& ws, int r, const double* alpha) {
   ws.pivots_since_refactor++;
 }
 
+namespace {
+
+// out_j (= 0.0 if Init) += a_dj v_d for the K dense rows d, d + 1, ..., in row order.
+template <bool Init, int K>
+void dense_pass(const LpWorkspace& ws, int d, const double* v, double* out) {
+  const int n = ws.cols;
+  const std::size_t ns = static_cast<std::size_t>(n);
+  const double* r[K];
+  double vk[K];
+  for (int k = 0; k < K; ++k) {
+    r[k] = ws.dense_value + static_cast<std::size_t>(d + k) * ns;
+    vk[k] = v[ws.dense_row[d + k]];
+  }
+  for (int j = 0; j < n; ++j) {
+    double o = Init ? 0.0 : out[j];
+    for (int k = 0; k < K; ++k) o = o + r[k][j] * vk[k];
+    out[j] = o;
+  }
+}
+
+}  // namespace
+
 void price_columns(const LpWorkspace& ws, const double* v, double* out) {
   const int n = ws.cols;
   const int* col_start = ws.col_start;
@@ -340,33 +362,29 @@ void price_columns(const LpWorkspace& ws, const double* v, double* out) {
     }
     return;
   }
-  // Up to six rows per pass: fewer loads and stores of out. The additions stay in row order
-  // (out starts at +0, as the sum 0.0 + a_0j v_0 of one row at a time: the same bits).
-  const std::size_t ns = static_cast<std::size_t>(n);
-  const double* dense = ws.dense_value;
+  // Up to six rows per pass: fewer loads and stores of out. The additions stay in row order,
+  // and the first pass starts each sum at 0.0 (the bits of one row at a time; no separate
+  // zeroing pass, which a compiler turns into a memset).
   const int rows = ws.dense_rows;
-  const int* dr = ws.dense_row;
-  for (int j = 0; j < n; ++j) out[j] = 0.0;
+  bool first = true;
   int d = 0;
-  for (; d + 5 < rows; d += 6) {
-    const double v0 = v[dr[d]], v1 = v[dr[d + 1]], v2 = v[dr[d + 2]];
-    const double v3 = v[dr[d + 3]], v4 = v[dr[d + 4]], v5 = v[dr[d + 5]];
-    const double* r0 = dense + static_cast<std::size_t>(d) * ns;
-    const double *r1 = r0 + ns, *r2 = r1 + ns, *r3 = r2 + ns, *r4 = r3 + ns, *r5 = r4 + ns;
-    for (int j = 0; j < n; ++j)
-      out[j] = (((((out[j] + r0[j] * v0) + r1[j] * v1) + r2[j] * v2) + r3[j] * v3) + r4[j] * v4) +
-               r5[j] * v5;
+  for (; d + 5 < rows; d += 6, first = false) {
+    if (first)
+      dense_pass<true, 6>(ws, d, v, out);
+    else
+      dense_pass<false, 6>(ws, d, v, out);
   }
-  for (; d + 2 < rows; d += 3) {
-    const double va = v[dr[d]], vb = v[dr[d + 1]], vc = v[dr[d + 2]];
-    const double* ra = dense + static_cast<std::size_t>(d) * ns;
-    const double *rb = ra + ns, *rc = rb + ns;
-    for (int j = 0; j < n; ++j) out[j] = ((out[j] + ra[j] * va) + rb[j] * vb) + rc[j] * vc;
+  for (; d + 2 < rows; d += 3, first = false) {
+    if (first)
+      dense_pass<true, 3>(ws, d, v, out);
+    else
+      dense_pass<false, 3>(ws, d, v, out);
   }
-  for (; d < rows; ++d) {
-    const double vd = v[dr[d]];
-    const double* row = dense + static_cast<std::size_t>(d) * ns;
-    for (int j = 0; j < n; ++j) out[j] += row[j] * vd;
+  for (; d < rows; ++d, first = false) {
+    if (first)
+      dense_pass<true, 1>(ws, d, v, out);
+    else
+      dense_pass<false, 1>(ws, d, v, out);
   }
   // The other entries row by row (each column's in row order, as column_dot), skipping the
   // rows where v is zero.
