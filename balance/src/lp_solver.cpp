@@ -119,27 +119,34 @@ int price_dantzig(LpWorkspace& ws, bool phase1, double tol, int* dir) {
   double* reduced = ws.reduced;
   double* score = ws.score;
   // Reduced costs: c_j - y^T a_j for the structurals (0 - ... in phase 1), y_i for the logicals.
-  for (int j = cols; j < n; ++j) reduced[j] = ws.dual[j - cols];
   const Double2 zero2 = {0.0, 0.0};
   Double2 top2 = {tol, tol};
-  int j = 0;
-  for (; j + 1 < n; j += 2) {
-    Double2 d;
-    if (j + 1 < cols) {
-      d = (phase1 ? zero2 : load2(cost + j)) - load2(pivot_row + j);
-      store2(reduced + j, d);
-    } else {
-      if (j < cols) reduced[j] = (phase1 ? 0.0 : cost[j]) - pivot_row[j];
-      d = load2(reduced + j);
-    }
+  auto score2 = [&](int j, Double2 d) {
     const Double2 up = -d * load2(up_w + j), down = d * load2(down_w + j);
     const Double2 sc = up > down ? up : down;  // NaN (a stale basic entry): never chosen
     store2(score + j, sc);
     top2 = sc > top2 ? sc : top2;
+  };
+  int j = 0;
+  if (phase1) {
+    for (; j + 1 < cols; j += 2) {
+      const Double2 d = zero2 - load2(pivot_row + j);
+      store2(reduced + j, d);
+      score2(j, d);
+    }
+  } else {
+    for (; j + 1 < cols; j += 2) {
+      const Double2 d = load2(cost + j) - load2(pivot_row + j);
+      store2(reduced + j, d);
+      score2(j, d);
+    }
   }
+  // The rest: an odd last structural, then the logicals (their reduced cost is y_i).
+  if (j < cols) reduced[j] = (phase1 ? 0.0 : cost[j]) - pivot_row[j];
+  for (int i = 0; i < ws.rows; ++i) reduced[cols + i] = ws.dual[i];
+  for (; j + 1 < n; j += 2) score2(j, load2(reduced + j));
   double top = top2[1] > top2[0] ? top2[1] : top2[0];
   if (j < n) {
-    if (j < cols) reduced[j] = (phase1 ? 0.0 : cost[j]) - pivot_row[j];
     const double up = -reduced[j] * up_w[j], down = reduced[j] * down_w[j];
     score[j] = up > down ? up : down;
     top = score[j] > top ? score[j] : top;
