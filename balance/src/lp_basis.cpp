@@ -40,16 +40,95 @@ void compute_duals(LpWorkspace& ws) {
   }
 }
 
-// x_B = -B^-1 (N x_N): every row satisfies A x - s = 0.
-void compute_basic_values(LpWorkspace& ws) {
+void accumulate_row_products(const LpWorkspace& ws, const double* w, double* out, double* abs_out) {
+  const int n = ws.cols;
+  // Column-wise over the non-zeros of w when they are few (most nonbasics at a zero bound),
+  // else row-wise: vectorised loads of the dense rows and no scattered stores.
+  int nonzeros = n;
+  if (ws.dense_rows > 0) {
+    nonzeros = 0;
+    for (int j = 0; j < n; ++j) nonzeros += w[j] != 0.0 ? 1 : 0;
+  }
+  if (ws.dense_rows == 0 || 4 * nonzeros < n) {
+    for (int j = 0; j < n; ++j) {
+      const double wj = w[j];
+      if (wj == 0.0) continue;
+      for (int k = ws.col_start[j]; k < ws.col_start[j + 1]; ++k) {
+        const double t = ws.value[k] * wj;
+        out[ws.row_index[k]] += t;
+        if (abs_out != nullptr) abs_out[ws.row_index[k]] += std::fabs(t);
+      }
+    }
+    return;
+  }
+  // A dense row holds every entry of its row (zeros where a column has none: adding a zero
+  // product changes no sum), the row-wise copy every entry of the others, both in column order.
+  const std::size_t ns = static_cast<std::size_t>(n);
+  for (int d = 0; d < ws.dense_rows; ++d) {
+    const double* a = ws.dense_value + static_cast<std::size_t>(d) * ns;
+    const int r = ws.dense_row[d];
+    double sum = out[r];
+    if (abs_out == nullptr) {
+      for (int j = 0; j < n; ++j) sum += a[j] * w[j];
+    } else {
+      double abs_sum = abs_out[r];
+      for (int j = 0; j < n; ++j) {
+        const double t = a[j] * w[j];
+        sum += t;
+        abs_sum += std::fabs(t);
+      }
+      abs_out[r] = abs_sum;
+    }
+    out[r] = sum;
+  }
+  for (int i = 0; i < ws.rows; ++i) {
+    double sum = out[i];
+    double abs_sum = abs_out != nullptr ? abs_out[i] : 0.0;
+    for (int k = ws.sparse_row_start[i]; k < ws.sparse_row_start[i + 1]; ++k) {
+      const double t = ws.sparse_val[k] * w[ws.sparse_col[k]];
+      sum += t;
+      abs_sum += std::fabs(t);
+    }
+    out[i] = sum;
+    if (abs_out != nullptr) abs_out[i] = abs_sum;
+  }
+}
+
+namespace {
+
+// x_B = -B^-1 (N x_N): every row satisfies A x - s = 0. Leaves N x_N in ws.scratch and, if
+// abs_nx is not null, adds sum_j |a_ij x_j| over the nonbasic structurals to abs_nx[i].
+void basic_values(LpWorkspace& ws, double* abs_nx) {
   const int m = ws.rows;
-  const int n = total_vars(ws);
+  const int cols = ws.cols;
   for (int i = 0; i < m; ++i) ws.scratch[i] = 0.0;
-  for (int j = 0; j < n; ++j) {
-    if (ws.state[j] == VarState::kBasic) continue;
-    const double xj = ws.x[j];
-    if (xj == 0.0) continue;
-    for_column(ws, j, [&](int r, double a) { ws.scratch[r] += a * xj; });
+  if (ws.dense_rows == 0) {
+    const int n = total_vars(ws);
+    for (int j = 0; j < n; ++j) {
+      if (ws.state[j] == VarState::kBasic) continue;
+      const double xj = ws.x[j];
+      if (xj == 0.0) continue;
+      if (j >= cols) {
+        ws.scratch[j - cols] += -1.0 * xj;
+        continue;
+      }
+      for (int k = ws.col_start[j]; k < ws.col_start[j + 1]; ++k) {
+        const double t = ws.value[k] * xj;
+        ws.scratch[ws.row_index[k]] += t;
+        if (abs_nx != nullptr) abs_nx[ws.row_index[k]] += std::fabs(t);
+      }
+    }
+  } else {
+    double* x_n = ws.col_scratch;  // x of the nonbasic structurals, 0 for the basic ones
+    for (int j = 0; j < cols; ++j) x_n[j] = ws.state[j] == VarState::kBasic ? 0.0 : ws.x[j];
+    accumulate_row_products(ws, x_n, ws.scratch, abs_nx);
+    // The logicals last (after every structural, as in column order): column -e_i.
+    for (int i = 0; i < m; ++i) {
+      const int j = cols + i;
+      if (ws.state[j] == VarState::kBasic) continue;
+      const double xj = ws.x[j];
+      if (xj != 0.0) ws.scratch[i] += -1.0 * xj;
+    }
   }
   for (int i = 0; i < m; ++i) ws.alpha[i] = 0.0;
   for (int k = 0; k < m; ++k) {
@@ -59,9 +138,44 @@ void compute_basic_values(LpWorkspace& ws) {
     for (int i = 0; i < m; ++i) ws.alpha[i] -= sk * col[i];
   }
   for (int i = 0; i < m; ++i) ws.x[ws.basis[i]] = ws.alpha[i];
+  ws.values_fresh = true;
+}
+
+}  // namespace
+
+void compute_basic_values(LpWorkspace& ws) { basic_values(ws, nullptr); }
+
+double compute_basic_values_checked(LpWorkspace& ws) {
+  const int m = ws.rows;
+  const int cols = ws.cols;
+  double* abs_ax = ws.rho;
+  for (int i = 0; i < m; ++i) abs_ax[i] = 0.0;
+  basic_values(ws, abs_ax);
+  // A x - s = N x_N (kept in scratch) + B x_B, and its scale sum_j |a_ij x_j| + |s_i|.
+  double* r = ws.scratch;
+  for (int k = 0; k < m; ++k) {
+    const int j = ws.basis[k];
+    const double xj = ws.x[j];
+    if (j >= cols) {
+      r[j - cols] += -1.0 * xj;
+      continue;
+    }
+    for (int e = ws.col_start[j]; e < ws.col_start[j + 1]; ++e) {
+      const double t = ws.value[e] * xj;
+      r[ws.row_index[e]] += t;
+      abs_ax[ws.row_index[e]] += std::fabs(t);
+    }
+  }
+  double worst = 0.0;
+  for (int i = 0; i < m; ++i) {
+    const double e = std::fabs(r[i]) / (1.0 + std::fabs(ws.x[cols + i]) + abs_ax[i]);
+    worst = e > worst ? e : worst;  // as fmax: a NaN is passed over
+  }
+  return worst;
 }
 
 void place_nonbasic(LpWorkspace& ws, int j) {
+  ws.values_fresh = false;
   const double lo = ws.lower[j], hi = ws.upper[j];
   if (lo == hi) {
     ws.state[j] = VarState::kFixed;
@@ -180,6 +294,7 @@ bool refactor(LpWorkspace& ws) {
   }
   ws.pivots_since_refactor = 0;
   ws.needs_refactor = false;
+  ws.values_fresh = false;  // x_B is no longer what this inverse gives
   return true;
 }
 
@@ -210,6 +325,28 @@ void update_inverse(LpWorkspace& ws, int r, const double* alpha) {
   ws.pivots_since_refactor++;
 }
 
+namespace {
+
+// out_j (= 0.0 if Init) += a_dj v_d for the K dense rows d, d + 1, ..., in row order.
+template <bool Init, int K>
+void dense_pass(const LpWorkspace& ws, int d, const double* v, double* out) {
+  const int n = ws.cols;
+  const std::size_t ns = static_cast<std::size_t>(n);
+  const double* r[K];
+  double vk[K];
+  for (int k = 0; k < K; ++k) {
+    r[k] = ws.dense_value + static_cast<std::size_t>(d + k) * ns;
+    vk[k] = v[ws.dense_row[d + k]];
+  }
+  for (int j = 0; j < n; ++j) {
+    double o = Init ? 0.0 : out[j];
+    for (int k = 0; k < K; ++k) o = o + r[k][j] * vk[k];
+    out[j] = o;
+  }
+}
+
+}  // namespace
+
 void price_columns(const LpWorkspace& ws, const double* v, double* out) {
   const int n = ws.cols;
   const int* col_start = ws.col_start;
@@ -225,31 +362,29 @@ void price_columns(const LpWorkspace& ws, const double* v, double* out) {
     }
     return;
   }
-  // Two rows per pass: half the loads and stores of out. The additions stay in row order.
-  const std::size_t ns = static_cast<std::size_t>(n);
-  const double* dense = ws.dense_value;
+  // Up to six rows per pass: fewer loads and stores of out. The additions stay in row order,
+  // and the first pass starts each sum at 0.0 (the bits of one row at a time; no separate
+  // zeroing pass, which a compiler turns into a memset).
+  const int rows = ws.dense_rows;
+  bool first = true;
   int d = 0;
-  if (ws.dense_rows >= 2) {
-    const double v0 = v[ws.dense_row[0]], v1 = v[ws.dense_row[1]];
-    const double* r0 = dense;
-    const double* r1 = dense + ns;
-    for (int j = 0; j < n; ++j) out[j] = (0.0 + r0[j] * v0) + r1[j] * v1;
-    d = 2;
-  } else {
-    const double v0 = v[ws.dense_row[0]];
-    for (int j = 0; j < n; ++j) out[j] = 0.0 + dense[j] * v0;
-    d = 1;
+  for (; d + 5 < rows; d += 6, first = false) {
+    if (first)
+      dense_pass<true, 6>(ws, d, v, out);
+    else
+      dense_pass<false, 6>(ws, d, v, out);
   }
-  for (; d + 1 < ws.dense_rows; d += 2) {
-    const double va = v[ws.dense_row[d]], vb = v[ws.dense_row[d + 1]];
-    const double* ra = dense + static_cast<std::size_t>(d) * ns;
-    const double* rb = ra + ns;
-    for (int j = 0; j < n; ++j) out[j] = (out[j] + ra[j] * va) + rb[j] * vb;
+  for (; d + 2 < rows; d += 3, first = false) {
+    if (first)
+      dense_pass<true, 3>(ws, d, v, out);
+    else
+      dense_pass<false, 3>(ws, d, v, out);
   }
-  if (d < ws.dense_rows) {
-    const double vd = v[ws.dense_row[d]];
-    const double* row = dense + static_cast<std::size_t>(d) * ns;
-    for (int j = 0; j < n; ++j) out[j] += row[j] * vd;
+  for (; d < rows; ++d, first = false) {
+    if (first)
+      dense_pass<true, 1>(ws, d, v, out);
+    else
+      dense_pass<false, 1>(ws, d, v, out);
   }
   // The other entries row by row (each column's in row order, as column_dot), skipping the
   // rows where v is zero.

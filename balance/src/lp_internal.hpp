@@ -32,6 +32,16 @@ inline double column_dot(const LpWorkspace& ws, int j, const double* v) {
   return s;
 }
 
+// The directions a nonbasic variable may move in, by VarState (kBasic, kAtLower, kAtUpper,
+// kFree, kFixed): weights of -d_j (may increase) and of d_j (may decrease) in the pricing score.
+inline constexpr double kMayIncrease[5] = {0.0, 1.0, 0.0, 1.0, 0.0};
+inline constexpr double kMayDecrease[5] = {0.0, 0.0, 1.0, 1.0, 0.0};
+inline void set_move_weights(LpWorkspace& ws, int j) {
+  const auto s = static_cast<std::size_t>(ws.state[j]);
+  ws.may_increase[j] = kMayIncrease[s];
+  ws.may_decrease[j] = kMayDecrease[s];
+}
+
 // The basis and its inverse (lp_basis.cpp).
 // Puts nonbasic variable j on the bound its state names (or the finite one, or 0 if free).
 void place_nonbasic(LpWorkspace& ws, int j);
@@ -40,7 +50,13 @@ void set_logical_basis(LpWorkspace& ws);
 void ftran(LpWorkspace& ws, int j, double* out);  // out = B^-1 a_j
 void compute_duals(LpWorkspace& ws);              // dual = B^-T basic_cost
 void compute_basic_values(LpWorkspace& ws);       // x_B from the nonbasic values
-bool refactor(LpWorkspace& ws);                   // recompute B^-1; false if singular
+// The same, and then max_i |a_i . x - s_i| relative to 1 + |s_i| + sum_j |a_ij x_j|: how well
+// the recomputed x satisfies A x = s (an accuracy check of the inverse).
+double compute_basic_values_checked(LpWorkspace& ws);
+// out[i] += sum_j a_ij w_j over the structural columns (and abs_out[i] += sum_j |a_ij w_j| if
+// not null), each row summed in column order: the same bits as a column-by-column scatter.
+void accumulate_row_products(const LpWorkspace& ws, const double* w, double* out, double* abs_out);
+bool refactor(LpWorkspace& ws);  // recompute B^-1; false if singular
 void update_inverse(LpWorkspace& ws, int r, const double* alpha);
 // out[j] = v . a_j for every nonbasic structural column j (the dense rows as contiguous row
 // loops, then each column's other entries; the same summation order as column_dot). The

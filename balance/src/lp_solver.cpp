@@ -36,29 +36,37 @@ struct Carver {
 
 }  // namespace
 
-// Sets basic costs for phase 1 (sum of infeasibilities) or phase 2. Returns the
-// infeasibility sum in phase 1.
-double set_basic_costs(LpWorkspace& ws, bool phase1, double tol) {
+// Sets the basic costs of the phase the basis is in and returns true for phase 1: +-1 for the
+// basic variables outside their bounds (beyond the tolerance; the sum of infeasibilities), else
+// the true costs. One pass when the phase is the one expected (that of the last iteration).
+bool set_basic_costs(LpWorkspace& ws, bool expect_phase1) {
   const int m = ws.rows;
-  double infeas = 0.0;
+  const double* lo = ws.lower_relaxed;
+  const double* hi = ws.upper_relaxed;
+  auto phase1_costs = [&] {
+    bool infeasible = false;
+    for (int i = 0; i < m; ++i) {
+      const int j = ws.basis[i];
+      const double xj = ws.x[j];
+      double c = 0.0;
+      if (xj < lo[j])
+        c = -1.0;
+      else if (xj > hi[j])
+        c = 1.0;
+      ws.basic_cost[i] = c;
+      infeasible |= c != 0.0;
+    }
+    return infeasible;
+  };
+  if (expect_phase1 && phase1_costs()) return true;
+  bool infeasible = false;
   for (int i = 0; i < m; ++i) {
     const int j = ws.basis[i];
-    if (!phase1) {
-      ws.basic_cost[i] = j < ws.cols ? ws.cost[j] : 0.0;
-      continue;
-    }
     const double xj = ws.x[j];
-    double c = 0.0;
-    if (xj < ws.lower[j] - feas_tol(tol, ws.lower[j])) {
-      c = -1.0;
-      infeas += ws.lower[j] - xj;
-    } else if (xj > ws.upper[j] + feas_tol(tol, ws.upper[j])) {
-      c = 1.0;
-      infeas += xj - ws.upper[j];
-    }
-    ws.basic_cost[i] = c;
+    infeasible |= (xj < lo[j]) | (xj > hi[j]);
+    ws.basic_cost[i] = ws.cost[j];  // 0 for the logicals (lp_begin)
   }
-  return infeas;
+  return infeasible && phase1_costs();
 }
 
 // The bound that limits basic variable i moving at rate delta. Phase 1: an infeasible variable
@@ -85,52 +93,106 @@ inline bool ratio_bound(const LpWorkspace& ws, int i, double delta, bool phase1,
   return std::isfinite(*bound);
 }
 
+// Two doubles, GCC's vector extension (SSE2 on x86-64, NEON on aarch64): the pricing pass below
+// is written with it because the compiler does not vectorise a max reduction on its own.
+using Double2 = double __attribute__((vector_size(16)));
+inline Double2 load2(const double* p) {
+  Double2 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+inline void store2(double* p, Double2 v) { std::memcpy(p, &v, sizeof v); }
+
+// Dantzig pricing over the nonbasic variables: the entering variable q with the largest |d_j|
+// above the tolerance among those whose state lets them move against the sign of d_j (first
+// index on ties), its direction in *dir; -1 if none. Also stores every reduced cost (those of
+// basic columns too: they are not read before the solve sets them to 0). The score
+// max(-d_j [may increase], d_j [may decrease]) (0 for basic and fixed variables) and its
+// running maximum are one branch-free pass, two variables at a time; the first index that
+// reaches the maximum is a short scan.
+int price_dantzig(LpWorkspace& ws, bool phase1, double tol, int* dir) {
+  const int cols = ws.cols, n = total_vars(ws);
+  const double* pivot_row = ws.pivot_row;
+  const double* cost = ws.cost;
+  const double* up_w = ws.may_increase;
+  const double* down_w = ws.may_decrease;
+  double* reduced = ws.reduced;
+  double* score = ws.score;
+  // Reduced costs: c_j - y^T a_j for the structurals (0 - ... in phase 1), y_i for the logicals.
+  const Double2 zero2 = {0.0, 0.0};
+  Double2 top2 = {tol, tol};
+  auto score2 = [&](int j, Double2 d) {
+    const Double2 up = -d * load2(up_w + j), down = d * load2(down_w + j);
+    const Double2 sc = up > down ? up : down;  // NaN (a stale basic entry): never chosen
+    store2(score + j, sc);
+    top2 = sc > top2 ? sc : top2;
+  };
+  int j = 0;
+  if (phase1) {
+    for (; j + 1 < cols; j += 2) {
+      const Double2 d = zero2 - load2(pivot_row + j);
+      store2(reduced + j, d);
+      score2(j, d);
+    }
+  } else {
+    for (; j + 1 < cols; j += 2) {
+      const Double2 d = load2(cost + j) - load2(pivot_row + j);
+      store2(reduced + j, d);
+      score2(j, d);
+    }
+  }
+  // The rest: an odd last structural, then the logicals (their reduced cost is y_i).
+  if (j < cols) reduced[j] = (phase1 ? 0.0 : cost[j]) - pivot_row[j];
+  for (int i = 0; i < ws.rows; ++i) reduced[cols + i] = ws.dual[i];
+  for (; j + 1 < n; j += 2) score2(j, load2(reduced + j));
+  double top = top2[1] > top2[0] ? top2[1] : top2[0];
+  if (j < n) {
+    const double up = -reduced[j] * up_w[j], down = reduced[j] * down_w[j];
+    score[j] = up > down ? up : down;
+    top = score[j] > top ? score[j] : top;
+  }
+  if (!(top > tol)) return -1;
+  int q = 0;
+  while (!(score[q] == top)) ++q;
+  *dir = reduced[q] < 0.0 ? +1 : -1;
+  return q;
+}
+
 // One simplex iteration. Phase 1 uses zero costs for nonbasics and +-1 for infeasible basics.
 StepResult iterate(LpWorkspace& ws, const LpSettings& st, bool phase1, bool bland,
                    int* degenerate_run) {
-  const int n = total_vars(ws);
   compute_duals(ws);
   // Pricing (Dantzig; Bland's smallest index when cycling is suspected). Full pricing each
   // iteration: with few costed basic variables the duals cost O(m) and the pass O(nnz), which
   // measured as fast as maintaining the reduced costs with the pivot row (and partial pricing
   // gained 4 % for 40 % more pivots).
   price_columns(ws, ws.dual, ws.pivot_row);
-  int q = -1;
-  double best = 0.0;
-  int dir = 0;
   const double tol = st.dual_tolerance;
-  // Returns true to stop (Bland: the first candidate).
-  auto consider = [&](int j, VarState s, double d) {
-    ws.reduced[j] = d;  // fixed columns too: their reduced cost is part of the answer
-    int dj;
-    if (d < -tol && (s == VarState::kAtLower || s == VarState::kFree))
-      dj = +1;
-    else if (d > tol && (s == VarState::kAtUpper || s == VarState::kFree))
-      dj = -1;
-    else
-      return false;
-    const double score = std::fabs(d);
-    if (bland || score > best) {
-      best = score;
-      q = j;
-      dir = dj;
-    }
-    return bland;
-  };
-  const int cols = ws.cols;
-  bool stop = false;
-  for (int j = 0; j < cols && !stop; ++j) {
-    const VarState s = ws.state[j];
-    if (s == VarState::kBasic) continue;
-    stop = consider(j, s, (phase1 ? 0.0 : ws.cost[j]) - ws.pivot_row[j]);
+  int dir = 0;
+  if (!bland) {
+    const int q = price_dantzig(ws, phase1, tol, &dir);
+    if (q < 0) return StepResult::kOptimal;
+    return pivot_entering(ws, st, q, dir, phase1, false, degenerate_run, nullptr);
   }
-  for (int j = cols; j < n && !stop; ++j) {
+  // Bland: the first candidate.
+  const int n = total_vars(ws);
+  const int cols = ws.cols;
+  int q = -1;
+  for (int j = 0; j < n && q < 0; ++j) {
     const VarState s = ws.state[j];
     if (s == VarState::kBasic) continue;
-    stop = consider(j, s, ws.dual[j - cols]);
+    const double d = j < cols ? (phase1 ? 0.0 : ws.cost[j]) - ws.pivot_row[j] : ws.dual[j - cols];
+    ws.reduced[j] = d;
+    if (d < -tol && (s == VarState::kAtLower || s == VarState::kFree)) {
+      q = j;
+      dir = +1;
+    } else if (d > tol && (s == VarState::kAtUpper || s == VarState::kFree)) {
+      q = j;
+      dir = -1;
+    }
   }
   if (q < 0) return StepResult::kOptimal;
-  return pivot_entering(ws, st, q, dir, phase1, bland, degenerate_run, nullptr);
+  return pivot_entering(ws, st, q, dir, phase1, true, degenerate_run, nullptr);
 }
 
 StepResult pivot_entering(LpWorkspace& ws, const LpSettings& st, int q, int dir, bool phase1,
@@ -197,6 +259,7 @@ StepResult pivot_entering(LpWorkspace& ws, const LpSettings& st, int q, int dir,
   }
 
   // Move.
+  ws.values_fresh = false;
   if (t_step <= 1e-12)
     (*degenerate_run)++;
   else
@@ -207,6 +270,7 @@ StepResult pivot_entering(LpWorkspace& ws, const LpSettings& st, int q, int dir,
   }
   if (leave < 0) {
     ws.state[q] = (dir > 0) ? VarState::kAtUpper : VarState::kAtLower;
+    set_move_weights(ws, q);
     ws.x[q] = (dir > 0) ? ws.upper[q] : ws.lower[q];
     return StepResult::kContinue;
   }
@@ -220,6 +284,8 @@ StepResult pivot_entering(LpWorkspace& ws, const LpSettings& st, int q, int dir,
   ws.basis[leave] = q;
   ws.basis_position[q] = leave;
   ws.state[q] = VarState::kBasic;
+  set_move_weights(ws, jl);
+  set_move_weights(ws, q);
   update_inverse(ws, leave, ws.alpha);
   return StepResult::kContinue;
 }
@@ -298,6 +364,12 @@ void lay_out(const LpCapacity& c, Carver& k, LpWorkspace* ws) {
   ws->pivot_row = k.take<double>(v);
   ws->nonzero = k.take<int>(r);
   ws->work_perm_cols = k.take<int>(r);
+  ws->col_scratch = k.take<double>(n);
+  ws->may_increase = k.take<double>(v);
+  ws->may_decrease = k.take<double>(v);
+  ws->score = k.take<double>(v);
+  ws->lower_relaxed = k.take<double>(v);
+  ws->upper_relaxed = k.take<double>(v);
 }
 
 bool capacity_ok(const LpCapacity& c) {
@@ -342,6 +414,7 @@ LpStatus lp_begin(LpWorkspace& ws, int rows, int cols, bool keep_basis) {
   ws.structure_final = false;
   ws.has_basis = keep;
   ws.needs_refactor = keep;
+  ws.values_fresh = false;
   for (int i = 0; i < rows; ++i) {
     ws.lower[cols + i] = -kLpInfinity;
     ws.upper[cols + i] = kLpInfinity;
@@ -376,6 +449,7 @@ LpStatus lp_add_column(LpWorkspace& ws, double lower, double upper, double cost,
 
 LpStatus lp_set_row_bounds(LpWorkspace& ws, int row, double lower, double upper) {
   if (row < 0 || row >= ws.rows || !bounds_ok(lower, upper)) return LpStatus::kInvalidInput;
+  ws.values_fresh = false;
   ws.lower[ws.cols + row] = lower;
   ws.upper[ws.cols + row] = upper;
   return LpStatus::kOk;
@@ -396,48 +470,18 @@ LpStatus lp_set_cost(LpWorkspace& ws, int col, double cost) {
 
 LpStatus lp_set_column_bounds(LpWorkspace& ws, int col, double lower, double upper) {
   if (col < 0 || col >= ws.cols || !bounds_ok(lower, upper)) return LpStatus::kInvalidInput;
+  ws.values_fresh = false;
   ws.lower[col] = lower;
   ws.upper[col] = upper;
   return LpStatus::kOk;
 }
 
-void lp_discard_basis(LpWorkspace& ws) { ws.has_basis = false; }
+void lp_discard_basis(LpWorkspace& ws) {
+  ws.has_basis = false;
+  ws.values_fresh = false;
+}
 
 namespace {
-
-// True if every basic variable is within its bounds (tolerance scaled by the bound).
-bool basics_feasible(const LpWorkspace& ws, double tol) {
-  for (int i = 0; i < ws.rows; ++i) {
-    const int j = ws.basis[i];
-    if (ws.x[j] < ws.lower[j] - feas_tol(tol, ws.lower[j]) ||
-        ws.x[j] > ws.upper[j] + feas_tol(tol, ws.upper[j]))
-      return false;
-  }
-  return true;
-}
-
-// max_i |a_i . x - s_i| relative to the row's scale: how well x satisfies A x = s.
-double row_residual(LpWorkspace& ws) {
-  const int m = ws.rows;
-  double* r = ws.scratch;
-  double* scale = ws.rho;
-  for (int i = 0; i < m; ++i) {
-    r[i] = -ws.x[ws.cols + i];
-    scale[i] = 1.0 + std::fabs(ws.x[ws.cols + i]);
-  }
-  for (int j = 0; j < ws.cols; ++j) {
-    const double xj = ws.x[j];
-    if (xj == 0.0) continue;
-    for (int k = ws.col_start[j]; k < ws.col_start[j + 1]; ++k) {
-      const double t = ws.value[k] * xj;
-      r[ws.row_index[k]] += t;
-      scale[ws.row_index[k]] += std::fabs(t);
-    }
-  }
-  double worst = 0.0;
-  for (int i = 0; i < m; ++i) worst = std::fmax(worst, std::fabs(r[i]) / scale[i]);
-  return worst;
-}
 
 // Recomputes the basis inverse and the basic values from scratch; false if the basis is
 // singular.
@@ -466,27 +510,38 @@ LpInfo lp_solve(LpWorkspace& ws, const LpSettings& st) {
   }
   const int n = total_vars(ws);
   info.warm_start = ws.has_basis;
-  if (ws.has_basis) {
+  const bool refactor_due = ws.needs_refactor || ws.pivots_since_refactor >= st.refactor_interval;
+  if (ws.has_basis && ws.values_fresh && !refactor_due) {
+    // Only costs changed since the values were computed for this basis (a re-solve for a new
+    // objective): placing the nonbasics and recomputing x_B would give the same bits.
+  } else if (ws.has_basis) {
     for (int j = 0; j < n; ++j)
       if (ws.state[j] != VarState::kBasic) place_nonbasic(ws, j);
-    if (ws.needs_refactor || ws.pivots_since_refactor >= st.refactor_interval) {
+    if (refactor_due) {
       if (!refactor(ws)) {
         set_logical_basis(ws);
         info.warm_start = false;
       }
     }
+    compute_basic_values(ws);
   } else {
     set_logical_basis(ws);
+    compute_basic_values(ws);
   }
-  compute_basic_values(ws);
 
+  for (int j = 0; j < n; ++j) set_move_weights(ws, j);
+  // The bounds relaxed by the primal tolerance (the feasibility test of the phase choice).
+  for (int j = 0; j < n; ++j) {
+    ws.lower_relaxed[j] = ws.lower[j] - feas_tol(st.primal_tolerance, ws.lower[j]);
+    ws.upper_relaxed[j] = ws.upper[j] + feas_tol(st.primal_tolerance, ws.upper[j]);
+  }
   int degenerate_run = 0;
   int numerical_retries = 0;
+  bool last_phase1 = !info.warm_start;
   bool verified = false;
   for (;;) {
-    const double infeas = set_basic_costs(ws, true, st.primal_tolerance);
-    const bool phase1 = infeas > 0.0 || !basics_feasible(ws, st.primal_tolerance);
-    if (!phase1) set_basic_costs(ws, false, st.primal_tolerance);
+    const bool phase1 = set_basic_costs(ws, last_phase1);
+    last_phase1 = phase1;
     if (info.iterations >= st.max_iterations) {
       info.status = LpStatus::kIterationLimit;
       return finish(ws, info);
@@ -515,12 +570,19 @@ LpInfo lp_solve(LpWorkspace& ws, const LpSettings& st) {
     // if it did.
     if (!verified && ws.pivots_since_refactor > 0) {
       verified = true;
-      compute_basic_values(ws);
-      if (row_residual(ws) > 1e-9 && !refresh(ws)) {
-        info.status = LpStatus::kNumericalFailure;
-        return finish(ws, info);
+      if (compute_basic_values_checked(ws) > 1e-9) {
+        if (!refresh(ws)) {
+          info.status = LpStatus::kNumericalFailure;
+          return finish(ws, info);
+        }
+        continue;
       }
-      continue;
+      // Same inverse: if the recomputed basics are still feasible, the phase-2 costs, duals
+      // and reduced costs are those just priced, and another pricing would find this optimum
+      // again.
+      const bool same_answer = r == StepResult::kOptimal && !phase1 &&
+                               info.iterations < st.max_iterations && !set_basic_costs(ws, false);
+      if (!same_answer) continue;
     }
     if (r == StepResult::kUnbounded) {
       info.status = LpStatus::kUnbounded;
