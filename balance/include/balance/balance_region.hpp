@@ -13,7 +13,7 @@ namespace balance {
 struct BalanceData;  // workspace: LPs, hulls, polygons; sized from the compiled capacities
 
 // The workspace over caller memory, HPIPM style like every workspace here (lp_memsize /
-// lp_create, hull_memsize / hull_create): balance_data_memsize() bytes (about 13 MB), any
+// lp_create, hull_memsize / hull_create): balance_data_memsize() bytes (about 15.7 MB), any
 // alignment. Returns the workspace (inside the memory), nullptr if the memory is null or too
 // small. It needs no destruction: it ends with the memory.
 [[nodiscard]] std::size_t balance_data_memsize();
