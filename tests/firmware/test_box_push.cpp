@@ -73,11 +73,13 @@ bool steady(Phase p) { return p == Phase::kRightHold || p == Phase::kLeftHold; }
 // an allocation guard (the control thread's allocations; the worker and the log writer
 // allocate nothing either, their own tests check it).
 // box_force_N > 0 replaces the file's left-hand target.
-RunStats run_box(const char* scenario, const std::string& log, double box_force_N = 0.0) {
+RunStats run_box(const char* scenario, const std::string& log, double box_force_N = 0.0,
+                 int log_digits = 9) {
   RunStats r;
   firmware::test::LoopUnderTest loop;
   firmware::LoopConfig c;
   c.log_path = log;
+  c.log_digits = log_digits;
   const bool loaded =
       firmware::load_scenario(scenario, c.scenario).status == firmware::ScenarioFileStatus::kOk;
   if (box_force_N > 0.0) c.scenario.settings.box_force_N = box_force_N;
@@ -171,12 +173,20 @@ void expect_completed_upright(const RunStats& r) {
   EXPECT_EQ(r.allocations, 0u);
 }
 
+using firmware::test::log_without_timing;
+
 // Scenario 2 (12.5 kg box), the main job's defaults: the box moves 15 cm, the robot stays up,
 // the CoM stays in the region, steady forces track, and the left hand's CoM admittance (normal
 // along x) moves the CoM along x and barely along y (the paper's figure 4).
-TEST(BoxPush, HeavyBoxIsPushed15cm) {
+// The run's log (17 digits) is also the first of the two runs of the worker mode's determinism
+// check: worker mode (the region computed on its own thread) is reproducible to the last bit, a
+// region is adopted a fixed number of ticks after its submission, whatever the thread's timing.
+// The second run is 8 s long (the right hand's approach, guarded descent, touch at 5.8 s and
+// force ramp, a region every 20 ticks, and the start of the left hand's approach) and logs the
+// same numbers as the whole run's first 1600 ticks (one closed-loop run instead of two 8 s ones).
+TEST(BoxPush, HeavyBoxIsPushed15cmAndWorkerRunsAreDeterministic) {
   const std::string log = temp_path("test_box_push_heavy.csv");
-  const RunStats r = run_box("push-box", log);
+  const RunStats r = run_box("push-box", log, 0.0, 17);
   expect_completed_upright(r);
   EXPECT_NEAR(r.box_end_x_m - r.box_start_x_m, kPushDistance_m, kPushTolerance_m);
   // Before the push the box holds: 26 N is below the static friction (0.24 x 12.5 x 9.81 N).
@@ -188,8 +198,36 @@ TEST(BoxPush, HeavyBoxIsPushed15cm) {
   ASSERT_GT(r.left_admittance_ticks, 200);
   EXPECT_GT(r.left_admittance_abs_v[0], 0.0);
   EXPECT_LT(r.left_admittance_abs_v[1], 0.1 * r.left_admittance_abs_v[0]);
-  std::filesystem::remove(log);
-  std::filesystem::remove(firmware::snapshot_path_for(log));
+
+  const std::string short_log = temp_path("test_box_push_det.csv");
+  firmware::LoopConfig c;
+  ASSERT_EQ(firmware::load_scenario("push-box", c.scenario).status,
+            firmware::ScenarioFileStatus::kOk);
+  c.duration_cap_s = 8.0;
+  c.log_digits = 17;
+  c.log_path = short_log;
+  firmware::test::LoopUnderTest loop;
+  ASSERT_EQ(loop.run(c), LoopStatus::kDone);
+  // A worker region comes into use exactly region_latency_ticks after its contact set (twice
+  // that when a request waited for the one in flight): the age is 0 on most ticks.
+  const firmware::LoopSummary& s = loop->summary();
+  const int regions = s.region_computations;
+  EXPECT_GT(regions, 5);
+  EXPECT_EQ(s.region_age_p50_ticks, 0u);
+  EXPECT_GE(s.region_age_max_ticks, static_cast<uint64_t>(c.region_latency_ticks));
+  EXPECT_LE(s.region_age_max_ticks, static_cast<uint64_t>(2 * c.region_latency_ticks));
+  EXPECT_GE(s.region_stale_ticks, regions - 1);
+  const std::vector<std::string> whole = log_without_timing(log);
+  const std::vector<std::string> first = log_without_timing(short_log);
+  ASSERT_EQ(first.size(), 1u + 1600u);
+  ASSERT_EQ(whole.size(), 1u + static_cast<std::size_t>(r.ticks));
+  int differing = 0;
+  for (std::size_t i = 0; i < first.size(); ++i) differing += whole[i] == first[i] ? 0 : 1;
+  EXPECT_EQ(differing, 0);
+  for (const std::string& p : {log, short_log}) {
+    std::filesystem::remove(p);
+    std::filesystem::remove(firmware::snapshot_path_for(p));
+  }
 }
 
 // Scenario 3 (7.5 kg box) as scripted: the left target scaled to the box weight (15.6 N) is
@@ -218,48 +256,6 @@ TEST(BoxPush, LightBoxSlidesBeforeThePapersTarget) {
   EXPECT_LT(r.max_left_force_before_push_N, 24.0);
   std::filesystem::remove(log);
   std::filesystem::remove(firmware::snapshot_path_for(log));
-}
-
-using firmware::test::log_without_timing;
-
-// Worker mode (the region computed on its own thread) is reproducible to the last bit: a
-// region is adopted a fixed number of ticks after its submission, whatever the thread's timing.
-// 8 s: the right hand's approach, guarded descent, touch (5.8 s) and force ramp (a region every
-// 20 ticks) and the start of the left hand's approach.
-TEST(BoxPush, WorkerRunsAreDeterministic) {
-  const std::string paths[2] = {temp_path("test_box_push_det_a.csv"),
-                                temp_path("test_box_push_det_b.csv")};
-  int regions = 0;
-  for (const std::string& p : paths) {
-    firmware::LoopConfig c;
-    EXPECT_EQ(firmware::load_scenario("push-box", c.scenario).status,
-              firmware::ScenarioFileStatus::kOk);
-    c.duration_cap_s = 8.0;
-    c.log_digits = 17;
-    c.log_path = p;
-    firmware::test::LoopUnderTest loop;
-    ASSERT_EQ(loop.run(c), LoopStatus::kDone);
-    regions = loop->summary().region_computations;
-    // A worker region comes into use exactly region_latency_ticks after its contact set (twice
-    // that when a request waited for the one in flight): the age is 0 on most ticks.
-    const firmware::LoopSummary& s = loop->summary();
-    EXPECT_EQ(s.region_age_p50_ticks, 0u);
-    EXPECT_GE(s.region_age_max_ticks, static_cast<uint64_t>(c.region_latency_ticks));
-    EXPECT_LE(s.region_age_max_ticks, static_cast<uint64_t>(2 * c.region_latency_ticks));
-    EXPECT_GE(s.region_stale_ticks, regions - 1);
-  }
-  EXPECT_GT(regions, 5);
-  const std::vector<std::string> a = log_without_timing(paths[0]);
-  const std::vector<std::string> b = log_without_timing(paths[1]);
-  ASSERT_EQ(a.size(), 1u + 1600u);
-  ASSERT_EQ(a.size(), b.size());
-  int differing = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) differing += a[i] == b[i] ? 0 : 1;
-  EXPECT_EQ(differing, 0);
-  for (const std::string& p : paths) {
-    std::filesystem::remove(p);
-    std::filesystem::remove(firmware::snapshot_path_for(p));
-  }
 }
 
 // Auto mode: every region of the push-box run has a declared worst case within the inline
