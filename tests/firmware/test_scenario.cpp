@@ -59,12 +59,65 @@ TEST(Scenario, DurationsAndPhases) {
   EXPECT_NEAR(firmware::smooth_step(0.5), 0.5, 1e-15);
 }
 
+// A drive fault mid-run (palm on the table): the loop stops with the fault reported, and the
+// robot holds its last command (true joint angles stay near it, the base does not fall). The
+// run's log (17 digits) goes to `log`.
+void expect_hal_fault_stops_the_loop_and_the_robot_holds(const std::string& log) {
+  firmware::test::LoopUnderTest loop;
+  firmware::LoopConfig c = hand_force_config(log);
+  c.log_digits = 17;
+  ASSERT_EQ(loop.configure(c), LoopStatus::kOk);
+  ASSERT_EQ(loop->activate(), LoopStatus::kOk);
+  // 7.8 s: the right hold runs from 7.3 to 8.3 s (after the guarded descent touches at 5.8 s).
+  for (int k = 0; k < 1560; ++k) ASSERT_EQ(loop->tick(), LoopStatus::kOk) << k;
+  ASSERT_EQ(firmware::current_phase(loop->scenario()), Phase::kRightHold);
+  const hal::Commands last = loop->commands();
+  hal::Fault f;
+  f.device = hal::Device::kJoint;
+  f.index = 3;
+  f.reason = hal::FaultReason::kDriveFault;
+  f.detail = 0x2310;
+  loop.sim_hal().inject_fault(f);
+  EXPECT_EQ(loop->tick(), LoopStatus::kHalFault);
+  EXPECT_EQ(loop->tick(), LoopStatus::kWrongState);  // stopped
+  const firmware::LoopSummary& s = loop->finish();
+  EXPECT_EQ(s.outcome, LoopStatus::kHalFault);
+  EXPECT_EQ(s.fault.device, hal::Device::kJoint);
+  EXPECT_EQ(s.fault.index, 3);
+  EXPECT_EQ(s.fault.reason, hal::FaultReason::kDriveFault);
+  EXPECT_EQ(s.fault.detail, 0x2310u);
+  EXPECT_EQ(loop.sim_hal().state(), hal::LifecycleState::kFault);
+  // The physics goes on (the HAL steps it in kFault) with the drives on the last command.
+  const sim::PhysicsWorld& w = loop.world();
+  const double base_z0 = w.base_pose().translation().z();
+  sim::SimRobotHal& h = loop.sim_hal();
+  for (int k = 0; k < 100; ++k)
+    EXPECT_EQ(h.wait_for_tick(h.now_ns() + 5'000'000), hal::HalStatus::kFault);
+  double worst = 0.0;
+  for (int j = 0; j < last.count; ++j)
+    worst = std::max(worst, std::abs(w.joint_position(h.world_joint(j)) -
+                                     last.position_rad[static_cast<std::size_t>(j)]));
+  std::printf("[fault] after 0.5 s of hold: max |q - q_cmd| %.4f rad, base z %.4f -> %.4f m\n",
+              worst, base_z0, w.base_pose().translation().z());
+  EXPECT_LT(worst, 0.05);  // the finite servo stiffness lets loaded joints sag a little
+  EXPECT_NEAR(w.base_pose().translation().z(), base_z0, 0.01);
+}
+
+using firmware::test::log_without_timing;
+
 // The whole scenario 1, inline region: no QP failure, the command CoM inside the region the
-// QP used on every tick, the true table force tracks the target, the hand leaves.
-TEST(Scenario, HandForceRegulationCompletes) {
+// QP used on every tick, the true table force tracks the target, the hand leaves. Then the HAL
+// fault run above. The two runs are also the determinism check: two runs of the same scenario
+// (inline region: no thread timing involved) log the same numbers to the last bit (17
+// significant digits) up to the fault's injection, through the approach, the guarded descent,
+// the touch (5.8 s) and into the hold (7.8 s, 1560 ticks). (Two closed-loop runs instead of
+// four: the determinism check had two 6.5 s runs of its own.)
+TEST(Scenario, HandForceRegulationCompletesHalFaultHoldsAndRunsAreDeterministic) {
   firmware::test::LoopUnderTest loop;
   const std::string log = temp_path("test_scenario_hand.csv");
-  ASSERT_EQ(loop.configure(hand_force_config(log)), LoopStatus::kOk);
+  firmware::LoopConfig config = hand_force_config(log);
+  config.log_digits = 17;
+  ASSERT_EQ(loop.configure(config), LoopStatus::kOk);
   ASSERT_EQ(loop->activate(), LoopStatus::kOk);
   const sim::PhysicsWorld& w = loop.world();
   const int palm = w.frame_index(hrp4::kRightPalm);
@@ -152,7 +205,22 @@ TEST(Scenario, HandForceRegulationCompletes) {
               admittance_agree, admittance_ticks);
   EXPECT_GT(admittance_ticks, 100);
   EXPECT_GT(admittance_agree, 0.95 * admittance_ticks);
+
+  const std::string fault_log = temp_path("test_scenario_fault.csv");
+  expect_hal_fault_stops_the_loop_and_the_robot_holds(fault_log);
+  const std::vector<std::string> a = log_without_timing(log);
+  const std::vector<std::string> b = log_without_timing(fault_log);
+  ASSERT_EQ(a.size(), 1u + static_cast<std::size_t>(ticks));
+  constexpr std::size_t kCompared = 1u + 1560u;  // header + 7.8 s of 5 ms ticks
+  ASSERT_GE(b.size(), kCompared);
+  int differing = 0;
+  for (std::size_t i = 0; i < kCompared; ++i) differing += a[i] == b[i] ? 0 : 1;
+  EXPECT_EQ(differing, 0);
+  // The timing columns were removed, nothing else (43 + 4 x 11 columns remain).
+  EXPECT_NE(a[0].find("rh_meas_fn_N"), std::string::npos);
+  EXPECT_EQ(a[0].find("_us,"), std::string::npos);
   std::filesystem::remove(log);
+  std::filesystem::remove(fault_log);
 }
 
 // The simulator's saturated-P servo (sim::ServoConfig::stiffness_per_effort_per_rad, added
@@ -182,75 +250,6 @@ TEST(Scenario, SimServoStiffnessIsASaturatedPServo) {
     ++checked;
   }
   EXPECT_GE(checked, 6);  // at least the legs' pitch joints carry the weight
-}
-
-using firmware::test::log_without_timing;
-
-// Two runs of the same scenario (inline region: no thread timing involved) log the same
-// numbers to the last bit (17 significant digits).
-TEST(Scenario, InlineRunsAreDeterministic) {
-  std::string paths[2] = {temp_path("test_scenario_det_a.csv"),
-                          temp_path("test_scenario_det_b.csv")};
-  for (const std::string& p : paths) {
-    firmware::LoopConfig c = hand_force_config(p);
-    c.duration_cap_s = 6.5;  // through the approach, the guarded descent, the touch (5.8 s)
-    c.log_digits = 17;
-    firmware::test::LoopUnderTest loop;
-    ASSERT_EQ(loop.run(c), LoopStatus::kDone);
-  }
-  const std::vector<std::string> a = log_without_timing(paths[0]);
-  const std::vector<std::string> b = log_without_timing(paths[1]);
-  ASSERT_EQ(a.size(), 1u + 1300u);  // header + 6.5 s of 5 ms ticks
-  ASSERT_EQ(a.size(), b.size());
-  int differing = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) differing += a[i] == b[i] ? 0 : 1;
-  EXPECT_EQ(differing, 0);
-  // The timing columns were removed, nothing else (43 + 4 x 11 columns remain).
-  EXPECT_NE(a[0].find("rh_meas_fn_N"), std::string::npos);
-  EXPECT_EQ(a[0].find("_us,"), std::string::npos);
-  for (const std::string& p : paths) std::filesystem::remove(p);
-}
-
-// A drive fault mid-run (palm on the table): the loop stops with the fault reported, and the
-// robot holds its last command (true joint angles stay near it, the base does not fall).
-TEST(Scenario, HalFaultStopsTheLoopAndTheRobotHolds) {
-  firmware::test::LoopUnderTest loop;
-  firmware::LoopConfig c = hand_force_config("");
-  ASSERT_EQ(loop.configure(c), LoopStatus::kOk);
-  ASSERT_EQ(loop->activate(), LoopStatus::kOk);
-  // 7.8 s: the right hold runs from 7.3 to 8.3 s (after the guarded descent touches at 5.8 s).
-  for (int k = 0; k < 1560; ++k) ASSERT_EQ(loop->tick(), LoopStatus::kOk) << k;
-  ASSERT_EQ(firmware::current_phase(loop->scenario()), Phase::kRightHold);
-  const hal::Commands last = loop->commands();
-  hal::Fault f;
-  f.device = hal::Device::kJoint;
-  f.index = 3;
-  f.reason = hal::FaultReason::kDriveFault;
-  f.detail = 0x2310;
-  loop.sim_hal().inject_fault(f);
-  EXPECT_EQ(loop->tick(), LoopStatus::kHalFault);
-  EXPECT_EQ(loop->tick(), LoopStatus::kWrongState);  // stopped
-  const firmware::LoopSummary& s = loop->finish();
-  EXPECT_EQ(s.outcome, LoopStatus::kHalFault);
-  EXPECT_EQ(s.fault.device, hal::Device::kJoint);
-  EXPECT_EQ(s.fault.index, 3);
-  EXPECT_EQ(s.fault.reason, hal::FaultReason::kDriveFault);
-  EXPECT_EQ(s.fault.detail, 0x2310u);
-  EXPECT_EQ(loop.sim_hal().state(), hal::LifecycleState::kFault);
-  // The physics goes on (the HAL steps it in kFault) with the drives on the last command.
-  const sim::PhysicsWorld& w = loop.world();
-  const double base_z0 = w.base_pose().translation().z();
-  sim::SimRobotHal& h = loop.sim_hal();
-  for (int k = 0; k < 100; ++k)
-    EXPECT_EQ(h.wait_for_tick(h.now_ns() + 5'000'000), hal::HalStatus::kFault);
-  double worst = 0.0;
-  for (int j = 0; j < last.count; ++j)
-    worst = std::max(worst, std::abs(w.joint_position(h.world_joint(j)) -
-                                     last.position_rad[static_cast<std::size_t>(j)]));
-  std::printf("[fault] after 0.5 s of hold: max |q - q_cmd| %.4f rad, base z %.4f -> %.4f m\n",
-              worst, base_z0, w.base_pose().translation().z());
-  EXPECT_LT(worst, 0.05);  // the finite servo stiffness lets loaded joints sag a little
-  EXPECT_NEAR(w.base_pose().translation().z(), base_z0, 0.01);
 }
 
 }  // namespace
