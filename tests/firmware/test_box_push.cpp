@@ -5,6 +5,7 @@
 // forces summed by ODE; the CoM margin is recomputed here from the region the QP used. Also:
 // no allocation in any tick of a whole scenario, bit-identical logs of two worker-mode runs.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -28,8 +29,11 @@ namespace {
 using firmware::LoopStatus;
 using firmware::Phase;
 
+// The process id in the name: the logs are read back, and another process running the same
+// test at the same time (another build tree on the machine) must not write into them.
 std::string temp_path(const char* name) {
-  return (std::filesystem::temp_directory_path() / name).string();
+  return (std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_" + name))
+      .string();
 }
 
 // Bounds of the issue and ours (justified where they are ours).

@@ -4,6 +4,7 @@
 // contact force summed by ODE (ContactPair::kRobotTable), the palm's true pose, the joints'
 // true angles. Also: determinism of the log, and a HAL fault mid-run.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -27,8 +28,11 @@ namespace {
 using firmware::LoopStatus;
 using firmware::Phase;
 
+// The process id in the name: the logs are read back, and another process running the same
+// test at the same time (another build tree on the machine) must not write into them.
 std::string temp_path(const char* name) {
-  return (std::filesystem::temp_directory_path() / name).string();
+  return (std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_" + name))
+      .string();
 }
 
 firmware::LoopConfig hand_force_config(const std::string& log) {
@@ -219,8 +223,10 @@ TEST(Scenario, HandForceRegulationCompletesHalFaultHoldsAndRunsAreDeterministic)
   // The timing columns were removed, nothing else (43 + 4 x 11 columns remain).
   EXPECT_NE(a[0].find("rh_meas_fn_N"), std::string::npos);
   EXPECT_EQ(a[0].find("_us,"), std::string::npos);
-  std::filesystem::remove(log);
-  std::filesystem::remove(fault_log);
+  for (const std::string& p : {log, fault_log}) {
+    std::filesystem::remove(p);
+    std::filesystem::remove(firmware::snapshot_path_for(p));
+  }
 }
 
 // The simulator's saturated-P servo (sim::ServoConfig::stiffness_per_effort_per_rad, added
