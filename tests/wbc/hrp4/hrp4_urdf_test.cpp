@@ -361,9 +361,13 @@ TEST_F(Hrp4Urdf, BoxPushingContactsAreReachableWithinLimits) {
       if (e.norm() < 1e-10) break;
       Eigen::MatrixXd jac(12, n);
       for (int k = 0; k < n; ++k) {
-        JointMap qk = q;
-        qk[vars[k]] += 1e-7;
-        jac.col(k) = -(residual(qk) - e) / 1e-7;  // d(pose)/dq
+        // q itself nudged and restored (a copy of the map per column was most of the test's
+        // time under the sanitizers, whose allocator is slow): the same numbers.
+        double& qk = q[vars[k]];
+        const double saved = qk;
+        qk += 1e-7;
+        jac.col(k) = -(residual(q) - e) / 1e-7;  // d(pose)/dq
+        qk = saved;
       }
       Eigen::VectorXd pull(n);
       for (int k = 0; k < n; ++k) {
