@@ -4,6 +4,7 @@ add_library(balance
   src/problem.cpp
   src/lp_solver.cpp
   src/lp_basis.cpp
+  src/lp_simplex_step.cpp
   src/lp_dense_rows.cpp
   src/convex_hull3.cpp
   src/hull_predicates.cpp

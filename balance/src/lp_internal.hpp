@@ -70,7 +70,15 @@ double ftran_residual(const LpWorkspace& ws, int q, const double* alpha, double*
 // first and copies the other entries row-wise. Called once by lp_end().
 void build_dense_rows(LpWorkspace& ws);
 
-// The pricing and the ratio test (lp_solver.cpp).
+// The simplex step (lp_simplex_step.cpp).
+
+// Sets the basic costs of the phase the basis is in and returns true for phase 1 (see the
+// definition). expect_phase1: the phase of the last iteration.
+bool set_basic_costs(LpWorkspace& ws, bool expect_phase1);
+
+// One simplex iteration: duals, pricing, then pivot_entering.
+StepResult iterate(LpWorkspace& ws, const LpSettings& st, bool phase1, bool bland,
+                   int* degenerate_run);
 
 // Moves entering variable q in direction dir (+1 up, -1 down) with the ratio test and pivots
 // (or flips its bound). leave_row (optional) receives the pivot row, -1 for a bound flip.
