@@ -474,8 +474,27 @@ ControllerStatus build_qp(const Model& model, const ControllerSettings& settings
   out.qp_equalities = layout.me;
   out.qp_inequalities = mi;
   QpProblem& qp = data.qp;
-  if (layout.n > kQpMaxVariables || layout.me > kQpMaxEqualities || mi > kQpMaxInequalities ||
-      !qp.resize(layout.n, layout.me, mi, false))  // zeroes H, g, b_eq; not A_eq, C
+  if (layout.n > kQpMaxVariables || layout.me > kQpMaxEqualities || mi > kQpMaxInequalities)
+    return fail(ControllerStatus::kCapacityExceeded, model, data, in, true, out);
+  // H is block diagonal: the acceleration block, and per contact its edge weights' block (dense
+  // under a force-distribution task, diagonal otherwise: one block per weight).
+  int h_block_end[kQpMaxVariables];
+  int h_blocks = 0;
+  h_block_end[h_blocks++] = model.nv();
+  for (int c = 0; c < in.contacts.size(); ++c) {
+    bool dense = false;
+    for (int t = 0; t < in.force_tasks.size(); ++t) dense = dense || in.force_tasks[t].contact == c;
+    const int off = layout.lambda_offset[static_cast<std::size_t>(c)];
+    const int nl = in.contacts[c].points_m.size() * kEdgesPerPoint;
+    if (nl == 0) continue;
+    if (dense)
+      h_block_end[h_blocks++] = off + nl;
+    else
+      for (int j = 1; j <= nl; ++j) h_block_end[h_blocks++] = off + j;
+  }
+  // Zeroes H's blocks (the rest of H when it is not zero from the previous tick), g, b_eq; not
+  // A_eq, C.
+  if (!qp.resize_block_diagonal(layout.n, layout.me, mi, h_block_end, h_blocks, false))
     return fail(ControllerStatus::kCapacityExceeded, model, data, in, true, out);
   // A_eq and C: only the entries the rows below do not write are zeroed (the dynamics rows of
   // A_eq and the torque rows of C are written whole): the lambda columns of the contact-motion

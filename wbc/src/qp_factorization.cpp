@@ -55,11 +55,18 @@ QpStatus GiSolver::factorize() {
   int* lf = w_.l_first;
   int* ce = w_.h_col_end;
   const double* hd = p_.H.data();
+  // H is zero outside its declared diagonal blocks (QpProblem::h_block_end): only they are
+  // scanned.
+  const bool blocked = p_.h_blocks >= 1 && p_.h_blocks <= n && p_.h_block_end[p_.h_blocks - 1] == n;
+  int block = 0;
   for (int i = 0; i < n; ++i) lf[i] = i;
   for (int j = 0; j < n; ++j) {
     const double* col = hd + static_cast<std::ptrdiff_t>(j) * n;
+    if (blocked)
+      while (p_.h_block_end[block] <= j) ++block;
+    const int block_end = blocked ? p_.h_block_end[block] : n;
     int last = j;
-    for (int i = j + 1; i < n; ++i) {
+    for (int i = j + 1; i < block_end; ++i) {
       if (col[i] != 0.0) {
         last = i;
         if (lf[i] == i) lf[i] = j;

@@ -31,7 +31,8 @@ const char* to_string(QpStatus status) {
   return "unknown";
 }
 
-bool QpProblem::resize(int n_variables, int n_equalities, int n_inequalities, bool zero_rows) {
+bool QpProblem::size_members(int n_variables, int n_equalities, int n_inequalities,
+                             bool zero_rows) {
   if (n_variables < 0 || n_variables > kQpMaxVariables || n_equalities < 0 ||
       n_equalities > kQpMaxEqualities || n_inequalities < 0 ||
       n_inequalities > kQpMaxInequalities) {
@@ -40,7 +41,6 @@ bool QpProblem::resize(int n_variables, int n_equalities, int n_inequalities, bo
   n = n_variables;
   me = n_equalities;
   mi = n_inequalities;
-  H.setZero(n, n);
   g.setZero(n);
   if (zero_rows) {
     A_eq.setZero(me, n);
@@ -54,6 +54,41 @@ bool QpProblem::resize(int n_variables, int n_equalities, int n_inequalities, bo
   u.setConstant(mi, balance::kInfinity);
   x_lower.setConstant(n, -balance::kInfinity);
   x_upper.setConstant(n, balance::kInfinity);
+  return true;
+}
+
+bool QpProblem::resize(int n_variables, int n_equalities, int n_inequalities, bool zero_rows) {
+  if (!size_members(n_variables, n_equalities, n_inequalities, zero_rows)) return false;
+  H.setZero(n, n);
+  h_blocks = n > 0 ? 1 : 0;
+  h_block_end[0] = n;
+  off_blocks_zero_ = true;
+  return true;
+}
+
+bool QpProblem::resize_block_diagonal(int n_variables, int n_equalities, int n_inequalities,
+                                      const int* block_end, int blocks, bool zero_rows) {
+  if (blocks < 0 || blocks > kQpMaxVariables || (blocks == 0) != (n_variables == 0)) return false;
+  for (int b = 0; b < blocks; ++b) {
+    const int begin = b > 0 ? block_end[b - 1] : 0;
+    if (block_end[b] <= begin) return false;
+  }
+  if (blocks > 0 && block_end[blocks - 1] != n_variables) return false;
+  const int previous_n = n;
+  if (!size_members(n_variables, n_equalities, n_inequalities, zero_rows)) return false;
+  bool same = off_blocks_zero_ && previous_n == n && blocks == h_blocks && H.rows() == n;
+  for (int b = 0; b < blocks && same; ++b) same = block_end[b] == h_block_end[b];
+  h_blocks = blocks;
+  for (int b = 0; b < blocks; ++b) h_block_end[b] = block_end[b];
+  off_blocks_zero_ = true;
+  if (!same) {
+    H.setZero(n, n);
+    return true;
+  }
+  for (int b = 0; b < blocks; ++b) {
+    const int begin = b > 0 ? block_end[b - 1] : 0;
+    H.block(begin, begin, block_end[b] - begin, block_end[b] - begin).setZero();
+  }
   return true;
 }
 
@@ -420,6 +455,24 @@ bool any_nan(const double* p, int count) {
   return false;
 }
 
+// H inside its declared diagonal blocks (the solver reads nothing else of it); all of H when
+// the declaration does not describe this size.
+bool h_finite(const QpProblem& p) {
+  const int n = p.n;
+  if (p.h_blocks < 1 || p.h_blocks > n || p.h_block_end[p.h_blocks - 1] != n)
+    return all_finite(p.H.data(), n * n);
+  int begin = 0;
+  for (int b = 0; b < p.h_blocks; ++b) {
+    const int end = p.h_block_end[b];
+    if (end <= begin) return all_finite(p.H.data(), n * n);
+    for (int j = begin; j < end; ++j)
+      if (!all_finite(p.H.data() + static_cast<std::ptrdiff_t>(j) * n + begin, end - begin))
+        return false;
+    begin = end;
+  }
+  return true;
+}
+
 QpStatus validate(const QpProblem& p) {
   if (p.n < 1 || p.n > kQpMaxVariables || p.me < 0 || p.me > kQpMaxEqualities || p.mi < 0 ||
       p.mi > kQpMaxInequalities) {
@@ -431,10 +484,9 @@ QpStatus validate(const QpProblem& p) {
       p.l.size() != p.mi || p.u.size() != p.mi) {
     return QpStatus::kBadDimensions;
   }
-  if (!all_finite(p.H.data(), p.n * p.n) || !all_finite(p.g.data(), p.n) ||
-      !all_finite(p.A_eq.data(), p.me * p.n) || !all_finite(p.b_eq.data(), p.me) ||
-      !all_finite(p.C.data(), p.mi * p.n) || any_nan(p.l.data(), p.mi) ||
-      any_nan(p.u.data(), p.mi) || any_nan(p.x_lower.data(), p.n) ||
+  if (!h_finite(p) || !all_finite(p.g.data(), p.n) || !all_finite(p.A_eq.data(), p.me * p.n) ||
+      !all_finite(p.b_eq.data(), p.me) || !all_finite(p.C.data(), p.mi * p.n) ||
+      any_nan(p.l.data(), p.mi) || any_nan(p.u.data(), p.mi) || any_nan(p.x_lower.data(), p.n) ||
       any_nan(p.x_upper.data(), p.n)) {
     return QpStatus::kNanInput;
   }

@@ -57,11 +57,27 @@ struct QpProblem {
   QpMatrixIn C;
   QpVectorIn l, u;
   QpVector x_lower, x_upper;
+  // Block-diagonal structure of H: H is zero outside its diagonal blocks [0, h_block_end[0]),
+  // [h_block_end[0], h_block_end[1]), ... (h_blocks of them, the last ending at n). resize()
+  // declares one block (all of H); resize_block_diagonal() declares the caller's. The solver
+  // reads H only inside the blocks.
+  int h_blocks = 0;
+  int h_block_end[kQpMaxVariables] = {};
   // Sizes every member for (n, me, mi), zeroes H, g, A_eq, b_eq and C and sets the bounds to
   // +-inf. False above capacity. With zero_rows = false, A_eq and C are sized but not zeroed
   // (for a caller that writes every entry of them itself).
   [[nodiscard]] bool resize(int n_variables, int n_equalities, int n_inequalities,
                             bool zero_rows = true);
+  // As resize(), for an H that the caller fills only inside the diagonal blocks ending at
+  // block_end[0 .. blocks-1] (strictly increasing, the last = n_variables): those blocks are
+  // zeroed, and the rest of H too unless it still is zero from the previous call (same size,
+  // same blocks: nothing writes outside them). False above capacity or for a bad block list.
+  [[nodiscard]] bool resize_block_diagonal(int n_variables, int n_equalities, int n_inequalities,
+                                           const int* block_end, int blocks, bool zero_rows = true);
+
+ private:
+  bool size_members(int n_variables, int n_equalities, int n_inequalities, bool zero_rows);
+  bool off_blocks_zero_ = false;  // H is zero outside the declared blocks
 };
 
 struct QpSettings {
