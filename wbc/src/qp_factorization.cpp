@@ -76,7 +76,7 @@ QpStatus GiSolver::factorize() {
   }
   // Cholesky H = U^T U in dot-product form on the upper triangle of U = L^T (stored in w_.L):
   //   U_ij = (H_ij - U(:, i) . U(:, j)) / U_ii over the common envelope, contiguous column dots.
-  // H is read from its lower triangle.
+  // H is read from its lower triangle. Only the envelope of U is written (nothing reads the rest).
   w_.L.resize(n, n);
   double* U = w_.L.data();
   w_.inv_diag.resize(n);
@@ -84,7 +84,6 @@ QpStatus GiSolver::factorize() {
   for (int j = 0; j < n; ++j) {
     double* uj = U + static_cast<std::ptrdiff_t>(j) * n;
     const int fj = lf[j];
-    for (int i = 0; i < fj; ++i) uj[i] = 0.0;
     for (int i = fj; i < j; ++i) {
       const double* ui = U + static_cast<std::ptrdiff_t>(i) * n;
       const int lo = fj > lf[i] ? fj : lf[i];
@@ -97,7 +96,6 @@ QpStatus GiSolver::factorize() {
     }
     uj[j] = std::sqrt(pivot);
     inv_diag[j] = 1.0 / uj[j];
-    for (int i = j + 1; i < n; ++i) uj[i] = 0.0;
   }
   w_.R.resize(n, n);
   w_.J.resize(n, n);
@@ -106,26 +104,58 @@ QpStatus GiSolver::factorize() {
 }
 
 // J = L^-T = U^-1 (upper triangular), column j by back substitution U y = e_j. The nonzero
-// rows of y grow from j towards the first rows of the envelopes reached.
+// rows of y grow from j towards the first rows of the envelopes reached. Four consecutive
+// columns at a time: each step k updates the columns that reach it with the same column of U
+// (loaded once for the four when all four do); each column sees exactly the operations of its
+// own back substitution, in the same order.
 void GiSolver::invert_factor() {
   const double* U = w_.L.data();
   const double* inv_diag = w_.inv_diag.data();
   const int* lf = w_.l_first;
-  for (int j = 0; j < n_; ++j) {
-    double* y = jcol(j);
-    for (int i = 0; i < n_; ++i) y[i] = 0.0;
-    y[j] = 1.0;
-    int lo = j;
-    for (int k = j; k >= lo; --k) {
-      const double v = y[k] * inv_diag[k];
-      y[k] = v;
-      if (v == 0.0) continue;
-      const int f = lf[k];
-      if (k > f) axpy(-v, U + static_cast<std::ptrdiff_t>(k) * n_ + f, y + f, k - f);
-      if (f < lo) lo = f;
+  const int n = n_;
+  for (int j0 = 0; j0 < n; j0 += 4) {
+    const int m = n - j0 < 4 ? n - j0 : 4;
+    double* y[4] = {};
+    double a[4] = {};
+    int lo[4] = {};
+    bool active[4] = {};
+    for (int c = 0; c < m; ++c) {
+      y[c] = jcol(j0 + c);
+      for (int i = 0; i < n; ++i) y[c][i] = 0.0;
+      y[c][j0 + c] = 1.0;
+      lo[c] = j0 + c;
     }
-    w_.j_first[j] = lo;
-    w_.j_rows[j] = j + 1;
+    int lo_all = j0;
+    for (int k = j0 + m - 1; k >= lo_all; --k) {
+      const int f = lf[k];
+      int count = 0;
+      for (int c = 0; c < m; ++c) {
+        active[c] = false;
+        if (k > j0 + c || k < lo[c]) continue;
+        const double v = y[c][k] * inv_diag[k];
+        y[c][k] = v;
+        if (v == 0.0) continue;
+        active[c] = true;
+        a[c] = -v;
+        ++count;
+        if (f < lo[c]) lo[c] = f;
+      }
+      if (k > f) {
+        const double* uk = U + static_cast<std::ptrdiff_t>(k) * n + f;
+        if (count == 4) {
+          rank1_update4(a[0], y[0] + f, a[1], y[1] + f, a[2], y[2] + f, a[3], y[3] + f, uk, k - f);
+        } else {
+          for (int c = 0; c < m; ++c)
+            if (active[c]) axpy(a[c], uk, y[c] + f, k - f);
+        }
+      }
+      lo_all = lo[0];
+      for (int c = 1; c < m; ++c) lo_all = lo[c] < lo_all ? lo[c] : lo_all;
+    }
+    for (int c = 0; c < m; ++c) {
+      w_.j_first[j0 + c] = lo[c];
+      w_.j_rows[j0 + c] = j0 + c + 1;
+    }
   }
 }
 
@@ -277,27 +307,43 @@ void GiSolver::swap_columns(int a, int b) {
 // zero rows. The multiplier is set later (block_initial_set).
 void GiSolver::add_householder(QpActiveConstraint c, double d2sq) {
   double* d = w_.d.data();
+  // One pass: the largest entry of d2 and the support of d2 (ascending).
+  int* support = w_.support;
+  int count = 0;
   int p = q_;
   double best = std::fabs(d[q_]);
+  if (d[q_] != 0.0) support[count++] = q_;
   for (int j = q_ + 1; j < n_; ++j) {
-    if (std::fabs(d[j]) > best) {
-      best = std::fabs(d[j]);
+    const double v = d[j];
+    if (v == 0.0) continue;
+    support[count++] = j;
+    if (std::fabs(v) > best) {
+      best = std::fabs(v);
       p = j;
     }
   }
-  if (p != q_) swap_columns(q_, p);
+  if (p != q_) {
+    // After the swap, q is in the support (it holds the largest entry), and p is when the old
+    // entry q was nonzero: otherwise p leaves the list and q enters at its front.
+    if (d[q_] == 0.0) {
+      int k = count - 1;
+      for (; support[k] != p; --k) {
+      }
+      for (; k > 0; --k) support[k] = support[k - 1];
+      support[0] = q_;
+    }
+    swap_columns(q_, p);
+  }
   const double x1 = d[q_];
   const double norm = std::sqrt(d2sq);
   const double alpha = x1 > 0.0 ? -norm : norm;
   // P = I - tau v v^T, v = d2 - alpha e_q, tau = 2 / |v|^2 = 1 / (alpha (alpha - x1)).
   const double tau = 1.0 / (alpha * (alpha - x1));
-  d[q_] = x1 - alpha;  // d2 now holds v
-  // Support of v, and the rows its columns of J span.
-  int* support = w_.support;
-  int count = 0, lo = n_, hi = 0;
-  for (int j = q_; j < n_; ++j) {
-    if (d[j] == 0.0) continue;
-    support[count++] = j;
+  d[q_] = x1 - alpha;  // d2 now holds v (x1 - alpha != 0: alpha has the opposite sign)
+  // The rows the columns of J in the support of v span.
+  int lo = n_, hi = 0;
+  for (int k = 0; k < count; ++k) {
+    const int j = support[k];
     if (jfirst(j) < lo) lo = jfirst(j);
     if (jend(j) > hi) hi = jend(j);
   }
