@@ -26,6 +26,9 @@
 // statuses and results).
 #include <Eigen/Core>
 #include <cmath>
+#if defined(EIGEN_VECTORIZE_SSE2) && !defined(EIGEN_VECTORIZE_AVX)
+#include <emmintrin.h>
+#endif
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -52,8 +55,33 @@ using ConstMap = Eigen::Map<const Eigen::VectorXd>;
 using MutMap = Eigen::Map<Eigen::VectorXd>;
 
 // Vectorised kernels on raw column pieces (count > 0).
+// With SSE2 packets (2 doubles) and no wider ones, dot() sums in exactly the order of Eigen's
+// dot of two unaligned maps (Redux.h, LinearVectorizedTraversal: two packet accumulators over
+// blocks of 4, one more packet, the two lanes, then the odd last product), so the results are
+// Eigen's bit for bit, without the set-up Eigen pays per call (a third of the cost of the short
+// dots here). Elsewhere Eigen's dot.
 inline double dot(const double* a, const double* b, int count) {
+#if defined(EIGEN_VECTORIZE_SSE2) && !defined(EIGEN_VECTORIZE_AVX)
+  if (count < 2) return count == 1 ? a[0] * b[0] : 0.0;
+  const int end4 = count & ~3;
+  const int end2 = count & ~1;
+  __m128d p0 = _mm_mul_pd(_mm_loadu_pd(a), _mm_loadu_pd(b));
+  if (end2 > 2) {
+    __m128d p1 = _mm_mul_pd(_mm_loadu_pd(a + 2), _mm_loadu_pd(b + 2));
+    for (int i = 4; i < end4; i += 4) {
+      p0 = _mm_add_pd(p0, _mm_mul_pd(_mm_loadu_pd(a + i), _mm_loadu_pd(b + i)));
+      p1 = _mm_add_pd(p1, _mm_mul_pd(_mm_loadu_pd(a + i + 2), _mm_loadu_pd(b + i + 2)));
+    }
+    p0 = _mm_add_pd(p0, p1);
+    if (end2 > end4)
+      p0 = _mm_add_pd(p0, _mm_mul_pd(_mm_loadu_pd(a + end4), _mm_loadu_pd(b + end4)));
+  }
+  double res = _mm_cvtsd_f64(_mm_add_sd(p0, _mm_unpackhi_pd(p0, p0)));
+  if (end2 < count) res += a[end2] * b[end2];
+  return res;
+#else
   return ConstMap(a, count).dot(ConstMap(b, count));
+#endif
 }
 inline void axpy(double alpha, const double* x, double* y, int count) {
   MutMap(y, count) += alpha * ConstMap(x, count);
