@@ -26,8 +26,11 @@
 // statuses and results).
 #include <Eigen/Core>
 #include <cmath>
-#if defined(EIGEN_VECTORIZE_SSE2) && !defined(EIGEN_VECTORIZE_AVX)
+#ifdef EIGEN_VECTORIZE_SSE2
+#ifndef EIGEN_VECTORIZE_AVX
+#define WBC_QP_SSE2_DOT 1  // dot() below
 #include <emmintrin.h>
+#endif
 #endif
 #include <cstddef>
 #include <cstdint>
@@ -61,7 +64,7 @@ using MutMap = Eigen::Map<Eigen::VectorXd>;
 // Eigen's bit for bit, without the set-up Eigen pays per call (a third of the cost of the short
 // dots here). Elsewhere Eigen's dot.
 inline double dot(const double* a, const double* b, int count) {
-#if defined(EIGEN_VECTORIZE_SSE2) && !defined(EIGEN_VECTORIZE_AVX)
+#ifdef WBC_QP_SSE2_DOT
   if (count < 2) return count == 1 ? a[0] * b[0] : 0.0;
   const int end4 = count & ~3;
   const int end2 = count & ~1;
