@@ -587,6 +587,102 @@ TEST(QpSolverStructured, BlockStructuredMatchesPermutedAndKkt) {
       kProblems, worst.stationarity, worst.primal, worst_dx, double(total_active) / kProblems);
 }
 
+// H declared block diagonal (QpProblem::resize_block_diagonal, as the controller's build_qp
+// does): the same problem gives the same solution, bit for bit, as with H declared whole (the
+// envelope found inside the blocks is the one found in all of H); the solver reads nothing of
+// H outside the blocks (NaN written there changes nothing); resize keeps H zero outside the
+// blocks (zeroing only the blocks when the layout did not change, all of H when it did) and
+// rejects block lists that do not partition the variables.
+TEST(QpSolverStructured, DeclaredBlocksGiveTheSameSolutionAndAreAllThatIsRead) {
+  Fixture f;
+  auto declared = std::make_unique<QpProblem>();
+  auto ws_declared = std::make_unique<QpWorkspace>();
+  std::mt19937_64 rng(2468);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  int solved = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    BlockLayout layout;
+    layout.na = 4 + trial % 20;
+    const int blocks = 1 + trial % 4;
+    for (int b = 0; b < blocks; ++b)
+      layout.blocks.push_back(1 + static_cast<int>(uniform(rng) * 10));
+    make_block_qp(rng, layout, trial % 3, static_cast<int>(uniform(rng) * 0.5 * layout.na), blocks,
+                  static_cast<int>(uniform(rng) * 8), f.problem.get());
+    const QpProblem& p = *f.problem;
+    // Block list: the dense block, then each force block (a zero-weight block is diagonal:
+    // declared as one block per variable on odd trials, whole on even ones).
+    std::vector<int> ends{layout.na};
+    for (int b : layout.blocks) {
+      const int begin = ends.back();
+      bool diagonal = true;
+      for (int i = 0; i < b; ++i)
+        for (int j = 0; j < b; ++j)
+          diagonal = diagonal && (i == j || p.H(begin + i, begin + j) == 0.0);
+      if (diagonal && trial % 2 == 1)
+        for (int i = 1; i <= b; ++i) ends.push_back(begin + i);
+      else
+        ends.push_back(begin + b);
+    }
+    ASSERT_TRUE(declared->resize_block_diagonal(p.n, p.me, p.mi, ends.data(),
+                                                static_cast<int>(ends.size())));
+    // A new layout: all of H is zero.
+    ASSERT_EQ(declared->H.rows(), p.n);
+    EXPECT_EQ(declared->H.cwiseAbs().maxCoeff(), 0.0) << trial;
+    int begin = 0;
+    for (int e : ends) {
+      declared->H.block(begin, begin, e - begin, e - begin) =
+          p.H.block(begin, begin, e - begin, e - begin);
+      begin = e;
+    }
+    // The declared blocks hold all of H's nonzeros (make_block_qp's cross blocks are zero).
+    EXPECT_EQ((declared->H - p.H).cwiseAbs().maxCoeff(), 0.0) << trial;
+    declared->g = p.g;
+    declared->A_eq = p.A_eq;
+    declared->b_eq = p.b_eq;
+    declared->C = p.C;
+    declared->l = p.l;
+    declared->u = p.u;
+    declared->x_lower = p.x_lower;
+    declared->x_upper = p.x_upper;
+    const QpStatus whole = f.solve();
+    ASSERT_EQ(solve_qp(*declared, f.settings, *ws_declared), whole) << trial;
+    if (whole != QpStatus::kOptimal) continue;
+    ++solved;
+    EXPECT_EQ(ws_declared->x.head(p.n), f.ws->x.head(p.n)) << trial;
+    EXPECT_EQ(ws_declared->objective, f.ws->objective) << trial;
+    // NaN outside the blocks: not read.
+    if (ends.size() > 1) {
+      declared->H(0, p.n - 1) = nan;
+      declared->H(p.n - 1, 0) = nan;
+      ASSERT_EQ(solve_qp(*declared, f.settings, *ws_declared), QpStatus::kOptimal) << trial;
+      EXPECT_EQ(ws_declared->x.head(p.n), f.ws->x.head(p.n)) << trial;
+      declared->H(0, p.n - 1) = 0.0;
+      declared->H(p.n - 1, 0) = 0.0;
+    }
+    // The same layout again: the blocks are zeroed, the rest is still zero.
+    ASSERT_TRUE(declared->resize_block_diagonal(p.n, p.me, p.mi, ends.data(),
+                                                static_cast<int>(ends.size())));
+    EXPECT_EQ(declared->H.cwiseAbs().maxCoeff(), 0.0) << trial;
+  }
+  EXPECT_GT(solved, 150);
+  // A changed layout of the same size zeroes what the old blocks held outside the new ones.
+  const int two_blocks[] = {3, 6};
+  const int three_blocks[] = {2, 4, 6};
+  ASSERT_TRUE(declared->resize_block_diagonal(6, 0, 0, two_blocks, 2));
+  declared->H.setConstant(0.0);
+  declared->H.block(0, 0, 3, 3).setConstant(1.0);
+  ASSERT_TRUE(declared->resize_block_diagonal(6, 0, 0, three_blocks, 3));
+  EXPECT_EQ(declared->H.cwiseAbs().maxCoeff(), 0.0);
+  // Lists that do not partition [0, n): rejected.
+  const int not_increasing[] = {3, 3, 6};
+  const int short_of_n[] = {2, 4};
+  EXPECT_FALSE(declared->resize_block_diagonal(6, 0, 0, not_increasing, 3));
+  EXPECT_FALSE(declared->resize_block_diagonal(6, 0, 0, short_of_n, 2));
+  EXPECT_FALSE(declared->resize_block_diagonal(6, 0, 0, two_blocks, 0));
+  EXPECT_TRUE(declared->resize_block_diagonal(0, 0, 0, nullptr, 0));
+}
+
 TEST(QpSolverStructured, WarmStartWithManyConstraints) {
   Fixture f;
   f.settings.max_iterations = 5000;  // cold solves of these take a few hundred active-set changes
