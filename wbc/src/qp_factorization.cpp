@@ -204,6 +204,26 @@ void GiSolver::compute_d(QpActiveConstraint c, double* d) {
   }
 }
 
+// As compute_d, gathering the normal over [first, end) only (the same products: the dots
+// never read the normal outside its nonzero columns).
+void GiSolver::compute_d_in(QpActiveConstraint c, double* d, int first, int end) {
+  if (is_bound(c.kind)) {
+    compute_d(c, d);
+    return;
+  }
+  double* np = w_.s_scratch.data();
+  const bool eq = c.kind == QpConstraintKind::kEquality;
+  const double* src = eq ? p_.A_eq.data() + c.index : p_.C.data() + c.index;
+  const std::ptrdiff_t stride = eq ? p_.me : p_.mi;
+  const double sign = c.kind == QpConstraintKind::kUpper ? -1.0 : 1.0;
+  for (int i = first; i < end; ++i) np[i] = sign * src[i * stride];
+  for (int j = 0; j < n_; ++j) {
+    const int lo = jfirst(j) > first ? jfirst(j) : first;
+    const int hi = jend(j) < end ? jend(j) : end;
+    d[j] = hi > lo ? dot(jcol(j) + lo, np + lo, hi - lo) : 0.0;
+  }
+}
+
 // From d = J^T n: r = R^-1 d1, |d2|^2 and whether n depends on the working set. If not, the
 // columns q.. of J are rotated so that d2 = (h, 0, ..., 0) (a change of basis of the null
 // space, valid whether n is added next or not; it is the rotation an add needs anyway), and

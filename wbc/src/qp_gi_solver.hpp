@@ -145,9 +145,11 @@ class GiSolver {
   // qp_solver.cpp: constraint data.
   double rhs(QpActiveConstraint c) const;
   double dot_normal(QpActiveConstraint c, const double* v) const;
-  int support_width(QpActiveConstraint c) const;
+  int support_width(QpActiveConstraint c, int* first_column) const;
   void compute_d(QpActiveConstraint c, double* d);
   void compute_d(QpActiveConstraint c) { compute_d(c, w_.d.data()); }
+  // compute_d with the normal's nonzero columns known to lie in [first, end).
+  void compute_d_in(QpActiveConstraint c, double* d, int first, int end);
   bool prepare_step(QpActiveConstraint c, double* d2sq);
   void take_step(double t, double* u_plus);
   void add(QpActiveConstraint c, double multiplier);
@@ -160,7 +162,8 @@ class GiSolver {
   bool usable_warm(QpActiveConstraint c) const;
   bool block_initial_set(int warm_count);
   double initial_residual(QpActiveConstraint c) const;
-  bool add_wide_batch(const QpActiveConstraint* batch, int count, double* res);
+  bool add_wide_batch(const QpActiveConstraint* batch, const int* first, const int* width,
+                      int count, double* res);
   QpStatus sequential_initial_set(int warm_count);
   // qp_solver.cpp: the iterations.
   bool select_violated(QpActiveConstraint* c);

@@ -40,18 +40,22 @@ bool GiSolver::block_initial_set(int warm_count) {
     set_state(c, kPending);
     list[count++] = c;
   }
-  // Stable insertion sort by support width (deterministic order).
-  for (int i = 0; i < count; ++i) width[i] = support_width(list[i]);
+  // Stable insertion sort by support width (deterministic order), with each first column.
+  int* first = w_.initial_first;
+  for (int i = 0; i < count; ++i) width[i] = support_width(list[i], &first[i]);
   for (int i = 1; i < count; ++i) {
     const QpActiveConstraint c = list[i];
     const int key = width[i];
+    const int key_first = first[i];
     int k = i;
     for (; k > 0 && width[k - 1] > key; --k) {
       list[k] = list[k - 1];
       width[k] = width[k - 1];
+      first[k] = first[k - 1];
     }
     list[k] = c;
     width[k] = key;
+    first[k] = key_first;
   }
   // N^T x0 for all rows at once, column by column (vectorised).
   const double* x0 = w_.x.data();
@@ -74,12 +78,12 @@ bool GiSolver::block_initial_set(int warm_count) {
   for (int i = 0; i < count; ++i) {
     if (i >= wide_begin && count - i >= 2) {
       const int k = count - i < QpWorkspace::kWideBatch ? count - i : QpWorkspace::kWideBatch;
-      if (!add_wide_batch(list + i, k, res)) return false;
+      if (!add_wide_batch(list + i, first + i, width + i, k, res)) return false;
       i += k - 1;
       continue;
     }
     const QpActiveConstraint c = list[i];
-    compute_d(c);
+    compute_d_in(c, w_.d.data(), first[i], first[i] + width[i]);
     const double* d = w_.d.data();
     const double s1 = q_ > 0 ? ConstMap(d, q_).squaredNorm() : 0.0;
     const double s2 = q_ < n_ ? ConstMap(d + q_, n_ - q_).squaredNorm() : 0.0;
@@ -140,7 +144,8 @@ double GiSolver::initial_residual(QpActiveConstraint c) const {
 // remaining d only (O(n) each); then J <- J P_1 ... P_k = J - (J V T) V^T in one rank-k
 // product, instead of k rank-1 passes over the filled J. A dependent normal is skipped as in
 // the sequential pass; a dependent equality returns false.
-bool GiSolver::add_wide_batch(const QpActiveConstraint* batch, int count, double* res) {
+bool GiSolver::add_wide_batch(const QpActiveConstraint* batch, const int* first, const int* width,
+                              int count, double* res) {
   const int n = n_;
   const int q0 = q_;
   double* dd = w_.wide_d.data();
@@ -148,7 +153,8 @@ bool GiSolver::add_wide_batch(const QpActiveConstraint* batch, int count, double
   double* ww = w_.wide_w.data();
   const std::ptrdiff_t ld = kQpMaxVariables;  // leading dimension of the batch matrices
   auto& t = w_.wide_t;
-  for (int m = 0; m < count; ++m) compute_d(batch[m], dd + m * ld);
+  for (int m = 0; m < count; ++m)
+    compute_d_in(batch[m], dd + m * ld, first[m], first[m] + width[m]);
   const double tol = s_.dependency_tolerance;
   int r = 0;  // reflectors so far; reflector r acts on columns q0 + r ..
   unsigned flipped = 0;

@@ -128,9 +128,13 @@ double GiSolver::dot_normal(QpActiveConstraint c, const double* v) const {
   return 0.0;
 }
 
-// Columns from the first to the last nonzero of the normal of c (0 for a zero row).
-int GiSolver::support_width(QpActiveConstraint c) const {
-  if (is_bound(c.kind)) return 1;
+// Columns from the first to the last nonzero of the normal of c: the count (0 for a zero row),
+// and the first in *first (n for a zero row).
+int GiSolver::support_width(QpActiveConstraint c, int* first_column) const {
+  if (is_bound(c.kind)) {
+    *first_column = c.index;
+    return 1;
+  }
   const bool eq = c.kind == QpConstraintKind::kEquality;
   int first = n_, last = -1;
   for (int j = 0; j < n_; ++j) {
@@ -140,6 +144,7 @@ int GiSolver::support_width(QpActiveConstraint c) const {
       last = j;
     }
   }
+  *first_column = first;
   return last >= first ? last - first + 1 : 0;
 }
 

@@ -131,9 +131,10 @@ struct QpWorkspace {
   int h_col_end[kQpMaxVariables] = {};  // rows >= h_col_end[j] of column j of H are zero
   int support[kQpMaxVariables] = {};    // nonzero positions of a Householder vector
   // Initial working set (equalities + usable warm-start constraints) in processing order, and
-  // the support width of each normal (the sort key).
+  // the support width of each normal (the sort key) and its first column.
   QpActiveConstraint initial[2 * kQpMaxEqualities + kQpMaxVariables];
   int initial_width[2 * kQpMaxEqualities + kQpMaxVariables] = {};
+  int initial_first[2 * kQpMaxEqualities + kQpMaxVariables] = {};  // first nonzero column
   // The initial set's wide normals in batches (compact WY form of their reflectors):
   // d = J^T n of each, the reflector vectors V, W = J V T and the triangular factor T.
   static constexpr int kWideBatch = 16;
