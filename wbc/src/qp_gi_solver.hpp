@@ -26,6 +26,12 @@
 // statuses and results).
 #include <Eigen/Core>
 #include <cmath>
+#ifdef EIGEN_VECTORIZE_SSE2
+#ifndef EIGEN_VECTORIZE_AVX
+#define WBC_QP_SSE2_DOT 1  // dot() below
+#include <emmintrin.h>
+#endif
+#endif
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -52,8 +58,33 @@ using ConstMap = Eigen::Map<const Eigen::VectorXd>;
 using MutMap = Eigen::Map<Eigen::VectorXd>;
 
 // Vectorised kernels on raw column pieces (count > 0).
+// With SSE2 packets (2 doubles) and no wider ones, dot() sums in exactly the order of Eigen's
+// dot of two unaligned maps (Redux.h, LinearVectorizedTraversal: two packet accumulators over
+// blocks of 4, one more packet, the two lanes, then the odd last product), so the results are
+// Eigen's bit for bit, without the set-up Eigen pays per call (a third of the cost of the short
+// dots here). Elsewhere Eigen's dot.
 inline double dot(const double* a, const double* b, int count) {
+#ifdef WBC_QP_SSE2_DOT
+  if (count < 2) return count == 1 ? a[0] * b[0] : 0.0;
+  const int end4 = count & ~3;
+  const int end2 = count & ~1;
+  __m128d p0 = _mm_mul_pd(_mm_loadu_pd(a), _mm_loadu_pd(b));
+  if (end2 > 2) {
+    __m128d p1 = _mm_mul_pd(_mm_loadu_pd(a + 2), _mm_loadu_pd(b + 2));
+    for (int i = 4; i < end4; i += 4) {
+      p0 = _mm_add_pd(p0, _mm_mul_pd(_mm_loadu_pd(a + i), _mm_loadu_pd(b + i)));
+      p1 = _mm_add_pd(p1, _mm_mul_pd(_mm_loadu_pd(a + i + 2), _mm_loadu_pd(b + i + 2)));
+    }
+    p0 = _mm_add_pd(p0, p1);
+    if (end2 > end4)
+      p0 = _mm_add_pd(p0, _mm_mul_pd(_mm_loadu_pd(a + end4), _mm_loadu_pd(b + end4)));
+  }
+  double res = _mm_cvtsd_f64(_mm_add_sd(p0, _mm_unpackhi_pd(p0, p0)));
+  if (end2 < count) res += a[end2] * b[end2];
+  return res;
+#else
   return ConstMap(a, count).dot(ConstMap(b, count));
+#endif
 }
 inline void axpy(double alpha, const double* x, double* y, int count) {
   MutMap(y, count) += alpha * ConstMap(x, count);
@@ -114,9 +145,11 @@ class GiSolver {
   // qp_solver.cpp: constraint data.
   double rhs(QpActiveConstraint c) const;
   double dot_normal(QpActiveConstraint c, const double* v) const;
-  int support_width(QpActiveConstraint c) const;
+  int support_width(QpActiveConstraint c, int* first_column) const;
   void compute_d(QpActiveConstraint c, double* d);
   void compute_d(QpActiveConstraint c) { compute_d(c, w_.d.data()); }
+  // compute_d with the normal's nonzero columns known to lie in [first, end).
+  void compute_d_in(QpActiveConstraint c, double* d, int first, int end);
   bool prepare_step(QpActiveConstraint c, double* d2sq);
   void take_step(double t, double* u_plus);
   void add(QpActiveConstraint c, double multiplier);
@@ -129,7 +162,8 @@ class GiSolver {
   bool usable_warm(QpActiveConstraint c) const;
   bool block_initial_set(int warm_count);
   double initial_residual(QpActiveConstraint c) const;
-  bool add_wide_batch(const QpActiveConstraint* batch, int count, double* res);
+  bool add_wide_batch(const QpActiveConstraint* batch, const int* first, const int* width,
+                      int count, double* res);
   QpStatus sequential_initial_set(int warm_count);
   // qp_solver.cpp: the iterations.
   bool select_violated(QpActiveConstraint* c);

@@ -57,11 +57,27 @@ struct QpProblem {
   QpMatrixIn C;
   QpVectorIn l, u;
   QpVector x_lower, x_upper;
+  // Block-diagonal structure of H: H is zero outside its diagonal blocks [0, h_block_end[0]),
+  // [h_block_end[0], h_block_end[1]), ... (h_blocks of them, the last ending at n). resize()
+  // declares one block (all of H); resize_block_diagonal() declares the caller's. The solver
+  // reads H only inside the blocks.
+  int h_blocks = 0;
+  int h_block_end[kQpMaxVariables] = {};
   // Sizes every member for (n, me, mi), zeroes H, g, A_eq, b_eq and C and sets the bounds to
   // +-inf. False above capacity. With zero_rows = false, A_eq and C are sized but not zeroed
   // (for a caller that writes every entry of them itself).
   [[nodiscard]] bool resize(int n_variables, int n_equalities, int n_inequalities,
                             bool zero_rows = true);
+  // As resize(), for an H that the caller fills only inside the diagonal blocks ending at
+  // block_end[0 .. blocks-1] (strictly increasing, the last = n_variables): those blocks are
+  // zeroed, and the rest of H too unless it still is zero from the previous call (same size,
+  // same blocks: nothing writes outside them). False above capacity or for a bad block list.
+  [[nodiscard]] bool resize_block_diagonal(int n_variables, int n_equalities, int n_inequalities,
+                                           const int* block_end, int blocks, bool zero_rows = true);
+
+ private:
+  bool size_members(int n_variables, int n_equalities, int n_inequalities, bool zero_rows);
+  bool off_blocks_zero_ = false;  // H is zero outside the declared blocks
 };
 
 struct QpSettings {
@@ -115,9 +131,10 @@ struct QpWorkspace {
   int h_col_end[kQpMaxVariables] = {};  // rows >= h_col_end[j] of column j of H are zero
   int support[kQpMaxVariables] = {};    // nonzero positions of a Householder vector
   // Initial working set (equalities + usable warm-start constraints) in processing order, and
-  // the support width of each normal (the sort key).
+  // the support width of each normal (the sort key) and its first column.
   QpActiveConstraint initial[2 * kQpMaxEqualities + kQpMaxVariables];
   int initial_width[2 * kQpMaxEqualities + kQpMaxVariables] = {};
+  int initial_first[2 * kQpMaxEqualities + kQpMaxVariables] = {};  // first nonzero column
   // The initial set's wide normals in batches (compact WY form of their reflectors):
   // d = J^T n of each, the reflector vectors V, W = J V T and the triangular factor T.
   static constexpr int kWideBatch = 16;
