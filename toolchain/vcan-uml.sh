@@ -73,13 +73,18 @@ for m in can can-raw can-dev vcan; do   # in dependency order (modules.dep)
   [ -n "$f" ] || die "module $m not found in $MODROOT"
   mods="$mods $f"
 done
+for i in $IFACES; do
+  printf 'link add dev %s type vcan\nlink set dev %s mtu %s\nlink set dev %s up\n' "$i" "$i" "$MTU" "$i"
+done > "$WORK/ip.batch"
 {
   echo '#!/bin/sh'   # dash: busybox's sh would run its applets through /proc/self/exe (the host's, via hostfs, before /proc is mounted)
   echo 'export PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin'
   printf 'export HOME=%q LANG=C.UTF-8 CAN_IFACE=%q VCAN_IFACES=%q\n' "${HOME:-/root}" "${IFACES%% *}" "$IFACES"
   echo 'mount -t proc proc /proc; mount -t sysfs sys /sys'
   echo "for m in $mods; do busybox insmod \$m || { echo \"vcan-uml: insmod \$m failed\"; busybox poweroff -f; }; done"
-  echo "for i in $IFACES; do ip link add dev \$i type vcan && ip link set dev \$i mtu $MTU && ip link set dev \$i up || { echo \"vcan-uml: \$i failed\"; busybox poweroff -f; }; done"
+  # One `ip -batch` for every interface: each exec in the guest costs ~0.15 s (hostfs, UML).
+  printf 'ip -batch %q || { echo "vcan-uml: ip -batch (%s) failed"; busybox poweroff -f; }\n' \
+    "$WORK/ip.batch" "$IFACES"
   printf 'cd %q || busybox poweroff -f\n' "$PWD"
   printf '%q ' "$@"; echo '</dev/null'
   # The status reaches the host through hostfs; the host then ends the guest (UML's own halt /
@@ -93,8 +98,10 @@ log "booting $(basename "$MODROOT") (UML, hostfs root), interfaces: $IFACES, tim
 t0=$(date +%s%N)
 # con0 on our stdout: the command's output and the kernel's console messages (quiet). setsid:
 # the guest's host processes form one group, ended together.
+# pty.legacy_count=0: no BSD pseudo-terminals (the guest uses none); registering the default 256
+# cost 2.0 s of the boot (initcall_debug: pty_init), the boot to init 4.0 -> 1.8 s.
 setsid linux.uml mem="$MEM" root=/dev/root rootfstype=hostfs rootflags=/ rw init="$WORK/init" \
-  quiet loglevel=3 con=null con0=fd:0,fd:1 </dev/null &
+  quiet loglevel=3 pty.legacy_count=0 con=null con0=fd:0,fd:1 </dev/null &
 upid=$!
 deadline=$(( $(date +%s) + TIMEOUT ))
 while [ ! -s "$WORK/status" ] && kill -0 "$upid" 2>/dev/null && [ "$(date +%s)" -lt "$deadline" ]; do
