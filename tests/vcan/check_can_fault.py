@@ -5,7 +5,8 @@ Expected: the controller's summary reports the HAL fault with the given reason, 
 (and EMCY code), detected within 2 cycles of the injection, the drives stopped and held for the
 whole 0.5 s; the emulator (the simulator's ground truth) shows the robot still standing.
 --reason none: the injection must be tolerated (the run completes, no fault).
-usage: check_can_fault.py SUMMARY EMULATOR --reason R --bus B --node N [--detail 0xCODE]
+usage: check_can_fault.py SUMMARY EMULATOR --reason R --bus B --node N --inject-cycle C
+       [--detail 0xCODE]
 """
 import argparse
 import json
@@ -17,7 +18,7 @@ ap.add_argument("--reason", required=True)
 ap.add_argument("--bus", type=int, required=True)
 ap.add_argument("--node", type=int, required=True)
 ap.add_argument("--detail", type=lambda s: int(s, 16))
-ap.add_argument("--inject-cycle", type=int, default=300)
+ap.add_argument("--inject-cycle", type=int, required=True)
 a = ap.parse_args()
 s = json.load(open(a.summary))
 e = json.load(open(a.emulator))

@@ -12,16 +12,22 @@ shift 3
 rm -rf "$out"
 mkdir -p "$out"
 fails=0
-# name | emulator flags | expected: reason bus node [detail]   (cycle 300: 1.4 s after activation)
+# Every fault at CAN cycle $at (0.5 s; the controller ticks from cycle ~23, after the settle and
+# enable cycles: 0.4 s of control before the fault), the run --duration-s $duration_s: a detected
+# fault ends the run 0.5 s after it (the hold), the flood's run completes. (At cycle 300 with
+# 2.5 s, a case cost 200 cycles more, ~4 s in User-Mode Linux, and the flood 400.)
+at=100
+duration_s=1.5
+# name | emulator flags | expected: reason bus node [detail]
 cases=(
-  "drop|--drop 2:3@300|feedback lost|2|3"
-  "duplicate|--duplicate 2:3@300|duplicated frame|2|3"
-  "corrupt|--corrupt 1:5@300|corrupt frame|1|5"
-  "delay|--delay 0:2@300|feedback lost|0|2"
-  "kill|--kill 3:4@300|feedback lost|3|4"
-  "ft_drop|--drop 0:48@300|feedback lost|0|48"
-  "drive_fault|--drive-fault 2:6@300:2310|drive fault|2|6|0x2310"
-  "flood|--flood 3:40@300+20|none|-1|0"
+  "drop|--drop 2:3@$at|feedback lost|2|3"
+  "duplicate|--duplicate 2:3@$at|duplicated frame|2|3"
+  "corrupt|--corrupt 1:5@$at|corrupt frame|1|5"
+  "delay|--delay 0:2@$at|feedback lost|0|2"
+  "kill|--kill 3:4@$at|feedback lost|3|4"
+  "ft_drop|--drop 0:48@$at|feedback lost|0|48"
+  "drive_fault|--drive-fault 2:6@$at:2310|drive fault|2|6|0x2310"
+  "flood|--flood 3:40@$at+20|none|-1|0"
 )
 selected=("$@")
 run=0
@@ -38,13 +44,13 @@ for c in "${cases[@]}"; do
   for attempt in 1 2; do
     set +e
     VCAN_CANDUMP=0 EMULATOR_ARGS="$flags" bash "$src/scripts/vcan-scenario.sh" "$build" \
-      force-regulation "$out/$name" --duration-s 2.5 > "$out/$name.txt" 2>&1
+      force-regulation "$out/$name" --duration-s "$duration_s" > "$out/$name.txt" 2>&1
     set -e
     grep -q '^HAL (can backend) configure: ' "$out/$name.txt" || break
     [ "$attempt" = 2 ] || { echo "(configure failed, no result: once more)"; head -n 1 "$out/$name.txt"; }
   done
   tail -n 14 "$out/$name.txt"
-  args=(--reason "$reason" --bus "$bus" --node "$node")
+  args=(--reason "$reason" --bus "$bus" --node "$node" --inject-cycle "$at")
   [ -n "${detail:-}" ] && args+=(--detail "$detail")
   python3 "$src/tests/vcan/check_can_fault.py" "$out/$name/summary.json" \
     "$out/$name/emulator.json" "${args[@]}" || fails=$((fails + 1))
