@@ -71,9 +71,9 @@ void flush_all(bool insist) {
   }
 }
 
-// Moves what bus b holds into its receive queue (kRxCapacity at most).
-void receive(int b) {
-  const int64_t now = hc::monotonic_ns();
+// Moves what bus b holds into its receive queue (kRxCapacity at most), stamped `now` (one clock
+// read per wake-up for every bus: under User-Mode Linux a clock read is a system call).
+void receive(int b, int64_t now) {
   bool drained = false;
   while (!drained && g_rx[b].size() + hc::BatchIo::kMaxBatch <= g_rx[b].capacity()) {
     const int n =
@@ -198,9 +198,10 @@ int serve(const Options& o, const sim::PhysicsWorld& world, sim::canemu::BusQueu
       return 5;
     }
     bool done = false;
+    const int64_t now = hc::monotonic_ns();
     for (int b = 0; b < hc::kBusCount && !done; ++b) {
       if (!ready[b]) continue;
-      receive(b);
+      receive(b, now);
       hc::CanFrame f;
       while (g_rx[b].pop(f)) {
         g_emulator.on_frame(b, f, out);

@@ -73,15 +73,18 @@ timespec from_ns(int64_t ns) {
 }
 
 // ppoll over a set of descriptors with a deadline; EINTR resumes with the time left.
+// One clock read per call (the first ppoll takes the whole timeout): under User-Mode Linux,
+// which has no vDSO clock, each read is a system call (~150 us on a loaded host).
 CanStatus poll_until(pollfd* fds, int count, int64_t timeout_ns) {
   if (timeout_ns < 0) timeout_ns = 0;
   const int64_t deadline = monotonic_ns() + timeout_ns;
+  timespec left = from_ns(timeout_ns);
   for (;;) {
-    const timespec left = from_ns(deadline - monotonic_ns());
     const int r = ::ppoll(fds, static_cast<nfds_t>(count), &left, nullptr);
     if (r > 0) return CanStatus::kOk;
     if (r == 0) return CanStatus::kTimeout;
     if (errno != EINTR) return CanStatus::kIoError;
+    left = from_ns(deadline - monotonic_ns());
   }
 }
 
