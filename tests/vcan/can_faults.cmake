@@ -8,9 +8,9 @@ if(TARGET hrp4-controller AND TARGET hrp4-joint-emulator AND Python3_Interpreter
     list(GET _group 0 _name)
     list(GET _group 1 _cases)
     separate_arguments(_cases)
+    # run_can_faults.sh boots the guest (toolchain/vcan-uml.sh) for the runs, checks on the host.
     add_test(NAME vcan_controller_faults_${_name}
-      COMMAND bash ${PROJECT_SOURCE_DIR}/toolchain/vcan-uml.sh --ifaces "vcan0 vcan1 vcan2 vcan3"
-              --timeout 1500 -- bash ${CMAKE_CURRENT_SOURCE_DIR}/run_can_faults.sh
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_can_faults.sh
               ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/faults_${_name}
               ${_cases})
     # COST: seconds on an idle machine (measured 33.5 s of CPU per case in the guest).
