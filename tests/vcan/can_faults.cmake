@@ -13,9 +13,9 @@ if(TARGET hrp4-controller AND TARGET hrp4-joint-emulator AND Python3_Interpreter
       COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_can_faults.sh
               ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/faults_${_name}
               ${_cases})
-    # COST: seconds on an idle machine (measured 33.5 s of CPU per case in the guest).
+    # COST: seconds (measured 61-83 s of wall per test under load 6-10, 9 s of CPU per case).
     set_tests_properties(vcan_controller_faults_${_name} PROPERTIES LABELS vcan TIMEOUT 1800
-                         COST 150)
+                         COST 80)
   endforeach()
   balance_test_programs(vcan hrp4-controller hrp4-joint-emulator)
 endif()
