@@ -9,6 +9,19 @@
 namespace wbc::qp_detail {
 namespace {
 
+// Where the normal n of a general constraint c is stored (its row of A_eq or C, column-major:
+// entry i at src[i * stride]) and its sign (an upper bound's normal is the row negated).
+struct NormalSource {
+  const double* src;
+  std::ptrdiff_t stride;
+  double sign;
+};
+NormalSource normal_source(const QpProblem& p, QpActiveConstraint c) {
+  const bool eq = c.kind == QpConstraintKind::kEquality;
+  return {eq ? p.A_eq.data() + c.index : p.C.data() + c.index, eq ? p.me : p.mi,
+          c.kind == QpConstraintKind::kUpper ? -1.0 : 1.0};
+}
+
 // Givens rotation taking (a, b) to (h, 0), h = |(a, b)|, with cs = a / h and sn = b / h.
 // a * a + b * b underflows when |a| and |b| are both below ~1.5e-154 (h would come out as 0 or
 // a few-bit subnormal, and cs, sn as NaN or wrong), and overflows above ~1.3e154. Such entries
@@ -184,13 +197,10 @@ void GiSolver::compute_d(QpActiveConstraint c, double* d) {
     return;
   }
   double* np = w_.s_scratch.data();
-  const bool eq = c.kind == QpConstraintKind::kEquality;
-  const double* src = eq ? p_.A_eq.data() + c.index : p_.C.data() + c.index;
-  const std::ptrdiff_t stride = eq ? p_.me : p_.mi;
-  const double sign = c.kind == QpConstraintKind::kUpper ? -1.0 : 1.0;
+  const NormalSource ns = normal_source(p_, c);
   int first = n_, end = 0;
   for (int i = 0; i < n_; ++i) {
-    const double v = sign * src[i * stride];
+    const double v = ns.sign * ns.src[i * ns.stride];
     np[i] = v;
     if (v != 0.0) {
       if (first == n_) first = i;
@@ -212,11 +222,8 @@ void GiSolver::compute_d_in(QpActiveConstraint c, double* d, int first, int end)
     return;
   }
   double* np = w_.s_scratch.data();
-  const bool eq = c.kind == QpConstraintKind::kEquality;
-  const double* src = eq ? p_.A_eq.data() + c.index : p_.C.data() + c.index;
-  const std::ptrdiff_t stride = eq ? p_.me : p_.mi;
-  const double sign = c.kind == QpConstraintKind::kUpper ? -1.0 : 1.0;
-  for (int i = first; i < end; ++i) np[i] = sign * src[i * stride];
+  const NormalSource ns = normal_source(p_, c);
+  for (int i = first; i < end; ++i) np[i] = ns.sign * ns.src[i * ns.stride];
   for (int j = 0; j < n_; ++j) {
     const int lo = jfirst(j) > first ? jfirst(j) : first;
     const int hi = jend(j) < end ? jend(j) : end;
