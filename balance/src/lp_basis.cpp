@@ -9,6 +9,10 @@
 namespace balance::lp_detail {
 namespace {
 
+// Two doubles, GCC's vector extension (SSE2 on x86-64, NEON on aarch64), and a lane mask.
+using Double2 = double __attribute__((vector_size(16)));
+using Mask2 = long long __attribute__((vector_size(16)));
+
 double* binv_col(LpWorkspace& ws, int k) {
   return ws.binv + static_cast<std::size_t>(k) * static_cast<std::size_t>(ws.rows);
 }
@@ -64,7 +68,34 @@ void accumulate_row_products(const LpWorkspace& ws, const double* w, double* out
   // A dense row holds every entry of its row (zeros where a column has none: adding a zero
   // product changes no sum), the row-wise copy every entry of the others, both in column order.
   const std::size_t ns = static_cast<std::size_t>(n);
-  for (int d = 0; d < ws.dense_rows; ++d) {
+  int d = 0;
+  // Two rows at a time, one in each lane: each lane's sums run in column order, as below.
+  for (; d + 1 < ws.dense_rows; d += 2) {
+    const double* a0 = ws.dense_value + static_cast<std::size_t>(d) * ns;
+    const double* a1 = a0 + ns;
+    const int r0 = ws.dense_row[d], r1 = ws.dense_row[d + 1];
+    Double2 sum = {out[r0], out[r1]};
+    if (abs_out == nullptr) {
+      for (int j = 0; j < n; ++j) {
+        const Double2 aj = {a0[j], a1[j]}, wj = {w[j], w[j]};
+        sum += aj * wj;
+      }
+    } else {
+      const Mask2 magnitude = {0x7fffffffffffffffLL, 0x7fffffffffffffffLL};
+      Double2 abs_sum = {abs_out[r0], abs_out[r1]};
+      for (int j = 0; j < n; ++j) {
+        const Double2 aj = {a0[j], a1[j]}, wj = {w[j], w[j]};
+        const Double2 t = aj * wj;
+        sum += t;
+        abs_sum += reinterpret_cast<Double2>(reinterpret_cast<Mask2>(t) & magnitude);  // |t|
+      }
+      abs_out[r0] = abs_sum[0];
+      abs_out[r1] = abs_sum[1];
+    }
+    out[r0] = sum[0];
+    out[r1] = sum[1];
+  }
+  for (; d < ws.dense_rows; ++d) {
     const double* a = ws.dense_value + static_cast<std::size_t>(d) * ns;
     const int r = ws.dense_row[d];
     double sum = out[r];
@@ -194,6 +225,7 @@ void place_nonbasic(LpWorkspace& ws, int j) {
     ws.state[j] = VarState::kFree;
     ws.x[j] = 0.0;
   }
+  set_move_weights(ws, j);
 }
 
 void set_logical_basis(LpWorkspace& ws) {
@@ -211,6 +243,7 @@ void set_logical_basis(LpWorkspace& ws) {
     ws.basis[i] = j;
     ws.basis_position[j] = i;
     ws.state[j] = VarState::kBasic;
+    set_move_weights(ws, j);
   }
   // B = -I, so B^-1 = -I.
   const std::size_t mm = static_cast<std::size_t>(m) * static_cast<std::size_t>(m);

@@ -161,6 +161,7 @@ LpStatus lp_begin(LpWorkspace& ws, int rows, int cols, bool keep_basis) {
   ws.has_basis = keep;
   ws.needs_refactor = keep;
   ws.values_fresh = false;
+  ws.relaxed_fresh = false;
   for (int i = 0; i < rows; ++i) {
     ws.lower[cols + i] = -kLpInfinity;
     ws.upper[cols + i] = kLpInfinity;
@@ -196,6 +197,7 @@ LpStatus lp_add_column(LpWorkspace& ws, double lower, double upper, double cost,
 LpStatus lp_set_row_bounds(LpWorkspace& ws, int row, double lower, double upper) {
   if (row < 0 || row >= ws.rows || !bounds_ok(lower, upper)) return LpStatus::kInvalidInput;
   ws.values_fresh = false;
+  ws.relaxed_fresh = false;
   ws.lower[ws.cols + row] = lower;
   ws.upper[ws.cols + row] = upper;
   return LpStatus::kOk;
@@ -217,6 +219,7 @@ LpStatus lp_set_cost(LpWorkspace& ws, int col, double cost) {
 LpStatus lp_set_column_bounds(LpWorkspace& ws, int col, double lower, double upper) {
   if (col < 0 || col >= ws.cols || !bounds_ok(lower, upper)) return LpStatus::kInvalidInput;
   ws.values_fresh = false;
+  ws.relaxed_fresh = false;
   ws.lower[col] = lower;
   ws.upper[col] = upper;
   return LpStatus::kOk;
@@ -275,11 +278,16 @@ LpInfo lp_solve(LpWorkspace& ws, const LpSettings& st) {
     compute_basic_values(ws);
   }
 
-  for (int j = 0; j < n; ++j) set_move_weights(ws, j);
-  // The bounds relaxed by the primal tolerance (the feasibility test of the phase choice).
-  for (int j = 0; j < n; ++j) {
-    ws.lower_relaxed[j] = ws.lower[j] - feas_tol(st.primal_tolerance, ws.lower[j]);
-    ws.upper_relaxed[j] = ws.upper[j] + feas_tol(st.primal_tolerance, ws.upper[j]);
+  // The bounds relaxed by the primal tolerance (the feasibility test of the phase choice), unless
+  // neither the bounds nor the tolerance changed since they were last computed. (The pricing's
+  // move weights are kept with every state change: place_nonbasic, the logical basis, pivots.)
+  if (!ws.relaxed_fresh || ws.relaxed_tolerance != st.primal_tolerance) {
+    for (int j = 0; j < n; ++j) {
+      ws.lower_relaxed[j] = ws.lower[j] - feas_tol(st.primal_tolerance, ws.lower[j]);
+      ws.upper_relaxed[j] = ws.upper[j] + feas_tol(st.primal_tolerance, ws.upper[j]);
+    }
+    ws.relaxed_fresh = true;
+    ws.relaxed_tolerance = st.primal_tolerance;
   }
   int degenerate_run = 0;
   int numerical_retries = 0;

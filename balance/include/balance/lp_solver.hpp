@@ -106,8 +106,8 @@ struct LpWorkspace {
   int* nonzero = nullptr;           // max_rows: indices of the non-zeros of alpha
   int* work_perm_cols = nullptr;    // max_rows: refactorisation scratch
   double* col_scratch = nullptr;    // max_cols: the nonbasic values (compute_basic_values)
-  // Pricing (set from the states when a solve starts, kept by its pivots): the directions each
-  // variable may move in (1 or 0) and its score.
+  // Pricing (kept with every state change): the directions each variable may move in (1 or 0)
+  // and its score.
   double* may_increase = nullptr;  // max_cols + max_rows
   double* may_decrease = nullptr;  // max_cols + max_rows
   double* score = nullptr;         // max_cols + max_rows
@@ -121,6 +121,10 @@ struct LpWorkspace {
   // x is what compute_basic_values() gives for the current basis, inverse and bounds (cleared
   // by any pivot, refactorisation or bound change): a re-solve after a cost change skips it.
   bool values_fresh = false;
+  // lower_relaxed / upper_relaxed hold the current bounds relaxed by relaxed_tolerance (cleared
+  // by lp_begin and every bound change).
+  bool relaxed_fresh = false;
+  double relaxed_tolerance = 0.0;
   int pivots_since_refactor = 0;
   LpInfo last;
 };
