@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 
 namespace balance::detail {
 
@@ -200,11 +201,20 @@ RegionStatus intersect_halfspaces(const Halfspace3* planes, int count, const Eig
   if (cs != RegionStatus::kOk) return cs;
   if (radius <= 1e-7) return RegionStatus::kNoInterior;
   if (count > kMaxHullPoints) return RegionStatus::kCapacityExceeded;
+  // The dual points in a spread order: plane k + 1 is usually the next edge of the same
+  // cross-section, a neighbour of plane k on the hull, and inserting neighbours one after the
+  // other keeps re-assigning the pending points' conflicts (measured, 17-point exact region at
+  // 10 um: 7.2 M -> 0.8 M instructions of conflict assignment, 14.8 M -> 14.3 M in all). Steps
+  // of about 0.618 count (coprime to count) visit every plane once.
+  int* point_of = data.int_scratch;  // plane -> dual point
+  int stride = static_cast<int>(0.618 * count) | 1;
+  while (std::gcd(stride, count) != 1) stride += 2;
   Eigen::Vector3d* dual = data.dual_points;
-  for (int k = 0; k < count; ++k) {
+  for (int p = 0, k = 0; p < count; ++p, k = (k + stride) % count) {
+    point_of[k] = p;
     const double n = planes[k].normal.norm();
     const Eigen::Vector3d u = planes[k].normal / n;
-    dual[k] = u / (planes[k].offset / n - u.dot(x0));
+    dual[p] = u / (planes[k].offset / n - u.dot(x0));
   }
   ConvexHull3& hull = data.cut;
   hull_reset(hull);
@@ -224,7 +234,8 @@ RegionStatus intersect_halfspaces(const Halfspace3* planes, int count, const Eig
   out.face_start.clear();
   out.face_indices.clear();
   (void)out.face_start.push_back(0);
-  for (int p = 0; p < hull.point_count; ++p) {
+  for (int k = 0; k < hull.point_count; ++k) {  // in plane order
+    const int p = point_of[k];
     const int f0 = hull.vertex_face[p];
     if (f0 < 0) continue;
     const int loop_begin = out.face_indices.size();
@@ -250,9 +261,9 @@ RegionStatus intersect_halfspaces(const Halfspace3* planes, int count, const Eig
       continue;
     }
     Halfspace3 h;
-    const double n = planes[p].normal.norm();
-    h.normal = planes[p].normal / n;
-    h.offset = planes[p].offset / n + h.normal.dot(shift);
+    const double n = planes[k].normal.norm();
+    h.normal = planes[k].normal / n;
+    h.offset = planes[k].offset / n + h.normal.dot(shift);
     if (!out.halfspaces.push_back(h) || !out.face_start.push_back(out.face_indices.size()))
       return RegionStatus::kCapacityExceeded;
   }
