@@ -19,14 +19,64 @@ double* binv_col(LpWorkspace& ws, int k) {
 
 }  // namespace
 
-// alpha = B^-1 a_j.
-void ftran(LpWorkspace& ws, int j, double* out) {
+namespace {
+
+// out_i (= 0.0 if Init) += a_k B^-1[i][r_k] for K entries (r_k, a_k) of a column, in order:
+// one load and store of out per K products.
+template <bool Init, int K>
+void ftran_pass(const LpWorkspace& ws, const int* row, const double* a, double* out) {
   const int m = ws.rows;
-  for (int i = 0; i < m; ++i) out[i] = 0.0;
-  for_column(ws, j, [&](int r, double a) {
-    const double* col = binv_col(ws, r);
-    for (int i = 0; i < m; ++i) out[i] += a * col[i];
-  });
+  const double* col[K];
+  for (int k = 0; k < K; ++k)
+    col[k] = ws.binv + static_cast<std::size_t>(row[k]) * static_cast<std::size_t>(m);
+  for (int i = 0; i < m; ++i) {
+    double o = Init ? 0.0 : out[i];
+    for (int k = 0; k < K; ++k) o = o + a[k] * col[k][i];
+    out[i] = o;
+  }
+}
+
+// out = sum_k a_k B^-1[.][r_k] over count entries, added in order from 0.0 (0 entries: zeros).
+void binv_combination(const LpWorkspace& ws, const int* row, const double* a, int count,
+                      double* out) {
+  if (count == 0) {
+    for (int i = 0; i < ws.rows; ++i) out[i] = 0.0;
+    return;
+  }
+  int k = 0;
+  bool first = true;
+  for (; k + 3 < count; k += 4, first = false) {
+    if (first)
+      ftran_pass<true, 4>(ws, row + k, a + k, out);
+    else
+      ftran_pass<false, 4>(ws, row + k, a + k, out);
+  }
+  for (; k + 1 < count; k += 2, first = false) {
+    if (first)
+      ftran_pass<true, 2>(ws, row + k, a + k, out);
+    else
+      ftran_pass<false, 2>(ws, row + k, a + k, out);
+  }
+  for (; k < count; ++k, first = false) {
+    if (first)
+      ftran_pass<true, 1>(ws, row + k, a + k, out);
+    else
+      ftran_pass<false, 1>(ws, row + k, a + k, out);
+  }
+}
+
+}  // namespace
+
+// alpha = B^-1 a_j, summed over the column's entries in order (as entry by entry from 0.0).
+void ftran(LpWorkspace& ws, int j, double* out) {
+  if (j >= ws.cols) {
+    const int r = j - ws.cols;
+    const double a = -1.0;
+    binv_combination(ws, &r, &a, 1, out);
+    return;
+  }
+  const int begin = ws.col_start[j];
+  binv_combination(ws, ws.row_index + begin, ws.value + begin, ws.col_start[j + 1] - begin, out);
 }
 
 // y = B^-T c_B.
@@ -161,13 +211,16 @@ void basic_values(LpWorkspace& ws, double* abs_nx) {
       if (xj != 0.0) ws.scratch[i] += -1.0 * xj;
     }
   }
-  for (int i = 0; i < m; ++i) ws.alpha[i] = 0.0;
+  // alpha = -B^-1 scratch over the non-zeros of scratch (0.0 - t is 0.0 + -t, bit for bit).
+  int* rows = ws.nonzero;
+  double* negated = ws.work_lu;  // refactorisation scratch, free here
+  int count = 0;
   for (int k = 0; k < m; ++k) {
-    const double sk = ws.scratch[k];
-    if (sk == 0.0) continue;
-    const double* col = binv_col(ws, k);
-    for (int i = 0; i < m; ++i) ws.alpha[i] -= sk * col[i];
+    if (ws.scratch[k] == 0.0) continue;
+    rows[count] = k;
+    negated[count++] = -ws.scratch[k];
   }
+  binv_combination(ws, rows, negated, count, ws.alpha);
   for (int i = 0; i < m; ++i) ws.x[ws.basis[i]] = ws.alpha[i];
   ws.values_fresh = true;
 }
