@@ -94,6 +94,54 @@ void compute_duals(LpWorkspace& ws) {
   }
 }
 
+namespace {
+
+// out[r] (and abs_out[r], if not null) += sum_j a_rj w_j (|a_rj w_j|) for the 2 P dense rows
+// d, d + 1, ...: rows d + 2p and d + 2p + 1 in the two lanes of sum p, in column order.
+template <int P>
+void dense_row_sums(const LpWorkspace& ws, int d, const double* w, double* out, double* abs_out) {
+  const int n = ws.cols;
+  const std::size_t ns = static_cast<std::size_t>(n);
+  const double* a[2 * P];
+  int r[2 * P];
+  Double2 sum[P], abs_sum[P];
+  for (int k = 0; k < 2 * P; ++k) {
+    a[k] = ws.dense_value + static_cast<std::size_t>(d + k) * ns;
+    r[k] = ws.dense_row[d + k];
+  }
+  for (int p = 0; p < P; ++p) {
+    sum[p] = Double2{out[r[2 * p]], out[r[2 * p + 1]]};
+    abs_sum[p] =
+        abs_out != nullptr ? Double2{abs_out[r[2 * p]], abs_out[r[2 * p + 1]]} : Double2{0.0, 0.0};
+  }
+  if (abs_out == nullptr) {
+    for (int j = 0; j < n; ++j) {
+      const Double2 wj = {w[j], w[j]};
+      for (int p = 0; p < P; ++p) sum[p] += Double2{a[2 * p][j], a[2 * p + 1][j]} * wj;
+    }
+  } else {
+    const Mask2 magnitude = {0x7fffffffffffffffLL, 0x7fffffffffffffffLL};
+    for (int j = 0; j < n; ++j) {
+      const Double2 wj = {w[j], w[j]};
+      for (int p = 0; p < P; ++p) {
+        const Double2 t = Double2{a[2 * p][j], a[2 * p + 1][j]} * wj;
+        sum[p] += t;
+        abs_sum[p] += reinterpret_cast<Double2>(reinterpret_cast<Mask2>(t) & magnitude);  // |t|
+      }
+    }
+    for (int p = 0; p < P; ++p) {
+      abs_out[r[2 * p]] = abs_sum[p][0];
+      abs_out[r[2 * p + 1]] = abs_sum[p][1];
+    }
+  }
+  for (int p = 0; p < P; ++p) {
+    out[r[2 * p]] = sum[p][0];
+    out[r[2 * p + 1]] = sum[p][1];
+  }
+}
+
+}  // namespace
+
 void accumulate_row_products(const LpWorkspace& ws, const double* w, double* out, double* abs_out) {
   const int n = ws.cols;
   // Column-wise over the non-zeros of w when they are few (most nonbasics at a zero bound),
@@ -119,32 +167,10 @@ void accumulate_row_products(const LpWorkspace& ws, const double* w, double* out
   // product changes no sum), the row-wise copy every entry of the others, both in column order.
   const std::size_t ns = static_cast<std::size_t>(n);
   int d = 0;
-  // Two rows at a time, one in each lane: each lane's sums run in column order, as below.
-  for (; d + 1 < ws.dense_rows; d += 2) {
-    const double* a0 = ws.dense_value + static_cast<std::size_t>(d) * ns;
-    const double* a1 = a0 + ns;
-    const int r0 = ws.dense_row[d], r1 = ws.dense_row[d + 1];
-    Double2 sum = {out[r0], out[r1]};
-    if (abs_out == nullptr) {
-      for (int j = 0; j < n; ++j) {
-        const Double2 aj = {a0[j], a1[j]}, wj = {w[j], w[j]};
-        sum += aj * wj;
-      }
-    } else {
-      const Mask2 magnitude = {0x7fffffffffffffffLL, 0x7fffffffffffffffLL};
-      Double2 abs_sum = {abs_out[r0], abs_out[r1]};
-      for (int j = 0; j < n; ++j) {
-        const Double2 aj = {a0[j], a1[j]}, wj = {w[j], w[j]};
-        const Double2 t = aj * wj;
-        sum += t;
-        abs_sum += reinterpret_cast<Double2>(reinterpret_cast<Mask2>(t) & magnitude);  // |t|
-      }
-      abs_out[r0] = abs_sum[0];
-      abs_out[r1] = abs_sum[1];
-    }
-    out[r0] = sum[0];
-    out[r1] = sum[1];
-  }
+  // Two rows at a time, one in each lane, and up to three such pairs per pass over the columns
+  // (independent sums): each lane's sums run in column order, as below.
+  for (; d + 5 < ws.dense_rows; d += 6) dense_row_sums<3>(ws, d, w, out, abs_out);
+  for (; d + 1 < ws.dense_rows; d += 2) dense_row_sums<1>(ws, d, w, out, abs_out);
   for (; d < ws.dense_rows; ++d) {
     const double* a = ws.dense_value + static_cast<std::size_t>(d) * ns;
     const int r = ws.dense_row[d];
