@@ -204,8 +204,8 @@ RegionStatus intersect_halfspaces(const Halfspace3* planes, int count, const Eig
   // The dual points in a spread order: plane k + 1 is usually the next edge of the same
   // cross-section, a neighbour of plane k on the hull, and inserting neighbours one after the
   // other keeps re-assigning the pending points' conflicts (measured, 17-point exact region at
-  // 10 um: 7.2 M -> 0.8 M instructions of conflict assignment, 14.8 M -> 14.3 M in all). Steps
-  // of about 0.618 count (coprime to count) visit every plane once.
+  // 10 um: 1.44 M -> 0.61 M instructions of conflict assignment, 14.83 M -> 13.55 M in all).
+  // Steps of about 0.618 count (coprime to count) visit every plane once.
   int* point_of = data.int_scratch;  // plane -> dual point
   int stride = static_cast<int>(0.618 * count) | 1;
   while (std::gcd(stride, count) != 1) stride += 2;
