@@ -9,20 +9,74 @@
 namespace balance::lp_detail {
 namespace {
 
+// Two doubles, GCC's vector extension (SSE2 on x86-64, NEON on aarch64), and a lane mask.
+using Double2 = double __attribute__((vector_size(16)));
+using Mask2 = long long __attribute__((vector_size(16)));
+
 double* binv_col(LpWorkspace& ws, int k) {
   return ws.binv + static_cast<std::size_t>(k) * static_cast<std::size_t>(ws.rows);
 }
 
 }  // namespace
 
-// alpha = B^-1 a_j.
-void ftran(LpWorkspace& ws, int j, double* out) {
+namespace {
+
+// out_i (= 0.0 if Init) += a_k B^-1[i][r_k] for K entries (r_k, a_k) of a column, in order:
+// one load and store of out per K products.
+template <bool Init, int K>
+void ftran_pass(const LpWorkspace& ws, const int* row, const double* a, double* out) {
   const int m = ws.rows;
-  for (int i = 0; i < m; ++i) out[i] = 0.0;
-  for_column(ws, j, [&](int r, double a) {
-    const double* col = binv_col(ws, r);
-    for (int i = 0; i < m; ++i) out[i] += a * col[i];
-  });
+  const double* col[K];
+  for (int k = 0; k < K; ++k)
+    col[k] = ws.binv + static_cast<std::size_t>(row[k]) * static_cast<std::size_t>(m);
+  for (int i = 0; i < m; ++i) {
+    double o = Init ? 0.0 : out[i];
+    for (int k = 0; k < K; ++k) o = o + a[k] * col[k][i];
+    out[i] = o;
+  }
+}
+
+// out = sum_k a_k B^-1[.][r_k] over count entries, added in order from 0.0 (0 entries: zeros).
+void binv_combination(const LpWorkspace& ws, const int* row, const double* a, int count,
+                      double* out) {
+  if (count == 0) {
+    for (int i = 0; i < ws.rows; ++i) out[i] = 0.0;
+    return;
+  }
+  int k = 0;
+  bool first = true;
+  for (; k + 3 < count; k += 4, first = false) {
+    if (first)
+      ftran_pass<true, 4>(ws, row + k, a + k, out);
+    else
+      ftran_pass<false, 4>(ws, row + k, a + k, out);
+  }
+  for (; k + 1 < count; k += 2, first = false) {
+    if (first)
+      ftran_pass<true, 2>(ws, row + k, a + k, out);
+    else
+      ftran_pass<false, 2>(ws, row + k, a + k, out);
+  }
+  for (; k < count; ++k, first = false) {
+    if (first)
+      ftran_pass<true, 1>(ws, row + k, a + k, out);
+    else
+      ftran_pass<false, 1>(ws, row + k, a + k, out);
+  }
+}
+
+}  // namespace
+
+// alpha = B^-1 a_j, summed over the column's entries in order (as entry by entry from 0.0).
+void ftran(LpWorkspace& ws, int j, double* out) {
+  if (j >= ws.cols) {
+    const int r = j - ws.cols;
+    const double a = -1.0;
+    binv_combination(ws, &r, &a, 1, out);
+    return;
+  }
+  const int begin = ws.col_start[j];
+  binv_combination(ws, ws.row_index + begin, ws.value + begin, ws.col_start[j + 1] - begin, out);
 }
 
 // y = B^-T c_B.
@@ -39,6 +93,54 @@ void compute_duals(LpWorkspace& ws) {
     for (int k = 0; k < m; ++k) ws.dual[k] += ci * row[static_cast<std::size_t>(k) * ms];
   }
 }
+
+namespace {
+
+// out[r] (and abs_out[r], if not null) += sum_j a_rj w_j (|a_rj w_j|) for the 2 P dense rows
+// d, d + 1, ...: rows d + 2p and d + 2p + 1 in the two lanes of sum p, in column order.
+template <int P>
+void dense_row_sums(const LpWorkspace& ws, int d, const double* w, double* out, double* abs_out) {
+  const int n = ws.cols;
+  const std::size_t ns = static_cast<std::size_t>(n);
+  const double* a[2 * P];
+  int r[2 * P];
+  Double2 sum[P], abs_sum[P];
+  for (int k = 0; k < 2 * P; ++k) {
+    a[k] = ws.dense_value + static_cast<std::size_t>(d + k) * ns;
+    r[k] = ws.dense_row[d + k];
+  }
+  for (int p = 0; p < P; ++p) {
+    sum[p] = Double2{out[r[2 * p]], out[r[2 * p + 1]]};
+    abs_sum[p] =
+        abs_out != nullptr ? Double2{abs_out[r[2 * p]], abs_out[r[2 * p + 1]]} : Double2{0.0, 0.0};
+  }
+  if (abs_out == nullptr) {
+    for (int j = 0; j < n; ++j) {
+      const Double2 wj = {w[j], w[j]};
+      for (int p = 0; p < P; ++p) sum[p] += Double2{a[2 * p][j], a[2 * p + 1][j]} * wj;
+    }
+  } else {
+    const Mask2 magnitude = {0x7fffffffffffffffLL, 0x7fffffffffffffffLL};
+    for (int j = 0; j < n; ++j) {
+      const Double2 wj = {w[j], w[j]};
+      for (int p = 0; p < P; ++p) {
+        const Double2 t = Double2{a[2 * p][j], a[2 * p + 1][j]} * wj;
+        sum[p] += t;
+        abs_sum[p] += reinterpret_cast<Double2>(reinterpret_cast<Mask2>(t) & magnitude);  // |t|
+      }
+    }
+    for (int p = 0; p < P; ++p) {
+      abs_out[r[2 * p]] = abs_sum[p][0];
+      abs_out[r[2 * p + 1]] = abs_sum[p][1];
+    }
+  }
+  for (int p = 0; p < P; ++p) {
+    out[r[2 * p]] = sum[p][0];
+    out[r[2 * p + 1]] = sum[p][1];
+  }
+}
+
+}  // namespace
 
 void accumulate_row_products(const LpWorkspace& ws, const double* w, double* out, double* abs_out) {
   const int n = ws.cols;
@@ -64,7 +166,12 @@ void accumulate_row_products(const LpWorkspace& ws, const double* w, double* out
   // A dense row holds every entry of its row (zeros where a column has none: adding a zero
   // product changes no sum), the row-wise copy every entry of the others, both in column order.
   const std::size_t ns = static_cast<std::size_t>(n);
-  for (int d = 0; d < ws.dense_rows; ++d) {
+  int d = 0;
+  // Two rows at a time, one in each lane, and up to three such pairs per pass over the columns
+  // (independent sums): each lane's sums run in column order, as below.
+  for (; d + 5 < ws.dense_rows; d += 6) dense_row_sums<3>(ws, d, w, out, abs_out);
+  for (; d + 1 < ws.dense_rows; d += 2) dense_row_sums<1>(ws, d, w, out, abs_out);
+  for (; d < ws.dense_rows; ++d) {
     const double* a = ws.dense_value + static_cast<std::size_t>(d) * ns;
     const int r = ws.dense_row[d];
     double sum = out[r];
@@ -130,13 +237,16 @@ void basic_values(LpWorkspace& ws, double* abs_nx) {
       if (xj != 0.0) ws.scratch[i] += -1.0 * xj;
     }
   }
-  for (int i = 0; i < m; ++i) ws.alpha[i] = 0.0;
+  // alpha = -B^-1 scratch over the non-zeros of scratch (0.0 - t is 0.0 + -t, bit for bit).
+  int* rows = ws.nonzero;
+  double* negated = ws.work_lu;  // refactorisation scratch, free here
+  int count = 0;
   for (int k = 0; k < m; ++k) {
-    const double sk = ws.scratch[k];
-    if (sk == 0.0) continue;
-    const double* col = binv_col(ws, k);
-    for (int i = 0; i < m; ++i) ws.alpha[i] -= sk * col[i];
+    if (ws.scratch[k] == 0.0) continue;
+    rows[count] = k;
+    negated[count++] = -ws.scratch[k];
   }
+  binv_combination(ws, rows, negated, count, ws.alpha);
   for (int i = 0; i < m; ++i) ws.x[ws.basis[i]] = ws.alpha[i];
   ws.values_fresh = true;
 }
@@ -194,6 +304,7 @@ void place_nonbasic(LpWorkspace& ws, int j) {
     ws.state[j] = VarState::kFree;
     ws.x[j] = 0.0;
   }
+  set_move_weights(ws, j);
 }
 
 void set_logical_basis(LpWorkspace& ws) {
@@ -211,6 +322,7 @@ void set_logical_basis(LpWorkspace& ws) {
     ws.basis[i] = j;
     ws.basis_position[j] = i;
     ws.state[j] = VarState::kBasic;
+    set_move_weights(ws, j);
   }
   // B = -I, so B^-1 = -I.
   const std::size_t mm = static_cast<std::size_t>(m) * static_cast<std::size_t>(m);
