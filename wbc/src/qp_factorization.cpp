@@ -256,22 +256,7 @@ bool GiSolver::prepare_step(QpActiveConstraint c, double* d2sq) {
     for (int i = 0; i < n_; ++i) z[i] = 0.0;
     return false;
   }
-  for (int j = n_ - 1; j > q_; --j) {
-    const double b = d[j];
-    if (b == 0.0) continue;
-    const Rotation rot = rotation_by_inverse(d[j - 1], b);
-    const double cs = rot.cs, sn = rot.sn;
-    d[j - 1] = rot.h;
-    d[j] = 0.0;
-    merge_rows(j - 1, j);
-    double* ja = jcol(j - 1);
-    double* jb = jcol(j);
-    for (int i = jfirst(j), end = jend(j); i < end; ++i) {
-      const double va = ja[i], vb = jb[i];
-      ja[i] = cs * va + sn * vb;
-      jb[i] = cs * vb - sn * va;
-    }
-  }
+  rotate_trailing();
   const double h = d[q_];
   const double* jq = jcol(q_);
   const int lo = jfirst(q_), end = jend(q_);
@@ -279,6 +264,80 @@ bool GiSolver::prepare_step(QpActiveConstraint c, double* d2sq) {
   for (int i = lo; i < end; ++i) z[i] = h * jq[i];
   for (int i = end; i < n_; ++i) z[i] = 0.0;
   return true;
+}
+
+// The rotations (j-1, j), j = n-1 .. q+1, that take d2 to (h, 0, ..., 0), applied to the
+// columns q.. of J. Rotation j is found from d alone and acts on rows [lo_j, hi_j) of columns
+// j-1 and j (their merged row ranges): column j-1 is still the original there, column j has
+// had rotation j+1. So along a run of consecutive rotations on the same rows, each row takes
+// the whole run at once, its entry of column j carried from one rotation to the next in a
+// register: every entry is loaded and stored once (not twice per rotation), with exactly the
+// operations of the rotations one after the other. Runs follow one another in order.
+void GiSolver::rotate_trailing() {
+  double* d = w_.d.data();
+  double* cs = w_.rot_cs;
+  double* sn = w_.rot_sn;
+  int* rlo = w_.rot_lo;
+  int* rhi = w_.rot_hi;
+  std::uint8_t* applied = w_.rot_applied;
+  for (int j = n_ - 1; j > q_; --j) {
+    applied[j] = 0;
+    const double b = d[j];
+    if (b == 0.0) continue;
+    const Rotation rot = rotation_by_inverse(d[j - 1], b);
+    d[j - 1] = rot.h;
+    d[j] = 0.0;
+    merge_rows(j - 1, j);
+    cs[2 * j] = cs[2 * j + 1] = rot.cs;
+    sn[2 * j] = sn[2 * j + 1] = rot.sn;
+    rlo[j] = jfirst(j);
+    rhi[j] = jend(j);
+    applied[j] = 1;
+  }
+  const std::ptrdiff_t stride = n_;
+  int top = n_ - 1;
+  while (top > q_) {
+    if (!applied[top]) {
+      --top;
+      continue;
+    }
+    // The run top, top - 1, ..., bottom: applied, on rows [lo, hi).
+    const int lo = rlo[top], hi = rhi[top];
+    int bottom = top;
+    while (bottom - 1 > q_ && applied[bottom - 1] && rlo[bottom - 1] == lo && rhi[bottom - 1] == hi)
+      --bottom;
+    double* first_col = jcol(top);
+    double* end_col = jcol(bottom - 1);
+    int i = lo;
+#ifdef __SSE2__
+    for (; i + 4 <= hi; i += 4) {
+      __m128d c0 = _mm_loadu_pd(first_col + i), c1 = _mm_loadu_pd(first_col + i + 2);
+      double* col = first_col;  // column j
+      for (int j = top; j >= bottom; --j, col -= stride) {
+        const double* prev = col - stride;  // column j - 1
+        const __m128d a0 = _mm_loadu_pd(prev + i), a1 = _mm_loadu_pd(prev + i + 2);
+        const __m128d c = _mm_load_pd(cs + 2 * j), s = _mm_load_pd(sn + 2 * j);
+        _mm_storeu_pd(col + i, _mm_sub_pd(_mm_mul_pd(c, c0), _mm_mul_pd(s, a0)));
+        _mm_storeu_pd(col + i + 2, _mm_sub_pd(_mm_mul_pd(c, c1), _mm_mul_pd(s, a1)));
+        c0 = _mm_add_pd(_mm_mul_pd(c, a0), _mm_mul_pd(s, c0));
+        c1 = _mm_add_pd(_mm_mul_pd(c, a1), _mm_mul_pd(s, c1));
+      }
+      _mm_storeu_pd(end_col + i, c0);
+      _mm_storeu_pd(end_col + i + 2, c1);
+    }
+#endif
+    for (; i < hi; ++i) {
+      double carry = first_col[i];
+      double* col = first_col;
+      for (int j = top; j >= bottom; --j, col -= stride) {
+        const double a = col[i - stride];
+        col[i] = cs[2 * j] * carry - sn[2 * j] * a;
+        carry = cs[2 * j] * a + sn[2 * j] * carry;
+      }
+      end_col[i] = carry;
+    }
+    top = bottom - 1;
+  }
 }
 
 // x += t z, u -= t r, u_plus += t.

@@ -32,6 +32,9 @@
 #include <emmintrin.h>
 #endif
 #endif
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -151,6 +154,7 @@ class GiSolver {
   // compute_d with the normal's nonzero columns known to lie in [first, end).
   void compute_d_in(QpActiveConstraint c, double* d, int first, int end);
   bool prepare_step(QpActiveConstraint c, double* d2sq);
+  void rotate_trailing();
   void take_step(double t, double* u_plus);
   void add(QpActiveConstraint c, double multiplier);
   void add_householder(QpActiveConstraint c, double d2sq);

@@ -130,6 +130,13 @@ struct QpWorkspace {
   int l_first[kQpMaxVariables] = {};
   int h_col_end[kQpMaxVariables] = {};  // rows >= h_col_end[j] of column j of H are zero
   int support[kQpMaxVariables] = {};    // nonzero positions of a Householder vector
+  // The rotations of one step's trailing columns of J (j-1, j), j = n-1 .. q+1: cs, sn twice
+  // each (one packet), the rows they touch, and whether rotation j is applied at all.
+  alignas(16) double rot_cs[2 * kQpMaxVariables] = {};
+  alignas(16) double rot_sn[2 * kQpMaxVariables] = {};
+  int rot_lo[kQpMaxVariables] = {};
+  int rot_hi[kQpMaxVariables] = {};
+  std::uint8_t rot_applied[kQpMaxVariables] = {};
   // Initial working set (equalities + usable warm-start constraints) in processing order, and
   // the support width of each normal (the sort key) and its first column.
   QpActiveConstraint initial[2 * kQpMaxEqualities + kQpMaxVariables];
