@@ -310,6 +310,32 @@ void GiSolver::rotate_trailing() {
     double* end_col = jcol(bottom - 1);
     int i = lo;
 #ifdef __SSE2__
+    // Eight rows per pass (the rotation's packets loaded once for four row pairs), then four.
+    for (; i + 8 <= hi; i += 8) {
+      __m128d c0 = _mm_loadu_pd(first_col + i), c1 = _mm_loadu_pd(first_col + i + 2);
+      __m128d c2 = _mm_loadu_pd(first_col + i + 4), c3 = _mm_loadu_pd(first_col + i + 6);
+      double* col = first_col + i;  // column j, row i
+      const double* c_j = cs + 2 * top;
+      const double* s_j = sn + 2 * top;
+      for (int j = top; j >= bottom; --j, col -= stride, c_j -= 2, s_j -= 2) {
+        const double* prev = col - stride;  // column j - 1
+        const __m128d c = _mm_load_pd(c_j), s = _mm_load_pd(s_j);
+        const __m128d a0 = _mm_loadu_pd(prev), a1 = _mm_loadu_pd(prev + 2);
+        const __m128d a2 = _mm_loadu_pd(prev + 4), a3 = _mm_loadu_pd(prev + 6);
+        _mm_storeu_pd(col, _mm_sub_pd(_mm_mul_pd(c, c0), _mm_mul_pd(s, a0)));
+        _mm_storeu_pd(col + 2, _mm_sub_pd(_mm_mul_pd(c, c1), _mm_mul_pd(s, a1)));
+        _mm_storeu_pd(col + 4, _mm_sub_pd(_mm_mul_pd(c, c2), _mm_mul_pd(s, a2)));
+        _mm_storeu_pd(col + 6, _mm_sub_pd(_mm_mul_pd(c, c3), _mm_mul_pd(s, a3)));
+        c0 = _mm_add_pd(_mm_mul_pd(c, a0), _mm_mul_pd(s, c0));
+        c1 = _mm_add_pd(_mm_mul_pd(c, a1), _mm_mul_pd(s, c1));
+        c2 = _mm_add_pd(_mm_mul_pd(c, a2), _mm_mul_pd(s, c2));
+        c3 = _mm_add_pd(_mm_mul_pd(c, a3), _mm_mul_pd(s, c3));
+      }
+      _mm_storeu_pd(end_col + i, c0);
+      _mm_storeu_pd(end_col + i + 2, c1);
+      _mm_storeu_pd(end_col + i + 4, c2);
+      _mm_storeu_pd(end_col + i + 6, c3);
+    }
     for (; i + 4 <= hi; i += 4) {
       __m128d c0 = _mm_loadu_pd(first_col + i), c1 = _mm_loadu_pd(first_col + i + 2);
       double* col = first_col;  // column j
