@@ -179,6 +179,7 @@ class GiSolver {
   QpWorkspace& w_;
   const int n_;
   int q_ = 0;
+  int violated_calls_ = 0;  // select_violated() calls in this solve
 };
 
 }  // namespace wbc::qp_detail

@@ -76,19 +76,18 @@ bool QpProblem::resize_block_diagonal(int n_variables, int n_equalities, int n_i
   if (blocks > 0 && block_end[blocks - 1] != n_variables) return false;
   const int previous_n = n;
   if (!size_members(n_variables, n_equalities, n_inequalities, zero_rows)) return false;
-  bool same = off_blocks_zero_ && previous_n == n && blocks == h_blocks && H.rows() == n;
-  for (int b = 0; b < blocks && same; ++b) same = block_end[b] == h_block_end[b];
+  // Same size: H is zero outside the previous call's blocks, so zeroing those (the same as this
+  // call's, or others) zeroes all the entries that can be nonzero.
+  const bool kept_zero = off_blocks_zero_ && previous_n == n && H.rows() == n && h_blocks >= 1 &&
+                         h_block_end[h_blocks - 1] == n;
+  if (!kept_zero) H.setZero(n, n);
+  for (int b = 0; kept_zero && b < h_blocks; ++b) {
+    const int begin = b > 0 ? h_block_end[b - 1] : 0;
+    H.block(begin, begin, h_block_end[b] - begin, h_block_end[b] - begin).setZero();
+  }
   h_blocks = blocks;
   for (int b = 0; b < blocks; ++b) h_block_end[b] = block_end[b];
   off_blocks_zero_ = true;
-  if (!same) {
-    H.setZero(n, n);
-    return true;
-  }
-  for (int b = 0; b < blocks; ++b) {
-    const int begin = b > 0 ? block_end[b - 1] : 0;
-    H.block(begin, begin, block_end[b] - begin, block_end[b] - begin).setZero();
-  }
   return true;
 }
 
@@ -189,11 +188,33 @@ bool GiSolver::select_violated(QpActiveConstraint* c) {
     double* cx = w_.cx.data();
     for (int i = 0; i < mi; ++i) cx[i] = 0.0;
     const double* cd = p_.C.data();
-    for (int j = 0; j < n_; ++j) {
-      const double xj = x[j];
-      if (xj == 0.0) continue;
-      const double* col = cd + static_cast<std::ptrdiff_t>(j) * mi;
-      for (int i = 0; i < mi; ++i) cx[i] += xj * col[i];
+    // From the second call of a solve on (when the QP iterates), only the rows of each column's
+    // nonzeros: the products skipped are exact zeros, and adding a zero to cx[i] (never -0: it
+    // starts at +0) leaves it unchanged. Finding the rows costs about two full products.
+    if (violated_calls_++ == 1) {
+      for (int j = 0; j < n_; ++j) {
+        const double* col = cd + static_cast<std::ptrdiff_t>(j) * mi;
+        int first = 0, end = mi;
+        while (first < end && col[first] == 0.0) ++first;
+        while (end > first && col[end - 1] == 0.0) --end;
+        w_.c_first[j] = first;
+        w_.c_end[j] = end;
+      }
+    }
+    if (violated_calls_ > 1) {
+      for (int j = 0; j < n_; ++j) {
+        const double xj = x[j];
+        if (xj == 0.0) continue;
+        const double* col = cd + static_cast<std::ptrdiff_t>(j) * mi;
+        for (int i = w_.c_first[j], end = w_.c_end[j]; i < end; ++i) cx[i] += xj * col[i];
+      }
+    } else {
+      for (int j = 0; j < n_; ++j) {
+        const double xj = x[j];
+        if (xj == 0.0) continue;
+        const double* col = cd + static_cast<std::ptrdiff_t>(j) * mi;
+        for (int i = 0; i < mi; ++i) cx[i] += xj * col[i];
+      }
     }
     const double* rn = w_.row_norm.data();
     for (int i = 0; i < mi; ++i) {

@@ -69,9 +69,9 @@ struct QpProblem {
   [[nodiscard]] bool resize(int n_variables, int n_equalities, int n_inequalities,
                             bool zero_rows = true);
   // As resize(), for an H that the caller fills only inside the diagonal blocks ending at
-  // block_end[0 .. blocks-1] (strictly increasing, the last = n_variables): those blocks are
-  // zeroed, and the rest of H too unless it still is zero from the previous call (same size,
-  // same blocks: nothing writes outside them). False above capacity or for a bad block list.
+  // block_end[0 .. blocks-1] (strictly increasing, the last = n_variables): H is zeroed, where
+  // it was of the same size before by zeroing only the previous call's blocks (nothing writes
+  // outside them). False above capacity or for a bad block list.
   [[nodiscard]] bool resize_block_diagonal(int n_variables, int n_equalities, int n_inequalities,
                                            const int* block_end, int blocks, bool zero_rows = true);
 
@@ -137,6 +137,9 @@ struct QpWorkspace {
   int rot_lo[kQpMaxVariables] = {};
   int rot_hi[kQpMaxVariables] = {};
   std::uint8_t rot_applied[kQpMaxVariables] = {};
+  // Rows c_first[j] .. c_end[j] - 1 of column j of C hold its nonzeros (c_first = c_end: none).
+  int c_first[kQpMaxVariables] = {};
+  int c_end[kQpMaxVariables] = {};
   // Initial working set (equalities + usable warm-start constraints) in processing order, and
   // the support width of each normal (the sort key) and its first column.
   QpActiveConstraint initial[2 * kQpMaxEqualities + kQpMaxVariables];
