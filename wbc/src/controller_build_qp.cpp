@@ -334,6 +334,12 @@ void add_com_admittance_task(const Model& model, const ControllerSettings& setti
   }
 }
 
+bool has_force_task(const ControllerInput& in, int contact) {
+  for (int t = 0; t < in.force_tasks.size(); ++t)
+    if (in.force_tasks[t].contact == contact) return true;
+  return false;
+}
+
 // The layout of the QP just built (for the next tick's warm start).
 void record_layout(const ControllerInput& in, const QpLayout& layout, const ControllerData& data,
                    int nv, QpWarmLayout& out) {
@@ -345,6 +351,7 @@ void record_layout(const ControllerInput& in, const QpLayout& layout, const Cont
     out.frame[cs] = in.contacts[c].frame;
     out.lambda_offset[cs] = layout.lambda_offset[cs];
     out.lambda_count[cs] = in.contacts[c].points_m.size() * kEdgesPerPoint;
+    out.force_task[cs] = has_force_task(in, c);
   }
   out.planes.clear();
   for (int i = 0; i < data.selected_planes.size(); ++i)
@@ -422,16 +429,28 @@ void carry_working_set(const ControllerInput& in, const QpLayout& layout,
     w.active[kept++] = c;
   }
   // A contact that was not in the previous QP starts with its edge weights at zero (its bound):
-  // it ramps in from no force, and a weight that should not be there costs one drop.
+  // it ramps in from no force, and a weight that should not be there costs one drop. So does a
+  // contact whose force task just ended: the task held the distribution of its force over the
+  // edges, and without it the other tasks put the force on few edges (the push of push-box:
+  // 4 of 16), so that zero bounds are nearer the optimum than the task's distribution (there:
+  // 6 active-set changes instead of 14).
+  const int kept_before = kept;
   for (int c = 0; c < in.contacts.size(); ++c) {
-    bool known = false;
+    int previous = -1;
     for (int p = 0; p < old.contacts; ++p)
-      known = known || old.frame[static_cast<std::size_t>(p)] == in.contacts[c].frame;
-    if (known || old.nv == 0) continue;
+      if (old.frame[static_cast<std::size_t>(p)] == in.contacts[c].frame) previous = p;
+    if (old.nv == 0) continue;
+    const bool task_ended = previous >= 0 && old.force_task[static_cast<std::size_t>(previous)] &&
+                            !has_force_task(in, c);
+    if (previous >= 0 && !task_ended) continue;
     const int off = layout.lambda_offset[static_cast<std::size_t>(c)];
     const int nl = in.contacts[c].points_m.size() * kEdgesPerPoint;
-    for (int j = 0; j < nl && kept < kQpMaxEqualities + kQpMaxVariables; ++j)
-      w.active[kept++] = {QpConstraintKind::kBoundLower, off + j};
+    for (int j = 0; j < nl && kept < kQpMaxEqualities + kQpMaxVariables; ++j) {
+      bool present = false;  // an edge weight carried at its bound already
+      for (int i = 0; i < kept_before && !present; ++i)
+        present = w.active[i].kind == QpConstraintKind::kBoundLower && w.active[i].index == off + j;
+      if (!present) w.active[kept++] = {QpConstraintKind::kBoundLower, off + j};
+    }
   }
   w.active_count = kept;
 }
@@ -482,8 +501,7 @@ ControllerStatus build_qp(const Model& model, const ControllerSettings& settings
   int h_blocks = 0;
   h_block_end[h_blocks++] = model.nv();
   for (int c = 0; c < in.contacts.size(); ++c) {
-    bool dense = false;
-    for (int t = 0; t < in.force_tasks.size(); ++t) dense = dense || in.force_tasks[t].contact == c;
+    const bool dense = has_force_task(in, c);
     const int off = layout.lambda_offset[static_cast<std::size_t>(c)];
     const int nl = in.contacts[c].points_m.size() * kEdgesPerPoint;
     if (nl == 0) continue;

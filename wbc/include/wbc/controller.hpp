@@ -205,6 +205,7 @@ struct QpWarmLayout {
   std::array<int, kMaxContacts> frame{};          // contact c: its model frame
   std::array<int, kMaxContacts> lambda_offset{};  // and its edge-weight columns
   std::array<int, kMaxContacts> lambda_count{};
+  std::array<bool, kMaxContacts> force_task{};  // under a force task (its weights' block dense)
   balance::FixedVector<balance::Halfspace3, kMaxBalancePlanes> planes;  // balance rows, in order
 };
 
