@@ -459,6 +459,39 @@ TEST(Controller, WarmStartAcrossContactChangesGivesTheColdSolution) {
       changes, worst, warm_iterations, cold_iterations);
 }
 
+// A contact whose force task ends (the push of push-box: its normal becomes a constrained
+// axis) starts the next QP with its edge weights at their zero bounds: the warm start must
+// still give the cold solve's optimum, and then warm-start the following ticks as before.
+TEST(Controller, WarmStartWhenAForceTaskEndsGivesTheColdSolution) {
+  Hrp4Scene s;
+  ASSERT_TRUE(s.ok);
+  ASSERT_EQ(s.run_to(SceneStage::kPushBox), 0);
+  const int box = s.box_contact;
+  const int task = s.input.force_tasks.size() - 1;
+  ASSERT_EQ(s.input.force_tasks[task].contact, box);
+  auto cold = std::make_unique<QpWorkspace>();
+  QpSettings cold_settings;
+  cold_settings.warm_start = false;
+  s.input.force_tasks.pop_back();
+  s.input.contacts[box].constrained_axes[2] = true;
+  s.input.contacts[box].reference_velocity.setZero();
+  s.input.contacts[box].reference_acceleration.setZero();
+  double worst = 0.0;
+  for (int tick = 0; tick < 20; ++tick) {
+    ASSERT_EQ(s.step(), ControllerStatus::kOk);
+    expect_physical(s, "force task ended");
+    cold->active_count = 0;
+    ASSERT_EQ(solve_qp(s.data->qp, cold_settings, *cold), QpStatus::kOptimal);
+    const int n = s.data->qp.n;
+    const double diff = (cold->x.head(n) - s.data->qp_workspace.x.head(n)).cwiseAbs().maxCoeff();
+    worst = std::max(worst, diff / (1.0 + cold->x.head(n).cwiseAbs().maxCoeff()));
+    if (tick == 0)
+      std::printf("force task ended: %d active-set changes (warm) vs %d (cold)\n",
+                  s.data->qp_workspace.iterations, cold->iterations);
+  }
+  EXPECT_LT(worst, 1e-9);
+}
+
 TEST(Controller, InfeasibleContactsGiveAStatusAndAFiniteHold) {
   Hrp4Scene s;
   ASSERT_TRUE(s.ok);
