@@ -256,6 +256,12 @@ bool GiSolver::prepare_step(QpActiveConstraint c, double* d2sq) {
     for (int i = 0; i < n_; ++i) z[i] = 0.0;
     return false;
   }
+  // Entries of d2 at rounding level (|d_j| <= 64 eps |d|) are noise, not directions: after a
+  // drop, the dropped constraint's d2 is (h, 0, ..., 0) but for them, and rotating them away
+  // would cost a full pass over the trailing columns of J for a change below the rounding.
+  const double noise = kNoiseTolerance * std::sqrt(s1 + s2);
+  for (int j = q_ + 1; j < n_; ++j)
+    if (std::fabs(d[j]) <= noise) d[j] = 0.0;
   rotate_trailing();
   const double h = d[q_];
   const double* jq = jcol(q_);

@@ -48,6 +48,8 @@ constexpr std::uint8_t kAtLower = 1;
 constexpr std::uint8_t kAtUpper = 2;
 // Cholesky pivots below this fraction of the diagonal entry count as "not positive definite".
 constexpr double kPivotTolerance = 64.0 * std::numeric_limits<double>::epsilon();
+// Components of d2 = J2^T n below this fraction of |d| are rounding noise (not rotated away).
+constexpr double kNoiseTolerance = 64.0 * std::numeric_limits<double>::epsilon();
 // Components of r below this fraction of max |r| are rounding noise (not a blocking constraint).
 constexpr double kRatioTolerance = 1e-13;
 
