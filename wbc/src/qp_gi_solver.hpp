@@ -32,6 +32,9 @@
 #include <emmintrin.h>
 #endif
 #endif
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -45,6 +48,8 @@ constexpr std::uint8_t kAtLower = 1;
 constexpr std::uint8_t kAtUpper = 2;
 // Cholesky pivots below this fraction of the diagonal entry count as "not positive definite".
 constexpr double kPivotTolerance = 64.0 * std::numeric_limits<double>::epsilon();
+// Components of d2 = J2^T n below this fraction of |d| are rounding noise (not rotated away).
+constexpr double kNoiseTolerance = 64.0 * std::numeric_limits<double>::epsilon();
 // Components of r below this fraction of max |r| are rounding noise (not a blocking constraint).
 constexpr double kRatioTolerance = 1e-13;
 
@@ -151,6 +156,7 @@ class GiSolver {
   // compute_d with the normal's nonzero columns known to lie in [first, end).
   void compute_d_in(QpActiveConstraint c, double* d, int first, int end);
   bool prepare_step(QpActiveConstraint c, double* d2sq);
+  void rotate_trailing();
   void take_step(double t, double* u_plus);
   void add(QpActiveConstraint c, double multiplier);
   void add_householder(QpActiveConstraint c, double d2sq);
@@ -175,6 +181,7 @@ class GiSolver {
   QpWorkspace& w_;
   const int n_;
   int q_ = 0;
+  int violated_calls_ = 0;  // select_violated() calls in this solve
 };
 
 }  // namespace wbc::qp_detail
