@@ -284,6 +284,32 @@ double compute_basic_values_checked(LpWorkspace& ws) {
   return worst;
 }
 
+bool compute_basic_values_accurate(LpWorkspace& ws, double tolerance) {
+  const int m = ws.rows;
+  const int cols = ws.cols;
+  basic_values(ws, nullptr);
+  // The residual as in compute_basic_values_checked, relative to 1 + |s_i| only: a smaller
+  // denominator, so a quotient at least as large (the same rounded division): within the
+  // tolerance here means within it there too (a NaN passes both).
+  double* r = ws.scratch;
+  for (int k = 0; k < m; ++k) {
+    const int j = ws.basis[k];
+    const double xj = ws.x[j];
+    if (j >= cols) {
+      r[j - cols] += -1.0 * xj;
+      continue;
+    }
+    for (int e = ws.col_start[j]; e < ws.col_start[j + 1]; ++e)
+      r[ws.row_index[e]] += ws.value[e] * xj;
+  }
+  bool within = true;
+  for (int i = 0; i < m; ++i)
+    within &= !(std::fabs(r[i]) / (1.0 + std::fabs(ws.x[cols + i])) > tolerance);
+  if (within) return true;
+  // Else the full scale decides; the basic values it recomputes are the same bits.
+  return !(compute_basic_values_checked(ws) > tolerance);
+}
+
 void place_nonbasic(LpWorkspace& ws, int j) {
   ws.values_fresh = false;
   const double lo = ws.lower[j], hi = ws.upper[j];
@@ -351,7 +377,10 @@ bool refactor(LpWorkspace& ws) {
   // (many logical columns), so each elimination touches only the rows with a non-zero in the
   // pivot column and the columns with a non-zero in the pivot row.
   double scale = 0.0;
-  for (std::size_t k = 0; k < ms * ms; ++k) scale = std::fmax(scale, std::fabs(lu[k]));
+  for (std::size_t k = 0; k < ms * ms; ++k) {
+    const double v = std::fabs(lu[k]);
+    scale = v > scale ? v : scale;  // as fmax: a NaN is passed over
+  }
   if (scale == 0.0) return m == 0;
   int* rows_nz = ws.nonzero;
   int* cols_nz = ws.work_perm_cols;
@@ -418,10 +447,16 @@ void update_inverse(LpWorkspace& ws, int r, const double* alpha) {
   // Only the non-zeros of alpha change a column, and only columns with B^-1[r][k] != 0. With
   // a dense alpha (the usual case in the balance LPs) the columns are updated by a plain
   // contiguous loop, which the compiler vectorises; a sparse one by its index list.
+  // The count first (branch-free), the index list only for a sparse alpha.
   int nnz = 0;
-  for (int i = 0; i < m; ++i)
-    if (alpha[i] != 0.0 && i != r) ws.nonzero[nnz++] = i;
+  for (int i = 0; i < m; ++i) nnz += alpha[i] != 0.0 ? 1 : 0;
+  nnz -= alpha[r] != 0.0 ? 1 : 0;
   const bool dense = 2 * nnz >= m;
+  if (!dense) {
+    nnz = 0;
+    for (int i = 0; i < m; ++i)
+      if (alpha[i] != 0.0 && i != r) ws.nonzero[nnz++] = i;
+  }
   for (int k = 0; k < m; ++k) {
     double* col = binv_col(ws, k);
     const double v = col[r];

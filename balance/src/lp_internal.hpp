@@ -53,6 +53,9 @@ void compute_basic_values(LpWorkspace& ws);       // x_B from the nonbasic value
 // The same, and then max_i |a_i . x - s_i| relative to 1 + |s_i| + sum_j |a_ij x_j|: how well
 // the recomputed x satisfies A x = s (an accuracy check of the inverse).
 double compute_basic_values_checked(LpWorkspace& ws);
+// The same test, true if that relative residual is <= tolerance: first against the smaller scale
+// 1 + |s_i| (no sums of |a_ij x_j|), the full one only if that fails. Same x_B bits.
+bool compute_basic_values_accurate(LpWorkspace& ws, double tolerance);
 // out[i] += sum_j a_ij w_j over the structural columns (and abs_out[i] += sum_j |a_ij w_j| if
 // not null), each row summed in column order: the same bits as a column-by-column scatter.
 void accumulate_row_products(const LpWorkspace& ws, const double* w, double* out, double* abs_out);

@@ -324,7 +324,7 @@ LpInfo lp_solve(LpWorkspace& ws, const LpSettings& st) {
     // if it did.
     if (!verified && ws.pivots_since_refactor > 0) {
       verified = true;
-      if (compute_basic_values_checked(ws) > 1e-9) {
+      if (!compute_basic_values_accurate(ws, 1e-9)) {
         if (!refresh(ws)) {
           info.status = LpStatus::kNumericalFailure;
           return finish(ws, info);
@@ -346,8 +346,7 @@ LpInfo lp_solve(LpWorkspace& ws, const LpSettings& st) {
       info.status = LpStatus::kInfeasible;
       return finish(ws, info);
     }
-    for (int j = 0; j < n; ++j)
-      if (ws.state[j] == VarState::kBasic) ws.reduced[j] = 0.0;
+    for (int i = 0; i < ws.rows; ++i) ws.reduced[ws.basis[i]] = 0.0;
     info.status = LpStatus::kOptimal;
     return finish(ws, info);
   }
