@@ -550,13 +550,17 @@ double ftran_residual(const LpWorkspace& ws, int q, const double* alpha, double*
   double norm = 0.0;
   for (int i = 0; i < m; ++i) {
     const double ai = alpha[i];
-    norm = std::fmax(norm, std::fabs(ai));
+    const double magnitude = std::fabs(ai);
+    norm = magnitude > norm ? magnitude : norm;  // as fmax: a NaN is passed over
     if (ai == 0.0) continue;
     for_column(ws, ws.basis[i], [&](int r, double a) { tmp[r] += a * ai; });
   }
   for_column(ws, q, [&](int r, double a) { tmp[r] -= a; });
   double err = 0.0;
-  for (int i = 0; i < m; ++i) err = std::fmax(err, std::fabs(tmp[i]));
+  for (int i = 0; i < m; ++i) {
+    const double e = std::fabs(tmp[i]);
+    err = e > err ? e : err;
+  }
   return err / (1.0 + norm);
 }
 

@@ -33,8 +33,9 @@ inline double column_dot(const LpWorkspace& ws, int j, const double* v) {
 }
 
 // The directions a nonbasic variable may move in, by VarState (kBasic, kAtLower, kAtUpper,
-// kFree, kFixed): weights of -d_j (may increase) and of d_j (may decrease) in the pricing score.
-inline constexpr double kMayIncrease[5] = {0.0, 1.0, 0.0, 1.0, 0.0};
+// kFree, kFixed): weights of d_j (-1: may increase) and of d_j (may decrease) in the pricing
+// score (d_j * -1 is -d_j exactly: the negation is kept in the weight).
+inline constexpr double kMayIncrease[5] = {0.0, -1.0, 0.0, -1.0, 0.0};
 inline constexpr double kMayDecrease[5] = {0.0, 0.0, 1.0, 1.0, 0.0};
 inline void set_move_weights(LpWorkspace& ws, int j) {
   const auto s = static_cast<std::size_t>(ws.state[j]);

@@ -94,7 +94,7 @@ int price_dantzig(LpWorkspace& ws, bool phase1, double tol, int* dir) {
   const Double2 zero2 = {0.0, 0.0};
   Double2 top2 = {tol, tol};
   auto score2 = [&](int j, Double2 d) {
-    const Double2 up = -d * load2(up_w + j), down = d * load2(down_w + j);
+    const Double2 up = d * load2(up_w + j), down = d * load2(down_w + j);
     const Double2 sc = up > down ? up : down;  // NaN (a stale basic entry): never chosen
     store2(score + j, sc);
     top2 = sc > top2 ? sc : top2;
@@ -113,13 +113,27 @@ int price_dantzig(LpWorkspace& ws, bool phase1, double tol, int* dir) {
       score2(j, d);
     }
   }
-  // The rest: an odd last structural, then the logicals (their reduced cost is y_i).
-  if (j < cols) reduced[j] = (phase1 ? 0.0 : cost[j]) - pivot_row[j];
-  for (int i = 0; i < ws.rows; ++i) reduced[cols + i] = ws.dual[i];
-  for (; j + 1 < n; j += 2) score2(j, load2(reduced + j));
+  // The rest: an odd last structural (paired with the first logical), then the logicals (their
+  // reduced cost is y_i).
+  const double* dual = ws.dual;
+  if (j < cols) {
+    reduced[j] = (phase1 ? 0.0 : cost[j]) - pivot_row[j];
+    if (j + 1 < n) {
+      const Double2 d = {reduced[j], dual[0]};
+      store2(reduced + j, d);
+      score2(j, d);
+      j += 2;
+    }
+  }
+  for (; j + 1 < n; j += 2) {
+    const Double2 d = load2(dual + (j - cols));
+    store2(reduced + j, d);
+    score2(j, d);
+  }
   double top = top2[1] > top2[0] ? top2[1] : top2[0];
   if (j < n) {
-    const double up = -reduced[j] * up_w[j], down = reduced[j] * down_w[j];
+    if (j >= cols) reduced[j] = dual[j - cols];
+    const double up = reduced[j] * up_w[j], down = reduced[j] * down_w[j];
     score[j] = up > down ? up : down;
     top = score[j] > top ? score[j] : top;
   }
@@ -183,15 +197,19 @@ StepResult pivot_entering(LpWorkspace& ws, const LpSettings& st, int q, int dir,
   // Phase 1 stops an infeasible basic variable at the bound it violates (it becomes feasible
   // there) and does not limit one moving away (ratio_bound), so the sum of infeasibilities
   // never increases.
+  // The first pass lists the rows that limit the step (candidates), the second looks at those.
   const double tol = st.primal_tolerance;
   const double range_q = ws.upper[q] - ws.lower[q];  // inf for free / one-sided
   double t_relaxed = range_q;
+  int* candidate = ws.nonzero;  // scratch (update_inverse writes its own list there after)
+  int candidates = 0;
   for (int i = 0; i < m; ++i) {
     const double delta = -dir * ws.alpha[i];
     if (std::fabs(delta) <= st.pivot_tolerance) continue;
     double bound;
     bool to_upper;
     if (!ratio_bound(ws, i, delta, phase1, tol, &bound, &to_upper)) continue;
+    candidate[candidates++] = i;
     const double xj = ws.x[ws.basis[i]];
     const double relax = delta > 0.0 ? feas_tol(tol, bound) : -feas_tol(tol, bound);
     const double t = (bound + relax - xj) / delta;
@@ -207,12 +225,12 @@ StepResult pivot_entering(LpWorkspace& ws, const LpSettings& st, int q, int dir,
   } else {
     double best_pivot = 0.0;
     int best_index = 0x7fffffff;
-    for (int i = 0; i < m; ++i) {
+    for (int c = 0; c < candidates; ++c) {
+      const int i = candidate[c];
       const double delta = -dir * ws.alpha[i];
-      if (std::fabs(delta) <= st.pivot_tolerance) continue;
-      double bound;
-      bool to_upper;
-      if (!ratio_bound(ws, i, delta, phase1, tol, &bound, &to_upper)) continue;
+      double bound = 0.0;
+      bool to_upper = false;
+      (void)ratio_bound(ws, i, delta, phase1, tol, &bound, &to_upper);  // true, as above
       const int j = ws.basis[i];
       const double xj = ws.x[j];
       const double t = (bound - xj) / delta;
@@ -237,8 +255,12 @@ StepResult pivot_entering(LpWorkspace& ws, const LpSettings& st, int q, int dir,
   else
     *degenerate_run = 0;
   if (t_step != 0.0) {
-    for (int i = 0; i < m; ++i) ws.x[ws.basis[i]] -= dir * t_step * ws.alpha[i];
-    ws.x[q] += dir * t_step;
+    const double step = dir * t_step;
+    double* x = ws.x;
+    const int* basis = ws.basis;
+    const double* alpha = ws.alpha;
+    for (int i = 0; i < m; ++i) x[basis[i]] -= step * alpha[i];
+    x[q] += step;
   }
   if (leave < 0) {
     ws.state[q] = (dir > 0) ? VarState::kAtUpper : VarState::kAtLower;

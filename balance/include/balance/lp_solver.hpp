@@ -106,8 +106,8 @@ struct LpWorkspace {
   int* nonzero = nullptr;           // max_rows: indices of the non-zeros of alpha
   int* work_perm_cols = nullptr;    // max_rows: refactorisation scratch
   double* col_scratch = nullptr;    // max_cols: the nonbasic values (compute_basic_values)
-  // Pricing (kept with every state change): the directions each variable may move in (1 or 0)
-  // and its score.
+  // Pricing (kept with every state change): the directions each variable may move in (-1 or 0
+  // for an increase, 1 or 0 for a decrease: the weights of d_j) and its score.
   double* may_increase = nullptr;  // max_cols + max_rows
   double* may_decrease = nullptr;  // max_cols + max_rows
   double* score = nullptr;         // max_cols + max_rows
