@@ -125,6 +125,10 @@ int price_dantzig(LpWorkspace& ws, bool phase1, double tol, int* dir) {
       j += 2;
     }
   }
+  // The maximum over the structurals (and the first logical, if paired with the last of them):
+  // the first index at the overall maximum is in this part if it reaches it, else after it.
+  const int split = j;
+  const double top_first = top2[1] > top2[0] ? top2[1] : top2[0];
   for (; j + 1 < n; j += 2) {
     const Double2 d = load2(dual + (j - cols));
     store2(reduced + j, d);
@@ -138,7 +142,7 @@ int price_dantzig(LpWorkspace& ws, bool phase1, double tol, int* dir) {
     top = score[j] > top ? score[j] : top;
   }
   if (!(top > tol)) return -1;
-  int q = 0;
+  int q = top_first == top ? 0 : split;
   while (!(score[q] == top)) ++q;
   *dir = reduced[q] < 0.0 ? +1 : -1;
   return q;
