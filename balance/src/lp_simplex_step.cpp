@@ -77,20 +77,23 @@ inline void store2(double* p, Double2 v) { std::memcpy(p, &v, sizeof v); }
 
 // Dantzig pricing over the nonbasic variables: the entering variable q with the largest |d_j|
 // above the tolerance among those whose state lets them move against the sign of d_j (first
-// index on ties), its direction in *dir; -1 if none. Also stores every reduced cost (those of
-// basic columns too: they are not read before the solve sets them to 0). The score
-// max(-d_j [may increase], d_j [may decrease]) (0 for basic and fixed variables) and its
-// running maximum are one branch-free pass, two variables at a time; the first index that
-// reaches the maximum is a short scan.
+// index on ties), its direction in *dir; -1 if none, and then every reduced cost is stored (those
+// of basic columns too: the solve sets them to 0; the last pricing of a solve is one that finds
+// none). The score max(-d_j [may increase], d_j [may decrease]) (0 for basic and fixed
+// variables) and its running maximum are one branch-free pass, two variables at a time; the
+// first index that reaches the maximum is a short scan.
 int price_dantzig(LpWorkspace& ws, bool phase1, double tol, int* dir) {
   const int cols = ws.cols, n = total_vars(ws);
   const double* pivot_row = ws.pivot_row;
   const double* cost = ws.cost;
+  const double* dual = ws.dual;
   const double* up_w = ws.may_increase;
   const double* down_w = ws.may_decrease;
-  double* reduced = ws.reduced;
   double* score = ws.score;
   // Reduced costs: c_j - y^T a_j for the structurals (0 - ... in phase 1), y_i for the logicals.
+  auto reduced_of = [&](int j) {
+    return j < cols ? (phase1 ? 0.0 : cost[j]) - pivot_row[j] : dual[j - cols];
+  };
   const Double2 zero2 = {0.0, 0.0};
   Double2 top2 = {tol, tol};
   auto score2 = [&](int j, Double2 d) {
@@ -101,50 +104,35 @@ int price_dantzig(LpWorkspace& ws, bool phase1, double tol, int* dir) {
   };
   int j = 0;
   if (phase1) {
-    for (; j + 1 < cols; j += 2) {
-      const Double2 d = zero2 - load2(pivot_row + j);
-      store2(reduced + j, d);
-      score2(j, d);
-    }
+    for (; j + 1 < cols; j += 2) score2(j, zero2 - load2(pivot_row + j));
   } else {
-    for (; j + 1 < cols; j += 2) {
-      const Double2 d = load2(cost + j) - load2(pivot_row + j);
-      store2(reduced + j, d);
-      score2(j, d);
-    }
+    for (; j + 1 < cols; j += 2) score2(j, load2(cost + j) - load2(pivot_row + j));
   }
-  // The rest: an odd last structural (paired with the first logical), then the logicals (their
-  // reduced cost is y_i).
-  const double* dual = ws.dual;
-  if (j < cols) {
-    reduced[j] = (phase1 ? 0.0 : cost[j]) - pivot_row[j];
-    if (j + 1 < n) {
-      const Double2 d = {reduced[j], dual[0]};
-      store2(reduced + j, d);
-      score2(j, d);
-      j += 2;
-    }
+  // The rest: an odd last structural (paired with the first logical), then the logicals.
+  if (j < cols && j + 1 < n) {
+    score2(j, Double2{reduced_of(j), dual[0]});
+    j += 2;
   }
   // The maximum over the structurals (and the first logical, if paired with the last of them):
   // the first index at the overall maximum is in this part if it reaches it, else after it.
   const int split = j;
   const double top_first = top2[1] > top2[0] ? top2[1] : top2[0];
-  for (; j + 1 < n; j += 2) {
-    const Double2 d = load2(dual + (j - cols));
-    store2(reduced + j, d);
-    score2(j, d);
-  }
+  for (; j + 1 < n; j += 2) score2(j, load2(dual + (j - cols)));
   double top = top2[1] > top2[0] ? top2[1] : top2[0];
   if (j < n) {
-    if (j >= cols) reduced[j] = dual[j - cols];
-    const double up = reduced[j] * up_w[j], down = reduced[j] * down_w[j];
+    const double d = reduced_of(j);
+    const double up = d * up_w[j], down = d * down_w[j];
     score[j] = up > down ? up : down;
     top = score[j] > top ? score[j] : top;
   }
-  if (!(top > tol)) return -1;
+  if (!(top > tol)) {
+    double* reduced = ws.reduced;
+    for (int k = 0; k < n; ++k) reduced[k] = reduced_of(k);
+    return -1;
+  }
   int q = top_first == top ? 0 : split;
   while (!(score[q] == top)) ++q;
-  *dir = reduced[q] < 0.0 ? +1 : -1;
+  *dir = reduced_of(q) < 0.0 ? +1 : -1;
   return q;
 }
 
