@@ -3,6 +3,7 @@
 // duals, basic values, row products). The pricing and the ratio test are in lp_solver.cpp.
 #include <cmath>
 #include <cstddef>
+#include <cstring>
 
 #include "lp_internal.hpp"
 
@@ -15,6 +16,22 @@ using Mask2 = long long __attribute__((vector_size(16)));
 
 double* binv_col(LpWorkspace& ws, int k) {
   return ws.binv + static_cast<std::size_t>(k) * static_cast<std::size_t>(ws.rows);
+}
+
+// The number of entries of v[0..n) that are not 0.0 (a NaN counts), two per compare: a lane's
+// mask is -1 where true.
+int count_nonzeros(const double* v, int n) {
+  const Double2 zero = {0.0, 0.0};
+  Mask2 count = {0, 0};
+  int j = 0;
+  for (; j + 1 < n; j += 2) {
+    Double2 pair;
+    std::memcpy(&pair, v + j, sizeof pair);
+    count -= pair != zero;
+  }
+  int total = static_cast<int>(count[0] + count[1]);
+  if (j < n) total += v[j] != 0.0 ? 1 : 0;
+  return total;
 }
 
 }  // namespace
@@ -148,8 +165,7 @@ void accumulate_row_products(const LpWorkspace& ws, const double* w, double* out
   // else row-wise: vectorised loads of the dense rows and no scattered stores.
   int nonzeros = n;
   if (ws.dense_rows > 0) {
-    nonzeros = 0;
-    for (int j = 0; j < n; ++j) nonzeros += w[j] != 0.0 ? 1 : 0;
+    nonzeros = count_nonzeros(w, n);
   }
   if (ws.dense_rows == 0 || 4 * nonzeros < n) {
     for (int j = 0; j < n; ++j) {
@@ -447,10 +463,8 @@ void update_inverse(LpWorkspace& ws, int r, const double* alpha) {
   // Only the non-zeros of alpha change a column, and only columns with B^-1[r][k] != 0. With
   // a dense alpha (the usual case in the balance LPs) the columns are updated by a plain
   // contiguous loop, which the compiler vectorises; a sparse one by its index list.
-  // The count first (branch-free), the index list only for a sparse alpha.
-  int nnz = 0;
-  for (int i = 0; i < m; ++i) nnz += alpha[i] != 0.0 ? 1 : 0;
-  nnz -= alpha[r] != 0.0 ? 1 : 0;
+  // The count first (two entries per compare), the index list only for a sparse alpha.
+  int nnz = count_nonzeros(alpha, m) - (alpha[r] != 0.0 ? 1 : 0);
   const bool dense = 2 * nnz >= m;
   if (!dense) {
     nnz = 0;
