@@ -243,7 +243,9 @@ void basic_values(LpWorkspace& ws, double* abs_nx) {
     }
   } else {
     double* x_n = ws.col_scratch;  // x of the nonbasic structurals, 0 for the basic ones
-    for (int j = 0; j < cols; ++j) x_n[j] = ws.state[j] == VarState::kBasic ? 0.0 : ws.x[j];
+    for (int j = 0; j < cols; ++j) x_n[j] = ws.x[j];
+    for (int i = 0; i < m; ++i)
+      if (ws.basis[i] < cols) x_n[ws.basis[i]] = 0.0;
     accumulate_row_products(ws, x_n, ws.scratch, abs_nx);
     // The logicals last (after every structural, as in column order): column -e_i.
     for (int i = 0; i < m; ++i) {

@@ -31,14 +31,18 @@ bool set_basic_costs(LpWorkspace& ws, bool expect_phase1) {
     return infeasible;
   };
   if (expect_phase1 && phase1_costs()) return true;
-  bool infeasible = false;
+  // The largest violation of a relaxed bound (> 0 for x < lo or x > hi; a NaN, from x or from
+  // inf - inf, is passed over, as those comparisons are false).
+  double violation = 0.0;
   for (int i = 0; i < m; ++i) {
     const int j = ws.basis[i];
     const double xj = ws.x[j];
-    infeasible |= (xj < lo[j]) | (xj > hi[j]);
+    const double below = lo[j] - xj, above = xj - hi[j];
+    violation = below > violation ? below : violation;
+    violation = above > violation ? above : violation;
     ws.basic_cost[i] = ws.cost[j];  // 0 for the logicals (lp_begin)
   }
-  return infeasible && phase1_costs();
+  return violation > 0.0 && phase1_costs();
 }
 
 // The bound that limits basic variable i moving at rate delta. Phase 1: an infeasible variable
