@@ -3,6 +3,7 @@
 // duals, basic values, row products). The pricing and the ratio test are in lp_solver.cpp.
 #include <cmath>
 #include <cstddef>
+#include <cstring>
 
 #include "lp_internal.hpp"
 
@@ -15,6 +16,22 @@ using Mask2 = long long __attribute__((vector_size(16)));
 
 double* binv_col(LpWorkspace& ws, int k) {
   return ws.binv + static_cast<std::size_t>(k) * static_cast<std::size_t>(ws.rows);
+}
+
+// The number of entries of v[0..n) that are not 0.0 (a NaN counts), two per compare: a lane's
+// mask is -1 where true.
+int count_nonzeros(const double* v, int n) {
+  const Double2 zero = {0.0, 0.0};
+  Mask2 count = {0, 0};
+  int j = 0;
+  for (; j + 1 < n; j += 2) {
+    Double2 pair;
+    std::memcpy(&pair, v + j, sizeof pair);
+    count -= pair != zero;
+  }
+  int total = static_cast<int>(count[0] + count[1]);
+  if (j < n) total += v[j] != 0.0 ? 1 : 0;
+  return total;
 }
 
 }  // namespace
@@ -148,8 +165,7 @@ void accumulate_row_products(const LpWorkspace& ws, const double* w, double* out
   // else row-wise: vectorised loads of the dense rows and no scattered stores.
   int nonzeros = n;
   if (ws.dense_rows > 0) {
-    nonzeros = 0;
-    for (int j = 0; j < n; ++j) nonzeros += w[j] != 0.0 ? 1 : 0;
+    nonzeros = count_nonzeros(w, n);
   }
   if (ws.dense_rows == 0 || 4 * nonzeros < n) {
     for (int j = 0; j < n; ++j) {
@@ -227,7 +243,9 @@ void basic_values(LpWorkspace& ws, double* abs_nx) {
     }
   } else {
     double* x_n = ws.col_scratch;  // x of the nonbasic structurals, 0 for the basic ones
-    for (int j = 0; j < cols; ++j) x_n[j] = ws.state[j] == VarState::kBasic ? 0.0 : ws.x[j];
+    for (int j = 0; j < cols; ++j) x_n[j] = ws.x[j];
+    for (int i = 0; i < m; ++i)
+      if (ws.basis[i] < cols) x_n[ws.basis[i]] = 0.0;
     accumulate_row_products(ws, x_n, ws.scratch, abs_nx);
     // The logicals last (after every structural, as in column order): column -e_i.
     for (int i = 0; i < m; ++i) {
@@ -282,6 +300,32 @@ double compute_basic_values_checked(LpWorkspace& ws) {
     worst = e > worst ? e : worst;  // as fmax: a NaN is passed over
   }
   return worst;
+}
+
+bool compute_basic_values_accurate(LpWorkspace& ws, double tolerance) {
+  const int m = ws.rows;
+  const int cols = ws.cols;
+  basic_values(ws, nullptr);
+  // The residual as in compute_basic_values_checked, relative to 1 + |s_i| only: a smaller
+  // denominator, so a quotient at least as large (the same rounded division): within the
+  // tolerance here means within it there too (a NaN passes both).
+  double* r = ws.scratch;
+  for (int k = 0; k < m; ++k) {
+    const int j = ws.basis[k];
+    const double xj = ws.x[j];
+    if (j >= cols) {
+      r[j - cols] += -1.0 * xj;
+      continue;
+    }
+    for (int e = ws.col_start[j]; e < ws.col_start[j + 1]; ++e)
+      r[ws.row_index[e]] += ws.value[e] * xj;
+  }
+  bool within = true;
+  for (int i = 0; i < m; ++i)
+    within &= !(std::fabs(r[i]) / (1.0 + std::fabs(ws.x[cols + i])) > tolerance);
+  if (within) return true;
+  // Else the full scale decides; the basic values it recomputes are the same bits.
+  return !(compute_basic_values_checked(ws) > tolerance);
 }
 
 void place_nonbasic(LpWorkspace& ws, int j) {
@@ -351,7 +395,10 @@ bool refactor(LpWorkspace& ws) {
   // (many logical columns), so each elimination touches only the rows with a non-zero in the
   // pivot column and the columns with a non-zero in the pivot row.
   double scale = 0.0;
-  for (std::size_t k = 0; k < ms * ms; ++k) scale = std::fmax(scale, std::fabs(lu[k]));
+  for (std::size_t k = 0; k < ms * ms; ++k) {
+    const double v = std::fabs(lu[k]);
+    scale = v > scale ? v : scale;  // as fmax: a NaN is passed over
+  }
   if (scale == 0.0) return m == 0;
   int* rows_nz = ws.nonzero;
   int* cols_nz = ws.work_perm_cols;
@@ -418,10 +465,14 @@ void update_inverse(LpWorkspace& ws, int r, const double* alpha) {
   // Only the non-zeros of alpha change a column, and only columns with B^-1[r][k] != 0. With
   // a dense alpha (the usual case in the balance LPs) the columns are updated by a plain
   // contiguous loop, which the compiler vectorises; a sparse one by its index list.
-  int nnz = 0;
-  for (int i = 0; i < m; ++i)
-    if (alpha[i] != 0.0 && i != r) ws.nonzero[nnz++] = i;
+  // The count first (two entries per compare), the index list only for a sparse alpha.
+  int nnz = count_nonzeros(alpha, m) - (alpha[r] != 0.0 ? 1 : 0);
   const bool dense = 2 * nnz >= m;
+  if (!dense) {
+    nnz = 0;
+    for (int i = 0; i < m; ++i)
+      if (alpha[i] != 0.0 && i != r) ws.nonzero[nnz++] = i;
+  }
   for (int k = 0; k < m; ++k) {
     double* col = binv_col(ws, k);
     const double v = col[r];
@@ -515,13 +566,17 @@ double ftran_residual(const LpWorkspace& ws, int q, const double* alpha, double*
   double norm = 0.0;
   for (int i = 0; i < m; ++i) {
     const double ai = alpha[i];
-    norm = std::fmax(norm, std::fabs(ai));
+    const double magnitude = std::fabs(ai);
+    norm = magnitude > norm ? magnitude : norm;  // as fmax: a NaN is passed over
     if (ai == 0.0) continue;
     for_column(ws, ws.basis[i], [&](int r, double a) { tmp[r] += a * ai; });
   }
   for_column(ws, q, [&](int r, double a) { tmp[r] -= a; });
   double err = 0.0;
-  for (int i = 0; i < m; ++i) err = std::fmax(err, std::fabs(tmp[i]));
+  for (int i = 0; i < m; ++i) {
+    const double e = std::fabs(tmp[i]);
+    err = e > err ? e : err;
+  }
   return err / (1.0 + norm);
 }
 

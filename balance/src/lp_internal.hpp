@@ -33,8 +33,9 @@ inline double column_dot(const LpWorkspace& ws, int j, const double* v) {
 }
 
 // The directions a nonbasic variable may move in, by VarState (kBasic, kAtLower, kAtUpper,
-// kFree, kFixed): weights of -d_j (may increase) and of d_j (may decrease) in the pricing score.
-inline constexpr double kMayIncrease[5] = {0.0, 1.0, 0.0, 1.0, 0.0};
+// kFree, kFixed): weights of d_j (-1: may increase) and of d_j (may decrease) in the pricing
+// score (d_j * -1 is -d_j exactly: the negation is kept in the weight).
+inline constexpr double kMayIncrease[5] = {0.0, -1.0, 0.0, -1.0, 0.0};
 inline constexpr double kMayDecrease[5] = {0.0, 0.0, 1.0, 1.0, 0.0};
 inline void set_move_weights(LpWorkspace& ws, int j) {
   const auto s = static_cast<std::size_t>(ws.state[j]);
@@ -53,6 +54,9 @@ void compute_basic_values(LpWorkspace& ws);       // x_B from the nonbasic value
 // The same, and then max_i |a_i . x - s_i| relative to 1 + |s_i| + sum_j |a_ij x_j|: how well
 // the recomputed x satisfies A x = s (an accuracy check of the inverse).
 double compute_basic_values_checked(LpWorkspace& ws);
+// The same test, true if that relative residual is <= tolerance: first against the smaller scale
+// 1 + |s_i| (no sums of |a_ij x_j|), the full one only if that fails. Same x_B bits.
+bool compute_basic_values_accurate(LpWorkspace& ws, double tolerance);
 // out[i] += sum_j a_ij w_j over the structural columns (and abs_out[i] += sum_j |a_ij w_j| if
 // not null), each row summed in column order: the same bits as a column-by-column scatter.
 void accumulate_row_products(const LpWorkspace& ws, const double* w, double* out, double* abs_out);

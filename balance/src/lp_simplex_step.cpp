@@ -31,14 +31,18 @@ bool set_basic_costs(LpWorkspace& ws, bool expect_phase1) {
     return infeasible;
   };
   if (expect_phase1 && phase1_costs()) return true;
-  bool infeasible = false;
+  // The largest violation of a relaxed bound (> 0 for x < lo or x > hi; a NaN, from x or from
+  // inf - inf, is passed over, as those comparisons are false).
+  double violation = 0.0;
   for (int i = 0; i < m; ++i) {
     const int j = ws.basis[i];
     const double xj = ws.x[j];
-    infeasible |= (xj < lo[j]) | (xj > hi[j]);
+    const double below = lo[j] - xj, above = xj - hi[j];
+    violation = below > violation ? below : violation;
+    violation = above > violation ? above : violation;
     ws.basic_cost[i] = ws.cost[j];  // 0 for the logicals (lp_begin)
   }
-  return infeasible && phase1_costs();
+  return violation > 0.0 && phase1_costs();
 }
 
 // The bound that limits basic variable i moving at rate delta. Phase 1: an infeasible variable
@@ -77,56 +81,62 @@ inline void store2(double* p, Double2 v) { std::memcpy(p, &v, sizeof v); }
 
 // Dantzig pricing over the nonbasic variables: the entering variable q with the largest |d_j|
 // above the tolerance among those whose state lets them move against the sign of d_j (first
-// index on ties), its direction in *dir; -1 if none. Also stores every reduced cost (those of
-// basic columns too: they are not read before the solve sets them to 0). The score
-// max(-d_j [may increase], d_j [may decrease]) (0 for basic and fixed variables) and its
-// running maximum are one branch-free pass, two variables at a time; the first index that
-// reaches the maximum is a short scan.
+// index on ties), its direction in *dir; -1 if none, and then every reduced cost is stored (those
+// of basic columns too: the solve sets them to 0; the last pricing of a solve is one that finds
+// none). The score max(-d_j [may increase], d_j [may decrease]) (0 for basic and fixed
+// variables) and its running maximum are one branch-free pass, two variables at a time; the
+// first index that reaches the maximum is a short scan.
 int price_dantzig(LpWorkspace& ws, bool phase1, double tol, int* dir) {
   const int cols = ws.cols, n = total_vars(ws);
   const double* pivot_row = ws.pivot_row;
   const double* cost = ws.cost;
+  const double* dual = ws.dual;
   const double* up_w = ws.may_increase;
   const double* down_w = ws.may_decrease;
-  double* reduced = ws.reduced;
   double* score = ws.score;
   // Reduced costs: c_j - y^T a_j for the structurals (0 - ... in phase 1), y_i for the logicals.
+  auto reduced_of = [&](int j) {
+    return j < cols ? (phase1 ? 0.0 : cost[j]) - pivot_row[j] : dual[j - cols];
+  };
   const Double2 zero2 = {0.0, 0.0};
   Double2 top2 = {tol, tol};
   auto score2 = [&](int j, Double2 d) {
-    const Double2 up = -d * load2(up_w + j), down = d * load2(down_w + j);
+    const Double2 up = d * load2(up_w + j), down = d * load2(down_w + j);
     const Double2 sc = up > down ? up : down;  // NaN (a stale basic entry): never chosen
     store2(score + j, sc);
     top2 = sc > top2 ? sc : top2;
   };
   int j = 0;
   if (phase1) {
-    for (; j + 1 < cols; j += 2) {
-      const Double2 d = zero2 - load2(pivot_row + j);
-      store2(reduced + j, d);
-      score2(j, d);
-    }
+    for (; j + 1 < cols; j += 2) score2(j, zero2 - load2(pivot_row + j));
   } else {
-    for (; j + 1 < cols; j += 2) {
-      const Double2 d = load2(cost + j) - load2(pivot_row + j);
-      store2(reduced + j, d);
-      score2(j, d);
-    }
+    for (; j + 1 < cols; j += 2) score2(j, load2(cost + j) - load2(pivot_row + j));
   }
-  // The rest: an odd last structural, then the logicals (their reduced cost is y_i).
-  if (j < cols) reduced[j] = (phase1 ? 0.0 : cost[j]) - pivot_row[j];
-  for (int i = 0; i < ws.rows; ++i) reduced[cols + i] = ws.dual[i];
-  for (; j + 1 < n; j += 2) score2(j, load2(reduced + j));
+  // The rest: an odd last structural (paired with the first logical), then the logicals.
+  if (j < cols && j + 1 < n) {
+    score2(j, Double2{reduced_of(j), dual[0]});
+    j += 2;
+  }
+  // The maximum over the structurals (and the first logical, if paired with the last of them):
+  // the first index at the overall maximum is in this part if it reaches it, else after it.
+  const int split = j;
+  const double top_first = top2[1] > top2[0] ? top2[1] : top2[0];
+  for (; j + 1 < n; j += 2) score2(j, load2(dual + (j - cols)));
   double top = top2[1] > top2[0] ? top2[1] : top2[0];
   if (j < n) {
-    const double up = -reduced[j] * up_w[j], down = reduced[j] * down_w[j];
+    const double d = reduced_of(j);
+    const double up = d * up_w[j], down = d * down_w[j];
     score[j] = up > down ? up : down;
     top = score[j] > top ? score[j] : top;
   }
-  if (!(top > tol)) return -1;
-  int q = 0;
+  if (!(top > tol)) {
+    double* reduced = ws.reduced;
+    for (int k = 0; k < n; ++k) reduced[k] = reduced_of(k);
+    return -1;
+  }
+  int q = top_first == top ? 0 : split;
   while (!(score[q] == top)) ++q;
-  *dir = reduced[q] < 0.0 ? +1 : -1;
+  *dir = reduced_of(q) < 0.0 ? +1 : -1;
   return q;
 }
 
@@ -183,15 +193,19 @@ StepResult pivot_entering(LpWorkspace& ws, const LpSettings& st, int q, int dir,
   // Phase 1 stops an infeasible basic variable at the bound it violates (it becomes feasible
   // there) and does not limit one moving away (ratio_bound), so the sum of infeasibilities
   // never increases.
+  // The first pass lists the rows that limit the step (candidates), the second looks at those.
   const double tol = st.primal_tolerance;
   const double range_q = ws.upper[q] - ws.lower[q];  // inf for free / one-sided
   double t_relaxed = range_q;
+  int* candidate = ws.nonzero;  // scratch (update_inverse writes its own list there after)
+  int candidates = 0;
   for (int i = 0; i < m; ++i) {
     const double delta = -dir * ws.alpha[i];
     if (std::fabs(delta) <= st.pivot_tolerance) continue;
     double bound;
     bool to_upper;
     if (!ratio_bound(ws, i, delta, phase1, tol, &bound, &to_upper)) continue;
+    candidate[candidates++] = i;
     const double xj = ws.x[ws.basis[i]];
     const double relax = delta > 0.0 ? feas_tol(tol, bound) : -feas_tol(tol, bound);
     const double t = (bound + relax - xj) / delta;
@@ -207,12 +221,12 @@ StepResult pivot_entering(LpWorkspace& ws, const LpSettings& st, int q, int dir,
   } else {
     double best_pivot = 0.0;
     int best_index = 0x7fffffff;
-    for (int i = 0; i < m; ++i) {
+    for (int c = 0; c < candidates; ++c) {
+      const int i = candidate[c];
       const double delta = -dir * ws.alpha[i];
-      if (std::fabs(delta) <= st.pivot_tolerance) continue;
-      double bound;
-      bool to_upper;
-      if (!ratio_bound(ws, i, delta, phase1, tol, &bound, &to_upper)) continue;
+      double bound = 0.0;
+      bool to_upper = false;
+      (void)ratio_bound(ws, i, delta, phase1, tol, &bound, &to_upper);  // true, as above
       const int j = ws.basis[i];
       const double xj = ws.x[j];
       const double t = (bound - xj) / delta;
@@ -237,8 +251,12 @@ StepResult pivot_entering(LpWorkspace& ws, const LpSettings& st, int q, int dir,
   else
     *degenerate_run = 0;
   if (t_step != 0.0) {
-    for (int i = 0; i < m; ++i) ws.x[ws.basis[i]] -= dir * t_step * ws.alpha[i];
-    ws.x[q] += dir * t_step;
+    const double step = dir * t_step;
+    double* x = ws.x;
+    const int* basis = ws.basis;
+    const double* alpha = ws.alpha;
+    for (int i = 0; i < m; ++i) x[basis[i]] -= step * alpha[i];
+    x[q] += step;
   }
   if (leave < 0) {
     ws.state[q] = (dir > 0) ? VarState::kAtUpper : VarState::kAtLower;
