@@ -21,12 +21,40 @@ Vector3 rotation_error(const Matrix3& target, const Matrix3& current) {
   return aa.axis() * aa.angle();
 }
 
-// Adds w * |A qdd - b|^2 for one task row (A over the nv acceleration columns).
+// Adds w * |A qdd - b|^2 for one task row (A over the nv acceleration columns): H += w a^T a,
+// entry (i, j) += a_j (w a_i) as Eigen's outer product does, on the lower triangle only (the
+// solver reads no other; mirror_acceleration_block() fills the upper one once every task is in)
+// and over the nonzero columns of a only (a frame's row is zero off its chain's joints and the
+// base; the products skipped are exact zeros, and no entry of H is -0, so adding them is the
+// identity).
 template <typename Row>
-void add_task_row(QpProblem& qp, int nv, const Row& a, double b, double w) {
+void add_task_row(QpProblem& qp, int nv, const Row& row, double b, double w) {
   if (w <= 0.0) return;
-  qp.H.topLeftCorner(nv, nv).noalias() += w * a.transpose() * a;
+  const Eigen::Matrix<double, 1, Eigen::Dynamic, Eigen::RowMajor, 1, kMaxDof> a = row;
+  int nonzero[kMaxDof];
+  double wa[kMaxDof];
+  int count = 0;
+  for (int j = 0; j < nv; ++j) {
+    if (a(j) == 0.0) continue;
+    nonzero[count] = j;
+    wa[count++] = w * a(j);
+  }
+  double* h = qp.H.data();
+  const std::ptrdiff_t stride = qp.H.rows();
+  for (int k = 0; k < count; ++k) {
+    const int j = nonzero[k];
+    const double aj = a(j);
+    double* col = h + j * stride;
+    for (int m = k; m < count; ++m) col[nonzero[m]] += aj * wa[m];
+  }
   qp.g.head(nv).noalias() -= (w * b) * a.transpose();
+}
+
+// The upper triangle of H's acceleration block from its lower one (add_task_row writes only the
+// lower).
+void mirror_acceleration_block(QpProblem& qp, int nv) {
+  for (int j = 1; j < nv; ++j)
+    for (int i = 0; i < j; ++i) qp.H(i, j) = qp.H(j, i);
 }
 
 // Where each block of the QP lives: the contacts' edge-weight columns, the torque row of each
@@ -534,6 +562,7 @@ ControllerStatus build_qp(const Model& model, const ControllerSettings& settings
     add_com_admittance_task(model, settings, dyn, in, data, qp, out);
   else
     data.com_admittance_contact_frame = -1;
+  mirror_acceleration_block(qp, nv);
 
   data.built_contacts = in.contacts.size();
   data.built_lambda_offset = layout.lambda_offset;
