@@ -62,7 +62,7 @@ bool QpProblem::resize(int n_variables, int n_equalities, int n_inequalities, bo
   H.setZero(n, n);
   h_blocks = n > 0 ? 1 : 0;
   h_block_end[0] = n;
-  off_blocks_zero_ = true;
+  h_zero_extent_ = n * n;
   return true;
 }
 
@@ -76,18 +76,27 @@ bool QpProblem::resize_block_diagonal(int n_variables, int n_equalities, int n_i
   if (blocks > 0 && block_end[blocks - 1] != n_variables) return false;
   const int previous_n = n;
   if (!size_members(n_variables, n_equalities, n_inequalities, zero_rows)) return false;
-  // Same size: H is zero outside the previous call's blocks, so zeroing those (the same as this
-  // call's, or others) zeroes all the entries that can be nonzero.
-  const bool kept_zero = off_blocks_zero_ && previous_n == n && H.rows() == n && h_blocks >= 1 &&
-                         h_block_end[h_blocks - 1] == n;
-  if (!kept_zero) H.setZero(n, n);
-  for (int b = 0; kept_zero && b < h_blocks; ++b) {
-    const int begin = b > 0 ? h_block_end[b - 1] : 0;
-    H.block(begin, begin, h_block_end[b] - begin, h_block_end[b] - begin).setZero();
+  // H's storage (fixed capacity, column-major with the leading dimension = rows) is zero on its
+  // first h_zero_extent_ entries except inside the previous call's blocks (nothing writes
+  // outside them): zeroing those blocks, in the previous layout, zeroes all of them, and only
+  // the entries beyond are left to zero when H grows.
+  const bool kept_zero = h_zero_extent_ > 0 && H.rows() == previous_n && H.cols() == previous_n &&
+                         h_blocks >= 1 && h_block_end[h_blocks - 1] == previous_n;
+  if (kept_zero) {
+    for (int b = 0; b < h_blocks; ++b) {
+      const int begin = b > 0 ? h_block_end[b - 1] : 0;
+      H.block(begin, begin, h_block_end[b] - begin, h_block_end[b] - begin).setZero();
+    }
+  } else {
+    h_zero_extent_ = 0;
+  }
+  H.resize(n, n);  // the storage does not move (fixed capacity)
+  if (n * n > h_zero_extent_) {
+    Eigen::Map<Eigen::VectorXd>(H.data() + h_zero_extent_, n * n - h_zero_extent_).setZero();
+    h_zero_extent_ = n * n;
   }
   h_blocks = blocks;
   for (int b = 0; b < blocks; ++b) h_block_end[b] = block_end[b];
-  off_blocks_zero_ = true;
   return true;
 }
 

@@ -69,15 +69,18 @@ struct QpProblem {
   [[nodiscard]] bool resize(int n_variables, int n_equalities, int n_inequalities,
                             bool zero_rows = true);
   // As resize(), for an H that the caller fills only inside the diagonal blocks ending at
-  // block_end[0 .. blocks-1] (strictly increasing, the last = n_variables): H is zeroed, where
-  // it was of the same size before by zeroing only the previous call's blocks (nothing writes
-  // outside them). False above capacity or for a bad block list.
+  // block_end[0 .. blocks-1] (strictly increasing, the last = n_variables): H is zeroed by
+  // zeroing only the previous call's blocks (nothing writes outside them), and the storage
+  // beyond where H grows past its largest size yet. False above capacity or for a bad block
+  // list.
   [[nodiscard]] bool resize_block_diagonal(int n_variables, int n_equalities, int n_inequalities,
                                            const int* block_end, int blocks, bool zero_rows = true);
 
  private:
   bool size_members(int n_variables, int n_equalities, int n_inequalities, bool zero_rows);
-  bool off_blocks_zero_ = false;  // H is zero outside the declared blocks
+  // H's storage is zero on its first h_zero_extent_ entries outside the declared blocks (0:
+  // nothing known).
+  int h_zero_extent_ = 0;
 };
 
 struct QpSettings {
