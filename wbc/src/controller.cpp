@@ -249,13 +249,23 @@ ControllerStatus solve_built_qp(const Model& model, const ControllerSettings& se
     const auto cs = static_cast<std::size_t>(c);
     const Matrix6V& jac = data.contact_jacobian[cs];
     const Matrix3 rot = frame_placement(model, dyn, k.frame).linear();
+    // Joints off the contact's chain have a zero Jacobian column: their torque less a zero dot
+    // is itself, unless it is a signed zero (then computed as it is for the others).
+    std::array<int, kMaxJoints> joints{};
+    int count = 0;
+    for (int j = 0; j < nj; ++j)
+      if ((jac.col(6 + j).array() != 0.0).any() || out.torques_Nm(j) == 0.0)
+        joints[static_cast<std::size_t>(count++)] = j;
     Vector6 total = Vector6::Zero();
     int col = lambda_offset[cs];
     for (int p = 0; p < k.points_m.size(); ++p) {
       for (int e = 0; e < kEdgesPerPoint; ++e, ++col) {
         const Vector6 wrench = x(col) * unit_edge_wrench(rot, k.points_m[p], k.friction, e);
         total += wrench;
-        for (int j = 0; j < nj; ++j) out.torques_Nm(j) -= jac.col(6 + j).dot(wrench);
+        for (int i = 0; i < count; ++i) {
+          const int j = joints[static_cast<std::size_t>(i)];
+          out.torques_Nm(j) -= jac.col(6 + j).dot(wrench);
+        }
       }
     }
     out.contact_forces_N[cs] = total.head<3>();
