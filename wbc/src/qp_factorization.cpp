@@ -2,6 +2,7 @@
 // of H, J = L^-T, the step directions from J, and J, R kept under adds (Givens rotations, or one
 // Householder reflector in the initial working set) and drops (Givens rotations of R's rows).
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "qp_gi_solver.hpp"
@@ -134,7 +135,7 @@ void GiSolver::invert_factor() {
     bool active[4] = {};
     for (int c = 0; c < m; ++c) {
       y[c] = jcol(j0 + c);
-      for (int i = 0; i < n; ++i) y[c][i] = 0.0;
+      std::memset(y[c], 0, sizeof(double) * static_cast<std::size_t>(n));
       y[c][j0 + c] = 1.0;
       lo[c] = j0 + c;
     }
@@ -525,7 +526,7 @@ void GiSolver::drop(int k) {
   for (int j = k; j + 1 < q_; ++j) {
     const double* src = rcol(j + 1);
     double* dst = rcol(j);
-    for (int i = 0; i <= j + 1; ++i) dst[i] = src[i];
+    std::memcpy(dst, src, sizeof(double) * static_cast<std::size_t>(j + 2));
     w_.active[j] = w_.active[j + 1];
     w_.u_mult[j] = w_.u_mult[j + 1];
   }
