@@ -250,7 +250,7 @@ bool GiSolver::prepare_step(QpActiveConstraint c, double* d2sq) {
     const double* rj = rcol(j);
     const double v = r[j] / rj[j];
     r[j] = v;
-    for (int i = 0; i < j; ++i) r[i] -= v * rj[i];
+    if (j > 0) axpy(-v, rj, r, j);  // r_i - v rj_i, exactly
   }
   const double tol = s_.dependency_tolerance;
   if (!(s2 > tol * tol * (s1 + s2)) || s2 == 0.0) {

@@ -215,14 +215,15 @@ bool GiSolver::select_violated(QpActiveConstraint* c) {
         const double xj = x[j];
         if (xj == 0.0) continue;
         const double* col = cd + static_cast<std::ptrdiff_t>(j) * mi;
-        for (int i = w_.c_first[j], end = w_.c_end[j]; i < end; ++i) cx[i] += xj * col[i];
+        const int first = w_.c_first[j], end = w_.c_end[j];
+        if (end > first) axpy(xj, col + first, cx + first, end - first);
       }
     } else {
       for (int j = 0; j < n_; ++j) {
         const double xj = x[j];
         if (xj == 0.0) continue;
         const double* col = cd + static_cast<std::ptrdiff_t>(j) * mi;
-        for (int i = 0; i < mi; ++i) cx[i] += xj * col[i];
+        axpy(xj, col, cx, mi);
       }
     }
     const double* rn = w_.row_norm.data();
@@ -347,7 +348,7 @@ QpStatus GiSolver::start() {
     for (int i = 0; i < mi; ++i) rn[i] = 0.0;
     for (int j = 0; j < n_ && mi > 0; ++j) {
       const double* col = p_.C.data() + static_cast<std::ptrdiff_t>(j) * mi;
-      for (int i = 0; i < mi; ++i) rn[i] += col[i] * col[i];
+      MutMap(rn, mi) += ConstMap(col, mi).cwiseAbs2();
     }
     for (int i = 0; i < mi; ++i) {
       w_.row_state[i] = kFree;
