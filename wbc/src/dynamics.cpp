@@ -5,6 +5,7 @@
 #include "wbc/dynamics.hpp"
 
 #include <cmath>
+#include <cstring>
 
 namespace wbc {
 namespace {
@@ -175,9 +176,19 @@ const char* to_string(DynamicsStatus status) {
   return "unknown";
 }
 
+namespace {
+// a and b of the same size with the same bits (a signed zero or a NaN payload differs).
+template <typename A, typename B>
+bool same_bits(const A& a, const B& b) {
+  return a.size() == b.size() &&
+         std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<std::size_t>(a.size())) == 0;
+}
+}  // namespace
+
 void init_data(const Model& model, Data& data) {
   const int nv = model.nv();
   data.nv = nv;
+  data.fk_valid = false;
   data.mass_matrix.resize(nv, nv);
   data.mass_matrix.setZero();
   data.nonlinear_effects.resize(nv);
@@ -214,6 +225,12 @@ DynamicsStatus forward_kinematics(const Model& model, Data& data, const Configur
   }
   const double norm = q.base_orientation.coeffs().norm();
   if (!(std::abs(norm - 1.0) <= kQuaternionTolerance)) return DynamicsStatus::kBadQuaternion;
+  if (data.fk_valid && data.fk_model == &model &&
+      same_bits(q.base_position_m, data.fk_q.base_position_m) &&
+      same_bits(q.base_orientation.coeffs(), data.fk_q.base_orientation.coeffs()) &&
+      same_bits(q.joint_positions, data.fk_q.joint_positions) && same_bits(v, data.fk_v))
+    return DynamicsStatus::kOk;
+  data.fk_valid = false;
 
   const Quaternion orientation(q.base_orientation.coeffs() / norm);
   Isometry3& base = data.body_placement[0];
@@ -255,6 +272,10 @@ DynamicsStatus forward_kinematics(const Model& model, Data& data, const Configur
     data.body_drift[i] = motion_to_child(local, data.body_drift[body.parent]) +
                          cross_motion(data.body_velocity[i], vj);
   }
+  data.fk_model = &model;
+  data.fk_q = q;
+  data.fk_v = v;
+  data.fk_valid = true;
   return DynamicsStatus::kOk;
 }
 

@@ -59,6 +59,7 @@ void BM_Dynamics(benchmark::State& state) {
   const int frames[4] = {0, s.model.frames.size() / 3, 2 * s.model.frames.size() / 3,
                          s.model.frames.size() - 1};
   for (auto _ : state) {
+    s.data.fk_valid = false;  // times the kinematics, not the repeat of the same call
     (void)wbc::forward_kinematics(s.model, s.data, s.q, s.v);
     if (Part == 0 || Part == 2) wbc::compute_mass_matrix(s.model, s.data);
     if (Part == 0 || Part == 3) wbc::compute_nonlinear_effects(s.model, s.data);

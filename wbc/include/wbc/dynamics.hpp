@@ -58,6 +58,13 @@ struct Data {
   std::array<Vector3, kMaxBodies> subtree_first_moment{};  // sum m c (kg m)
   std::array<Matrix3, kMaxBodies> subtree_rotational{};    // about the world origin (kg m^2)
   double mass_kg = 0.0;                                    // sum of the body masses (compute_com)
+  // The arguments of the last forward_kinematics that succeeded (only it writes its outputs):
+  // called again with the same model, q and v, bit for bit, it returns at once (a control tick
+  // asks twice for the command state's kinematics on the same Data).
+  bool fk_valid = false;
+  const Model* fk_model = nullptr;
+  Configuration fk_q;
+  VectorV fk_v;
 };
 
 // Sizes every dynamic matrix of `data` for `model` (configure time; may be called once).
