@@ -127,12 +127,19 @@ bool ControlStep::read(hal::RobotHal& hal) {
 
 ScenarioEvents ControlStep::run_scenario(double time_s) {
   const wbc::Model& model = *model_;
-  // What the scenario measures: palms from the estimated configuration, hand forces.
-  if (wbc::forward_kinematics(model, measured_kinematics_, estimate_.q, estimate_.v) ==
-      wbc::DynamicsStatus::kOk)
+  // What the scenario measures: palms from the estimated configuration (the estimator's own
+  // kinematics when they are of it, as after a successful estimate), hand forces.
+  const wbc::Data* measured = &estimator_.data;
+  bool measured_ok = wbc::holds_kinematics(model, estimator_.data, estimate_.q, estimate_.v);
+  if (!measured_ok) {
+    measured = &measured_kinematics_;
+    measured_ok = wbc::forward_kinematics(model, measured_kinematics_, estimate_.q, estimate_.v) ==
+                  wbc::DynamicsStatus::kOk;
+  }
+  if (measured_ok)
     for (int h = 0; h < kHandCount; ++h)
       measured_.palm_m[static_cast<std::size_t>(h)] =
-          wbc::frame_placement(model, measured_kinematics_, scenario_.surface_frames[hand_slot(h)])
+          wbc::frame_placement(model, *measured, scenario_.surface_frames[hand_slot(h)])
               .translation();
   measured_.hand_force_N = estimate_.hand_contact_force_N;
   measured_.command_com_m = output_.com_m;

@@ -213,6 +213,14 @@ void init_data(const Model& model, Data& data) {
   }
 }
 
+bool holds_kinematics(const Model& model, const Data& data, const Configuration& q,
+                      const VectorV& v) {
+  return data.fk_valid && data.fk_model == &model &&
+         same_bits(q.base_position_m, data.fk_q.base_position_m) &&
+         same_bits(q.base_orientation.coeffs(), data.fk_q.base_orientation.coeffs()) &&
+         same_bits(q.joint_positions, data.fk_q.joint_positions) && same_bits(v, data.fk_v);
+}
+
 DynamicsStatus forward_kinematics(const Model& model, Data& data, const Configuration& q,
                                   const VectorV& v) {
   const int nv = model.nv();
@@ -225,11 +233,7 @@ DynamicsStatus forward_kinematics(const Model& model, Data& data, const Configur
   }
   const double norm = q.base_orientation.coeffs().norm();
   if (!(std::abs(norm - 1.0) <= kQuaternionTolerance)) return DynamicsStatus::kBadQuaternion;
-  if (data.fk_valid && data.fk_model == &model &&
-      same_bits(q.base_position_m, data.fk_q.base_position_m) &&
-      same_bits(q.base_orientation.coeffs(), data.fk_q.base_orientation.coeffs()) &&
-      same_bits(q.joint_positions, data.fk_q.joint_positions) && same_bits(v, data.fk_v))
-    return DynamicsStatus::kOk;
+  if (holds_kinematics(model, data, q, v)) return DynamicsStatus::kOk;
   data.fk_valid = false;
 
   const Quaternion orientation(q.base_orientation.coeffs() / norm);

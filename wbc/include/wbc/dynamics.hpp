@@ -74,6 +74,11 @@ void init_data(const Model& model, Data& data);
 [[nodiscard]] DynamicsStatus forward_kinematics(const Model& model, Data& data,
                                                 const Configuration& q, const VectorV& v);
 
+// Whether `data` holds forward_kinematics(model, data, q, v): its last successful call had these
+// arguments, bit for bit.
+[[nodiscard]] bool holds_kinematics(const Model& model, const Data& data, const Configuration& q,
+                                    const VectorV& v);
+
 // --- Frame queries (after forward_kinematics) -------------------------------------------
 [[nodiscard]] Isometry3 frame_placement(const Model& model, const Data& data, int frame);
 // Velocity [linear of the frame origin; angular], world axes ("local world aligned").
