@@ -36,7 +36,7 @@ LoopStatus ControlStep::configure(const wbc::Model& model, const wbc::SurfaceSet
   if (wbc::init_controller(model, controller_settings_, *controller_) != wbc::ControllerStatus::kOk)
     return LoopStatus::kControllerError;
   wbc::init_input(model, input_);
-  wbc::init_data(model, kinematics_);
+  kinematics_ = &controller_->dynamics;
   wbc::init_data(model, measured_kinematics_);
   ScenarioScript script = config.scenario;
   script.settings.com_admittance = config.com_admittance;
@@ -78,7 +78,7 @@ LoopStatus ControlStep::start() {
   for (int j = 0; j < model_->n_joints; ++j)
     commands_.position_rad[static_cast<std::size_t>(j)] = input_.q.joint_positions[j];
   // The first region before the first step (configure-time latency is fine here).
-  if (!region_.start(*model_, scenario_, kinematics_, input_)) return LoopStatus::kRegionError;
+  if (!region_.start(*model_, scenario_, *kinematics_, input_)) return LoopStatus::kRegionError;
   return LoopStatus::kOk;
 }
 
@@ -100,7 +100,7 @@ StepResult ControlStep::run(hal::RobotHal& hal, uint64_t tick, double time_s,
   const auto t_region = SteadyClock::now();
   // A failed update leaves input.region at nullptr or the last good region: the QP runs
   // without (or with the older) planes, and the log and the summary count it.
-  (void)region_.update(*model_, scenario_, r.events, tick, may_block_for_region, kinematics_,
+  (void)region_.update(*model_, scenario_, r.events, tick, may_block_for_region, *kinematics_,
                        input_);
   r.times.region_us = us_since(t_region);
 
@@ -129,26 +129,26 @@ ScenarioEvents ControlStep::run_scenario(double time_s) {
   const wbc::Model& model = *model_;
   // What the scenario measures: palms from the estimated configuration (the estimator's own
   // kinematics when they are of it, as after a successful estimate), hand forces.
-  const wbc::Data* measured = &estimator_.data;
+  measured_source_ = &estimator_.data;
   bool measured_ok = wbc::holds_kinematics(model, estimator_.data, estimate_.q, estimate_.v);
   if (!measured_ok) {
-    measured = &measured_kinematics_;
+    measured_source_ = &measured_kinematics_;
     measured_ok = wbc::forward_kinematics(model, measured_kinematics_, estimate_.q, estimate_.v) ==
                   wbc::DynamicsStatus::kOk;
   }
   if (measured_ok)
     for (int h = 0; h < kHandCount; ++h)
       measured_.palm_m[static_cast<std::size_t>(h)] =
-          wbc::frame_placement(model, *measured, scenario_.surface_frames[hand_slot(h)])
+          wbc::frame_placement(model, *measured_source_, scenario_.surface_frames[hand_slot(h)])
               .translation();
   measured_.hand_force_N = estimate_.hand_contact_force_N;
   measured_.command_com_m = output_.com_m;
   // The scenario on the kinematics of the command state; after a detected fault, its safe
   // behaviour.
-  (void)wbc::forward_kinematics(model, kinematics_, input_.q, input_.v);
+  (void)wbc::forward_kinematics(model, *kinematics_, input_.q, input_.v);
   if (detected_.fault != MonitorFault::kNone && !scenario_.safe)
-    enter_safe_mode(model, kinematics_, measured_, time_s, scenario_, input_);
-  const ScenarioEvents ev = update_scenario(model, kinematics_, *surfaces_, scenario_surfaces_,
+    enter_safe_mode(model, *kinematics_, measured_, time_s, scenario_, input_);
+  const ScenarioEvents ev = update_scenario(model, *kinematics_, *surfaces_, scenario_surfaces_,
                                             measured_, time_s, scenario_, input_);
   if (ev.contact_not_found) {
     MonitorEvent event;
@@ -189,7 +189,7 @@ void ControlStep::monitor_expected_contacts() {
     if (slot < 0) continue;
     const auto s = static_cast<std::size_t>(slot);
     const wbc::Vector3 n =
-        wbc::frame_placement(*model_, kinematics_, input_.contacts[c].frame).linear().col(2);
+        wbc::frame_placement(*model_, *kinematics_, input_.contacts[c].frame).linear().col(2);
     measured_N[s] = n.dot(input_.measured_forces_N[static_cast<std::size_t>(c)]);
     if (!is_hand_slot(s)) {
       expected[s].expected = true;

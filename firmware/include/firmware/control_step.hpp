@@ -93,8 +93,8 @@ class ControlStep {
   [[nodiscard]] const hal::Commands& commands() const { return commands_; }
   [[nodiscard]] const RegionUpdater& region() const { return region_; }
   // Forward kinematics of this step's command state and of its estimate.
-  [[nodiscard]] const wbc::Data& command_kinematics() const { return kinematics_; }
-  [[nodiscard]] const wbc::Data& measured_kinematics() const { return measured_kinematics_; }
+  [[nodiscard]] const wbc::Data& command_kinematics() const { return *kinematics_; }
+  [[nodiscard]] const wbc::Data& measured_kinematics() const { return *measured_source_; }
 
  private:
   [[nodiscard]] bool read(hal::RobotHal& hal);
@@ -124,8 +124,12 @@ class ControlStep {
   wbc::ControllerDataPtr controller_;
   wbc::ControllerInput input_;  // the command state (q, v) and the task set
   wbc::ControllerOutput output_;
-  wbc::Data kinematics_;           // forward kinematics of the command state
-  wbc::Data measured_kinematics_;  // forward kinematics of the estimate (sensors)
+  // Forward kinematics of the command state: the controller's own Data (configure()), so that
+  // its QP build finds them computed.
+  wbc::Data* kinematics_ = nullptr;
+  wbc::Data measured_kinematics_;  // forward kinematics of the estimate (sensors) when the
+                                   // estimator's own are not of it
+  const wbc::Data* measured_source_ = &measured_kinematics_;  // which of the two holds them
   RegionUpdater region_;
 };
 
