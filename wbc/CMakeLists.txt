@@ -5,6 +5,7 @@ add_library(wbc
   src/dynamics.cpp
   src/qp_solver.cpp
   src/qp_factorization.cpp
+  src/qp_drop.cpp
   src/qp_initial_set.cpp
   src/controller.cpp
   src/controller_build_qp.cpp

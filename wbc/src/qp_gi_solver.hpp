@@ -21,9 +21,9 @@
 // half the variables, last) as one batch of reflectors in compact WY form, and x, u in closed
 // form.
 //
-// Files: qp_factorization.cpp (Cholesky, J = L^-T, the rotations and reflectors of adds and
-// drops), qp_initial_set.cpp (equalities and warm start), qp_solver.cpp (the active-set loop,
-// statuses and results).
+// Files: qp_factorization.cpp (Cholesky, J = L^-T, the rotations and reflectors of adds),
+// qp_drop.cpp (drops), qp_initial_set.cpp (equalities and warm start), qp_solver.cpp (the
+// active-set loop, statuses and results).
 #include <Eigen/Core>
 #include <cmath>
 #ifdef EIGEN_VECTORIZE_SSE2
@@ -111,6 +111,42 @@ inline void rank1_update4(double a0, double* __restrict y0, double a1, double* _
     y2[i] += a2 * v;
     y3[i] += a3 * v;
   }
+}
+
+// Givens rotation taking (a, b) to (h, 0), h = |(a, b)|, with cs = a / h and sn = b / h.
+// a * a + b * b underflows when |a| and |b| are both below ~1.5e-154 (h would come out as 0 or
+// a few-bit subnormal, and cs, sn as NaN or wrong), and overflows above ~1.3e154. Such entries
+// are real: rounding residues of updates whose exact value is 0 (J's structural zeros after
+// many rotations, down to 1e-215 with FMA contraction, 1e-160 without), or rows scaled far
+// from 1. Then the rotation is computed from (a, b) / max(|a|, |b|). Otherwise cs and sn keep
+// the caller's form (division or multiplication by 1 / h) so that the usual path keeps its
+// rounding.
+struct Rotation {
+  double cs, sn, h;
+};
+inline bool squared_norm_in_range(double sq) {
+  return sq >= std::numeric_limits<double>::min() && sq <= std::numeric_limits<double>::max();
+}
+inline Rotation scaled_rotation(double a, double b) {
+  const double scale = std::fmax(std::fabs(a), std::fabs(b));
+  const double as = a / scale, bs = b / scale;
+  const double r = std::sqrt(as * as + bs * bs);
+  return {as / r, bs / r, scale * r};
+}
+// cs = a * (1 / h), sn = b * (1 / h).
+inline Rotation rotation_by_inverse(double a, double b) {
+  const double sq = a * a + b * b;
+  if (!squared_norm_in_range(sq)) return scaled_rotation(a, b);
+  const double h = std::sqrt(sq);
+  const double inv = 1.0 / h;
+  return {a * inv, b * inv, h};
+}
+// cs = a / h, sn = b / h.
+inline Rotation rotation_by_division(double a, double b) {
+  const double sq = a * a + b * b;
+  if (!squared_norm_in_range(sq)) return scaled_rotation(a, b);
+  const double h = std::sqrt(sq);
+  return {a / h, b / h, h};
 }
 
 // Marks a warm-start candidate while the initial working set is built (deduplicates it).
