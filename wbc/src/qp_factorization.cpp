@@ -1,7 +1,8 @@
 // Factorisations of the Goldfarb-Idnani solver (see qp_gi_solver.hpp): the envelope Cholesky
 // of H, J = L^-T, the step directions from J, and J, R kept under adds (Givens rotations, or one
-// Householder reflector in the initial working set) and drops (Givens rotations of R's rows).
+// Householder reflector in the initial working set; drops: qp_drop.cpp).
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "qp_gi_solver.hpp"
@@ -20,42 +21,6 @@ NormalSource normal_source(const QpProblem& p, QpActiveConstraint c) {
   const bool eq = c.kind == QpConstraintKind::kEquality;
   return {eq ? p.A_eq.data() + c.index : p.C.data() + c.index, eq ? p.me : p.mi,
           c.kind == QpConstraintKind::kUpper ? -1.0 : 1.0};
-}
-
-// Givens rotation taking (a, b) to (h, 0), h = |(a, b)|, with cs = a / h and sn = b / h.
-// a * a + b * b underflows when |a| and |b| are both below ~1.5e-154 (h would come out as 0 or
-// a few-bit subnormal, and cs, sn as NaN or wrong), and overflows above ~1.3e154. Such entries
-// are real: rounding residues of updates whose exact value is 0 (J's structural zeros after
-// many rotations, down to 1e-215 with FMA contraction, 1e-160 without), or rows scaled far
-// from 1. Then the rotation is computed from (a, b) / max(|a|, |b|). Otherwise cs and sn keep
-// the caller's form (division or multiplication by 1 / h) so that the usual path keeps its
-// rounding.
-struct Rotation {
-  double cs, sn, h;
-};
-bool squared_norm_in_range(double sq) {
-  return sq >= std::numeric_limits<double>::min() && sq <= std::numeric_limits<double>::max();
-}
-Rotation scaled_rotation(double a, double b) {
-  const double scale = std::fmax(std::fabs(a), std::fabs(b));
-  const double as = a / scale, bs = b / scale;
-  const double r = std::sqrt(as * as + bs * bs);
-  return {as / r, bs / r, scale * r};
-}
-// cs = a * (1 / h), sn = b * (1 / h).
-Rotation rotation_by_inverse(double a, double b) {
-  const double sq = a * a + b * b;
-  if (!squared_norm_in_range(sq)) return scaled_rotation(a, b);
-  const double h = std::sqrt(sq);
-  const double inv = 1.0 / h;
-  return {a * inv, b * inv, h};
-}
-// cs = a / h, sn = b / h.
-Rotation rotation_by_division(double a, double b) {
-  const double sq = a * a + b * b;
-  if (!squared_norm_in_range(sq)) return scaled_rotation(a, b);
-  const double h = std::sqrt(sq);
-  return {a / h, b / h, h};
 }
 
 }  // namespace
@@ -134,7 +99,7 @@ void GiSolver::invert_factor() {
     bool active[4] = {};
     for (int c = 0; c < m; ++c) {
       y[c] = jcol(j0 + c);
-      for (int i = 0; i < n; ++i) y[c][i] = 0.0;
+      std::memset(y[c], 0, sizeof(double) * static_cast<std::size_t>(n));
       y[c][j0 + c] = 1.0;
       lo[c] = j0 + c;
     }
@@ -249,7 +214,7 @@ bool GiSolver::prepare_step(QpActiveConstraint c, double* d2sq) {
     const double* rj = rcol(j);
     const double v = r[j] / rj[j];
     r[j] = v;
-    for (int i = 0; i < j; ++i) r[i] -= v * rj[i];
+    if (j > 0) axpy(-v, rj, r, j);  // r_i - v rj_i, exactly
   }
   const double tol = s_.dependency_tolerance;
   if (!(s2 > tol * tol * (s1 + s2)) || s2 == 0.0) {
@@ -512,43 +477,6 @@ void GiSolver::add_householder(QpActiveConstraint c, double d2sq) {
   }
   d[q_] = h;
   add(c, 0.0);
-}
-
-// Removes working-set entry k: shifts the columns of R, then restores the upper triangle
-// with rotations of rows (j, j+1), applied to the columns (j, j+1) of J as well.
-void GiSolver::drop(int k) {
-  set_state(w_.active[k], kFree);
-  for (int j = k; j + 1 < q_; ++j) {
-    const double* src = rcol(j + 1);
-    double* dst = rcol(j);
-    for (int i = 0; i <= j + 1; ++i) dst[i] = src[i];
-    w_.active[j] = w_.active[j + 1];
-    w_.u_mult[j] = w_.u_mult[j + 1];
-  }
-  --q_;
-  for (int j = k; j < q_; ++j) {
-    double* rj = rcol(j);
-    const double b = rj[j + 1];
-    if (b == 0.0) continue;
-    const Rotation rot = rotation_by_division(rj[j], b);
-    const double cs = rot.cs, sn = rot.sn;
-    rj[j] = rot.h;
-    rj[j + 1] = 0.0;
-    for (int col = j + 1; col < q_; ++col) {
-      double* rc = rcol(col);
-      const double va = rc[j], vb = rc[j + 1];
-      rc[j] = cs * va + sn * vb;
-      rc[j + 1] = cs * vb - sn * va;
-    }
-    merge_rows(j, j + 1);
-    double* ja = jcol(j);
-    double* jb = jcol(j + 1);
-    for (int i = jfirst(j + 1), end = jend(j + 1); i < end; ++i) {
-      const double va = ja[i], vb = jb[i];
-      ja[i] = cs * va + sn * vb;
-      jb[i] = cs * vb - sn * va;
-    }
-  }
 }
 
 }  // namespace wbc::qp_detail

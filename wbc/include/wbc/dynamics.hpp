@@ -58,6 +58,13 @@ struct Data {
   std::array<Vector3, kMaxBodies> subtree_first_moment{};  // sum m c (kg m)
   std::array<Matrix3, kMaxBodies> subtree_rotational{};    // about the world origin (kg m^2)
   double mass_kg = 0.0;                                    // sum of the body masses (compute_com)
+  // The arguments of the last forward_kinematics that succeeded (only it writes its outputs):
+  // called again with the same model, q and v, bit for bit, it returns at once (a control tick
+  // asks twice for the command state's kinematics on the same Data).
+  bool fk_valid = false;
+  const Model* fk_model = nullptr;
+  Configuration fk_q;
+  VectorV fk_v;
 };
 
 // Sizes every dynamic matrix of `data` for `model` (configure time; may be called once).
@@ -66,6 +73,11 @@ void init_data(const Model& model, Data& data);
 // Placements, body velocities and drift accelerations (the bias of J qdd, qdd = 0).
 [[nodiscard]] DynamicsStatus forward_kinematics(const Model& model, Data& data,
                                                 const Configuration& q, const VectorV& v);
+
+// Whether `data` holds forward_kinematics(model, data, q, v): its last successful call had these
+// arguments, bit for bit.
+[[nodiscard]] bool holds_kinematics(const Model& model, const Data& data, const Configuration& q,
+                                    const VectorV& v);
 
 // --- Frame queries (after forward_kinematics) -------------------------------------------
 [[nodiscard]] Isometry3 frame_placement(const Model& model, const Data& data, int frame);
