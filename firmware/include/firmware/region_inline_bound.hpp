@@ -4,7 +4,8 @@
 // RegionMode::kAuto compares with its budget to compute a region in the tick or leave it to
 // the worker. Declared from counts, not proven: the largest count of the push-box run's regions
 // under callgrind (tests/timing, control_tick: 0.51 M with 8 points, 1.42 M with 12, 3.02 M with
-// 16; GCC 12 -O3, x86-64) plus 50 %. A larger contact set, a tolerance finer than 1 mm or more
+// 16; GCC 12 -O3, x86-64) plus 50 %. The LP has become faster since: today 0.32 / 1.03 /
+// 2.08 M, so the declarations are now about twice the counts. A larger contact set, a tolerance finer than 1 mm or more
 // accelerations has no declaration: 0, the worker computes it.
 #include <cstdint>
 
