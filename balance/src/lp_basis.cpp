@@ -273,15 +273,13 @@ void basic_values(LpWorkspace& ws, double* abs_nx) {
 
 void compute_basic_values(LpWorkspace& ws) { basic_values(ws, nullptr); }
 
-double compute_basic_values_checked(LpWorkspace& ws) {
-  const int m = ws.rows;
+namespace {
+// r += B x_B (r holds N x_N already) and, when kWithScale, abs_ax += |a_ij x_j| over the
+// basic structurals: the residual of A x - s = 0 and its scale.
+template <bool kWithScale>
+void add_basic_products(const LpWorkspace& ws, double* r, double* abs_ax) {
   const int cols = ws.cols;
-  double* abs_ax = ws.rho;
-  for (int i = 0; i < m; ++i) abs_ax[i] = 0.0;
-  basic_values(ws, abs_ax);
-  // A x - s = N x_N (kept in scratch) + B x_B, and its scale sum_j |a_ij x_j| + |s_i|.
-  double* r = ws.scratch;
-  for (int k = 0; k < m; ++k) {
+  for (int k = 0; k < ws.rows; ++k) {
     const int j = ws.basis[k];
     const double xj = ws.x[j];
     if (j >= cols) {
@@ -291,9 +289,21 @@ double compute_basic_values_checked(LpWorkspace& ws) {
     for (int e = ws.col_start[j]; e < ws.col_start[j + 1]; ++e) {
       const double t = ws.value[e] * xj;
       r[ws.row_index[e]] += t;
-      abs_ax[ws.row_index[e]] += std::fabs(t);
+      if constexpr (kWithScale) abs_ax[ws.row_index[e]] += std::fabs(t);
     }
   }
+}
+}  // namespace
+
+double compute_basic_values_checked(LpWorkspace& ws) {
+  const int m = ws.rows;
+  const int cols = ws.cols;
+  double* abs_ax = ws.rho;
+  for (int i = 0; i < m; ++i) abs_ax[i] = 0.0;
+  basic_values(ws, abs_ax);
+  // A x - s = N x_N (kept in scratch) + B x_B, and its scale sum_j |a_ij x_j| + |s_i|.
+  double* r = ws.scratch;
+  add_basic_products<true>(ws, r, abs_ax);
   double worst = 0.0;
   for (int i = 0; i < m; ++i) {
     const double e = std::fabs(r[i]) / (1.0 + std::fabs(ws.x[cols + i]) + abs_ax[i]);
@@ -310,16 +320,7 @@ bool compute_basic_values_accurate(LpWorkspace& ws, double tolerance) {
   // denominator, so a quotient at least as large (the same rounded division): within the
   // tolerance here means within it there too (a NaN passes both).
   double* r = ws.scratch;
-  for (int k = 0; k < m; ++k) {
-    const int j = ws.basis[k];
-    const double xj = ws.x[j];
-    if (j >= cols) {
-      r[j - cols] += -1.0 * xj;
-      continue;
-    }
-    for (int e = ws.col_start[j]; e < ws.col_start[j + 1]; ++e)
-      r[ws.row_index[e]] += ws.value[e] * xj;
-  }
+  add_basic_products<false>(ws, r, nullptr);
   bool within = true;
   for (int i = 0; i < m; ++i)
     within &= !(std::fabs(r[i]) / (1.0 + std::fabs(ws.x[cols + i])) > tolerance);
