@@ -60,7 +60,8 @@ struct Data {
   double mass_kg = 0.0;                                    // sum of the body masses (compute_com)
   // The arguments of the last forward_kinematics that succeeded (only it writes its outputs):
   // called again with the same model, q and v, bit for bit, it returns at once (a control tick
-  // asks twice for the command state's kinematics on the same Data).
+  // asks twice for the command state's kinematics on the same Data). The model is compared by
+  // address: a Model is not changed after start-up (one changed in place needs init_data again).
   bool fk_valid = false;
   const Model* fk_model = nullptr;
   Configuration fk_q;
