@@ -24,6 +24,7 @@ add_library(balance
   src/region_queries.cpp
   src/contact_transition.cpp
   src/region_worker.cpp
+  src/section_thread.cpp
 )
 target_include_directories(balance PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

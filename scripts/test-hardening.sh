@@ -7,7 +7,8 @@
 #                qemu-aarch64-static
 #   fuzz         the reader libFuzzer targets (tests/fuzz), 10^6 executions each (label
 #                fuzz-long; fuzz_can_decode does its 10^6 in the default run)
-#   tsan         ThreadSanitizer build of the region worker with its triple buffers
+#   tsan         ThreadSanitizer build of the region worker with its triple buffers, the exact
+#                method's section thread
 #                (test_region_runtime) and the log writer thread (test_log_ring, test_log_writer)
 # Usage: scripts/test-hardening.sh [stage ...]   (default: all stages, in this order)
 set -euo pipefail
@@ -61,7 +62,7 @@ stage_tsan() {
     -DBALANCE_SANITIZE=thread -DBALANCE_BUILD_BENCH=OFF "${launcher[@]}" >/dev/null
   cmake --build build-tsan -j "$jobs" --target test_region_runtime test_log_ring test_log_writer
   TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" ctest --test-dir build-tsan \
-    --output-on-failure -j "$jobs" -R '^(RegionQueries|ContactTransition|RegionWorker|TripleBuffer|LogRing|LogWriter)\.'
+    --output-on-failure -j "$jobs" -R '^(RegionQueries|ContactTransition|RegionWorker|SectionThread|TripleBuffer|LogRing|LogWriter)\.'
 }
 
 for stage in "${stages[@]}"; do

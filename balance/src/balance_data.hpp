@@ -12,6 +12,8 @@
 
 namespace balance {
 
+class SectionThread;
+
 inline constexpr int kMaxClipEdges = 64;
 inline constexpr int kMaxBoundVertices = 1024;
 inline constexpr int kMaxBlockHullVertices = 256;
@@ -52,7 +54,10 @@ struct BalanceData {
   Eigen::Vector3d* vec_scratch = nullptr;      // 2 * kMaxHullPoints
   detail::VolumeMeasureScratch volume;         // projection with the volume measure
   detail::HalfPlane clip[kMaxClipEdges];
-  int clip_count = 0;
+  // Exact method: the simplified cross-sections, kMaxPolygonVertices per acceleration, and the
+  // optional thread that computes some of them (attach_section_thread; not owned).
+  Eigen::Vector2d* section_polygons = nullptr;  // kMaxAccelerations * kMaxPolygonVertices
+  SectionThread* section_thread = nullptr;
 };
 
 }  // namespace balance

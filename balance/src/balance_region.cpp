@@ -130,6 +130,7 @@ bool lay_out(Carver& m, BalanceData* d) {
   };
   carve(&BalanceData::polygon, kMaxPolygonVertices);
   carve(&BalanceData::polygon_tmp, kMaxPolygonVertices + kMaxBoundVertices);
+  carve(&BalanceData::section_polygons, kMaxAccelerations * kMaxPolygonVertices);
   carve(&BalanceData::stack, 4 * kMaxPolygonVertices);
   carve(&BalanceData::keep, kMaxPolygonVertices);
   carve(&BalanceData::bound_vertices, kMaxBoundVertices);
@@ -222,8 +223,9 @@ RegionStatus compute_static_polygon(const RegionSettings& settings, BalanceData&
   if (bound_count == 0) return RegionStatus::kEmpty;
   if (bound_count < 0) return RegionStatus::kInvalidProblem;
   const Eigen::Vector3d e1 = Eigen::Vector3d::UnitX(), e2 = Eigen::Vector3d::UnitY();
-  const detail::SectionResult s =
-      detail::compute_cross_section(data, 0, e1, e2, bound_count, settings.tolerance_m);
+  detail::SectionScratch scratch = detail::section_scratch(data);
+  const detail::SectionResult s = detail::compute_cross_section(
+      sp, data.bound_vertices, bound_count, scratch, 0, e1, e2, settings.tolerance_m);
   out.stats.lp_solves = 1;
   out.stats.pivots = s.pivots;
   out.stats.iterations = s.exact_vertex_count;

@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstddef>
 
 #include "balance/lp_projection_sweep.hpp"
 #include "polygon2.hpp"
@@ -50,37 +51,49 @@ int com_bound_vertices(BalanceData& data) {
 namespace {
 
 // Half-planes of the projection of the bounds polytope on (e1, e2).
-bool build_clip(BalanceData& data, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2,
-                int bound_count) {
-  Eigen::Vector2d* pts = data.polygon_tmp;
-  Eigen::Vector2d* hull = data.polygon;
+bool build_clip(const Eigen::Vector3d* bound_vertices, int bound_count, SectionScratch& scratch,
+                const Eigen::Vector3d& e1, const Eigen::Vector3d& e2) {
+  Eigen::Vector2d* pts = scratch.polygon_tmp;
+  Eigen::Vector2d* hull = scratch.polygon;
   for (int k = 0; k < bound_count; ++k)
-    pts[k] = Eigen::Vector2d(e1.dot(data.bound_vertices[k]), e2.dot(data.bound_vertices[k]));
+    pts[k] = Eigen::Vector2d(e1.dot(bound_vertices[k]), e2.dot(bound_vertices[k]));
   const int h = convex_hull_2d(pts, bound_count, hull, 1e-12);
   if (h < 3 || h > kMaxClipEdges) return false;
-  data.clip_count = 0;
+  scratch.clip_count = 0;
   for (int k = 0; k < h; ++k) {
     const Eigen::Vector2d d = hull[(k + 1) % h] - hull[k];
     const Eigen::Vector2d n = Eigen::Vector2d(d.y(), -d.x()).normalized();
-    data.clip[data.clip_count++] = HalfPlane{n, n.dot(hull[k])};
+    scratch.clip[scratch.clip_count++] = HalfPlane{n, n.dot(hull[k])};
   }
   return true;
 }
 
 }  // namespace
 
-SectionResult compute_cross_section(BalanceData& data, int j, const Eigen::Vector3d& e1,
-                                    const Eigen::Vector3d& e2, int bound_count,
+SectionScratch section_scratch(BalanceData& data) {
+  SectionScratch s;
+  s.lp = &data.section_lp;
+  s.polygon = data.polygon;
+  s.polygon_tmp = data.polygon_tmp;
+  s.stack = data.stack;
+  s.keep = data.keep;
+  s.clip = data.clip;
+  return s;
+}
+
+SectionResult compute_cross_section(const ScaledProblem& sp, const Eigen::Vector3d* bound_vertices,
+                                    int bound_count, SectionScratch& scratch, int j,
+                                    const Eigen::Vector3d& e1, const Eigen::Vector3d& e2,
                                     double tolerance_m) {
   SectionResult out;
-  const ScaledProblem& sp = data.scaled;
-  if (!build_clip(data, e1, e2, bound_count)) {
+  if (!build_clip(bound_vertices, bound_count, scratch, e1, e2)) {
     out.status = RegionStatus::kNoInterior;  // the CoM bounds are flat along this projection
     return out;
   }
-  LpWorkspace& ws = data.section_lp;
+  LpWorkspace& ws = *scratch.lp;
   int p_col = 0;
-  const LpStatus built = build_section_lp(sp, j, e1, e2, data.clip, data.clip_count, ws, &p_col);
+  const LpStatus built =
+      build_section_lp(sp, j, e1, e2, scratch.clip, scratch.clip_count, ws, &p_col);
   if (built != LpStatus::kOk) {
     out.status = built == LpStatus::kCapacityExceeded ? RegionStatus::kCapacityExceeded
                                                       : RegionStatus::kSolverFailure;
@@ -98,7 +111,7 @@ SectionResult compute_cross_section(BalanceData& data, int j, const Eigen::Vecto
     return out;
   }
   const ProjectionSweepInfo sweep =
-      lp_sweep_projection(ws, p_col, p_col + 1, data.polygon, kMaxPolygonVertices);
+      lp_sweep_projection(ws, p_col, p_col + 1, scratch.polygon, kMaxPolygonVertices);
   out.pivots = sweep.pivots;
   if (sweep.status != LpStatus::kOptimal) {
     switch (sweep.status) {
@@ -120,8 +133,8 @@ SectionResult compute_cross_section(BalanceData& data, int j, const Eigen::Vecto
   // Every swept point is an optimum for some direction, so it lies on the polygon's boundary:
   // their convex hull is the polygon. Taking it makes the result immune to the sweep revisiting
   // part of the first edge near the end of the turn (its normal is within rounding of t = 0).
-  Eigen::Vector2d* poly = data.polygon;
-  Eigen::Vector2d* tmp = data.polygon_tmp;
+  Eigen::Vector2d* poly = scratch.polygon;
+  Eigen::Vector2d* tmp = scratch.polygon_tmp;
   for (int k = 0; k < sweep.vertex_count; ++k) tmp[k] = poly[k];
   int n = convex_hull_2d(tmp, sweep.vertex_count, poly, 0.0);
   n = remove_collinear(poly, n, 1e-10);
@@ -130,9 +143,28 @@ SectionResult compute_cross_section(BalanceData& data, int j, const Eigen::Vecto
     out.status = RegionStatus::kNoInterior;
     return out;
   }
-  n = simplify_convex_polygon(poly, n, tolerance_m, data.stack, data.keep);
+  n = simplify_convex_polygon(poly, n, tolerance_m, scratch.stack, scratch.keep);
   out.vertex_count = n;
   return out;
+}
+
+void section_basis(const ScaledProblem& sp, int j, Eigen::Vector3d* e1, Eigen::Vector3d* e2) {
+  if (sp.w[j].norm() < 1e-12) {
+    *e1 = Eigen::Vector3d::UnitX();
+    *e2 = Eigen::Vector3d::UnitY();
+  } else {
+    plane_basis(sp.w[j], e1, e2);
+  }
+}
+
+void run_section(const SectionJob& job, SectionScratch& scratch, int j) {
+  Eigen::Vector3d e1, e2;
+  section_basis(*job.sp, j, &e1, &e2);
+  const SectionResult r = compute_cross_section(*job.sp, job.bound_vertices, job.bound_count,
+                                                scratch, j, e1, e2, job.tolerance_m);
+  Eigen::Vector2d* out = job.polygons + static_cast<std::ptrdiff_t>(j) * kMaxPolygonVertices;
+  for (int k = 0; k < r.vertex_count; ++k) out[k] = scratch.polygon[k];
+  job.results[j] = r;
 }
 
 }  // namespace balance::detail

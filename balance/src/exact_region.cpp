@@ -5,7 +5,9 @@
 // result is inside the true (linearised-cone) region and within the tolerance of it.
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstddef>
 
+#include "balance/section_thread.hpp"
 #include "cross_section.hpp"
 #include "region_assembly.hpp"
 #include "region_methods.hpp"
@@ -20,22 +22,26 @@ RegionStatus compute_exact_region(const RegionSettings& settings, BalanceData& d
   Halfspace3* planes = data.planes;
   int plane_count = 0;
   out.stats.max_support_gap_m = settings.tolerance_m;
+  // The sections, on this thread or shared with the attached section thread, are merged below
+  // in acceleration order either way (the same bits).
+  SectionResult results[kMaxAccelerations];
+  const SectionJob job{
+      &sp, data.bound_vertices, bound_count, settings.tolerance_m, data.section_polygons, results};
+  SectionScratch scratch = section_scratch(data);
+  const bool shared = data.section_thread != nullptr && sp.accelerations > 1;
+  if (shared) data.section_thread->run_job(job, sp.accelerations, scratch);
   for (int j = 0; j < sp.accelerations; ++j) {
-    Eigen::Vector3d e1, e2;
-    if (sp.w[j].norm() < 1e-12) {
-      e1 = Eigen::Vector3d::UnitX();
-      e2 = Eigen::Vector3d::UnitY();
-    } else {
-      plane_basis(sp.w[j], &e1, &e2);
-    }
-    const SectionResult s =
-        compute_cross_section(data, j, e1, e2, bound_count, settings.tolerance_m);
+    if (!shared) run_section(job, scratch, j);
+    const SectionResult& s = results[j];
     out.stats.lp_solves += 1;
     out.stats.pivots += s.pivots;
     out.stats.iterations += s.exact_vertex_count;
     if (s.status != RegionStatus::kOk) return s.status;
     if (s.unconstrained) continue;
-    const Eigen::Vector2d* poly = data.polygon;
+    Eigen::Vector3d e1, e2;
+    section_basis(sp, j, &e1, &e2);
+    const Eigen::Vector2d* poly =
+        data.section_polygons + static_cast<std::ptrdiff_t>(j) * kMaxPolygonVertices;
     for (int k = 0; k < s.vertex_count; ++k) {
       const Eigen::Vector2d d = poly[(k + 1) % s.vertex_count] - poly[k];
       const Eigen::Vector2d n2 = Eigen::Vector2d(d.y(), -d.x()).normalized();

@@ -1,5 +1,6 @@
-// The in-the-loop parts of balance/: region queries, contact-force ramps and the worker thread.
-// Oracles: analytic regions (boxes), direct computation, finite differences, the allocation hook.
+// The in-the-loop parts of balance/: region queries, contact-force ramps, the worker thread and
+// the exact method's section thread. Oracles: analytic regions (boxes), direct computation
+// (single-threaded, bit for bit), finite differences, the allocation hook.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -15,6 +16,8 @@
 #include "balance/contact_transition.hpp"
 #include "balance/region_queries.hpp"
 #include "balance/region_worker.hpp"
+#include "balance/section_thread.hpp"
+#include "region_family_stances.hpp"
 
 namespace balance::test {
 namespace {
@@ -211,6 +214,83 @@ TEST(RegionWorker, SubmitAndAcquireDoNotAllocateOnTheControlThread) {
   }
   EXPECT_EQ(allocations, 0u);
   worker.stop();
+}
+
+// The same bits: status, vertices, half-spaces, faces and the counts.
+void expect_same_region(const Region& a, const Region& b, int index) {
+  SCOPED_TRACE(index);
+  ASSERT_EQ(a.status, b.status);
+  EXPECT_EQ(a.stats.lp_solves, b.stats.lp_solves);
+  EXPECT_EQ(a.stats.pivots, b.stats.pivots);
+  EXPECT_EQ(a.stats.iterations, b.stats.iterations);
+  ASSERT_EQ(a.vertices.size(), b.vertices.size());
+  for (int i = 0; i < a.vertices.size(); ++i) EXPECT_EQ(a.vertices[i], b.vertices[i]);
+  ASSERT_EQ(a.halfspaces.size(), b.halfspaces.size());
+  for (int i = 0; i < a.halfspaces.size(); ++i) {
+    EXPECT_EQ(a.halfspaces[i].normal, b.halfspaces[i].normal);
+    EXPECT_EQ(a.halfspaces[i].offset, b.halfspaces[i].offset);
+  }
+  ASSERT_EQ(a.face_start.size(), b.face_start.size());
+  for (int i = 0; i < a.face_start.size(); ++i) EXPECT_EQ(a.face_start[i], b.face_start[i]);
+  ASSERT_EQ(a.face_indices.size(), b.face_indices.size());
+  for (int i = 0; i < a.face_indices.size(); ++i) EXPECT_EQ(a.face_indices[i], b.face_indices[i]);
+}
+
+// Random stances of every family (1 / 4 / 8 accelerations, failures included): the exact method
+// with the cross-sections shared between two threads gives the single-thread call's bits, and
+// the section thread really computed some of them.
+TEST(SectionThread, TwoThreadRegionIsBitIdenticalToTheSingleThreadOne) {
+  SectionThread helper;
+  ASSERT_TRUE(helper.start());
+  EXPECT_FALSE(helper.start());  // already running
+  auto single = make_balance_data();
+  auto shared = make_balance_data();
+  ASSERT_TRUE(single && shared);
+  attach_section_thread(*shared, &helper);
+  auto a = std::make_unique<Region>();
+  auto b = std::make_unique<Region>();
+  RegionSettings s;
+  int multi = 0;
+  for (int i = 0; i < 150; ++i) {
+    const FamilyStance stance = make_family_stance(20261224u, i);
+    multi += stance.problem.com_accelerations_mps2.size() > 1 ? 1 : 0;
+    (void)compute_region(stance.problem, RegionMethod::kExact, s, *single, *a);
+    (void)compute_region(stance.problem, RegionMethod::kExact, s, *shared, *b);
+    expect_same_region(*a, *b, i);
+  }
+  EXPECT_GT(multi, 50);
+  EXPECT_GT(helper.sections_computed(), 0u);
+  // A stopped thread: the caller computes every section, the same bits again.
+  helper.stop();
+  const std::uint64_t computed = helper.sections_computed();
+  for (int i = 0; i < 12; ++i) {
+    const FamilyStance stance = make_family_stance(20261224u, i);
+    (void)compute_region(stance.problem, RegionMethod::kExact, s, *single, *a);
+    (void)compute_region(stance.problem, RegionMethod::kExact, s, *shared, *b);
+    expect_same_region(*a, *b, i);
+  }
+  EXPECT_EQ(helper.sections_computed(), computed);
+}
+
+TEST(SectionThread, SharedCallDoesNotAllocate) {
+  SectionThread helper;
+  ASSERT_TRUE(helper.start());
+  auto data = make_balance_data();
+  ASSERT_TRUE(data);
+  attach_section_thread(*data, &helper);
+  const FamilyStance stance = make_family_stance(7u, 3);  // a box push
+  auto r = std::make_unique<Region>();
+  RegionSettings s;
+  (void)compute_region(stance.problem, RegionMethod::kExact, s, *data, *r);
+  std::size_t allocations = 0;
+  {
+    AllocationGuard guard;  // counts this (calling) thread only
+    for (int k = 0; k < 20; ++k)
+      (void)compute_region(stance.problem, RegionMethod::kExact, s, *data, *r);
+    allocations = guard.count();
+    guard.release();
+  }
+  EXPECT_EQ(allocations, 0u);
 }
 
 TEST(TripleBuffer, ReaderAlwaysSeesACompleteNewestValue) {

@@ -1,0 +1,71 @@
+#pragma once
+// An optional second thread for the exact method's cross-sections. With one attached to a
+// workspace (attach_section_thread), compute_region(RegionMethod::kExact) computes the K
+// per-acceleration cross-sections on the calling thread and on this one, each thread taking the
+// next section not yet taken, and merges them in acceleration order: the region is bit-identical
+// to the single-thread call's (a section's result does not depend on the thread or the workspace
+// that computed it). start() (configure time) allocates the thread's own section workspace and
+// starts the thread; a call then neither allocates nor creates a thread, and wakes the thread
+// through a futex (std::atomic wait / notify). Off unless attached; the 3D hull that follows the
+// sections stays on the calling thread.
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <thread>
+
+#include "balance/balance_region.hpp"
+#include "balance/capacity.hpp"
+
+namespace balance {
+
+namespace detail {
+struct SectionJob;
+struct SectionScratch;
+}  // namespace detail
+
+class SectionThread {
+ public:
+  SectionThread();
+  SectionThread(const SectionThread&) = delete;
+  SectionThread& operator=(const SectionThread&) = delete;
+  ~SectionThread();
+
+  // Configure time: allocates (and touches) the thread's workspace, starts the thread. False if
+  // out of memory or already running.
+  [[nodiscard]] bool start();
+  void stop();
+  [[nodiscard]] bool running() const { return running_; }
+  // Cross-sections this thread computed since it started (the others ran on the callers).
+  [[nodiscard]] std::uint64_t sections_computed() const {
+    return computed_.load(std::memory_order_relaxed);
+  }
+
+  // Internal (the exact method): runs sections 0 .. count - 1 of job on the calling thread (in
+  // caller's scratch) and on this thread; returns when every section is done. One call at a
+  // time per SectionThread. Without a running thread the caller computes them all.
+  void run_job(const detail::SectionJob& job, int count, detail::SectionScratch& caller);
+
+ private:
+  struct Workspace;
+  void run();
+  bool claim(std::uint32_t* generation, int* section);
+
+  std::unique_ptr<Workspace> workspace_;
+  std::thread thread_;
+  // The current job: generation (high 32 bits), section count (16 bits), next section (16 bits).
+  std::atomic<std::uint64_t> claim_{0};
+  const detail::SectionJob* job_ = nullptr;
+  std::atomic<std::uint32_t> done_[kMaxAccelerations] = {};  // generation that finished section j
+  std::atomic<std::uint32_t> wake_{0};
+  std::atomic<bool> stop_{false};
+  std::atomic<std::uint64_t> computed_{0};
+  std::uint32_t generation_ = 0;  // the callers' last job
+  bool running_ = false;
+};
+
+// compute_region(kExact) on data shares its cross-sections with thread (a started
+// SectionThread; nullptr detaches). The thread is not owned and must outlive the attachment;
+// two workspaces may share one thread only if their calls never overlap.
+void attach_section_thread(BalanceData& data, SectionThread* thread);
+
+}  // namespace balance
