@@ -9,6 +9,7 @@
 
 #include "balance/balance_region.hpp"
 #include "balance/lp_solver.hpp"
+#include "balance/section_thread.hpp"
 #include "bench_hw_counters.hpp"
 #include "equilibrium_lp.hpp"
 #include "hrp4_stances.hpp"
@@ -24,10 +25,21 @@ Stance stance_of(int64_t points) {
                         : Stance::kFeetTableAndBox;
 }
 
-void run(benchmark::State& state, RegionMethod method, bool robust, double tolerance) {
+// two_threads: the exact method's cross-sections shared with a section thread
+// (section_thread.hpp); its benchmarks report real time, the CPU column counting this thread only.
+void run(benchmark::State& state, RegionMethod method, bool robust, double tolerance,
+         bool two_threads = false) {
   const balance::BalanceProblem problem =
       balance::stances::hrp4_stance(stance_of(state.range(0)), robust);
   auto data = balance::make_balance_data();
+  balance::SectionThread helper;
+  if (two_threads) {
+    if (!helper.start()) {
+      state.SkipWithError("section thread");
+      return;
+    }
+    balance::attach_section_thread(*data, &helper);
+  }
   static balance::Region region;
   balance::RegionSettings settings;
   settings.tolerance_m = tolerance;
@@ -51,11 +63,20 @@ void run(benchmark::State& state, RegionMethod method, bool robust, double toler
   state.counters["max_gap_m"] = region.stats.max_support_gap_m;
   state.counters["vertices"] = region.vertices.size();
   state.counters["faces"] = region.halfspaces.size();
+  if (two_threads) {
+    // The share of the cross-sections the section thread computed.
+    state.counters["thread_share"] =
+        static_cast<double>(helper.sections_computed()) /
+        (static_cast<double>(state.iterations()) * region.stats.lp_solves);
+  }
 }
 
 void BM_StaticPolygon(benchmark::State& s) { run(s, RegionMethod::kStaticPolygon, false, 1e-5); }
 void BM_ExactRobust(benchmark::State& s) { run(s, RegionMethod::kExact, true, 1e-5); }
 void BM_ExactRobust1mm(benchmark::State& s) { run(s, RegionMethod::kExact, true, 1e-3); }
+void BM_ExactRobustTwoThreads(benchmark::State& s) {
+  run(s, RegionMethod::kExact, true, 1e-5, true);
+}
 void BM_ProjectionRobust(benchmark::State& s) { run(s, RegionMethod::kProjection, true, 1e-3); }
 
 // Warm re-solve of the support LP max d.c for a new direction d (17 points, one acceleration):
@@ -101,6 +122,7 @@ BENCHMARK(BM_SupportLpWarmResolve)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_StaticPolygon)->Arg(8)->Arg(13)->Arg(17)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ExactRobust)->Arg(8)->Arg(13)->Arg(17)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ExactRobust1mm)->Arg(17)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ExactRobustTwoThreads)->Arg(13)->Arg(17)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ProjectionRobust)->Arg(8)->Arg(13)->Arg(17)->Unit(benchmark::kMillisecond);
 
 }  // namespace
