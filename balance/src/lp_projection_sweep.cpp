@@ -117,7 +117,9 @@ SweepChoice choose_entering(const LpWorkspace& ws, double theta, double dual_tol
 
 // After a pivot on row r (inverse already updated): d_j -= d_q * (row r of B^-1) . a_j, fused
 // with the next entering choice at theta (one pass over the variables instead of two).
-SweepChoice update_costs_and_choose(LpWorkspace& ws, int q, int r, double theta, double dual_tol) {
+// (ct, sn) = (cos theta, sin theta).
+SweepChoice update_costs_and_choose(LpWorkspace& ws, int q, int r, double ct, double sn,
+                                    double dual_tol) {
   const int m = ws.rows;
   const int cols = ws.cols;
   double* rho = ws.rho;
@@ -126,7 +128,6 @@ SweepChoice update_costs_and_choose(LpWorkspace& ws, int q, int r, double theta,
   const double d1q = ws.sweep_d1[q], d2q = ws.sweep_d2[q];
   ws.sweep_d1[q] = 0.0;
   ws.sweep_d2[q] = 0.0;
-  const double ct = std::cos(theta), sn = std::sin(theta);
   double* d1 = ws.sweep_d1;
   double* d2 = ws.sweep_d2;
   const VarState* state = ws.state;
@@ -280,13 +281,13 @@ ProjectionSweepInfo lp_sweep_projection(LpWorkspace& ws, int col_a, int col_b,
     // Pivots at a full turn only revisit the first edge.
     if (theta + delta >= two_pi - 1e-9) break;
     theta += delta;
+    const double c = std::cos(theta), s = std::sin(theta);  // once per step
     if (best.cls > 0) {
       // At a breakpoint the entering reduced cost is zero at theta by definition; what is left
       // of it is rounding (or up to dual_tol for an edge, class 1). Remove it: the pivot divides
       // it by the pivot element, and a tiny pivot turns it into a wrong-sign reduced cost of
       // the leaving variable, which re-enters at the same theta (class 0) and undoes the pivot,
       // forever (an edge of a few um whose normal is within dual_tol of theta).
-      const double c = std::cos(theta), s = std::sin(theta);
       const double alpha_q = c * ws.sweep_d1[q] + s * ws.sweep_d2[q];
       ws.sweep_d1[q] -= alpha_q * c;
       ws.sweep_d2[q] -= alpha_q * s;
@@ -311,7 +312,7 @@ ProjectionSweepInfo lp_sweep_projection(LpWorkspace& ws, int col_a, int col_b,
     out.pivots++;
     if (ws.pivots_since_refactor < st.refactor_interval) {
       if (leave >= 0) {
-        next = update_costs_and_choose(ws, q, leave, theta, dual_tol);
+        next = update_costs_and_choose(ws, q, leave, c, s, dual_tol);
         have_next = true;
       }
     } else {
