@@ -555,8 +555,13 @@ void price_columns(const LpWorkspace& ws, const double* v, double* out) {
   for (int i = 0; i < ws.rows; ++i) {
     const double vi = v[i];
     if (vi == 0.0) continue;
-    for (int k = ws.sparse_row_start[i]; k < ws.sparse_row_start[i + 1]; ++k)
-      out[ws.sparse_col[k]] += ws.sparse_val[k] * vi;
+    const int a = ws.sparse_row_start[i], b = ws.sparse_row_start[i + 1];
+    if (const int c = ws.unit_run_col[i]; c >= 0) {
+      double* o = out + c;  // entries 1.0 in columns c, c + 1, ...: a contiguous add
+      for (int k = 0; k < b - a; ++k) o[k] += vi;
+      continue;
+    }
+    for (int k = a; k < b; ++k) out[ws.sparse_col[k]] += ws.sparse_val[k] * vi;
   }
 }
 

@@ -91,6 +91,15 @@ void build_dense_rows(LpWorkspace& ws) {
       ws.sparse_val[at] = ws.value[k];
     }
   }
+  // The rows whose other entries are 1.0 in consecutive columns (x 1.0 is exact: adding the
+  // multiplier itself gives the same bits).
+  for (int i = 0; i < m; ++i) {
+    const int a = start[i], b = start[i + 1];
+    bool unit = b > a;
+    for (int k = a; k < b && unit; ++k)
+      unit = ws.sparse_val[k] == 1.0 && ws.sparse_col[k] == ws.sparse_col[a] + (k - a);
+    ws.unit_run_col[i] = unit ? ws.sparse_col[a] : -1;
+  }
 }
 
 }  // namespace balance::lp_detail

@@ -107,6 +107,7 @@ void lay_out(const LpCapacity& c, Carver& k, LpWorkspace* ws) {
   ws->sparse_row_start = k.take<int>(r + 1);
   ws->sparse_col = k.take<int>(z);
   ws->sparse_val = k.take<double>(z);
+  ws->unit_run_col = k.take<int>(r);
   ws->pivot_row = k.take<double>(v);
   ws->nonzero = k.take<int>(r);
   ws->work_perm_cols = k.take<int>(r);

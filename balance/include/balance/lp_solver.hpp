@@ -102,10 +102,13 @@ struct LpWorkspace {
   int* sparse_row_start = nullptr;  // max_rows + 1
   int* sparse_col = nullptr;        // max_nonzeros
   double* sparse_val = nullptr;     // max_nonzeros
-  double* pivot_row = nullptr;      // max_cols + max_rows: rho^T [A -I]
-  int* nonzero = nullptr;           // max_rows: indices of the non-zeros of alpha
-  int* work_perm_cols = nullptr;    // max_rows: refactorisation scratch
-  double* col_scratch = nullptr;    // max_cols: the nonbasic values (compute_basic_values)
+  // Per row: the first column if the row's other entries are all 1.0 in consecutive columns
+  // (a contact's normal-force row in the section LP), else -1: the pricing adds it as a run.
+  int* unit_run_col = nullptr;    // max_rows
+  double* pivot_row = nullptr;    // max_cols + max_rows: rho^T [A -I]
+  int* nonzero = nullptr;         // max_rows: indices of the non-zeros of alpha
+  int* work_perm_cols = nullptr;  // max_rows: refactorisation scratch
+  double* col_scratch = nullptr;  // max_cols: the nonbasic values (compute_basic_values)
   // Pricing (kept with every state change): the directions each variable may move in (-1 or 0
   // for an increase, 1 or 0 for a decrease: the weights of d_j) and its score.
   double* may_increase = nullptr;  // max_cols + max_rows
