@@ -1,7 +1,6 @@
 #include "balance/lp_projection_sweep.hpp"
 
 #include <cmath>
-#include <cstring>
 #include <numbers>
 
 #include "lp_internal.hpp"
@@ -10,16 +9,6 @@ namespace balance {
 namespace {
 
 using lp_detail::StepResult;
-
-// Two doubles, GCC's vector extension (SSE2 on x86-64, NEON on aarch64).
-using Double2 = double __attribute__((vector_size(16)));
-using Mask2 = long long __attribute__((vector_size(16)));
-inline Double2 load2(const double* p) {
-  Double2 v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
-}
-inline void store2(double* p, Double2 v) { std::memcpy(p, &v, sizeof v); }
 
 // Reduced costs of the two objectives min -x_a and min -x_b for the current basis.
 void compute_sweep_costs(LpWorkspace& ws, int col_a, int col_b) {
@@ -55,9 +44,24 @@ struct SweepChoice {
 // (enter now, Dantzig on the violation), 1 = exits at D = 0 (the optimum slides along a
 // polygon edge: Dantzig on the derivative), 2 = exits at D in (0, pi], the smallest D wins. D
 // is compared without trigonometry: D is the angle of (-b, a) in the upper half-plane.
-// The classification of a bounded candidate (or a free one, sign-adjusted) from its (a, b).
-inline void consider_signed(int j, double a, double b, int jdir, double dual_tol,
-                            SweepChoice& best) {
+inline void consider(int j, VarState s, double d1, double d2, double ct, double sn, double dual_tol,
+                     SweepChoice& best) {
+  const double alpha = ct * d1 + sn * d2;  // reduced cost at theta
+  const double beta = -sn * d1 + ct * d2;  // its derivative with respect to theta
+  double a, b;
+  int jdir;
+  if (s == VarState::kFree) {
+    if (std::fabs(alpha) <= dual_tol && std::fabs(beta) <= dual_tol) return;
+    jdir = (std::fabs(alpha) > dual_tol) ? (alpha < 0.0 ? 1 : -1) : (beta > 0.0 ? -1 : 1);
+    a = -std::fabs(alpha);
+    b = -std::fabs(beta);
+    if (a >= -dual_tol) a = 0.0;
+  } else {
+    const bool at_lower = s == VarState::kAtLower;
+    a = at_lower ? alpha : -alpha;  // >= 0 while the basis is optimal
+    b = at_lower ? beta : -beta;
+    jdir = at_lower ? 1 : -1;
+  }
   int cls;
   double score = 0.0;
   if (a > dual_tol) {
@@ -84,25 +88,6 @@ inline void consider_signed(int j, double a, double b, int jdir, double dual_tol
   best.dir = jdir;
 }
 
-inline void consider(int j, VarState s, double d1, double d2, double ct, double sn, double dual_tol,
-                     SweepChoice& best) {
-  const double alpha = ct * d1 + sn * d2;  // reduced cost at theta
-  const double beta = -sn * d1 + ct * d2;  // its derivative with respect to theta
-  if (s == VarState::kFree) {
-    if (std::fabs(alpha) <= dual_tol && std::fabs(beta) <= dual_tol) return;
-    const int jdir = (std::fabs(alpha) > dual_tol) ? (alpha < 0.0 ? 1 : -1) : (beta > 0.0 ? -1 : 1);
-    double a = -std::fabs(alpha);
-    const double b = -std::fabs(beta);
-    if (a >= -dual_tol) a = 0.0;
-    consider_signed(j, a, b, jdir, dual_tol, best);
-    return;
-  }
-  const bool at_lower = s == VarState::kAtLower;
-  // >= 0 while the basis is optimal
-  consider_signed(j, at_lower ? alpha : -alpha, at_lower ? beta : -beta, at_lower ? 1 : -1,
-                  dual_tol, best);
-}
-
 SweepChoice choose_entering(const LpWorkspace& ws, double theta, double dual_tol) {
   const int n = lp_detail::total_vars(ws);
   const double ct = std::cos(theta), sn = std::sin(theta);
@@ -116,12 +101,10 @@ SweepChoice choose_entering(const LpWorkspace& ws, double theta, double dual_tol
 }
 
 // After a pivot on row r (inverse already updated): d_j -= d_q * (row r of B^-1) . a_j, fused
-// with the next entering choice at theta (one pass over the variables instead of two).
-// (ct, sn) = (cos theta, sin theta). Two ways to the same choice: filtered (below) or, when most
-// columns need the full test anyway (a dual-degenerate basis), one fused pass; *examined counts
-// the columns the filtered way tested in full.
+// with the next entering choice at theta (one pass over the variables instead of two);
+// (ct, sn) = (cos theta, sin theta).
 SweepChoice update_costs_and_choose(LpWorkspace& ws, int q, int r, double ct, double sn,
-                                    double dual_tol, bool filtered, int* examined) {
+                                    double dual_tol) {
   const int m = ws.rows;
   const int cols = ws.cols;
   double* rho = ws.rho;
@@ -133,90 +116,17 @@ SweepChoice update_costs_and_choose(LpWorkspace& ws, int q, int r, double ct, do
   double* d1 = ws.sweep_d1;
   double* d2 = ws.sweep_d2;
   const VarState* state = ws.state;
+  const double* pivot_row = ws.pivot_row;
   lp_detail::price_columns(ws, rho, ws.pivot_row);
   SweepChoice best;
-  if (!filtered) {
-    const double* pivot_row = ws.pivot_row;
-    for (int j = 0; j < cols; ++j) {
-      const VarState s = state[j];
-      if (s == VarState::kBasic || s == VarState::kFixed) continue;
-      const double t = pivot_row[j];
-      const double v1 = d1[j] - d1q * t, v2 = d2[j] - d2q * t;
-      d1[j] = v1;
-      d2[j] = v2;
-      consider(j, s, v1, v2, ct, sn, dual_tol, best);
-    }
-  } else {
-    // The structural columns in two passes. First, as a branch-free two-lane loop: the cost
-    // update, the sign-adjusted (a, b) of every column (the state enters through the move weights:
-    // -(may_increase + may_decrease) is 1 at the lower bound, -1 at the upper one, 0 for a free,
-    // basic or fixed variable; may_decrease - may_increase is 0 exactly for a basic or fixed one,
-    // whose costs stay as they are: a basic variable's are 0 and stay 0), and for the class-2
-    // candidates (a > dual_tol) a pseudo-angle of their breakpoint D, key = 1 + b / (a + |b|),
-    // increasing in D with a slope between 1/2 and 1, and its minimum (the other columns' key is
-    // -1: always looked at). Then the choice as one column at a time, over the columns whose key is
-    // not above the minimum by more than kKeyMargin: a column farther than that has a breakpoint at
-    // least 1e-9 rad after the first one, loses every exact comparison with the columns near the
-    // minimum and cannot be the choice; the rest are compared in the same order with the same
-    // operations, so the choice (and every bit after it) is the single pass's.
-    constexpr double kKeyMargin = 1e-9;
-    double key_min = 3.0;
-    {
-      const double* inc = ws.may_increase;
-      const double* dec = ws.may_decrease;
-      const double* t = ws.pivot_row;  // NaN possible in a basic column's entry: never used
-      double* key = ws.score;  // ws.score is the primal pricing's; rewritten by any lp_solve
-      const Double2 d1q2 = {d1q, d1q}, d2q2 = {d2q, d2q}, tol2 = {dual_tol, dual_tol};
-      const Double2 ct2 = {ct, ct}, sn2 = {sn, sn}, msn2 = {-sn, -sn}, zero2 = {0.0, 0.0};
-      const Double2 one2 = {1.0, 1.0}, none2 = {3.0, 3.0}, always2 = {-1.0, -1.0};
-      Double2 kmin2 = none2;
-      const Mask2 abs_mask = {0x7fffffffffffffffLL, 0x7fffffffffffffffLL};
-      auto update = [&](Double2 inc2, Double2 dec2, Double2 t2, Double2& v1, Double2& v2,
-                        Double2& k) {
-        // A column that does not move keeps its costs: t taken as 0 there (v - d_q * 0 is v, but
-        // for the sign of a zero, which no decision reads), which also drops a NaN entry.
-        const Mask2 moves = (Mask2)(dec2 - inc2 != zero2);
-        const Double2 tm = (Double2)((Mask2)t2 & moves);
-        v1 = v1 - d1q2 * tm;
-        v2 = v2 - d2q2 * tm;
-        const Double2 sign = zero2 - (inc2 + dec2);
-        const Double2 a = sign * (ct2 * v1 + sn2 * v2);
-        const Double2 b = sign * (msn2 * v1 + ct2 * v2);
-        const Double2 abs_b = (Double2)((Mask2)b & abs_mask);
-        const Mask2 class2 = (Mask2)(a > tol2);  // false for a free, basic or fixed column (a = 0)
-        const Double2 pseudo = one2 + b / (a + abs_b);
-        k = (Double2)(((Mask2)pseudo & class2) | ((Mask2)always2 & ~class2));
-        const Double2 candidate = (Double2)(((Mask2)pseudo & class2) | ((Mask2)none2 & ~class2));
-        kmin2 = candidate < kmin2 ? candidate : kmin2;
-      };
-      int j = 0;
-      for (; j + 1 < cols; j += 2) {
-        Double2 v1 = load2(d1 + j), v2 = load2(d2 + j), k;
-        update(load2(inc + j), load2(dec + j), load2(t + j), v1, v2, k);
-        store2(d1 + j, v1);
-        store2(d2 + j, v2);
-        store2(key + j, k);
-      }
-      if (j < cols) {  // the last, odd column: the first lane of the same operations
-        Double2 v1 = {d1[j], 0.0}, v2 = {d2[j], 0.0}, k;
-        update(Double2{inc[j], 0.0}, Double2{dec[j], 0.0}, Double2{t[j], 0.0}, v1, v2, k);
-        d1[j] = v1[0];
-        d2[j] = v2[0];
-        key[j] = k[0];
-      }
-      key_min = kmin2[0] < kmin2[1] ? kmin2[0] : kmin2[1];
-    }
-    const double* key = ws.score;
-    const double key_cut = key_min + kKeyMargin;
-    int tested = 0;
-    for (int j = 0; j < cols; ++j) {
-      if (key[j] > key_cut) continue;  // class 2 and far from the first breakpoint
-      const VarState s = state[j];
-      if (s == VarState::kBasic || s == VarState::kFixed) continue;
-      ++tested;
-      consider(j, s, d1[j], d2[j], ct, sn, dual_tol, best);
-    }
-    *examined = tested;
+  for (int j = 0; j < cols; ++j) {
+    const VarState s = state[j];
+    if (s == VarState::kBasic || s == VarState::kFixed) continue;
+    const double t = pivot_row[j];
+    const double v1 = d1[j] - d1q * t, v2 = d2[j] - d2q * t;
+    d1[j] = v1;
+    d2[j] = v2;
+    consider(j, s, v1, v2, ct, sn, dual_tol, best);
   }
   for (int i = 0; i < m; ++i) {
     const int j = cols + i;
@@ -290,10 +200,6 @@ ProjectionSweepInfo lp_sweep_projection(LpWorkspace& ws, int col_a, int col_b,
   int steps = 0;
   SweepChoice next;  // the choice made with the last cost update, if valid
   bool have_next = false;
-  // The cost update's way (the same choice either way): filtered while it tests fewer than half
-  // of the columns in full, else fused, tried filtered again every 16 fused steps.
-  bool filtered = true;
-  int fused_steps = 0;
   while (steps < st.max_iterations) {
     const SweepChoice best = have_next ? next : choose_entering(ws, theta, dual_tol);
     have_next = false;
@@ -334,13 +240,8 @@ ProjectionSweepInfo lp_sweep_projection(LpWorkspace& ws, int col_a, int col_b,
     out.pivots++;
     if (ws.pivots_since_refactor < st.refactor_interval) {
       if (leave >= 0) {
-        int examined = 0;
-        next = update_costs_and_choose(ws, q, leave, c, s, dual_tol, filtered, &examined);
+        next = update_costs_and_choose(ws, q, leave, c, s, dual_tol);
         have_next = true;
-        if (filtered)
-          filtered = 2 * examined < ws.cols;
-        else
-          filtered = ++fused_steps % 16 == 0;
       }
     } else {
       if (!lp_detail::refactor(ws)) {
