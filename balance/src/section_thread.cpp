@@ -72,7 +72,7 @@ void SectionThread::stop() {
 }
 
 // Takes the next section of the current job (either thread): false when all are taken.
-bool SectionThread::claim(std::uint32_t* generation, int* section) {
+bool SectionThread::claim(int* section) {
   std::uint64_t c = claim_.load(std::memory_order_acquire);
   for (;;) {
     const int next = static_cast<int>(c & 0xffffu);
@@ -80,7 +80,6 @@ bool SectionThread::claim(std::uint32_t* generation, int* section) {
     if (next >= count) return false;
     if (claim_.compare_exchange_weak(c, c + 1, std::memory_order_acq_rel,
                                      std::memory_order_acquire)) {
-      *generation = static_cast<std::uint32_t>(c >> 32);
       *section = next;
       return true;
     }
@@ -89,26 +88,24 @@ bool SectionThread::claim(std::uint32_t* generation, int* section) {
 
 void SectionThread::run_job(const detail::SectionJob& job, int count,
                             detail::SectionScratch& caller) {
-  const std::uint32_t generation = ++generation_;
+  const std::uint64_t generation = ++job_generation_;
   job_ = &job;
-  claim_.store(
-      (static_cast<std::uint64_t>(generation) << 32) | (static_cast<std::uint64_t>(count) << 16),
-      std::memory_order_release);
+  claim_.store((generation << 32) | (static_cast<std::uint64_t>(count) << 16),
+               std::memory_order_release);
   if (running_) {
     wake_.fetch_add(1, std::memory_order_acq_rel);
     wake_.notify_one();
   }
   bool mine[kMaxAccelerations] = {};
-  std::uint32_t g = 0;
   int j = 0;
-  while (claim(&g, &j)) {
+  while (claim(&j)) {
     detail::run_section(job, caller, j);
     mine[j] = true;
   }
   // The sections the thread took: wait until it has finished them.
   for (int k = 0; k < count; ++k) {
     if (mine[k]) continue;
-    for (std::uint32_t v = done_[k].load(std::memory_order_acquire); v != generation;
+    for (std::uint64_t v = done_[k].load(std::memory_order_acquire); v != generation;
          v = done_[k].load(std::memory_order_acquire))
       done_[k].wait(v, std::memory_order_acquire);
   }
@@ -120,12 +117,12 @@ void SectionThread::run() {
     wake_.wait(seen, std::memory_order_acquire);
     seen = wake_.load(std::memory_order_acquire);
     if (stop_.load(std::memory_order_acquire)) return;
-    std::uint32_t g = 0;
     int j = 0;
-    while (claim(&g, &j)) {
+    while (claim(&j)) {
+      const std::uint64_t generation = job_generation_;
       detail::run_section(*job_, workspace_->scratch, j);
       computed_.fetch_add(1, std::memory_order_relaxed);
-      done_[j].store(g, std::memory_order_release);
+      done_[j].store(generation, std::memory_order_release);
       done_[j].notify_one();
     }
   }

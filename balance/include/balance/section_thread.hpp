@@ -48,18 +48,20 @@ class SectionThread {
  private:
   struct Workspace;
   void run();
-  bool claim(std::uint32_t* generation, int* section);
+  bool claim(int* section);
 
   std::unique_ptr<Workspace> workspace_;
   std::thread thread_;
-  // The current job: generation (high 32 bits), section count (16 bits), next section (16 bits).
+  // The current job: its generation's low 32 bits, section count (16 bits), next section (16
+  // bits). job_ and job_generation_ are written before it and read by the thread only after it
+  // took a section of that job.
   std::atomic<std::uint64_t> claim_{0};
   const detail::SectionJob* job_ = nullptr;
-  std::atomic<std::uint32_t> done_[kMaxAccelerations] = {};  // generation that finished section j
+  std::uint64_t job_generation_ = 0;                         // 1, 2, ...: 64 bits, never wraps
+  std::atomic<std::uint64_t> done_[kMaxAccelerations] = {};  // generation that finished section j
   std::atomic<std::uint32_t> wake_{0};
   std::atomic<bool> stop_{false};
   std::atomic<std::uint64_t> computed_{0};
-  std::uint32_t generation_ = 0;  // the callers' last job
   bool running_ = false;
 };
 
