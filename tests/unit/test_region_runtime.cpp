@@ -236,7 +236,7 @@ void expect_same_region(const Region& a, const Region& b, int index) {
   for (int i = 0; i < a.face_indices.size(); ++i) EXPECT_EQ(a.face_indices[i], b.face_indices[i]);
 }
 
-// Random stances of every family (1 / 4 / 8 accelerations, failures included): the exact method
+// Random stances of every family (1 / 4 / 8 accelerations): the exact method
 // with the cross-sections shared between two threads gives the single-thread call's bits, and
 // the section thread really computed some of them.
 TEST(SectionThread, TwoThreadRegionIsBitIdenticalToTheSingleThreadOne) {
@@ -259,6 +259,20 @@ TEST(SectionThread, TwoThreadRegionIsBitIdenticalToTheSingleThreadOne) {
     expect_same_region(*a, *b, i);
   }
   EXPECT_GT(multi, 50);
+  // A failing section in the middle (an acceleration the unilateral contacts cannot produce:
+  // downwards, faster than gravity): the same status and counts.
+  int failed = 0;
+  for (int i = 0; i < 30; ++i) {
+    FamilyStance stance = make_family_stance(20261224u, i);
+    auto& acc = stance.problem.com_accelerations_mps2;
+    if (acc.size() < 4) continue;
+    acc[2] = Vector3d(0.0, 0.0, -30.0);
+    (void)compute_region(stance.problem, RegionMethod::kExact, s, *single, *a);
+    (void)compute_region(stance.problem, RegionMethod::kExact, s, *shared, *b);
+    failed += a->status != RegionStatus::kOk ? 1 : 0;
+    expect_same_region(*a, *b, 1000 + i);
+  }
+  EXPECT_GT(failed, 0);
   EXPECT_GT(helper.sections_computed(), 0u);
   // A stopped thread: the caller computes every section, the same bits again.
   helper.stop();
