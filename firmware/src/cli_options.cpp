@@ -112,6 +112,11 @@ void declare(CLI::App& app, CliOptions& o, Pending& p) {
               {"auto", RegionMode::kAuto}},
              "balance region on a worker thread (default), in the tick, or in the tick when its "
              "declared worst case fits (region_inline_bound.hpp) and on the worker otherwise");
+  add_number(app, "--qp-changes-per-tick", l.qp_changes_per_tick,
+             "per-tick budget of QP active-set changes; at it the tick holds and the next "
+             "continues from the working set (0: off, the default; prototype)",
+             non_negative())
+      ->type_name("N");
   add_number(app, "--duration-s", l.duration_cap_s, "stop after S s of controller time", positive())
       ->type_name("S");
   add_number(app, "--servo-kp-per-effort", l.servo_stiffness_per_effort,

@@ -31,6 +31,7 @@ LoopStatus ControlStep::configure(const wbc::Model& model, const wbc::SurfaceSet
   detected_ = MonitorEvent{};
 
   controller_settings_.dt_s = kPeriodS;
+  controller_settings_.max_active_set_changes_per_tick = config.qp_changes_per_tick;
   controller_ = wbc::make_controller_data();
   if (!controller_) return LoopStatus::kControllerError;
   if (wbc::init_controller(model, controller_settings_, *controller_) != wbc::ControllerStatus::kOk)
@@ -212,9 +213,10 @@ wbc::ControllerStatus ControlStep::solve() {
   const wbc::ControllerStatus cs =
       wbc::update(*model_, controller_settings_, *controller_, input_, output_);
   MonitorEvent event;
-  if (const MonitorFault mf =
-          monitor_controller(monitor_settings_, monitor_, cs == wbc::ControllerStatus::kOk,
-                             static_cast<uint8_t>(cs), readings_.time_ns, &event);
+  // A tick held by the per-tick QP budget is not a failure: its solve continues next tick.
+  const bool solved = cs == wbc::ControllerStatus::kOk || cs == wbc::ControllerStatus::kQpContinued;
+  if (const MonitorFault mf = monitor_controller(
+          monitor_settings_, monitor_, solved, static_cast<uint8_t>(cs), readings_.time_ns, &event);
       mf != MonitorFault::kNone)
     latch(mf, event);
   return cs;

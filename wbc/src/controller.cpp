@@ -118,6 +118,8 @@ const char* to_string(ControllerStatus status) {
       return "QP failure (hold)";
     case ControllerStatus::kNanOutput:
       return "non-finite solution (hold)";
+    case ControllerStatus::kQpContinued:
+      return "QP per-tick change budget reached (hold, continued next tick)";
   }
   return "unknown";
 }
@@ -219,10 +221,19 @@ ControllerStatus solve_built_qp(const Model& model, const ControllerSettings& se
   const std::array<int, kMaxContacts>& lambda_offset = data.built_lambda_offset;
   if (data.built_contacts != in.contacts.size())
     return fail(ControllerStatus::kBadInput, model, data, in, false, out);
-  const QpStatus qs = solve_qp(qp, settings.qp, data.qp_workspace);
+  QpSettings qp_settings = settings.qp;
+  const int tick_cap = settings.max_active_set_changes_per_tick;
+  const bool tick_capped = tick_cap > 0 && tick_cap < qp_settings.max_iterations;
+  if (tick_capped) qp_settings.max_iterations = tick_cap;
+  const QpStatus qs = solve_qp(qp, qp_settings, data.qp_workspace);
   out.qp_status = qs;
   out.qp_iterations = data.qp_workspace.iterations;
   out.qp_active_set = data.qp_workspace.active_count;
+  if (qs == QpStatus::kIterationLimit && tick_capped) {
+    // The dual iterate is not primal feasible (no command), but its working set is dual
+    // feasible: kept as the next tick's warm start (carried over by build_qp).
+    return fail(ControllerStatus::kQpContinued, model, data, in, true, out);
+  }
   if (qs != QpStatus::kOptimal) {
     data.qp_workspace.active_count = 0;  // do not warm start from a failed solve
     const ControllerStatus st = qs == QpStatus::kInfeasible ? ControllerStatus::kQpInfeasible

@@ -72,6 +72,9 @@ struct LoopConfig {
   // Test hook: the simulated table top this much above its scripted height (a contact the
   // script expects where there is none).
   double table_top_offset_m = 0.0;
+  // wbc::ControllerSettings::max_active_set_changes_per_tick (0: off; prototype, branch
+  // qp-tick-cap): a capped tick holds and the next continues from its working set.
+  int qp_changes_per_tick = 0;
   int region_every_ticks = 20;  // recomputation period during force ramps
   // Worker mode: a region is adopted exactly this many ticks after its contact set was
   // submitted (lock-step: the loop waits for it if the worker is late; realtime: it keeps

@@ -492,6 +492,45 @@ TEST(Controller, WarmStartWhenAForceTaskEndsGivesTheColdSolution) {
   EXPECT_LT(worst, 1e-9);
 }
 
+// The per-tick budget of active-set changes: from a cold start in the push stance (many
+// changes) each tick makes at most the budget, holds (the last command, zero velocity) and
+// continues from its working set; the first solved tick has the optimum of its own QP, which a
+// cold uncapped solve gives independently.
+TEST(Controller, PerTickChangeBudgetHoldsThenContinuesToTheColdSolution) {
+  Hrp4Scene s;
+  ASSERT_TRUE(s.ok);
+  ASSERT_EQ(s.run_to(SceneStage::kPushBox), 0);
+  constexpr int kBudget = 2;
+  s.settings.max_active_set_changes_per_tick = kBudget;
+  s.data->qp_workspace.active_count = 0;  // cold start: more changes than one tick's budget
+  int held = 0, max_changes = 0;
+  ControllerStatus st = ControllerStatus::kQpContinued;
+  while (st == ControllerStatus::kQpContinued && held < 200) {
+    const Configuration command = s.input.q;
+    st = s.step();
+    max_changes = std::max(max_changes, s.output.qp_iterations);
+    if (st == ControllerStatus::kQpContinued) {
+      ++held;
+      EXPECT_TRUE(s.output.hold);
+      EXPECT_EQ(s.output.q_next.joint_positions, command.joint_positions);
+      EXPECT_EQ(s.output.v_next.norm(), 0.0);
+    }
+  }
+  ASSERT_EQ(st, ControllerStatus::kOk) << held << " held ticks";
+  expect_physical(s, "after the continued ticks");
+  EXPECT_GE(held, 1);
+  EXPECT_LE(max_changes, kBudget);
+  auto cold = std::make_unique<QpWorkspace>();
+  QpSettings cold_settings;
+  cold_settings.warm_start = false;
+  ASSERT_EQ(solve_qp(s.data->qp, cold_settings, *cold), QpStatus::kOptimal);
+  const int n = s.data->qp.n;
+  const double diff = (cold->x.head(n) - s.data->qp_workspace.x.head(n)).cwiseAbs().maxCoeff();
+  EXPECT_LT(diff / (1.0 + cold->x.head(n).cwiseAbs().maxCoeff()), 1e-9);
+  std::printf("budget %d: %d held ticks, then optimal; the cold solve needs %d changes\n", kBudget,
+              held, cold->iterations);
+}
+
 TEST(Controller, InfeasibleContactsGiveAStatusAndAFiniteHold) {
   Hrp4Scene s;
   ASSERT_TRUE(s.ok);

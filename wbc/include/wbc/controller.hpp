@@ -54,6 +54,9 @@ enum class ControllerStatus : uint8_t {
   kQpIterationLimit,  // the solver ran out of iterations: safe hold
   kQpFailure,         // other solver statuses (see qp_status): safe hold
   kNanOutput,         // the solution had a non-finite entry: safe hold
+  // ControllerSettings::max_active_set_changes_per_tick reached: safe hold for this tick, the
+  // working set is kept and the next tick's solve continues from it (no cold start).
+  kQpContinued,
 };
 [[nodiscard]] const char* to_string(ControllerStatus status);
 
@@ -172,6 +175,10 @@ struct ControllerSettings {
   BalanceConstraintSettings balance;
   JointDamperSettings joint_dampers;
   QpSettings qp;
+  // Per-tick budget of QP active-set changes (0: off, the QP runs to qp.max_iterations). When
+  // reached, update() returns kQpContinued with the safe hold, and the next tick's QP warm-starts
+  // from the partial working set, so a tick's QP cost stays bounded at the price of held ticks.
+  int max_active_set_changes_per_tick = 0;
 };
 
 struct ControllerOutput {
