@@ -34,12 +34,16 @@ constexpr const char* kRecording = TIMING_SOURCE_DIR "/data/push_box_hal.rec";
 
 int main(int argc, char** argv) {
   if (argc < 2 || std::strcmp(argv[1], "control_tick") != 0) {
-    std::fprintf(stderr, "usage: %s control_tick [period] [trace]\n", argv[0]);
+    std::fprintf(stderr, "usage: %s control_tick [period] [trace|-] [qp_changes_per_tick]\n",
+                 argv[0]);
     return 2;
   }
   const char* label = argv[1];
   const int period = argc > 2 ? std::max(1, std::atoi(argv[2])) : 1;
   const bool trace = argc > 3 && std::strcmp(argv[3], "trace") == 0;  // counted ticks on stderr
+  // Prototype (branch qp-tick-cap): the per-tick QP budget; its held ticks leave the recorded
+  // commands by design, so the replay's command check is reported, not enforced.
+  const int qp_changes_per_tick = argc > 4 ? std::max(0, std::atoi(argv[4])) : 0;
   timing::RecordingReader rec;
   timing::ReplayHal hal;
   if (!rec.open(kRecording) || !hal.open(rec)) {
@@ -57,6 +61,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   config.region_mode = firmware::RegionMode::kInline;
+  config.qp_changes_per_tick = qp_changes_per_tick;
   auto robot = std::make_unique<firmware::RobotModel>();
   auto step = std::make_unique<firmware::ControlStep>();
   if (firmware::load_robot_model(*robot) != firmware::LoopStatus::kOk ||
@@ -94,11 +99,12 @@ int main(int argc, char** argv) {
       if (trace)
         std::fprintf(stderr,
                      "counted tick %llu contacts %d force_tasks %d region %d qp_iterations %d "
-                     "qp %d x %d eq %d in %d active\n",
+                     "qp %d x %d eq %d in %d active status %d\n",
                      static_cast<unsigned long long>(tick), contacts, force_tasks,
                      region_event ? 1 : 0, step->output().qp_iterations,
                      step->output().qp_variables, step->output().qp_equalities,
-                     step->output().qp_inequalities, step->output().qp_active_set);
+                     step->output().qp_inequalities, step->output().qp_active_set,
+                     static_cast<int>(r.controller));
     } else {
       r = step->run(hal, tick, time_s, true);
     }
@@ -124,7 +130,8 @@ int main(int argc, char** argv) {
   timing::info(label, "command_mismatches", check.mismatches);
   timing::info(label, "command_deviation_max_rad", check.max_position_deviation_rad);
   // Faithful replay: every tick's command is the recorded run's, bit for bit.
-  if (hal_faults != 0 || check.mismatches != 0 || check.writes + kSettleTicks != check.ticks) {
+  if (hal_faults != 0 || (check.mismatches != 0 && qp_changes_per_tick == 0) ||
+      check.writes + kSettleTicks != check.ticks) {
     std::fprintf(stderr,
                  "the replay left the recorded run: %d of %d commands differ (first at recorded "
                  "tick %d, largest difference %g rad), %d HAL faults; regenerate the recording "
