@@ -114,7 +114,8 @@ void declare(CLI::App& app, CliOptions& o, Pending& p) {
              "declared worst case fits (region_inline_bound.hpp) and on the worker otherwise");
   add_number(app, "--qp-changes-per-tick", l.qp_changes_per_tick,
              "per-tick budget of QP active-set changes; at it the tick holds and the next "
-             "continues from the working set (0: off, the default; prototype)",
+             "continues from the working set; 4 held ticks in a row are a QP fault (0: off; "
+             "default 4)",
              non_negative())
       ->type_name("N");
   add_number(app, "--duration-s", l.duration_cap_s, "stop after S s of controller time", positive())

@@ -26,6 +26,7 @@ LoopStatus ControlStep::configure(const wbc::Model& model, const wbc::SurfaceSet
   if (configure_estimator(model, estimator_settings_, estimator_) != EstimatorStatus::kOk)
     return LoopStatus::kEstimatorError;
   monitor_settings_.joint_count = model.n_joints;
+  monitor_settings_.qp_continued_ticks = config.qp_continued_ticks_limit;
   if (configure_monitor(monitor_settings_, monitor_) != MonitorStatus::kOk)
     return LoopStatus::kMonitorError;
   detected_ = MonitorEvent{};
@@ -80,7 +81,21 @@ LoopStatus ControlStep::start() {
     commands_.position_rad[static_cast<std::size_t>(j)] = input_.q.joint_positions[j];
   // The first region before the first step (configure-time latency is fine here).
   if (!region_.start(*model_, scenario_, *kinematics_, input_)) return LoopStatus::kRegionError;
+  prime_working_set();
   return LoopStatus::kOk;
+}
+
+// The first tick's QP would start from the equality-only working set (init_controller), which
+// can need more active-set changes than one tick's budget (18 in the push stance). One solve
+// of the start input here, outside the cyclic deadline and without the per-tick budget, leaves
+// its working set for the first tick's warm start. Its command is not used, and the admittance
+// filters it advanced start again from rest at the first tick.
+void ControlStep::prime_working_set() {
+  wbc::ControllerSettings uncapped = controller_settings_;
+  uncapped.max_active_set_changes_per_tick = 0;
+  (void)wbc::update(*model_, uncapped, *controller_, input_, output_);
+  controller_->admittance_contact_frame.fill(-1);
+  controller_->com_admittance_contact_frame = -1;
 }
 
 StepResult ControlStep::run(hal::RobotHal& hal, uint64_t tick, double time_s,
@@ -213,10 +228,14 @@ wbc::ControllerStatus ControlStep::solve() {
   const wbc::ControllerStatus cs =
       wbc::update(*model_, controller_settings_, *controller_, input_, output_);
   MonitorEvent event;
-  // A tick held by the per-tick QP budget is not a failure: its solve continues next tick.
-  const bool solved = cs == wbc::ControllerStatus::kOk || cs == wbc::ControllerStatus::kQpContinued;
-  if (const MonitorFault mf = monitor_controller(
-          monitor_settings_, monitor_, solved, static_cast<uint8_t>(cs), readings_.time_ns, &event);
+  // A tick held by the per-tick QP budget is not a failure: its solve continues next tick (the
+  // monitor counts how many in a row).
+  const QpOutcome outcome = cs == wbc::ControllerStatus::kOk            ? QpOutcome::kSolved
+                            : cs == wbc::ControllerStatus::kQpContinued ? QpOutcome::kContinued
+                                                                        : QpOutcome::kFailed;
+  if (const MonitorFault mf =
+          monitor_controller(monitor_settings_, monitor_, outcome, static_cast<uint8_t>(cs),
+                             readings_.time_ns, &event);
       mf != MonitorFault::kNone)
     latch(mf, event);
   return cs;

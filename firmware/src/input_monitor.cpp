@@ -303,7 +303,8 @@ MonitorStatus configure_monitor(const MonitorSettings& s, MonitorState& state) {
             positive(s.quaternion_norm_tolerance) && positive(s.gyro_range_radps) &&
             positive(s.accel_range_mps2) && std::isfinite(s.contact_lost_fraction) &&
             s.contact_lost_fraction > 0.0 && s.contact_lost_fraction < 1.0 &&
-            s.contact_lost_ticks >= 1 && s.unexpected_contact_ticks >= 1 && s.qp_failure_ticks >= 1;
+            s.contact_lost_ticks >= 1 && s.unexpected_contact_ticks >= 1 &&
+            s.qp_failure_ticks >= 1 && s.qp_continued_ticks >= 1;
   for (int i = 0; i < hal::kForceSensorCount; ++i)
     ok = ok && positive(s.spike_N[idx(i)]) && positive(s.force_range_N[idx(i)]) &&
          positive(s.torque_range_Nm[idx(i)]);
@@ -370,15 +371,31 @@ MonitorFault monitor_contacts(
   return rep.finish(event);
 }
 
-MonitorFault monitor_controller(const MonitorSettings& settings, MonitorState& state, bool solved,
-                                uint8_t status_code, int64_t time_ns, MonitorEvent* event) {
+MonitorFault monitor_controller(const MonitorSettings& settings, MonitorState& state,
+                                QpOutcome outcome, uint8_t status_code, int64_t time_ns,
+                                MonitorEvent* event) {
   if (!state.configured) return not_configured(time_ns, event);
   Reporter rep(state.stats, time_ns);
   ++state.stats.controller_ticks;
-  state.qp_failure_ticks = solved ? 0 : state.qp_failure_ticks + 1;
+  switch (outcome) {
+    case QpOutcome::kSolved:
+      state.qp_failure_ticks = 0;
+      state.qp_continued_ticks = 0;
+      break;
+    case QpOutcome::kContinued:
+      ++state.qp_continued_ticks;
+      break;
+    case QpOutcome::kFailed:
+      ++state.qp_failure_ticks;
+      state.qp_continued_ticks = 0;
+      break;
+  }
   state.stats.max_qp_failure_ticks =
       std::max(state.stats.max_qp_failure_ticks, state.qp_failure_ticks);
-  if (state.qp_failure_ticks >= settings.qp_failure_ticks)
+  state.stats.max_qp_continued_ticks =
+      std::max(state.stats.max_qp_continued_ticks, state.qp_continued_ticks);
+  if (state.qp_failure_ticks >= settings.qp_failure_ticks ||
+      state.qp_continued_ticks >= settings.qp_continued_ticks)
     rep.report(MonitorFault::kQpFailure, MonitorDevice::kController, -1,
                static_cast<double>(status_code));
   return rep.finish(event);

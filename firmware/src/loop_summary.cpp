@@ -25,7 +25,10 @@ void SummaryRecorder::configure(const LoopConfig& config, bool ground_truth, dou
 
 void SummaryRecorder::add_faulted_step(const ControlStep& step, const StepResult& result) {
   summary_.detected = step.detected();
-  if (result.controller != wbc::ControllerStatus::kOk) ++summary_.qp_failures;
+  if (result.controller == wbc::ControllerStatus::kQpContinued)
+    ++summary_.qp_held_ticks;
+  else if (result.controller != wbc::ControllerStatus::kOk)
+    ++summary_.qp_failures;
   if (result.estimator != EstimatorStatus::kOk) ++summary_.estimator_degraded_ticks;
 }
 
@@ -163,8 +166,10 @@ void print_summary(const LoopSummary& s, const LoopConfig& config) {
     std::printf("box           not observed by the controller (see the simulator's summary)\n");
   std::printf("balance       min margin %.1f mm (command CoM); %d ticks without region\n",
               1e3 * s.min_margin_m, s.ticks_without_region);
-  std::printf("qp            %d failures; iterations mean %.1f max %d\n", s.qp_failures,
-              s.qp_iterations_mean, s.qp_iterations_max);
+  std::printf(
+      "qp            %d failures; %d ticks held at the per-tick change budget; "
+      "iterations mean %.1f max %d\n",
+      s.qp_failures, s.qp_held_ticks, s.qp_iterations_mean, s.qp_iterations_max);
   std::printf("estimator     %d degraded ticks (status not ok)\n", s.estimator_degraded_ticks);
   std::printf("tick compute  p50 %.0f us, p99 %.0f us, max %.0f us; %d overruns\n", s.tick_p50_us,
               s.tick_p99_us, s.tick_max_us, s.overruns);

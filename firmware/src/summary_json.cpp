@@ -123,6 +123,7 @@ std::string summary_json(const LoopSummary& s, const LoopConfig& c) {
                   {"p99", number(s.tick_p99_us)},
                   {"max", number(s.tick_max_us)}};
   j["qp_failures"] = s.qp_failures;
+  j["qp_held_ticks"] = s.qp_held_ticks;
   j["estimator_degraded_ticks"] = s.estimator_degraded_ticks;
   j["qp_iterations"] = {{"mean", number(s.qp_iterations_mean)}, {"max", s.qp_iterations_max}};
   j["ticks"] = s.ticks;

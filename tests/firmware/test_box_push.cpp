@@ -314,4 +314,24 @@ TEST(BoxPush, AutoModeComputesFittingRegionsInTheTick) {
   EXPECT_GE(s.region_age_max_ticks, static_cast<uint64_t>(c.region_latency_ticks));
 }
 
+// The start: the first tick's QP would start from the equality-only working set, 2 active-set
+// changes in the standing stance (more in a multi-contact one). ControlStep::start() solves
+// the start input once without the per-tick budget, so even a budget of 1 holds no tick at the
+// start (without that solve the first tick is held). 0.1 s: 20 ticks.
+TEST(BoxPush, StartHoldsNoTickAtThePerTickBudget) {
+  firmware::LoopConfig c;
+  ASSERT_EQ(firmware::load_scenario("push-box", c.scenario).status,
+            firmware::ScenarioFileStatus::kOk);
+  c.duration_cap_s = 0.1;
+  c.qp_changes_per_tick = 1;
+  firmware::test::LoopUnderTest loop;
+  ASSERT_EQ(loop.run(c), LoopStatus::kDone);
+  const firmware::LoopSummary& s = loop->summary();
+  EXPECT_EQ(s.ticks, 20u);
+  EXPECT_EQ(s.qp_held_ticks, 0);
+  EXPECT_EQ(s.qp_failures, 0);
+  EXPECT_LE(s.qp_iterations_max, 1);
+  EXPECT_EQ(s.detected.fault, firmware::MonitorFault::kNone);
+}
+
 }  // namespace

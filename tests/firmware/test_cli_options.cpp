@@ -188,7 +188,8 @@ TEST(CliOptions, ValueFlags) {
   EXPECT_EQ(parse_ok({"--servo-kp-per-effort", "0"}).loop.servo_stiffness_per_effort, 0.0);
   EXPECT_EQ(parse_ok({"--duration-s=0.25"}).loop.duration_cap_s, 0.25);
   EXPECT_EQ(parse_ok({"--duration-s", "2e-1"}).loop.duration_cap_s, 0.2);
-  EXPECT_EQ(parse_ok({}).loop.qp_changes_per_tick, 0);  // off unless asked
+  EXPECT_EQ(parse_ok({}).loop.qp_changes_per_tick, 4);                              // on by default
+  EXPECT_EQ(parse_ok({"--qp-changes-per-tick", "0"}).loop.qp_changes_per_tick, 0);  // off
   EXPECT_EQ(parse_ok({"--qp-changes-per-tick", "5"}).loop.qp_changes_per_tick, 5);
   EXPECT_EQ(parse_ok({"--summary=a=b.json"}).summary_path, "a=b.json");  // first '=' splits
 }

@@ -27,6 +27,7 @@ using firmware::MonitorFault;
 using firmware::MonitorSettings;
 using firmware::MonitorState;
 using firmware::MonitorStatus;
+using firmware::QpOutcome;
 
 constexpr int64_t kPeriodNs = 5'000'000;
 constexpr double kPeriodS = 0.005;
@@ -149,8 +150,9 @@ struct Detection {
   MonitorEvent event;
 };
 
-using Injector = std::function<void(int tick, hal::Readings& r, std::array<double, 4>& normal_N,
-                                    std::array<ContactExpectation, 4>& expected, bool& solved)>;
+using Injector =
+    std::function<void(int tick, hal::Readings& r, std::array<double, 4>& normal_N,
+                       std::array<ContactExpectation, 4>& expected, QpOutcome& outcome)>;
 
 // Runs `ticks` ticks of readings + contacts + controller through the monitor, the injector
 // editing each tick's inputs; returns the first fault.
@@ -164,8 +166,8 @@ Detection run(const MonitorSettings& settings, uint32_t seed, int ticks, const I
     hal::Readings r = stream.next();
     std::array<double, 4> normal = stream.normal_forces();
     std::array<ContactExpectation, 4> expected = stream.expectations();
-    bool solved = true;
-    if (inject) inject(k, r, normal, expected, solved);
+    QpOutcome outcome = QpOutcome::kSolved;
+    if (inject) inject(k, r, normal, expected, outcome);
     MonitorEvent e;
     if (firmware::monitor_readings(settings, st, r, &e) != MonitorFault::kNone) {
       d = {k, e};
@@ -176,7 +178,7 @@ Detection run(const MonitorSettings& settings, uint32_t seed, int ticks, const I
       d = {k, e};
       break;
     }
-    if (firmware::monitor_controller(settings, st, solved, 3, r.time_ns, &e) !=
+    if (firmware::monitor_controller(settings, st, outcome, 3, r.time_ns, &e) !=
         MonitorFault::kNone) {
       d = {k, e};
       break;
@@ -240,7 +242,7 @@ TEST(InputMonitor, NonFiniteValueDetectedTheSameTick) {
   };
   for (const NanCase& c : cases) {
     const Detection d =
-        run(MonitorSettings{}, 11, 3000, [&](int k, hal::Readings& r, auto&, auto&, bool&) {
+        run(MonitorSettings{}, 11, 3000, [&](int k, hal::Readings& r, auto&, auto&, QpOutcome&) {
           if (k == kT0) c.inject(r);
         });
     EXPECT_EQ(d.tick, kT0) << c.name;
@@ -255,7 +257,7 @@ TEST(InputMonitor, NonFiniteValueDetectedTheSameTick) {
 TEST(InputMonitor, UnavailableTorqueAndInvalidSensorValuesAreNotChecked) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const Detection d =
-      run(MonitorSettings{}, 12, 3000, [&](int k, hal::Readings& r, auto&, auto&, bool&) {
+      run(MonitorSettings{}, 12, 3000, [&](int k, hal::Readings& r, auto&, auto&, QpOutcome&) {
         r.joints.torque_available = false;
         r.joints.torque_Nm[3] = nan;  // not available: meaningless
         if (k == kT0) {               // one invalid tick (as the simulation's first one)
@@ -273,7 +275,7 @@ TEST(InputMonitor, FrozenForceSensorDetectedAfterNRepeats) {
   const int n = s.frozen_ticks;
   for (int sensor = 0; sensor < 4; ++sensor) {
     hal::ForceTorqueReading held;
-    const Detection d = run(s, 21, 3000, [&](int k, hal::Readings& r, auto&, auto&, bool&) {
+    const Detection d = run(s, 21, 3000, [&](int k, hal::Readings& r, auto&, auto&, QpOutcome&) {
       auto& f = r.force_torque[static_cast<std::size_t>(sensor)];
       if (k == kT0) held = f;
       // Values stuck from kT0 on, the stamp still advancing (a dead ADC behind a live bus).
@@ -294,7 +296,7 @@ TEST(InputMonitor, FrozenForceSensorDetectedAfterNRepeats) {
 TEST(InputMonitor, FrozenImuDetectedAfterNRepeats) {
   const MonitorSettings s;
   hal::ImuReading held;
-  const Detection d = run(s, 22, 3000, [&](int k, hal::Readings& r, auto&, auto&, bool&) {
+  const Detection d = run(s, 22, 3000, [&](int k, hal::Readings& r, auto&, auto&, QpOutcome&) {
     if (k == kT0) held = r.imu;
     if (k >= kT0) {
       const int64_t stamp = r.imu.stamp_ns;
@@ -313,7 +315,7 @@ TEST(InputMonitor, FrozenImuDetectedAfterNRepeats) {
 TEST(InputMonitor, ShortRepeatsAreNotFrozen) {
   const MonitorSettings s;
   hal::ForceTorqueReading held;
-  const Detection d = run(s, 23, 4000, [&](int k, hal::Readings& r, auto&, auto&, bool&) {
+  const Detection d = run(s, 23, 4000, [&](int k, hal::Readings& r, auto&, auto&, QpOutcome&) {
     auto& f = r.force_torque[kRw];
     const int phase = k % 100;
     if (phase == 0) held = f;
@@ -337,7 +339,7 @@ TEST(InputMonitor, StuckStampDetectedAfterStaleTicks) {
   for (const Case c : {Case{MonitorDevice::kJoint, -1}, Case{MonitorDevice::kForceSensor, kRa},
                        Case{MonitorDevice::kForceSensor, kLw}, Case{MonitorDevice::kImu, -1}}) {
     hal::Readings held;
-    const Detection d = run(s, 31, 3000, [&](int k, hal::Readings& r, auto&, auto&, bool&) {
+    const Detection d = run(s, 31, 3000, [&](int k, hal::Readings& r, auto&, auto&, QpOutcome&) {
       if (k == kT0 - 1) held = r;
       if (k < kT0) return;
       // The device's whole reading stops at kT0 - 1 (a dead node: same frame, same stamp).
@@ -358,7 +360,7 @@ TEST(InputMonitor, StuckStampDetectedAfterStaleTicks) {
 
 TEST(InputMonitor, LateButAdvancingStampDetectedByAge) {
   const MonitorSettings s;
-  const Detection d = run(s, 32, 3000, [&](int k, hal::Readings& r, auto&, auto&, bool&) {
+  const Detection d = run(s, 32, 3000, [&](int k, hal::Readings& r, auto&, auto&, QpOutcome&) {
     // From kT0 the wrist's frames arrive 25 ms late (still one new frame per tick).
     if (k >= kT0) r.force_torque[kLw].stamp_ns -= 25'000'000;
   });
@@ -370,7 +372,7 @@ TEST(InputMonitor, LateButAdvancingStampDetectedByAge) {
 
 TEST(InputMonitor, OneLateFrameIsNotStale) {
   const MonitorSettings s;
-  const Detection d = run(s, 33, 4000, [&](int k, hal::Readings& r, auto&, auto&, bool&) {
+  const Detection d = run(s, 33, 4000, [&](int k, hal::Readings& r, auto&, auto&, QpOutcome&) {
     // Every 50 ticks the joints repeat the previous stamp for stale_ticks - 1 ticks.
     const int phase = k % 50;
     if (k > 0 && phase > 0 && phase < s.stale_ticks)
@@ -384,7 +386,7 @@ TEST(InputMonitor, OneLateFrameIsNotStale) {
 
 TEST(InputMonitor, InvalidSensorDetectedAfterInvalidTicks) {
   const MonitorSettings s;
-  const Detection d = run(s, 41, 3000, [&](int k, hal::Readings& r, auto&, auto&, bool&) {
+  const Detection d = run(s, 41, 3000, [&](int k, hal::Readings& r, auto&, auto&, QpOutcome&) {
     if (k >= kT0) r.force_torque[kRa].valid = false;
   });
   EXPECT_EQ(d.event.fault, MonitorFault::kSensorInvalid);
@@ -403,7 +405,7 @@ TEST(InputMonitor, ForceSpikeDetectedTheSameTick) {
   };
   // 1.2 x the threshold on one axis (the noise is < 3 N: it cannot bring it below).
   for (const Case c : {Case{kRa, 360.0}, Case{kLa, -360.0}, Case{kRw, 180.0}, Case{kLw, -180.0}}) {
-    const Detection d = run(s, 51, 3000, [&](int k, hal::Readings& r, auto&, auto&, bool&) {
+    const Detection d = run(s, 51, 3000, [&](int k, hal::Readings& r, auto&, auto&, QpOutcome&) {
       if (k == kT0) r.force_torque[static_cast<std::size_t>(c.sensor)].force_N.x() += c.jump_N;
     });
     EXPECT_EQ(d.tick, kT0) << c.sensor;
@@ -416,7 +418,7 @@ TEST(InputMonitor, ForceSpikeDetectedTheSameTick) {
 TEST(InputMonitor, StepsBelowTheSpikeThresholdAreNotSpikes) {
   const MonitorSettings s;
   // 0.8 x the threshold, up then down 10 ticks later, every 200 ticks.
-  const Detection d = run(s, 52, 4000, [&](int k, hal::Readings& r, auto&, auto&, bool&) {
+  const Detection d = run(s, 52, 4000, [&](int k, hal::Readings& r, auto&, auto&, QpOutcome&) {
     if (k % 200 < 10) {
       r.force_torque[kRa].force_N.z() += 0.8 * s.spike_N[kRa];
       r.force_torque[kRw].force_N.y() -= 0.8 * s.spike_N[kRw];
@@ -430,7 +432,7 @@ TEST(InputMonitor, ForceBeyondRangeDetectedTheTickItExceeds) {
   // A slow ramp (50 N per tick, no spike) of the left ankle's Fz; the oracle is the injected
   // value itself.
   int expected_tick = -1;
-  const Detection d = run(s, 61, 3000, [&](int k, hal::Readings& r, auto&, auto&, bool&) {
+  const Detection d = run(s, 61, 3000, [&](int k, hal::Readings& r, auto&, auto&, QpOutcome&) {
     if (k < kT0) return;
     double& fz = r.force_torque[kLa].force_N.z();
     fz += 50.0 * (k - kT0);
@@ -445,21 +447,21 @@ TEST(InputMonitor, ForceBeyondRangeDetectedTheTickItExceeds) {
 
 TEST(InputMonitor, TorqueBeyondRangeAndBadImuDetected) {
   const MonitorSettings s;
-  Detection d = run(s, 62, 3000, [&](int k, hal::Readings& r, auto&, auto&, bool&) {
+  Detection d = run(s, 62, 3000, [&](int k, hal::Readings& r, auto&, auto&, QpOutcome&) {
     if (k >= kT0) r.force_torque[kRw].torque_Nm.x() = -1.1 * s.torque_range_Nm[kRw];
   });
   EXPECT_EQ(d.tick, kT0);
   EXPECT_EQ(d.event.fault, MonitorFault::kForceOutOfRange);
   EXPECT_DOUBLE_EQ(d.event.value, -1.1 * s.torque_range_Nm[kRw]);
 
-  d = run(s, 63, 3000, [&](int k, hal::Readings& r, auto&, auto&, bool&) {
+  d = run(s, 63, 3000, [&](int k, hal::Readings& r, auto&, auto&, QpOutcome&) {
     if (k >= kT0) r.imu.orientation.coeffs() *= 1.01;  // not a rotation any more
   });
   EXPECT_EQ(d.tick, kT0);
   EXPECT_EQ(d.event.fault, MonitorFault::kImuOutOfRange);
   EXPECT_NEAR(d.event.value, 1.01, 1e-9);
 
-  d = run(s, 64, 3000, [&](int k, hal::Readings& r, auto&, auto&, bool&) {
+  d = run(s, 64, 3000, [&](int k, hal::Readings& r, auto&, auto&, QpOutcome&) {
     if (k >= kT0) r.imu.angular_velocity_radps.z() = 40.0;  // beyond 2000 deg/s
   });
   EXPECT_EQ(d.tick, kT0);
@@ -469,13 +471,13 @@ TEST(InputMonitor, TorqueBeyondRangeAndBadImuDetected) {
 TEST(InputMonitor, WrongJointCount) {
   MonitorSettings s;
   s.joint_count = kJoints;
-  Detection d = run(s, 65, 3000, [&](int k, hal::Readings& r, auto&, auto&, bool&) {
+  Detection d = run(s, 65, 3000, [&](int k, hal::Readings& r, auto&, auto&, QpOutcome&) {
     if (k == kT0) r.joints.count = kJoints - 1;
   });
   EXPECT_EQ(d.tick, kT0);
   EXPECT_EQ(d.event.fault, MonitorFault::kBadJointCount);
   s.joint_count = 0;  // any count, but never beyond the arrays
-  d = run(s, 66, 3000, [&](int k, hal::Readings& r, auto&, auto&, bool&) {
+  d = run(s, 66, 3000, [&](int k, hal::Readings& r, auto&, auto&, QpOutcome&) {
     if (k == kT0) r.joints.count = hal::kMaxJoints + 1;
   });
   EXPECT_EQ(d.tick, kT0);
@@ -489,7 +491,7 @@ TEST(InputMonitor, LostContactDetectedAfterTheDebounceNotBefore) {
   const MonitorSettings s;
   for (int slot : {0, 2}) {  // a foot, the regulated hand
     const Detection d =
-        run(s, 71, 3000, [&](int k, hal::Readings&, auto& normal, auto& exp, bool&) {
+        run(s, 71, 3000, [&](int k, hal::Readings&, auto& normal, auto& exp, QpOutcome&) {
           if (k >= kT0) {
             ASSERT_TRUE(exp[static_cast<std::size_t>(slot)].expected);
           }
@@ -506,7 +508,7 @@ TEST(InputMonitor, LostContactDetectedAfterTheDebounceNotBefore) {
 
 TEST(InputMonitor, BriefDipsDoNotTrigger) {
   const MonitorSettings s;
-  const Detection d = run(s, 72, 4000, [&](int k, hal::Readings&, auto& normal, auto&, bool&) {
+  const Detection d = run(s, 72, 4000, [&](int k, hal::Readings&, auto& normal, auto&, QpOutcome&) {
     // A 2-tick dip to 0 N every 30 ticks on both the hand and a foot (bounces, slips), and a
     // dip of contact_lost_ticks - 1 ticks at kT0.
     if (k % 30 < 2) normal[2] = normal[1] = 0.0;
@@ -517,7 +519,7 @@ TEST(InputMonitor, BriefDipsDoNotTrigger) {
 
 TEST(InputMonitor, UnexpectedContactAfterTheDebounce) {
   const MonitorSettings s;
-  Detection d = run(s, 73, 3000, [&](int k, hal::Readings&, auto& normal, auto& exp, bool&) {
+  Detection d = run(s, 73, 3000, [&](int k, hal::Readings&, auto& normal, auto& exp, QpOutcome&) {
     ASSERT_FALSE(exp[3].expected);
     if (k >= kT0)
       normal[3] = 1.2 * s.unexpected_contact_N[3];  // the free left hand pushes on something
@@ -526,7 +528,7 @@ TEST(InputMonitor, UnexpectedContactAfterTheDebounce) {
   EXPECT_EQ(d.event.index, 3);
   EXPECT_EQ(d.tick, kT0 + s.unexpected_contact_ticks - 1);
   // A brush shorter than the debounce is not.
-  d = run(s, 74, 3000, [&](int k, hal::Readings&, auto& normal, auto&, bool&) {
+  d = run(s, 74, 3000, [&](int k, hal::Readings&, auto& normal, auto&, QpOutcome&) {
     if (k >= kT0 && k < kT0 + 10) normal[3] = 1.2 * s.unexpected_contact_N[3];
   });
   EXPECT_EQ(d.tick, -1);
@@ -534,7 +536,7 @@ TEST(InputMonitor, UnexpectedContactAfterTheDebounce) {
 
 TEST(InputMonitor, NonFiniteContactForce) {
   const Detection d =
-      run(MonitorSettings{}, 75, 3000, [&](int k, hal::Readings&, auto& normal, auto&, bool&) {
+      run(MonitorSettings{}, 75, 3000, [&](int k, hal::Readings&, auto& normal, auto&, QpOutcome&) {
         if (k == kT0) normal[1] = std::numeric_limits<double>::quiet_NaN();
       });
   EXPECT_EQ(d.tick, kT0);
@@ -548,18 +550,51 @@ TEST(InputMonitor, NonFiniteContactForce) {
 
 TEST(InputMonitor, QpFailures) {
   MonitorSettings s;
-  Detection d = run(s, 81, 3000, [&](int k, hal::Readings&, auto&, auto&, bool& solved) {
-    if (k == kT0) solved = false;
+  Detection d = run(s, 81, 3000, [&](int k, hal::Readings&, auto&, auto&, QpOutcome& outcome) {
+    if (k == kT0) outcome = QpOutcome::kFailed;
   });
   EXPECT_EQ(d.tick, kT0);
   EXPECT_EQ(d.event.fault, MonitorFault::kQpFailure);
   EXPECT_EQ(d.event.device, MonitorDevice::kController);
   EXPECT_DOUBLE_EQ(d.event.value, 3.0);
   s.qp_failure_ticks = 3;  // isolated failures tolerated, three in a row are not
-  d = run(s, 82, 3000, [&](int k, hal::Readings&, auto&, auto&, bool& solved) {
-    if (k % 10 < 2 || k >= kT0) solved = false;
+  d = run(s, 82, 3000, [&](int k, hal::Readings&, auto&, auto&, QpOutcome& outcome) {
+    if (k % 10 < 2 || k >= kT0) outcome = QpOutcome::kFailed;
   });
   EXPECT_EQ(d.tick, kT0 + 2);
+}
+
+// Ticks held by the QP's per-tick change budget: a QP that converges within fewer than
+// qp_continued_ticks held ticks is no fault, however often it happens; one that is still held
+// after qp_continued_ticks in a row is (the value: the controller's status code).
+TEST(InputMonitor, QpContinuedTicksInARowAreAFault) {
+  MonitorSettings s;
+  ASSERT_EQ(s.qp_continued_ticks, 4);
+  MonitorState st;
+  Detection d = run(
+      s, 83, 3000,
+      [&](int k, hal::Readings&, auto&, auto&, QpOutcome& outcome) {
+        if (k % 10 < 3) outcome = QpOutcome::kContinued;  // 3 held, then converged
+      },
+      &st);
+  EXPECT_EQ(d.tick, -1);
+  EXPECT_EQ(st.stats.max_qp_continued_ticks, 3);
+  EXPECT_EQ(st.stats.max_qp_failure_ticks, 0);
+  d = run(s, 84, 3000, [&](int k, hal::Readings&, auto&, auto&, QpOutcome& outcome) {
+    if (k % 10 < 3 || k >= kT0) outcome = QpOutcome::kContinued;  // never converges from kT0
+  });
+  EXPECT_EQ(d.tick, kT0 + 3);
+  EXPECT_EQ(d.event.fault, MonitorFault::kQpFailure);
+  EXPECT_EQ(d.event.device, MonitorDevice::kController);
+  EXPECT_DOUBLE_EQ(d.event.value, 3.0);
+  // A failed tick drops the working set: the held run starts again after it.
+  s.qp_failure_ticks = 2;
+  d = run(s, 85, 3000, [&](int k, hal::Readings&, auto&, auto&, QpOutcome& outcome) {
+    if (k >= kT0) outcome = k == kT0 + 3 ? QpOutcome::kFailed : QpOutcome::kContinued;
+  });
+  EXPECT_EQ(d.tick, kT0 + 3 + 4);
+  s.qp_continued_ticks = 0;
+  EXPECT_EQ(firmware::configure_monitor(s, st), MonitorStatus::kBadSettings);
 }
 
 // --- Order, settings, state
@@ -570,7 +605,7 @@ TEST(InputMonitor, FirstFaultInCheckOrderAndEveryDetectionCounted) {
   MonitorState st;
   const Detection d = run(
       s, 91, 3000,
-      [&](int k, hal::Readings& r, auto&, auto&, bool&) {
+      [&](int k, hal::Readings& r, auto&, auto&, QpOutcome&) {
         if (k != kT0) return;
         r.force_torque[kRa].force_N.z() += 500.0;                               // spike
         r.joints.velocity_radps[5] = std::numeric_limits<double>::quiet_NaN();  // NaN
@@ -604,7 +639,7 @@ TEST(InputMonitor, BadSettingsRejectedAndUnconfiguredCallsFail) {
   EXPECT_EQ(firmware::monitor_readings(MonitorSettings{}, st, r, &e), MonitorFault::kNotConfigured);
   EXPECT_EQ(e.fault, MonitorFault::kNotConfigured);
   EXPECT_EQ(e.time_ns, 42);
-  EXPECT_EQ(firmware::monitor_controller(MonitorSettings{}, st, true, 0, 0, nullptr),
+  EXPECT_EQ(firmware::monitor_controller(MonitorSettings{}, st, QpOutcome::kSolved, 0, 0, nullptr),
             MonitorFault::kNotConfigured);
   EXPECT_STREQ(firmware::to_string(MonitorFault::kFrozenSensor), "frozen_sensor");
   EXPECT_STREQ(firmware::to_string(MonitorDevice::kContact), "contact");
@@ -659,8 +694,9 @@ TEST(InputMonitor, PerTickCallsDoNotAllocate) {
     faults += firmware::monitor_readings(s, st, readings[i], &e) != MonitorFault::kNone;
     faults += firmware::monitor_contacts(s, st, expected[i], normal[i], readings[i].time_ns, &e) !=
               MonitorFault::kNone;
-    faults += firmware::monitor_controller(s, st, k % 50 != 0, 1, readings[i].time_ns, &e) !=
-              MonitorFault::kNone;
+    faults +=
+        firmware::monitor_controller(s, st, k % 50 != 0 ? QpOutcome::kSolved : QpOutcome::kFailed,
+                                     1, readings[i].time_ns, &e) != MonitorFault::kNone;
   }
   const std::size_t n = guard.count();
   guard.release();

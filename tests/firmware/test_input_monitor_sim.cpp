@@ -107,8 +107,12 @@ TEST(InputMonitorSim, HealthyHandForceRunRaisesNoFault) {
     }
     note(firmware::monitor_contacts(settings, state, expected, normal, r.time_ns, &e));
     const wbc::ControllerStatus cs = loop->output().status;
-    note(firmware::monitor_controller(settings, state, cs == wbc::ControllerStatus::kOk,
-                                      static_cast<uint8_t>(cs), r.time_ns, &e));
+    const firmware::QpOutcome outcome =
+        cs == wbc::ControllerStatus::kOk            ? firmware::QpOutcome::kSolved
+        : cs == wbc::ControllerStatus::kQpContinued ? firmware::QpOutcome::kContinued
+                                                    : firmware::QpOutcome::kFailed;
+    note(firmware::monitor_controller(settings, state, outcome, static_cast<uint8_t>(cs), r.time_ns,
+                                      &e));
 
     for (int s = 0; s < 4; ++s) {
       const auto k = static_cast<std::size_t>(s);

@@ -55,6 +55,7 @@ const std::vector<std::string> kRequiredKeys = {"scenario",
                                                 "com_outside_region_ticks",
                                                 "tick_us",
                                                 "qp_failures",
+                                                "qp_held_ticks",
                                                 "estimator_degraded_ticks",
                                                 "ticks",
                                                 "overruns",
@@ -92,6 +93,7 @@ LoopSummary known_summary() {
   s.min_margin_m = 0.0123456789012;
   s.ticks_without_region = 3;
   s.qp_failures = 2;
+  s.qp_held_ticks = 4;
   s.estimator_degraded_ticks = 3;
   s.fell = true;
   s.base_height_min_m = 0.61;
@@ -146,6 +148,7 @@ TEST(SummaryJson, KnownValuesRoundTrip) {
   EXPECT_TRUE(j["tick_us"]["p99"].is_null());  // NaN
   EXPECT_TRUE(j["tick_us"]["max"].is_null());  // infinity
   EXPECT_EQ(j["qp_failures"], 2);
+  EXPECT_EQ(j["qp_held_ticks"], 4);
   EXPECT_EQ(j["estimator_degraded_ticks"], 3);
   expect_near_rel(j["qp_iterations"]["mean"], 1.25, "qp mean");
   EXPECT_EQ(j["qp_iterations"]["max"], 9);

@@ -71,6 +71,9 @@ if(TARGET hrp4_description)
   timing_program(timing_wbc SOURCES timing_wbc.cpp LIBS wbc hrp4_description)
   timing_case(wbc_update timing_wbc REPEAT 2 wbc_update 200)
   timing_case(wbc_update_cold timing_wbc wbc_update_cold 200)
+  # Every counted tick's QP from the equality-only working set with the per-tick budget: the
+  # capped tick (REPEAT 2: identical counts run to run).
+  timing_case(wbc_update_capped timing_wbc REPEAT 2 wbc_update_capped 200)
 endif()
 # The recorder (run by hand, see README.md): the firmware loop on the simulation. Not built by
 # default (`ninja record_push_box`): it uses the loop's accessors, which a firmware refactoring

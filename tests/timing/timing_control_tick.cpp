@@ -41,9 +41,10 @@ int main(int argc, char** argv) {
   const char* label = argv[1];
   const int period = argc > 2 ? std::max(1, std::atoi(argv[2])) : 1;
   const bool trace = argc > 3 && std::strcmp(argv[3], "trace") == 0;  // counted ticks on stderr
-  // Prototype (branch qp-tick-cap): the per-tick QP budget; its held ticks leave the recorded
-  // commands by design, so the replay's command check is reported, not enforced.
-  const int qp_changes_per_tick = argc > 4 ? std::max(0, std::atoi(argv[4])) : 0;
+  // The per-tick QP budget: the recorder's (LoopConfig's default) unless given. Another budget
+  // holds other ticks than the recorded run did, so its command check is reported, not enforced.
+  const int recorded_budget = firmware::LoopConfig{}.qp_changes_per_tick;
+  const int qp_changes_per_tick = argc > 4 ? std::max(0, std::atoi(argv[4])) : recorded_budget;
   timing::RecordingReader rec;
   timing::ReplayHal hal;
   if (!rec.open(kRecording) || !hal.open(rec)) {
@@ -72,7 +73,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "the step did not start on the replayed stream\n");
     return 1;
   }
-  int counted = 0, counted_regions = 0, hal_faults = 0, qp_failures = 0, max_iterations = 0;
+  int counted = 0, counted_regions = 0, hal_faults = 0, qp_failures = 0, qp_held = 0,
+      max_iterations = 0;
   int contacts = -1, force_tasks = -1, window_left = 0;
   auto region_sequence = static_cast<double>(step->region().sequence());
   uint64_t tick = 0;
@@ -109,7 +111,10 @@ int main(int argc, char** argv) {
       r = step->run(hal, tick, time_s, true);
     }
     if (r.hal_fault) ++hal_faults;
-    if (r.controller != wbc::ControllerStatus::kOk) ++qp_failures;
+    if (r.controller == wbc::ControllerStatus::kQpContinued)
+      ++qp_held;
+    else if (r.controller != wbc::ControllerStatus::kOk)
+      ++qp_failures;
     max_iterations = std::max(max_iterations, step->output().qp_iterations);
     if (static_cast<double>(step->region().sequence()) != region_sequence) {
       std::fprintf(stderr, "tick %llu: region sequence %u, recorded %g\n",
@@ -126,11 +131,12 @@ int main(int argc, char** argv) {
   timing::info(label, "ticks_counted_region_computed", counted_regions);
   timing::info(label, "regions_computed", step->region().stats().computations);
   timing::info(label, "qp_failures", qp_failures);
+  timing::info(label, "qp_held_ticks", qp_held);
   timing::info(label, "qp_iterations_max", max_iterations);
   timing::info(label, "command_mismatches", check.mismatches);
   timing::info(label, "command_deviation_max_rad", check.max_position_deviation_rad);
   // Faithful replay: every tick's command is the recorded run's, bit for bit.
-  if (hal_faults != 0 || (check.mismatches != 0 && qp_changes_per_tick == 0) ||
+  if (hal_faults != 0 || (check.mismatches != 0 && qp_changes_per_tick == recorded_budget) ||
       check.writes + kSettleTicks != check.ticks) {
     std::fprintf(stderr,
                  "the replay left the recorded run: %d of %d commands differ (first at recorded "

@@ -8,6 +8,15 @@
 // QP's hardest: new rows, a cold active set) and one every <period> ticks (argv[2]) over the
 // whole run, so that every phase is sampled; the ticks between run uninstrumented
 // (callgrind_count.hpp). period 1 counts every tick (about 3 times the CPU: 32 s against 10 s).
+// The replay runs update() as the firmware does: warm-started, with its per-tick budget of
+// active-set changes (kFirmwareBudget). wbc_update counts those calls. The two others count,
+// on each counted tick, a copy of that tick's update() (same input, a copy of the controller's
+// state) whose QP starts from the equality-only working set, while the replay goes on with the
+// real update(), uncounted, so that it follows the recorded run:
+// - wbc_update_cold: solved to the optimum, without the budget (the most changes a tick of
+//   this run can need);
+// - wbc_update_capped: with the budget, so that every tick whose cold solve needs more changes
+//   stops at it (kQpContinued): the capped tick's worst case.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -25,16 +34,22 @@ namespace {
 
 constexpr auto kInput = [](wbc::ControllerInput& o, auto&& f) { timing::visit_input(o, f); };
 constexpr auto kRegion = [](balance::Region& o, auto&& f) { timing::visit_region(o, f); };
+// firmware::LoopConfig::qp_changes_per_tick's default: the recorded run's.
+constexpr int kFirmwareBudget = 4;
 
 }  // namespace
 
 int main(int argc, char** argv) {
   if (argc < 2 ||
-      (std::strcmp(argv[1], "wbc_update") != 0 && std::strcmp(argv[1], "wbc_update_cold") != 0)) {
-    std::fprintf(stderr, "usage: %s wbc_update|wbc_update_cold [period]\n", argv[0]);
+      (std::strcmp(argv[1], "wbc_update") != 0 && std::strcmp(argv[1], "wbc_update_cold") != 0 &&
+       std::strcmp(argv[1], "wbc_update_capped") != 0)) {
+    std::fprintf(stderr, "usage: %s wbc_update|wbc_update_cold|wbc_update_capped [period]\n",
+                 argv[0]);
     return 2;
   }
   const char* label = argv[1];
+  const bool capped = std::strcmp(label, "wbc_update_capped") == 0;
+  const bool on_copy = capped || std::strcmp(label, "wbc_update_cold") == 0;
   const int period = argc > 2 ? std::max(1, std::atoi(argv[2])) : 1;
   const bool trace = argc > 3 && std::strcmp(argv[3], "trace") == 0;  // counted ticks on stderr
   constexpr int kWindow = 10;
@@ -53,9 +68,13 @@ int main(int argc, char** argv) {
   auto region = std::make_unique<balance::Region>();
   wbc::ControllerSettings settings;
   settings.dt_s = 0.005;  // the firmware's tick
-  // The QP's worst case: every solve from the equality-only working set instead of the
-  // previous tick's active set (the most active-set changes a tick of this run can need).
-  settings.qp.warm_start = std::strcmp(label, "wbc_update_cold") != 0;
+  settings.max_active_set_changes_per_tick = kFirmwareBudget;
+  wbc::ControllerSettings copy_settings = settings;  // the counted copy's
+  copy_settings.qp.warm_start = false;
+  copy_settings.max_active_set_changes_per_tick = capped ? kFirmwareBudget : 0;
+  auto copy_data = wbc::make_controller_data();
+  auto copy_output = std::make_unique<wbc::ControllerOutput>();
+  if (!copy_data) return 1;
   if (ci < 0 || cr < 0 || ca < 0 || cc < 0 ||
       hrp4::load_hrp4(*model, surfaces) != hrp4::LoadStatus::kOk ||
       wbc::init_controller(*model, settings, *data) != wbc::ControllerStatus::kOk)
@@ -68,7 +87,8 @@ int main(int argc, char** argv) {
   wbc::init_input(*model, *input);
   std::vector<std::vector<int>> changed(rec.channel_count());
   double max_deviation = 0.0;
-  int failures = 0, counted = 0, max_iterations = 0, max_active = 0, max_rows = 0;
+  int failures = 0, held = 0, counted = 0, counted_at_budget = 0, max_iterations = 0,
+      max_active = 0, max_rows = 0;
   int contacts = -1, force_tasks = -1, window_left = 0;
   for (uint32_t t = 0; t < rec.ticks(); ++t) {
     if (!rec.next_tick(changed.data())) return 1;
@@ -78,6 +98,15 @@ int main(int argc, char** argv) {
     if (rec.values(ca)[0] != 0.0)
       for (int i = 0; i < input->force_tasks.size(); ++i)
         data->admittance_contact_frame[static_cast<std::size_t>(i)] = -1;
+    if (t == 0) {
+      // The loop's start solve (ControlStep::prime_working_set): the first tick warm-starts
+      // from the working set of an uncapped solve, as in the recorded run.
+      wbc::ControllerSettings uncapped = settings;
+      uncapped.max_active_set_changes_per_tick = 0;
+      (void)wbc::update(*model, uncapped, *data, *input, *output);
+      data->admittance_contact_frame.fill(-1);
+      data->com_admittance_contact_frame = -1;
+    }
     const bool event =
         input->contacts.size() != contacts || input->force_tasks.size() != force_tasks;
     contacts = input->contacts.size();
@@ -85,7 +114,24 @@ int main(int argc, char** argv) {
     if (event || t % static_cast<uint32_t>(period) == 0) window_left = period == 1 ? 1 : kWindow;
     timing::set_instrumented(window_left > 0);
     wbc::ControllerStatus st = wbc::ControllerStatus::kOk;
-    if (window_left > 0) {
+    if (window_left > 0 && on_copy) {
+      --window_left;
+      *copy_data = *data;  // this tick's state, uncounted
+      wbc::ControllerStatus copy_status = wbc::ControllerStatus::kOk;
+      timing::count(label, [&] {
+        copy_status = wbc::update(*model, copy_settings, *copy_data, *input, *copy_output);
+      });
+      ++counted;
+      if (copy_status == wbc::ControllerStatus::kQpContinued) ++counted_at_budget;
+      if (trace)
+        std::fprintf(stderr, "counted tick %u contacts %d force_tasks %d qp_iterations %d %s\n", t,
+                     input->contacts.size(), input->force_tasks.size(), copy_output->qp_iterations,
+                     wbc::to_string(copy_status));
+      max_iterations = std::max(max_iterations, copy_output->qp_iterations);
+      max_active = std::max(max_active, copy_output->qp_active_set);
+      max_rows = std::max(max_rows, copy_output->qp_equalities + copy_output->qp_inequalities);
+      st = wbc::update(*model, settings, *data, *input, *output);
+    } else if (window_left > 0) {
       --window_left;
       timing::count(label, [&] { st = wbc::update(*model, settings, *data, *input, *output); });
       ++counted;
@@ -100,7 +146,10 @@ int main(int argc, char** argv) {
     } else {
       st = wbc::update(*model, settings, *data, *input, *output);
     }
-    if (st != wbc::ControllerStatus::kOk) ++failures;
+    if (st == wbc::ControllerStatus::kQpContinued)
+      ++held;
+    else if (st != wbc::ControllerStatus::kOk)
+      ++failures;
     max_deviation =
         std::max(max_deviation, std::abs(output->q_next.joint_positions.sum() - rec.values(cc)[0]));
     // The command state moves on (as the loop does): the recording stores the difference.
@@ -115,6 +164,8 @@ int main(int argc, char** argv) {
   timing::info(label, "ticks", rec.ticks());
   timing::info(label, "ticks_counted", counted);
   timing::info(label, "qp_failures", failures);
+  timing::info(label, "qp_held_ticks", held);
+  if (capped) timing::info(label, "ticks_counted_at_budget", counted_at_budget);
   timing::info(label, "qp_iterations_max", max_iterations);
   timing::info(label, "qp_active_set_max", max_active);
   timing::info(label, "qp_rows_max", max_rows);

@@ -8,7 +8,7 @@
 // Per tick the loop calls, in any order:
 //   monitor_readings(settings, state, readings, &event)        the HAL's readings
 //   monitor_contacts(settings, state, expected, measured, t, &event)  contact forces
-//   monitor_controller(settings, state, solved, status, t, &event)    the QP's outcome
+//   monitor_controller(settings, state, outcome, status, t, &event)   the QP's outcome
 // Each returns MonitorFault::kNone or the first fault it found, with the event filled.
 //
 // Checks of monitor_readings, in this order (all of them run every tick, so the histories and
@@ -36,7 +36,10 @@
 // `unexpected_contact_N` for `unexpected_contact_ticks` is unexpected; a non-finite measured
 // force is kNanReading (device kContact).
 //
-// monitor_controller: `qp_failure_ticks` consecutive unsolved ticks give kQpFailure.
+// monitor_controller: `qp_failure_ticks` consecutive failed ticks give kQpFailure, and so do
+// `qp_continued_ticks` consecutive ticks held by the QP's per-tick change budget (continued:
+// no command yet, the solve goes on next tick). A solved tick ends both runs; a failed tick
+// ends a continued run (the working set is dropped).
 //
 // A condition that persists is reported every tick it holds. No allocation, no exceptions.
 #include <array>
@@ -154,7 +157,14 @@ struct MonitorSettings {
   // QP: the loop holds its command on a failed tick already; one failure is reported (the
   // caller decides whether one is enough to enter the safe behaviour).
   int qp_failure_ticks = 1;
+  // Ticks held by the QP's per-tick change budget, in a row, that are a fault (the loop sets it
+  // from LoopConfig::qp_continued_ticks_limit).
+  int qp_continued_ticks = 4;
 };
+
+// What the controller's QP gave this tick: a command, no command yet (its per-tick change
+// budget was reached; the solve continues next tick) or a failure.
+enum class QpOutcome : uint8_t { kSolved, kContinued, kFailed };
 
 // What the controller expects of a contact slot this tick: expected = the controller has the
 // contact and needs its force (e.g. a foot in support, a regulated hand with a target >= 10 N);
@@ -190,6 +200,7 @@ struct MonitorStats {
   std::array<double, kMonitorContactSlots> max_unexpected_force_N{};
   std::array<int, kMonitorContactSlots> max_unexpected_ticks{};
   int max_qp_failure_ticks = 0;
+  int max_qp_continued_ticks = 0;
 };
 
 struct MonitorState {
@@ -219,6 +230,7 @@ struct MonitorState {
   std::array<int, kMonitorContactSlots> unexpected_ticks{};
   // Controller.
   int qp_failure_ticks = 0;
+  int qp_continued_ticks = 0;
   MonitorStats stats;
 };
 
@@ -238,9 +250,9 @@ void reset_monitor(MonitorState& state);
     const std::array<double, kMonitorContactSlots>& measured_normal_force_N, int64_t time_ns,
     MonitorEvent* event);
 
-// One tick of the controller: solved = the QP gave a command; status_code goes to the event.
+// One tick of the controller: the QP's outcome; status_code goes to the event.
 [[nodiscard]] MonitorFault monitor_controller(const MonitorSettings& settings, MonitorState& state,
-                                              bool solved, uint8_t status_code, int64_t time_ns,
-                                              MonitorEvent* event);
+                                              QpOutcome outcome, uint8_t status_code,
+                                              int64_t time_ns, MonitorEvent* event);
 
 }  // namespace firmware

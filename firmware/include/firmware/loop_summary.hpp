@@ -40,7 +40,9 @@ struct LoopSummary {
   double box_start_x_m = 0.0, box_end_x_m = 0.0;
   double min_margin_m = 1e9;  // command CoM vs the region in use (ticks with a region)
   int ticks_without_region = 0;
-  int qp_failures = 0;
+  int qp_failures = 0;  // ticks whose QP failed (not counting the held ones below)
+  // Ticks held by the QP's per-tick change budget (ControllerStatus::kQpContinued).
+  int qp_held_ticks = 0;
   // Ticks whose estimate() did not return kOk (no foot contact, a stale, non-finite or invalid
   // reading: the estimate was held or only partly updated); the log has the status per tick.
   int estimator_degraded_ticks = 0;

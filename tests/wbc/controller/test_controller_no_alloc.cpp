@@ -43,6 +43,43 @@ TEST(ControllerNoAlloc, ScriptedRunPassesEigensChecksAndStepsNeverAllocate) {
   EXPECT_EQ(g_eigen_assert_failures - eigen_before, 0) << "Eigen allocated or failed a check";
 }
 
+// The held path of the per-tick change budget: from a cold start in the push stance (18
+// changes) at a budget of 2 the solve is held and continued over several ticks (kQpContinued:
+// the safe hold, the working set kept and carried into the next QP), then converges; no step
+// allocates and Eigen's checks pass.
+TEST(ControllerNoAlloc, HeldAndContinuedTicksNeverAllocate) {
+  Hrp4Scene s;
+  ASSERT_TRUE(s.ok);
+  ASSERT_EQ(s.run_to(SceneStage::kPushBox), 0);
+  s.settings.max_active_set_changes_per_tick = 2;
+  s.data->qp_workspace.active_count = 0;  // cold: more changes than the budget
+  const int eigen_before = g_eigen_assert_failures;
+  Eigen::internal::set_is_malloc_allowed(false);
+  balance::test::AllocationGuard guard;
+  int held = 0, solved = 0, other = 0;
+  for (int i = 0; i < 40; ++i) {
+    const ControllerStatus st = update(*s.model, s.settings, *s.data, s.input, s.output);
+    if (st == ControllerStatus::kQpContinued) {
+      ++held;
+      s.input.v.setZero();  // as the loop does on a held tick
+    } else if (st == ControllerStatus::kOk) {
+      ++solved;
+      s.input.q = s.output.q_next;
+      s.input.v = s.output.v_next;
+    } else {
+      ++other;
+    }
+  }
+  const std::size_t n = guard.count();
+  guard.release();
+  Eigen::internal::set_is_malloc_allowed(true);
+  EXPECT_GE(held, 2);
+  EXPECT_GE(solved, 1);
+  EXPECT_EQ(other, 0);
+  EXPECT_EQ(n, 0u) << guard.report();
+  EXPECT_EQ(g_eigen_assert_failures - eigen_before, 0) << "Eigen allocated or failed a check";
+}
+
 // The check can fail: an Eigen operation that allocates is seen by both mechanisms.
 TEST(ControllerNoAlloc, TheChecksSeeAnAllocation) {
   const int eigen_before = g_eigen_assert_failures;
