@@ -14,6 +14,12 @@ constexpr double kHandExpectedMin_N = 10.0;
 
 static_assert(kMonitorContactSlots == kContactSlotCount);
 
+// The command state moves on to output's q_next / v_next: a solved tick, or one held by the
+// QP's per-tick budget (ControlStep::continue_command).
+bool moves_on(wbc::ControllerStatus status) {
+  return status == wbc::ControllerStatus::kOk || status == wbc::ControllerStatus::kQpContinued;
+}
+
 }  // namespace
 
 ControlStep::ControlStep() = default;
@@ -233,6 +239,7 @@ wbc::ControllerStatus ControlStep::solve() {
   const QpOutcome outcome = cs == wbc::ControllerStatus::kOk            ? QpOutcome::kSolved
                             : cs == wbc::ControllerStatus::kQpContinued ? QpOutcome::kContinued
                                                                         : QpOutcome::kFailed;
+  if (cs == wbc::ControllerStatus::kQpContinued) continue_command();
   if (const MonitorFault mf =
           monitor_controller(monitor_settings_, monitor_, outcome, static_cast<uint8_t>(cs),
                              readings_.time_ns, &event);
@@ -241,12 +248,23 @@ wbc::ControllerStatus ControlStep::solve() {
   return cs;
 }
 
+// A tick held by the QP's per-tick budget: the command goes on at the last command's velocity
+// (q + v dt, v) instead of the controller's hold (q, 0), which stops the robot for a tick and
+// then restarts it: push-light-box's two held ticks at the push raised the left hand's worst
+// force error from 1.28 to 5.26 N with the stop, 1.28 N with this. At most
+// qp_continued_ticks_limit - 1 ticks in a row (then the fault's safe behaviour takes over).
+void ControlStep::continue_command() {
+  output_.v_next = input_.v;
+  wbc::integrate(*model_, input_.q, input_.v, kPeriodS, output_.q_next);
+}
+
 bool ControlStep::write(hal::RobotHal& hal, wbc::ControllerStatus status) {
   // On a controller failure output_ is the safe hold (q_next = q, v_next = 0), and the servos
-  // get no velocity feedforward. Otherwise the command's velocity goes with its position: a
-  // position-only command lags by v / servo gain on each moving joint, unevenly under load,
-  // which strains the closed chain through a held palm (force jumps of 40 N in push-box).
-  const bool ok = status == wbc::ControllerStatus::kOk;
+  // get no velocity feedforward. Otherwise (a solved or a continued tick) the command's velocity
+  // goes with its position: a position-only command lags by v / servo gain on each moving joint,
+  // unevenly under load, which strains the closed chain through a held palm (force jumps of 40 N
+  // in push-box).
+  const bool ok = moves_on(status);
   commands_.count = model_->n_joints;
   commands_.use_velocity_feedforward = ok;
   for (int j = 0; j < model_->n_joints; ++j) {
@@ -258,7 +276,7 @@ bool ControlStep::write(hal::RobotHal& hal, wbc::ControllerStatus status) {
 }
 
 void ControlStep::advance_command(wbc::ControllerStatus status) {
-  if (status == wbc::ControllerStatus::kOk) {
+  if (moves_on(status)) {
     input_.q = output_.q_next;
     input_.v = output_.v_next;
   } else {

@@ -146,14 +146,19 @@ int main(int argc, char** argv) {
     } else {
       st = wbc::update(*model, settings, *data, *input, *output);
     }
-    if (st == wbc::ControllerStatus::kQpContinued)
+    if (st == wbc::ControllerStatus::kQpContinued) {
       ++held;
-    else if (st != wbc::ControllerStatus::kOk)
+      // The loop's command on a held tick (ControlStep::continue_command): on at the last
+      // command's velocity.
+      output->v_next = input->v;
+      wbc::integrate(*model, input->q, input->v, settings.dt_s, output->q_next);
+    } else if (st != wbc::ControllerStatus::kOk) {
       ++failures;
+    }
     max_deviation =
         std::max(max_deviation, std::abs(output->q_next.joint_positions.sum() - rec.values(cc)[0]));
     // The command state moves on (as the loop does): the recording stores the difference.
-    if (st == wbc::ControllerStatus::kOk) {
+    if (st == wbc::ControllerStatus::kOk || st == wbc::ControllerStatus::kQpContinued) {
       input->q = output->q_next;
       input->v = output->v_next;
     } else {

@@ -103,6 +103,7 @@ class ControlStep {
   void monitor_expected_contacts();
   void prime_working_set();
   [[nodiscard]] wbc::ControllerStatus solve();
+  void continue_command();
   [[nodiscard]] bool write(hal::RobotHal& hal, wbc::ControllerStatus status);
   void advance_command(wbc::ControllerStatus status);
   void latch(MonitorFault fault, const MonitorEvent& event);

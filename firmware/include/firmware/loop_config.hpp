@@ -73,14 +73,14 @@ struct LoopConfig {
   // script expects where there is none).
   double table_top_offset_m = 0.0;
   // wbc::ControllerSettings::max_active_set_changes_per_tick (0: off): at this many QP
-  // active-set changes the tick holds its command and the next tick's QP continues from the
-  // working set, so a tick's QP costs at most this many changes (tests/timing/README.md). 4: the
-  // most that keeps the worst-case tick within 1 ms of the declared target; the push-box run
-  // holds 1 tick of 5625 with it.
+  // active-set changes the tick is held (the last command goes on at its velocity) and the next
+  // tick's QP continues from the working set, so a tick's QP costs at most this many changes
+  // (docs/qp-tick-budget.md). 4: the most that keeps the worst-case tick within 1 ms of the
+  // declared target; the push-box run holds 1 tick of 5625 with it.
   int qp_changes_per_tick = 4;
   // This many consecutive ticks held by that budget (kQpContinued) are a QP fault (the monitor's
-  // qp_continued_ticks; >= 1): 4 = 20 ms of held command, a QP that has not converged in 4 x
-  // qp_changes_per_tick changes. The push-box run holds at most 1 tick in a row.
+  // qp_continued_ticks; >= 1): 4 = 20 ms, a QP still held after 4 x qp_changes_per_tick
+  // changes. The push-box run holds at most 1 tick in a row, push-light-box 2.
   int qp_continued_ticks_limit = 4;
   int region_every_ticks = 20;  // recomputation period during force ramps
   // Worker mode: a region is adopted exactly this many ticks after its contact set was
