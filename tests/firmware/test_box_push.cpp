@@ -50,6 +50,9 @@ constexpr double kSteadyForceRms_N = 2.0;
 struct RunStats {
   int ticks = 0;
   int qp_failures = 0;
+  // Ticks held by the QP's per-tick budget, and those whose command state did not go on at the
+  // last command's velocity (q_j + v_j dt, v unchanged).
+  int qp_held = 0, held_not_continued = 0;
   int outside_region = 0;
   int without_region = 0;
   double worst_margin_m = 1e9;
@@ -103,6 +106,8 @@ RunStats run_box(const char* scenario, const std::string& log, double box_force_
     const Phase phase = firmware::current_phase(loop->scenario());
     const std::array<bool, 2> regulated = loop->scenario().regulated;
     const std::array<double, 2> target = loop->scenario().target_force_N;
+    const wbc::VectorJ q_before = loop->input().q.joint_positions;
+    const wbc::VectorV v_before = loop->input().v;
     {
       balance::test::AllocationGuard guard;
       st = loop->tick();
@@ -113,7 +118,15 @@ RunStats run_box(const char* scenario, const std::string& log, double box_force_
       r.allocations += n;
     }
     ++r.ticks;
-    if (loop->output().status != wbc::ControllerStatus::kOk) ++r.qp_failures;
+    if (loop->output().status == wbc::ControllerStatus::kQpContinued) {
+      ++r.qp_held;
+      const wbc::VectorJ expected = q_before + firmware::kPeriodS * v_before.tail(q_before.size());
+      if (loop->input().v != v_before ||
+          (loop->input().q.joint_positions - expected).cwiseAbs().maxCoeff() > 1e-12)
+        ++r.held_not_continued;
+    } else if (loop->output().status != wbc::ControllerStatus::kOk) {
+      ++r.qp_failures;
+    }
     const balance::Region* region = loop->region_in_use();
     if (region == nullptr) {
       ++r.without_region;
@@ -156,13 +169,14 @@ RunStats run_box(const char* scenario, const std::string& log, double box_force_
   std::printf(
       "[%s] %d ticks: box %.1f mm (%.1f mm before the push, left force before it max %.1f N); "
       "true steady force RMS right %.2f N left %.2f N; worst margin %.1f mm; base min %.3f m; "
-      "slip %.2f mm; QP failures %d; allocations %zu; tick p50 %.0f p99 %.0f max %.0f us; "
+      "slip %.2f mm; QP failures %d, held ticks %d; allocations %zu; tick p50 %.0f p99 %.0f max "
+      "%.0f us; "
       "left CoM admittance |vx| %.4f |vy| %.4f m/s summed over %d ticks; realtime %.2fx\n",
       scenario, r.ticks, 1e3 * (r.box_end_x_m - r.box_start_x_m),
       1e3 * (r.box_x_before_push_m - r.box_start_x_m), r.max_left_force_before_push_N, r.rms(0),
       r.rms(1), 1e3 * r.worst_margin_m, r.min_base_z_m, 1e3 * r.max_slip_m, r.qp_failures,
-      r.allocations, s.tick_p50_us, s.tick_p99_us, s.tick_max_us, r.left_admittance_abs_v[0],
-      r.left_admittance_abs_v[1], r.left_admittance_ticks,
+      r.qp_held, r.allocations, s.tick_p50_us, s.tick_p99_us, s.tick_max_us,
+      r.left_admittance_abs_v[0], r.left_admittance_abs_v[1], r.left_admittance_ticks,
       s.wall_time_s > 0 ? s.time_s / s.wall_time_s : 0.0);
   return r;
 }
@@ -170,6 +184,9 @@ RunStats run_box(const char* scenario, const std::string& log, double box_force_
 void expect_completed_upright(const RunStats& r) {
   EXPECT_EQ(r.end, LoopStatus::kDone);
   EXPECT_EQ(r.qp_failures, 0);
+  // The per-tick QP budget holds 1 tick of push-box, 2 of push-light-box (docs/qp-tick-budget.md).
+  EXPECT_LE(r.qp_held, 2);
+  EXPECT_EQ(r.held_not_continued, 0);
   EXPECT_EQ(r.without_region, 0);
   EXPECT_EQ(r.outside_region, 0) << "worst margin " << r.worst_margin_m;
   EXPECT_GT(r.min_base_z_m, kMinBaseHeight_m);
@@ -192,6 +209,8 @@ TEST(BoxPush, HeavyBoxIsPushed15cmAndWorkerRunsAreDeterministic) {
   const std::string log = temp_path("test_box_push_heavy.csv");
   const RunStats r = run_box("push-box", log, 0.0, 17);
   expect_completed_upright(r);
+  // The per-tick QP budget holds the tick where the push starts, continued (checked above).
+  EXPECT_EQ(r.qp_held, 1);
   EXPECT_NEAR(r.box_end_x_m - r.box_start_x_m, kPushDistance_m, kPushTolerance_m);
   // Before the push the box holds: 26 N is below the static friction (0.24 x 12.5 x 9.81 N).
   EXPECT_LT(std::abs(r.box_x_before_push_m - r.box_start_x_m), 0.002);
@@ -312,6 +331,34 @@ TEST(BoxPush, AutoModeComputesFittingRegionsInTheTick) {
   EXPECT_GT(s.region_computations, 1);
   EXPECT_EQ(s.region_inline_computations, 0);
   EXPECT_GE(s.region_age_max_ticks, static_cast<uint64_t>(c.region_latency_ticks));
+}
+
+// The limit on held ticks in a row, in the loop: at a budget of 1 change the push-box run holds
+// one tick (tick 1160, the right palm's touch at 5.8 s, 2 changes) and converges the next. A
+// limit of 1 held tick makes it a QP fault (the event's value: the status kQpContinued); a limit
+// of 2 lets it converge with no fault. 6 s each.
+TEST(BoxPush, HeldTicksInARowUpToTheLimitAreAQpFault) {
+  for (const int limit : {1, 2}) {
+    firmware::LoopConfig c;
+    ASSERT_EQ(firmware::load_scenario("push-box", c.scenario).status,
+              firmware::ScenarioFileStatus::kOk);
+    c.duration_cap_s = 6.0;
+    c.qp_changes_per_tick = 1;
+    c.qp_continued_ticks_limit = limit;
+    firmware::test::LoopUnderTest loop;
+    (void)loop.run(c);
+    const firmware::LoopSummary& s = loop->summary();
+    EXPECT_GE(s.qp_held_ticks, 1) << "limit " << limit;
+    if (limit == 1) {
+      EXPECT_EQ(s.detected.fault, firmware::MonitorFault::kQpFailure);
+      EXPECT_EQ(s.detected.device, firmware::MonitorDevice::kController);
+      EXPECT_EQ(s.detected.value, static_cast<double>(wbc::ControllerStatus::kQpContinued));
+    } else {
+      EXPECT_EQ(s.detected.fault, firmware::MonitorFault::kNone);
+      EXPECT_EQ(s.qp_held_ticks, 1);
+      EXPECT_EQ(s.qp_failures, 0);
+    }
+  }
 }
 
 // The start: the first tick's QP would start from the equality-only working set, 2 active-set
