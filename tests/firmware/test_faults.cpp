@@ -217,7 +217,12 @@ TEST(Faults, InfeasibleQpHoldsAndIsReported) {
     l->input_for_test().contacts[0].min_normal_force_N = 5000.0;
   });
   EXPECT_EQ(r.detected, MonitorFault::kQpFailure);
-  EXPECT_EQ(r.detected_tick, r.injected_tick);
+  // Within the per-tick QP budget (4 changes) the solve does not reach its certificate of
+  // infeasibility: its ticks are held and continued, and the limit of held ticks in a row makes
+  // the fault (value kQpContinued), 3 ticks after the injection (at the injected tick, as
+  // kQpInfeasible, without the budget).
+  EXPECT_GE(r.detected_tick, r.injected_tick);
+  EXPECT_LE(r.detected_tick, r.injected_tick + firmware::LoopConfig{}.qp_continued_ticks_limit - 1);
   EXPECT_EQ(r.not_ok_ticks, 0);
   EXPECT_GT(r.min_base_z_m, kFallZ_m);
   EXPECT_LT(r.max_slip_m, kMaxSlip_m);
