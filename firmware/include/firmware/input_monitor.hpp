@@ -38,8 +38,8 @@
 //
 // monitor_controller: `qp_failure_ticks` consecutive failed ticks give kQpFailure, and so do
 // `qp_continued_ticks` consecutive ticks held by the QP's per-tick change budget (continued:
-// the QP has given no command yet, its solve goes on next tick). A solved tick ends both runs; a failed tick
-// ends a continued run (the working set is dropped).
+// the QP has given no command yet, its solve goes on next tick). A solved tick ends both runs; a
+// failed tick ends a continued run (the working set is dropped).
 //
 // A condition that persists is reported every tick it holds. No allocation, no exceptions.
 #include <array>
