@@ -14,6 +14,12 @@ constexpr double kHandExpectedMin_N = 10.0;
 
 static_assert(kMonitorContactSlots == kContactSlotCount);
 
+// The command state moves on to output's q_next / v_next: a solved tick, or one held by the
+// QP's per-tick budget (ControlStep::continue_command).
+bool moves_on(wbc::ControllerStatus status) {
+  return status == wbc::ControllerStatus::kOk || status == wbc::ControllerStatus::kQpContinued;
+}
+
 }  // namespace
 
 ControlStep::ControlStep() = default;
@@ -26,11 +32,13 @@ LoopStatus ControlStep::configure(const wbc::Model& model, const wbc::SurfaceSet
   if (configure_estimator(model, estimator_settings_, estimator_) != EstimatorStatus::kOk)
     return LoopStatus::kEstimatorError;
   monitor_settings_.joint_count = model.n_joints;
+  monitor_settings_.qp_continued_ticks = config.qp_continued_ticks_limit;
   if (configure_monitor(monitor_settings_, monitor_) != MonitorStatus::kOk)
     return LoopStatus::kMonitorError;
   detected_ = MonitorEvent{};
 
   controller_settings_.dt_s = kPeriodS;
+  controller_settings_.max_active_set_changes_per_tick = config.qp_changes_per_tick;
   controller_ = wbc::make_controller_data();
   if (!controller_) return LoopStatus::kControllerError;
   if (wbc::init_controller(model, controller_settings_, *controller_) != wbc::ControllerStatus::kOk)
@@ -79,7 +87,21 @@ LoopStatus ControlStep::start() {
     commands_.position_rad[static_cast<std::size_t>(j)] = input_.q.joint_positions[j];
   // The first region before the first step (configure-time latency is fine here).
   if (!region_.start(*model_, scenario_, *kinematics_, input_)) return LoopStatus::kRegionError;
+  prime_working_set();
   return LoopStatus::kOk;
+}
+
+// The first tick's QP would start from the equality-only working set (init_controller), which
+// can need more active-set changes than one tick's budget (18 in the push stance). One solve
+// of the start input here, outside the cyclic deadline and without the per-tick budget, leaves
+// its working set for the first tick's warm start. Its command is not used, and the admittance
+// filters it advanced start again from rest at the first tick.
+void ControlStep::prime_working_set() {
+  wbc::ControllerSettings uncapped = controller_settings_;
+  uncapped.max_active_set_changes_per_tick = 0;
+  (void)wbc::update(*model_, uncapped, *controller_, input_, output_);
+  controller_->admittance_contact_frame.fill(-1);
+  controller_->com_admittance_contact_frame = -1;
 }
 
 StepResult ControlStep::run(hal::RobotHal& hal, uint64_t tick, double time_s,
@@ -212,20 +234,37 @@ wbc::ControllerStatus ControlStep::solve() {
   const wbc::ControllerStatus cs =
       wbc::update(*model_, controller_settings_, *controller_, input_, output_);
   MonitorEvent event;
+  // A tick held by the per-tick QP budget is not a failure: its solve continues next tick (the
+  // monitor counts how many in a row).
+  const QpOutcome outcome = cs == wbc::ControllerStatus::kOk            ? QpOutcome::kSolved
+                            : cs == wbc::ControllerStatus::kQpContinued ? QpOutcome::kContinued
+                                                                        : QpOutcome::kFailed;
+  if (cs == wbc::ControllerStatus::kQpContinued) continue_command();
   if (const MonitorFault mf =
-          monitor_controller(monitor_settings_, monitor_, cs == wbc::ControllerStatus::kOk,
-                             static_cast<uint8_t>(cs), readings_.time_ns, &event);
+          monitor_controller(monitor_settings_, monitor_, outcome, static_cast<uint8_t>(cs),
+                             readings_.time_ns, &event);
       mf != MonitorFault::kNone)
     latch(mf, event);
   return cs;
 }
 
+// A tick held by the QP's per-tick budget: the command goes on at the last command's velocity
+// (q + v dt, v) instead of the controller's hold (q, 0), which stops the robot for a tick and
+// then restarts it: push-light-box's two held ticks at the push raised the left hand's worst
+// force error from 1.28 to 5.26 N with the stop, 1.28 N with this. At most
+// qp_continued_ticks_limit - 1 ticks in a row (then the fault's safe behaviour takes over).
+void ControlStep::continue_command() {
+  output_.v_next = input_.v;
+  wbc::integrate(*model_, input_.q, input_.v, kPeriodS, output_.q_next);
+}
+
 bool ControlStep::write(hal::RobotHal& hal, wbc::ControllerStatus status) {
   // On a controller failure output_ is the safe hold (q_next = q, v_next = 0), and the servos
-  // get no velocity feedforward. Otherwise the command's velocity goes with its position: a
-  // position-only command lags by v / servo gain on each moving joint, unevenly under load,
-  // which strains the closed chain through a held palm (force jumps of 40 N in push-box).
-  const bool ok = status == wbc::ControllerStatus::kOk;
+  // get no velocity feedforward. Otherwise (a solved or a continued tick) the command's velocity
+  // goes with its position: a position-only command lags by v / servo gain on each moving joint,
+  // unevenly under load, which strains the closed chain through a held palm (force jumps of 40 N
+  // in push-box).
+  const bool ok = moves_on(status);
   commands_.count = model_->n_joints;
   commands_.use_velocity_feedforward = ok;
   for (int j = 0; j < model_->n_joints; ++j) {
@@ -237,7 +276,7 @@ bool ControlStep::write(hal::RobotHal& hal, wbc::ControllerStatus status) {
 }
 
 void ControlStep::advance_command(wbc::ControllerStatus status) {
-  if (status == wbc::ControllerStatus::kOk) {
+  if (moves_on(status)) {
     input_.q = output_.q_next;
     input_.v = output_.v_next;
   } else {
