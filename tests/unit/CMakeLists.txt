@@ -37,12 +37,25 @@ endif()
 # EIGEN_RUNTIME_NO_MALLOC).
 if(BALANCE_NO_MALLOC_CHECK AND TARGET alloc_counter)
   # Built from the library's own sources with EIGEN_RUNTIME_NO_MALLOC force-included, so that
-  # Eigen's run-time check covers the library's code, not only the test's.
+  # Eigen's run-time check covers the library's code, not only the test's. The sources compile
+  # once, as the object library balance_no_malloc_objects (the library's own definitions:
+  # EIGEN_NO_AUTOMATIC_RESIZING), which test_controller_no_alloc (tests/wbc/controller) links
+  # too instead of compiling them again, and as unity sources (the sanitizer stage's
+  # BALANCE_UNITY_BUILD; these objects serve only the no-allocation tests, whose allocations do
+  # not depend on what the optimiser sees together): 11 s of CPU instead of 41 s (Release,
+  # x86-64), once instead of twice.
   get_target_property(_balance_sources balance SOURCES)
   list(TRANSFORM _balance_sources PREPEND ${PROJECT_SOURCE_DIR}/balance/)
-  add_executable(test_region_no_alloc test_region_no_alloc.cpp ${_balance_sources})
-  target_include_directories(test_region_no_alloc PRIVATE ${PROJECT_SOURCE_DIR}/balance/include)
-  target_link_libraries(test_region_no_alloc PRIVATE Eigen3::Eigen Threads::Threads alloc_counter
+  add_library(balance_no_malloc_objects OBJECT ${_balance_sources})
+  target_include_directories(balance_no_malloc_objects PUBLIC ${PROJECT_SOURCE_DIR}/balance/include)
+  target_link_libraries(balance_no_malloc_objects PUBLIC Eigen3::Eigen Threads::Threads)
+  tool_target_options(balance_no_malloc_objects)
+  target_compile_options(balance_no_malloc_objects PRIVATE
+    -include ${PROJECT_SOURCE_DIR}/tests/support/eigen_no_malloc.hpp)
+  target_compile_definitions(balance_no_malloc_objects PRIVATE EIGEN_NO_AUTOMATIC_RESIZING)
+  set_target_properties(balance_no_malloc_objects PROPERTIES UNITY_BUILD ON)
+  add_executable(test_region_no_alloc test_region_no_alloc.cpp)
+  target_link_libraries(test_region_no_alloc PRIVATE balance_no_malloc_objects alloc_counter
                         GTest::gtest_main)
   tool_target_options(test_region_no_alloc)
   target_compile_options(test_region_no_alloc PRIVATE
