@@ -39,24 +39,55 @@ if(NOT _probe_result EQUAL 0)
   return()
 endif()
 
-# add_fuzzer(NAME SOURCES ... DEPENDS ... FLAGS ... LIBS ... SEEDS dir... MAX_LEN n
-#            SHORT_RUNS n [NO_EXCEPTIONS])
+# _fuzz_object(SRC FLAGS... ): the object of SRC compiled by clang with the fuzz targets'
+# options and FLAGS, in _fuzz_object_out. One rule per source and flags: targets that share a
+# source with the same flags (fuzz_urdf and fuzz_rsdf: the URDF reader and the Model) link the
+# same object instead of compiling it again. Header dependencies from clang's depfile.
+function(_fuzz_object src)
+  string(MD5 _key "${src};${ARGN}")
+  string(SUBSTRING ${_key} 0 12 _key)
+  get_filename_component(_name ${src} NAME_WE)
+  set(_obj ${CMAKE_CURRENT_BINARY_DIR}/objects/${_name}-${_key}.o)
+  get_property(_known DIRECTORY PROPERTY _fuzz_objects)
+  if(NOT _obj IN_LIST _known)
+    set_property(DIRECTORY APPEND PROPERTY _fuzz_objects ${_obj})
+    add_custom_command(
+      OUTPUT ${_obj}
+      COMMAND ${BALANCE_FUZZ_CLANGXX} -std=c++20 -O1 -g -fno-omit-frame-pointer
+              -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -Wall -Wextra
+              -Werror ${ARGN} -MD -MF ${_obj}.d -c ${src} -o ${_obj}
+      DEPENDS ${src}
+      DEPFILE ${_obj}.d
+      COMMENT "Compiling ${_name} for the libFuzzer targets with ${BALANCE_FUZZ_CLANGXX}"
+      VERBATIM)
+  endif()
+  set(_fuzz_object_out ${_obj} PARENT_SCOPE)
+endfunction()
+
+# add_fuzzer(NAME SOURCES ... FLAGS ... MAIN_FLAGS ... LIBS ... SEEDS dir... MAX_LEN n
+#            SHORT_RUNS n [NO_EXCEPTIONS]): the first source is the fuzzer's own (MAIN_FLAGS: for
+# it alone); each source compiles to its own object (_fuzz_object).
 function(add_fuzzer name)
-  cmake_parse_arguments(F "NO_EXCEPTIONS" "MAX_LEN;SHORT_RUNS" "SOURCES;DEPENDS;FLAGS;LIBS;SEEDS"
+  cmake_parse_arguments(F "NO_EXCEPTIONS" "MAX_LEN;SHORT_RUNS" "SOURCES;FLAGS;MAIN_FLAGS;LIBS;SEEDS"
                         ${ARGN})
   set(_exe ${CMAKE_CURRENT_BINARY_DIR}/${name})
   set(_eh)
   if(F_NO_EXCEPTIONS)
     set(_eh -fno-exceptions -fno-rtti)
   endif()
-  # One clang invocation builds the whole program: rebuild when any listed header changes.
+  set(_objects)
+  set(_main_flags ${F_MAIN_FLAGS})
+  foreach(_source ${F_SOURCES})
+    _fuzz_object(${_source} ${_eh} ${F_FLAGS} ${_main_flags})
+    list(APPEND _objects ${_fuzz_object_out})
+    set(_main_flags)
+  endforeach()
   add_custom_command(
     OUTPUT ${_exe}
-    COMMAND ${BALANCE_FUZZ_CLANGXX} -std=c++20 -O1 -g -fno-omit-frame-pointer
-            -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all ${_eh} -Wall -Wextra
-            -Werror ${F_FLAGS} ${F_SOURCES} ${F_LIBS} -o ${_exe}
-    DEPENDS ${F_SOURCES} ${F_DEPENDS}
-    COMMENT "Building the libFuzzer target ${name} with ${BALANCE_FUZZ_CLANGXX}"
+    COMMAND ${BALANCE_FUZZ_CLANGXX} -fsanitize=fuzzer,address,undefined ${_objects} ${F_LIBS}
+            -o ${_exe}
+    DEPENDS ${_objects}
+    COMMENT "Linking the libFuzzer target ${name} with ${BALANCE_FUZZ_CLANGXX}"
     VERBATIM)
   add_custom_target(${name}_build ALL DEPENDS ${_exe})
   balance_test_programs(unit:fuzz ${name}_build)
@@ -75,12 +106,9 @@ function(add_fuzzer name)
 endfunction()
 
 if(DEFINED HAL_CAN_PROTOCOL_SOURCES)
-  file(GLOB _can_headers CONFIGURE_DEPENDS ${HAL_CAN_PROTOCOL_INCLUDE_DIR}/hal/can/*.hpp
-       ${HAL_CAN_PROTOCOL_INCLUDE_DIR}/../src/can/*.hpp)
   # Cheap (about 10 us per input): the full 10^6 executions in the default run.
   add_fuzzer(fuzz_can_decode NO_EXCEPTIONS
     SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_can_decode.cpp ${HAL_CAN_PROTOCOL_SOURCES}
-    DEPENDS ${_can_headers}
     FLAGS -I${HAL_CAN_PROTOCOL_INCLUDE_DIR}
     SEEDS ${CMAKE_CURRENT_SOURCE_DIR}/corpus-can
     MAX_LEN 80 SHORT_RUNS 1000000)
@@ -96,9 +124,6 @@ if(NOT BALANCE_FUZZ_TINYXML2 OR NOT BALANCE_FUZZ_NLOHMANN OR NOT BALANCE_FUZZ_EI
   return()
 endif()
 set(_src ${PROJECT_SOURCE_DIR})
-file(GLOB _balance_headers CONFIGURE_DEPENDS ${_src}/balance/include/balance/*.hpp
-     ${_src}/balance/src/*.hpp)
-file(GLOB _wbc_headers CONFIGURE_DEPENDS ${_src}/wbc/include/wbc/*.hpp)
 set(_reader_flags -I${_src}/balance/include -I${_src}/wbc/include -I${BALANCE_FUZZ_EIGEN}
     -I${BALANCE_FUZZ_NLOHMANN} -DEIGEN_STACK_ALLOCATION_LIMIT=524288)
 
@@ -106,7 +131,6 @@ add_fuzzer(fuzz_contact_set
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_contact_set.cpp
           ${_src}/balance/tools/contact_set_io.cpp ${_src}/balance/tools/contact_set_json.cpp
           ${_src}/balance/tools/contact_set_xml.cpp ${_src}/balance/src/problem.cpp
-  DEPENDS ${_src}/balance/tools/contact_set_io.hpp ${_balance_headers}
   FLAGS ${_reader_flags} -I${_src}/balance/tools
   LIBS ${BALANCE_FUZZ_TINYXML2}
   SEEDS ${CMAKE_CURRENT_SOURCE_DIR}/corpus-contact-set ${_src}/tests/data ${_src}/tests/cli/inputs
@@ -116,7 +140,6 @@ add_fuzzer(fuzz_urdf
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_urdf.cpp ${_src}/wbc/src/urdf_document.cpp
           ${_src}/wbc/src/urdf_loader.cpp
           ${_src}/wbc/src/model.cpp
-  DEPENDS ${_wbc_headers} ${_balance_headers}
   FLAGS ${_reader_flags}
   LIBS ${BALANCE_FUZZ_TINYXML2}
   SEEDS ${CMAKE_CURRENT_SOURCE_DIR}/corpus-urdf ${_src}/models/hrp4
@@ -125,8 +148,8 @@ add_fuzzer(fuzz_urdf
 add_fuzzer(fuzz_rsdf
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_rsdf.cpp ${_src}/wbc/src/surfaces.cpp
           ${_src}/wbc/src/urdf_document.cpp ${_src}/wbc/src/urdf_loader.cpp ${_src}/wbc/src/model.cpp
-  DEPENDS ${_wbc_headers} ${_balance_headers}
-  FLAGS ${_reader_flags} "-DFUZZ_RSDF_MODEL=\"${_src}/models/hrp4/hrp4.urdf\""
+  FLAGS ${_reader_flags}
+  MAIN_FLAGS "-DFUZZ_RSDF_MODEL=\"${_src}/models/hrp4/hrp4.urdf\""
   LIBS ${BALANCE_FUZZ_TINYXML2}
   SEEDS ${CMAKE_CURRENT_SOURCE_DIR}/corpus-rsdf ${_src}/models/hrp4
   MAX_LEN 4096 SHORT_RUNS 20000)
@@ -134,11 +157,9 @@ add_fuzzer(fuzz_rsdf
 # The scenario file reader (firmware/src/scenario_file.cpp); the data-directory lookup it
 # names shipped files with comes along (models/src/data_dir.cpp). Seeds: corpus-scenario/
 # and the shipped firmware/scenarios/.
-file(GLOB _firmware_headers CONFIGURE_DEPENDS ${_src}/firmware/include/firmware/*.hpp)
 add_fuzzer(fuzz_scenario_file
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_scenario_file.cpp
           ${_src}/firmware/src/scenario_file.cpp ${_src}/models/src/data_dir.cpp
-  DEPENDS ${_firmware_headers} ${_wbc_headers} ${_balance_headers}
   FLAGS ${_reader_flags} -I${_src}/firmware/include -I${_src}/models/include
   SEEDS ${CMAKE_CURRENT_SOURCE_DIR}/corpus-scenario ${_src}/firmware/scenarios
   MAX_LEN 8192 SHORT_RUNS 20000)
