@@ -59,6 +59,12 @@ function(_balance_test_links_wbc target out)
 endfunction()
 
 function(_balance_test_use_pch target)
+  # A target can opt out (BALANCE_TEST_NO_PCH: a false warning that only the precompiled
+  # header's different inlining brings up, see tests/wbc/model).
+  get_target_property(_no_pch ${target} BALANCE_TEST_NO_PCH)
+  if(_no_pch)
+    return()
+  endif()
   # A source that defines a macro itself (before its includes: EIGEN_RUNTIME_NO_MALLOC, say)
   # must see its headers after that definition, not before it in the precompiled header.
   get_target_property(_sources ${target} SOURCES)

@@ -31,24 +31,31 @@ timed() {
 # documentation advises: the stage's build took 760 s of CPU against 1027 s at -O2, its tests
 # 279 s against 249 s) and its debug information is -g1 (line tables and function names: what
 # the sanitizers' stack traces print).
-# The sanitizer stage compiles its test programs with precompiled headers (BALANCE_TEST_PCH,
-# cmake/test_build_speed.cmake: the same code, less parsing). Not the -O3 stages: with the
-# header precompiled, GCC 12 raises a false -Wstringop-overflow in tests/wbc/model at -O3 (and
-# there it saved nothing measurable: test_wbc_dynamics 36-38 s of CPU either way). The stage's
-# multi-source libraries compile as unity sources (BALANCE_UNITY_BUILD, same file: a few large
-# translation units instead of one per source).
+# Every stage compiles its test programs with precompiled headers (BALANCE_TEST_PCH,
+# cmake/test_build_speed.cmake: the same code, less parsing; host Release: 376 -> 319 s of CPU
+# for 56 test sources, the two headers 15 s). The two test programs in which GCC 12 then raises
+# a false -Wstringop-overflow or -Warray-bounds at -O3 opt out (tests/wbc/model, tests/wbc/hrp4).
+# The sanitizer stage's multi-source libraries compile as unity sources (BALANCE_UNITY_BUILD,
+# same file: a few large translation units instead of one per source).
+# Every stage links with gold (binutils; -fuse-ld=gold): the same programs, linked in less time
+# than by ld.bfd (CPU: the host's 75 programs 12.5 -> 5.0 s, the sanitizer stage's 51 test
+# programs 19.9 -> 12.6 s, the aarch64 stage's 25 3.6 -> 1.0 s).
+link=(-DCMAKE_EXE_LINKER_FLAGS=-fuse-ld=gold -DCMAKE_SHARED_LINKER_FLAGS=-fuse-ld=gold
+      -DCMAKE_MODULE_LINKER_FLAGS=-fuse-ld=gold)
 #     dir            ctest -L   ctest -LE    CMake options
-host=(build          ""         ""           -DCMAKE_BUILD_TYPE=Release)
+host=(build          ""         ""           -DCMAKE_BUILD_TYPE=Release -DBALANCE_TEST_PCH=ON
+      "${link[@]}")
 asan=(build-asan     "unit|cli" "slow|fuzz|noalloc" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBALANCE_TEST_PCH=ON
       -DBALANCE_UNITY_BUILD=ON
       "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG"
-      -DBALANCE_SANITIZE=address,undefined -DBALANCE_BUILD_BENCH=OFF)
+      -DBALANCE_SANITIZE=address,undefined -DBALANCE_BUILD_BENCH=OFF "${link[@]}")
 # aarch64 with GCC's default there, FMA contraction (-ffp-contract=fast: what a robot's own
 # build gets; the QP's Givens rotations are guarded for it).
 aarch64=(build-aarch64 unit     slow         -DCMAKE_BUILD_TYPE=Release
          -DCMAKE_TOOLCHAIN_FILE=toolchain/aarch64-linux-gnu.cmake -DBALANCE_FP_CONTRACT=fast
          -DBALANCE_BUILD_TOOLS=OFF
-         -DWBC_BUILD_LOADERS=OFF -DBALANCE_ORACLE_TESTS=OFF -DBALANCE_BUILD_BENCH=OFF)
+         -DWBC_BUILD_LOADERS=OFF -DBALANCE_ORACLE_TESTS=OFF -DBALANCE_BUILD_BENCH=OFF
+         -DBALANCE_TEST_PCH=ON "${link[@]}")
 
 # build DIR LABELS EXCLUDE CMAKE_OPTIONS...: configure, then build the selected tests' programs
 # (every target when no label is given).
