@@ -20,8 +20,9 @@ foreach(t hrp4_urdf_test hrp4_rsdf_test hrp4_load_test robot_config_test)
     target_compile_options(${t} PRIVATE -Wno-maybe-uninitialized)
   endif()
 endforeach()
-# With the precompiled header (BALANCE_TEST_PCH, cmake/test_build_speed.cmake) at -O3, GCC 12
-# reports a false -Warray-bounds in std::string's copy (urdfdom_chain.hpp's path + literal).
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+# With the precompiled header (BALANCE_TEST_PCH, cmake/test_build_speed.cmake) at -O3 (Release),
+# GCC 12 reports a false -Warray-bounds in std::string's copy (urdfdom_chain.hpp's path +
+# literal): no precompiled header there.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_BUILD_TYPE STREQUAL "Release")
   set_property(TARGET hrp4_urdf_test PROPERTY BALANCE_TEST_NO_PCH ON)
 endif()

@@ -8,12 +8,14 @@ wbc_add_test(wbc_model_test
   LIBS wbc_loaders tinyxml2::tinyxml2
   LABELS unit)
 # GCC 12 reports a false -Wrestrict on `"literal" + std::string` (GCC bug 105651).
-# With the precompiled header (BALANCE_TEST_PCH, cmake/test_build_speed.cmake) at -O3 it also
-# reports a false -Wstringop-overflow and -Warray-bounds in std::string's copy (char_traits.h):
-# no precompiled header.
+# With the precompiled header (BALANCE_TEST_PCH, cmake/test_build_speed.cmake) at -O3 (Release)
+# it also reports a false -Wstringop-overflow and -Warray-bounds in std::string's copy
+# (char_traits.h): no precompiled header there.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   target_compile_options(wbc_model_test PRIVATE -Wno-restrict)
-  set_property(TARGET wbc_model_test PROPERTY BALANCE_TEST_NO_PCH ON)
+  if(CMAKE_BUILD_TYPE STREQUAL "Release")
+    set_property(TARGET wbc_model_test PROPERTY BALANCE_TEST_NO_PCH ON)
+  endif()
 endif()
 
 # Independent URDF parser as the oracle (Debian liburdfdom-dev; test only).
