@@ -3,33 +3,23 @@
 namespace balance {
 
 bool RegionWorker::start(RegionMethod method, const RegionSettings& settings) {
-  if (running_) return false;
+  if (thread_.running()) return false;
   method_ = method;
   settings_ = settings;
   data_ = make_balance_data();
   if (!data_ || !input_.create() || !output_.create()) return false;
-  stop_.store(false);
-  thread_ = std::thread([this] { run(); });
-  running_ = true;
+  thread_.start([this] { run(); });
   return true;
 }
 
-void RegionWorker::stop() {
-  if (!running_) return;
-  stop_.store(true, std::memory_order_release);
-  wake_.fetch_add(1, std::memory_order_acq_rel);
-  wake_.notify_one();
-  thread_.join();
-  running_ = false;
-}
+void RegionWorker::stop() { thread_.stop(); }
 
 void RegionWorker::submit(const BalanceProblem& problem) {
   Input& slot = input_.back();
   slot.problem = problem;
   slot.sequence = ++submitted_;
   input_.publish();
-  wake_.fetch_add(1, std::memory_order_acq_rel);
-  wake_.notify_one();
+  thread_.wake();
 }
 
 const Region* RegionWorker::acquire_latest() {
@@ -39,10 +29,7 @@ const Region* RegionWorker::acquire_latest() {
 
 void RegionWorker::run() {
   std::uint32_t seen = 0;
-  while (!stop_.load(std::memory_order_acquire)) {
-    wake_.wait(seen, std::memory_order_acquire);
-    seen = wake_.load(std::memory_order_acquire);
-    if (stop_.load(std::memory_order_acquire)) break;
+  while (thread_.wait(&seen)) {
     if (!input_.acquire()) continue;
     const Input& in = input_.front();
     Output& out = output_.back();

@@ -36,7 +36,7 @@ SectionThread::SectionThread() = default;
 SectionThread::~SectionThread() { stop(); }
 
 bool SectionThread::start() {
-  if (running_) return false;
+  if (thread_.running()) return false;
   auto ws = std::unique_ptr<Workspace>(new (std::nothrow) Workspace);
   if (!ws) return false;
   const LpCapacity cap = detail::section_lp_capacity();
@@ -56,20 +56,11 @@ bool SectionThread::start() {
   ws->scratch.keep = ws->keep.get();
   ws->scratch.clip = ws->clip;
   workspace_ = std::move(ws);
-  stop_.store(false);
-  thread_ = std::thread([this] { run(); });
-  running_ = true;
+  thread_.start([this] { run(); });
   return true;
 }
 
-void SectionThread::stop() {
-  if (!running_) return;
-  stop_.store(true, std::memory_order_release);
-  wake_.fetch_add(1, std::memory_order_acq_rel);
-  wake_.notify_one();
-  thread_.join();
-  running_ = false;
-}
+void SectionThread::stop() { thread_.stop(); }
 
 // Takes the next section of the current job (either thread): false when all are taken.
 bool SectionThread::claim(int* section) {
@@ -92,10 +83,7 @@ void SectionThread::run_job(const detail::SectionJob& job, int count,
   job_ = &job;
   claim_.store((generation << 32) | (static_cast<std::uint64_t>(count) << 16),
                std::memory_order_release);
-  if (running_) {
-    wake_.fetch_add(1, std::memory_order_acq_rel);
-    wake_.notify_one();
-  }
+  if (thread_.running()) thread_.wake();
   bool mine[kMaxAccelerations] = {};
   int j = 0;
   while (claim(&j)) {
@@ -113,10 +101,7 @@ void SectionThread::run_job(const detail::SectionJob& job, int count,
 
 void SectionThread::run() {
   std::uint32_t seen = 0;
-  for (;;) {
-    wake_.wait(seen, std::memory_order_acquire);
-    seen = wake_.load(std::memory_order_acquire);
-    if (stop_.load(std::memory_order_acquire)) return;
+  while (thread_.wait(&seen)) {
     int j = 0;
     while (claim(&j)) {
       const std::uint64_t generation = job_generation_;

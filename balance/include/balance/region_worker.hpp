@@ -6,9 +6,9 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
-#include <thread>
 
 #include "balance/balance_region.hpp"
+#include "balance/wake_thread.hpp"
 
 namespace balance {
 
@@ -84,13 +84,10 @@ class RegionWorker {
   BalanceDataPtr data_;
   TripleBuffer<Input> input_;
   TripleBuffer<Output> output_;
-  std::thread thread_;
-  std::atomic<std::uint32_t> wake_{0};
-  std::atomic<bool> stop_{false};
   std::atomic<std::uint64_t> computed_{0};
   std::uint64_t submitted_ = 0;
   bool have_region_ = false;
-  bool running_ = false;
+  WakeThread thread_;  // last: stopped (joined) before the members it uses go
 };
 
 }  // namespace balance

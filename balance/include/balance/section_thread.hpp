@@ -11,10 +11,10 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
-#include <thread>
 
 #include "balance/balance_region.hpp"
 #include "balance/capacity.hpp"
+#include "balance/wake_thread.hpp"
 
 namespace balance {
 
@@ -34,7 +34,7 @@ class SectionThread {
   // out of memory or already running.
   [[nodiscard]] bool start();
   void stop();
-  [[nodiscard]] bool running() const { return running_; }
+  [[nodiscard]] bool running() const { return thread_.running(); }
   // Cross-sections this thread computed since it started (the others ran on the callers).
   [[nodiscard]] std::uint64_t sections_computed() const {
     return computed_.load(std::memory_order_relaxed);
@@ -51,7 +51,6 @@ class SectionThread {
   bool claim(int* section);
 
   std::unique_ptr<Workspace> workspace_;
-  std::thread thread_;
   // The current job: its generation's low 32 bits, section count (16 bits), next section (16
   // bits). job_ and job_generation_ are written before it and read by the thread only after it
   // took a section of that job.
@@ -59,10 +58,8 @@ class SectionThread {
   const detail::SectionJob* job_ = nullptr;
   std::uint64_t job_generation_ = 0;                         // 1, 2, ...: 64 bits, never wraps
   std::atomic<std::uint64_t> done_[kMaxAccelerations] = {};  // generation that finished section j
-  std::atomic<std::uint32_t> wake_{0};
-  std::atomic<bool> stop_{false};
   std::atomic<std::uint64_t> computed_{0};
-  bool running_ = false;
+  WakeThread thread_;  // last: stopped (joined) before the members it uses go
 };
 
 // compute_region(kExact) on data shares its cross-sections with thread (a started
