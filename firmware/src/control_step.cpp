@@ -15,7 +15,7 @@ constexpr double kHandExpectedMin_N = 10.0;
 static_assert(kMonitorContactSlots == kContactSlotCount);
 
 // The command state moves on to output's q_next / v_next: a solved tick, or one held by the
-// QP's per-tick budget (ControlStep::continue_command).
+// QP's per-tick budget (wbc::continue_command).
 bool moves_on(wbc::ControllerStatus status) {
   return status == wbc::ControllerStatus::kOk || status == wbc::ControllerStatus::kQpContinued;
 }
@@ -87,21 +87,9 @@ LoopStatus ControlStep::start() {
     commands_.position_rad[static_cast<std::size_t>(j)] = input_.q.joint_positions[j];
   // The first region before the first step (configure-time latency is fine here).
   if (!region_.start(*model_, scenario_, *kinematics_, input_)) return LoopStatus::kRegionError;
-  prime_working_set();
+  // Outside the cyclic deadline: the first tick warm-starts (18 changes cold in the push stance).
+  wbc::prime_working_set(*model_, controller_settings_, *controller_, input_, output_);
   return LoopStatus::kOk;
-}
-
-// The first tick's QP would start from the equality-only working set (init_controller), which
-// can need more active-set changes than one tick's budget (18 in the push stance). One solve
-// of the start input here, outside the cyclic deadline and without the per-tick budget, leaves
-// its working set for the first tick's warm start. Its command is not used, and the admittance
-// filters it advanced start again from rest at the first tick.
-void ControlStep::prime_working_set() {
-  wbc::ControllerSettings uncapped = controller_settings_;
-  uncapped.max_active_set_changes_per_tick = 0;
-  (void)wbc::update(*model_, uncapped, *controller_, input_, output_);
-  controller_->admittance_contact_frame.fill(-1);
-  controller_->com_admittance_contact_frame = -1;
 }
 
 StepResult ControlStep::run(hal::RobotHal& hal, uint64_t tick, double time_s,
@@ -239,23 +227,19 @@ wbc::ControllerStatus ControlStep::solve() {
   const QpOutcome outcome = cs == wbc::ControllerStatus::kOk            ? QpOutcome::kSolved
                             : cs == wbc::ControllerStatus::kQpContinued ? QpOutcome::kContinued
                                                                         : QpOutcome::kFailed;
-  if (cs == wbc::ControllerStatus::kQpContinued) continue_command();
+  // The command goes on at the last command's velocity rather than the controller's hold (q, 0),
+  // which stops the robot for a tick and restarts it: push-light-box's two held ticks at the
+  // push raised the left hand's worst force error from 1.28 to 5.26 N with the stop, 1.28 N
+  // with this. At most qp_continued_ticks_limit - 1 ticks in a row (then the fault's safe
+  // behaviour takes over).
+  if (cs == wbc::ControllerStatus::kQpContinued)
+    wbc::continue_command(*model_, kPeriodS, input_, output_);
   if (const MonitorFault mf =
           monitor_controller(monitor_settings_, monitor_, outcome, static_cast<uint8_t>(cs),
                              readings_.time_ns, &event);
       mf != MonitorFault::kNone)
     latch(mf, event);
   return cs;
-}
-
-// A tick held by the QP's per-tick budget: the command goes on at the last command's velocity
-// (q + v dt, v) instead of the controller's hold (q, 0), which stops the robot for a tick and
-// then restarts it: push-light-box's two held ticks at the push raised the left hand's worst
-// force error from 1.28 to 5.26 N with the stop, 1.28 N with this. At most
-// qp_continued_ticks_limit - 1 ticks in a row (then the fault's safe behaviour takes over).
-void ControlStep::continue_command() {
-  output_.v_next = input_.v;
-  wbc::integrate(*model_, input_.q, input_.v, kPeriodS, output_.q_next);
 }
 
 bool ControlStep::write(hal::RobotHal& hal, wbc::ControllerStatus status) {

@@ -99,13 +99,9 @@ int main(int argc, char** argv) {
       for (int i = 0; i < input->force_tasks.size(); ++i)
         data->admittance_contact_frame[static_cast<std::size_t>(i)] = -1;
     if (t == 0) {
-      // The loop's start solve (ControlStep::prime_working_set): the first tick warm-starts
-      // from the working set of an uncapped solve, as in the recorded run.
-      wbc::ControllerSettings uncapped = settings;
-      uncapped.max_active_set_changes_per_tick = 0;
-      (void)wbc::update(*model, uncapped, *data, *input, *output);
-      data->admittance_contact_frame.fill(-1);
-      data->com_admittance_contact_frame = -1;
+      // The loop's start solve (wbc::prime_working_set, as ControlStep::start does): the first tick
+      // warm-starts from the working set of an uncapped solve, as in the recorded run.
+      wbc::prime_working_set(*model, settings, *data, *input, *output);
     }
     const bool event =
         input->contacts.size() != contacts || input->force_tasks.size() != force_tasks;
@@ -148,10 +144,9 @@ int main(int argc, char** argv) {
     }
     if (st == wbc::ControllerStatus::kQpContinued) {
       ++held;
-      // The loop's command on a held tick (ControlStep::continue_command): on at the last
-      // command's velocity.
-      output->v_next = input->v;
-      wbc::integrate(*model, input->q, input->v, settings.dt_s, output->q_next);
+      // The loop's command on a held tick (wbc::continue_command, as ControlStep::solve does): on
+      // at the last command's velocity.
+      wbc::continue_command(*model, settings.dt_s, *input, *output);
     } else if (st != wbc::ControllerStatus::kOk) {
       ++failures;
     }

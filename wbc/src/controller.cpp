@@ -206,6 +206,21 @@ ControllerStatus update(const Model& model, const ControllerSettings& settings,
   return solve_built_qp(model, settings, data, in, out);
 }
 
+void prime_working_set(const Model& model, const ControllerSettings& settings, ControllerData& data,
+                       const ControllerInput& in, ControllerOutput& out) {
+  ControllerSettings uncapped = settings;
+  uncapped.max_active_set_changes_per_tick = 0;
+  (void)update(model, uncapped, data, in, out);
+  data.admittance_contact_frame.fill(-1);
+  data.com_admittance_contact_frame = -1;
+}
+
+void continue_command(const Model& model, double dt_s, const ControllerInput& in,
+                      ControllerOutput& out) {
+  out.v_next = in.v;
+  integrate(model, in.q, in.v, dt_s, out.q_next);
+}
+
 ControllerStatus solve_built_qp(const Model& model, const ControllerSettings& settings,
                                 ControllerData& data, const ControllerInput& in,
                                 ControllerOutput& out) {

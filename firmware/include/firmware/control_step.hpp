@@ -101,9 +101,7 @@ class ControlStep {
   [[nodiscard]] ScenarioEvents run_scenario(double time_s);
   void measure_contact_forces();
   void monitor_expected_contacts();
-  void prime_working_set();
   [[nodiscard]] wbc::ControllerStatus solve();
-  void continue_command();
   [[nodiscard]] bool write(hal::RobotHal& hal, wbc::ControllerStatus status);
   void advance_command(wbc::ControllerStatus status);
   void latch(MonitorFault fault, const MonitorEvent& event);

@@ -261,6 +261,17 @@ void init_input(const Model& model, ControllerInput& input);
                                       ControllerData& data, const ControllerInput& input,
                                       ControllerOutput& output);
 
+// Activation, outside the cyclic deadline: one update() of the start input without the per-tick
+// budget, so that the first tick's QP warm-starts from its working set instead of the
+// equality-only one (which can need more changes than one tick's budget). Its output is not a
+// command to use; the admittance filters it advanced start again from rest at the next update().
+void prime_working_set(const Model& model, const ControllerSettings& settings, ControllerData& data,
+                       const ControllerInput& input, ControllerOutput& output);
+// The command of a tick held by the per-tick budget (kQpContinued), instead of its hold
+// (q, 0): the last command continued at its velocity, q_next = q + v dt, v_next = v.
+void continue_command(const Model& model, double dt_s, const ControllerInput& input,
+                      ControllerOutput& output);
+
 // update() in two halves (for benchmarks and QP dumps): build_qp() fills data.qp from the
 // state and tasks; solve_built_qp() solves it and writes the output. Same statuses.
 [[nodiscard]] ControllerStatus build_qp(const Model& model, const ControllerSettings& settings,
